@@ -1,0 +1,36 @@
+"""Registration of the add-on's Blender-side modules, in dependency order.
+
+This module never imports ``bpy`` at module level, so ``import addon.geometry`` works in
+plain Python. The Blender-side modules are imported inside ``register()``; each one
+provides its own ``register()`` and ``unregister()``.
+"""
+
+import importlib
+
+# Registered in this order, unregistered in reverse: property groups first, then
+# operators, then the user interface that refers to both.
+MODULE_NAMES = (
+    "props",
+    "ui.menus",
+)
+
+
+def _modules():
+    return [importlib.import_module(f".{name}", __name__) for name in MODULE_NAMES]
+
+
+def register():
+    registered = []
+    try:
+        for module in _modules():
+            module.register()
+            registered.append(module)
+    except Exception:
+        for module in reversed(registered):
+            module.unregister()
+        raise
+
+
+def unregister():
+    for module in reversed(_modules()):
+        module.unregister()

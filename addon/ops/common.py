@@ -1,0 +1,58 @@
+"""Shared operator machinery: poll checks that explain themselves, and error reporting.
+
+Pattern (after Mesh Align Plus): the geometry core and the scene bridge raise small
+domain errors; :func:`reports_errors` turns them into ``report({'ERROR'}, message)``
+and ``{'CANCELLED'}``, so no traceback ever reaches the user. Operators compute every
+result before they write anything, so a cancelled operator leaves the scene unchanged.
+"""
+
+import functools
+import traceback
+
+from ..geometry.errors import GeometryError
+from ..scene.errors import SceneInputError
+
+USER_ERRORS = (GeometryError, SceneInputError)
+
+
+def reports_errors(method):
+    """Decorate ``execute``/``invoke``/``modal``: errors become an ERROR report + CANCELLED.
+
+    Domain errors are reported with their own message. Anything else is a bug: it is
+    reported as an internal error and its traceback goes to the system console.
+    """
+
+    @functools.wraps(method)
+    def wrapper(self, context, *args):
+        try:
+            return method(self, context, *args)
+        except USER_ERRORS as error:
+            self.report({"ERROR"}, str(error))
+        except Exception as error:
+            traceback.print_exc()
+            self.report({"ERROR"}, f"Internal error in CG Geometry: {error!r} (see the console)")
+        return {"CANCELLED"}
+
+    return wrapper
+
+
+def poll_require(cls, condition: bool, message: str) -> bool:
+    """Return ``condition``; when it is false, tell the user why through the poll message."""
+    if not condition:
+        cls.poll_message_set(message)
+    return bool(condition)
+
+
+def poll_object_mode(cls, context) -> bool:
+    """True in Object Mode; otherwise a poll message asks for it."""
+    return poll_require(cls, context.mode == "OBJECT", "Switch to Object Mode first")
+
+
+def poll_edit_mesh(cls, context) -> bool:
+    """True when editing a mesh; otherwise a poll message asks for Edit Mode."""
+    return poll_require(cls, context.mode == "EDIT_MESH", "Enter Edit Mode on a mesh first")
+
+
+def poll_selected_objects(cls, context) -> bool:
+    """True when at least one object is selected; otherwise a poll message asks for one."""
+    return poll_require(cls, bool(context.selected_objects), "Select at least one object")

@@ -1,0 +1,10 @@
+"""Properties of quaternion rotation (settings)."""
+
+import bpy
+
+
+class CGGeometryQuaternionProps(bpy.types.PropertyGroup):
+    """Properties of quaternion rotation (settings)."""
+
+
+CLASSES = (CGGeometryQuaternionProps,)

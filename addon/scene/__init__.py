@@ -1,0 +1,5 @@
+"""The bridge between Blender data and numpy arrays, in both directions.
+
+Reading: world matrices, mesh positions and selections in bulk (``foreach_get``).
+Writing: result objects in the "CG Geometry Results" collection, attributes, keys.
+"""

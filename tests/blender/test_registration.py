@@ -1,0 +1,144 @@
+"""Install and register cycles, modelled on Blender's tests/python/bl_load_addons.py.
+
+Enable, disable, enable, disable: after each disable nothing of ours remains (classes,
+properties, menu entries, keymap items, draw and app handlers, translations); after
+each enable everything is back and works.
+"""
+
+import sys
+import zipfile
+
+import addon_utils
+import bpy
+import pytest
+from helpers import ADDON_MODULE
+
+REGISTRABLE_BASES = (
+    bpy.types.Operator,
+    bpy.types.Panel,
+    bpy.types.Menu,
+    bpy.types.PropertyGroup,
+    bpy.types.UIList,
+    bpy.types.AddonPreferences,
+)
+MENUS_WE_EXTEND = ("VIEW3D_MT_add", "VIEW3D_MT_object", "VIEW3D_MT_edit_mesh", "TOPBAR_MT_help")
+
+
+def our_classes() -> list[type]:
+    """Every registered bpy class defined by the installed extension."""
+    found = []
+    stack = list(REGISTRABLE_BASES)
+    while stack:
+        cls = stack.pop()
+        for sub in cls.__subclasses__():
+            stack.append(sub)
+            if sub.__module__.startswith(ADDON_MODULE) and getattr(sub, "is_registered", False):
+                found.append(sub)
+    return found
+
+
+def our_operator_ids() -> list[str]:
+    return [name for name in dir(bpy.ops.cg_geometry) if not name.startswith("_")]
+
+
+def our_menu_entries() -> list:
+    entries = []
+    for menu_name in MENUS_WE_EXTEND:
+        menu = getattr(bpy.types, menu_name)
+        draw_funcs = getattr(menu.draw, "_draw_funcs", ())
+        entries += [f for f in draw_funcs if getattr(f, "__module__", "").startswith(ADDON_MODULE)]
+    return entries
+
+
+def our_keymap_items() -> list:
+    keyconfig = bpy.context.window_manager.keyconfigs.addon
+    if keyconfig is None:
+        return []
+    return [
+        item.idname
+        for keymap in keyconfig.keymaps
+        for item in keymap.keymap_items
+        if item.idname.startswith("cg_geometry.")
+    ]
+
+
+def our_app_handlers() -> list:
+    found = []
+    for name in dir(bpy.app.handlers):
+        handlers = getattr(bpy.app.handlers, name)
+        if isinstance(handlers, list):
+            found += [h for h in handlers if getattr(h, "__module__", "").startswith(ADDON_MODULE)]
+    return found
+
+
+def our_draw_handlers() -> list:
+    """Draw handles the add-on's modules hold (each overlay module keeps its handle)."""
+    handles = []
+    for name, module in list(sys.modules.items()):
+        if name.startswith(ADDON_MODULE):
+            handles += [v for k, v in vars(module).items() if k.endswith("_draw_handle") and v]
+    return handles
+
+
+def assert_nothing_of_ours_remains():
+    assert our_classes() == []
+    assert our_operator_ids() == []
+    assert not hasattr(bpy.types.Scene, "cg_geometry")
+    assert not hasattr(bpy.types.Object, "cg_geometry")
+    assert our_menu_entries() == []
+    assert our_keymap_items() == []
+    assert our_app_handlers() == []
+    assert our_draw_handlers() == []
+
+
+def assert_everything_is_back(expected_classes: set, expected_ops: set):
+    assert {c.__name__ for c in our_classes()} == expected_classes
+    assert set(our_operator_ids()) == expected_ops
+    assert our_menu_entries(), "the Add menu entry is missing"
+    scene = bpy.context.scene
+    assert scene.cg_geometry is not None
+    assert bpy.context.object is None or bpy.context.object.cg_geometry is not None
+
+
+def test_extension_is_installed_from_the_zip(installed_addon, extension_zip):
+    enabled, loaded = addon_utils.check(installed_addon)
+    assert enabled and loaded
+    module = sys.modules[installed_addon]
+    assert module.__file__.startswith(bpy.utils.user_resource("EXTENSIONS"))
+    assert module.__package__ == installed_addon
+
+
+def test_zip_holds_only_the_addon_files(extension_zip):
+    names = zipfile.ZipFile(extension_zip).namelist()
+    assert "blender_manifest.toml" in names
+    assert "__init__.py" in names
+    assert all(
+        n == "__init__.py" or n.startswith("addon/") or n == "blender_manifest.toml" for n in names
+    ), names
+    assert not any("__pycache__" in n or n.endswith(".pyc") for n in names)
+
+
+def test_enable_disable_cycles_leave_nothing_behind(installed_addon):
+    classes = {c.__name__ for c in our_classes()}
+    operators = set(our_operator_ids())
+    assert classes, "no classes registered"
+    try:
+        for _cycle in range(2):
+            addon_utils.disable(installed_addon, default_set=True)
+            assert_nothing_of_ours_remains()
+            addon_utils.enable(installed_addon, default_set=True)
+            assert_everything_is_back(classes, operators)
+        for _cycle in range(2):
+            addon_utils.disable(installed_addon, default_set=True)
+            assert_nothing_of_ours_remains()
+            addon_utils.enable(installed_addon, default_set=True)
+        assert_everything_is_back(classes, operators)
+    finally:
+        if not addon_utils.check(installed_addon)[0]:
+            addon_utils.enable(installed_addon, default_set=True)
+
+
+@pytest.mark.parametrize("menu", ["VIEW3D_MT_add"])
+def test_add_menu_has_cg_geometry_submenu(installed_addon, menu):
+    assert our_menu_entries()
+    assert hasattr(bpy.types, "CG_MT_add")

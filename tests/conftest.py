@@ -1,0 +1,70 @@
+"""Test harness.
+
+- Pure geometry tests (``tests/geometry``) import ``addon.geometry`` from the source
+  tree and never touch ``bpy``.
+- Blender tests (``tests/blender``) run against the INSTALLED extension, as a user gets
+  it: the session builds the zip with Blender's extension tool, installs it with
+  ``bpy.ops.extensions.package_install_files`` into a throwaway user folder (never the
+  real user's configuration) and enables it. Each Blender test starts from an empty
+  scene with the add-on still enabled (see ``tests/blender/conftest.py``).
+"""
+
+import os
+import pathlib
+import subprocess
+import sys
+import tempfile
+
+import pytest
+from hypothesis import settings
+
+from helpers import ADDON_MODULE, EXTENSION_ID, EXTENSION_REPO
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+# Blender reads these when bpy is first imported, so they are set before any test
+# module can import it: preferences, extensions and scripts go to a throwaway folder.
+USER_RESOURCES = tempfile.mkdtemp(prefix="cg_geometry_user_")
+os.environ["BLENDER_USER_RESOURCES"] = USER_RESOURCES
+
+settings.register_profile("cg_geometry", deadline=None, derandomize=True, max_examples=60)
+settings.load_profile("cg_geometry")
+
+
+@pytest.fixture(scope="session")
+def extension_zip(tmp_path_factory) -> pathlib.Path:
+    """The extension zip, built and validated by Blender's tool for this test session."""
+    output_dir = tmp_path_factory.mktemp("dist")
+    completed = subprocess.run(
+        [
+            sys.executable,
+            str(ROOT / "tools" / "extension.py"),
+            "build",
+            "--output-dir",
+            str(output_dir),
+        ],
+        check=True,
+        capture_output=True,
+        text=True,
+    )
+    return pathlib.Path(completed.stdout.strip().splitlines()[-1])
+
+
+@pytest.fixture(scope="session")
+def installed_addon(extension_zip) -> str:
+    """Install the zip into the throwaway user folder, enable it; return the module name."""
+    import addon_utils
+    import bpy
+
+    bpy.context.preferences.use_preferences_save = False
+    result = bpy.ops.extensions.package_install_files(
+        filepath=str(extension_zip), repo=EXTENSION_REPO, enable_on_install=True
+    )
+    assert result == {"FINISHED"}
+    enabled, loaded = addon_utils.check(ADDON_MODULE)
+    assert enabled and loaded, f"{ADDON_MODULE} did not install and enable from {extension_zip}"
+    installed_dir = (
+        pathlib.Path(bpy.utils.user_resource("EXTENSIONS")) / EXTENSION_REPO / EXTENSION_ID
+    )
+    assert str(installed_dir).startswith(USER_RESOURCES)
+    return ADDON_MODULE
