@@ -11,6 +11,7 @@ import zipfile
 import addon_utils
 import bpy
 import pytest
+
 from helpers import ADDON_MODULE
 
 REGISTRABLE_BASES = (
