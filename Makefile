@@ -6,6 +6,8 @@ VENV        := .venv
 PY          := $(VENV)/bin/python
 STAMP       := $(VENV)/.installed-requirements
 FUZZ_EXAMPLES ?= 500
+manifest    = $(shell sed -n 's/^$(1) = "\(.*\)"/\1/p' blender_manifest.toml)
+ZIP         := dist/$(call manifest,id)-$(call manifest,version).zip
 
 .PHONY: venv build test lint demo bench fuzz format clean
 
@@ -27,7 +29,7 @@ test: build lint
 	$(PY) -m pytest
 
 demo: build
-	$(PY) demo_scenes/build_demos.py --zip dist/$$($(PY) -c "import sys; sys.path.insert(0, 'tools'); import extension; print(extension.zip_name())")
+	$(PY) demo_scenes/build_demos.py --zip $(ZIP)
 
 bench: $(STAMP)
 	@set -e; for script in bench/bench_*.py; do echo "== $$script"; $(PY) $$script; done

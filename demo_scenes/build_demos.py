@@ -1,0 +1,43 @@
+"""Build the demo .blend files and the README pictures, headless.
+
+    python demo_scenes/build_demos.py --zip dist/cg_geometry-0.1.0.zip
+    blender --background --python demo_scenes/build_demos.py -- --zip dist/...zip
+
+Each feature contributes a module in ``demo_scenes/`` with ``build(out)`` that sets up
+its scene from the empty file, saves ``demo_scenes/<name>.blend`` and writes its
+pictures to ``docs/images/``. The files are reproducible from this script.
+"""
+
+import argparse
+import importlib
+import pathlib
+import sys
+
+HERE = pathlib.Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path[:0] = [str(ROOT / "tools"), str(HERE)]
+
+import headless  # noqa: E402
+
+# One module per demo, in the order they are built.
+DEMO_MODULES = ("overview",)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--zip", type=pathlib.Path, help="extension zip to install first")
+    parser.add_argument("--only", nargs="*", help="build only these demos")
+    parser.add_argument("--images", type=pathlib.Path, default=ROOT / "docs" / "images")
+    args = parser.parse_args(headless.script_args())
+    bpy = headless.start(args.zip)
+    args.images.mkdir(parents=True, exist_ok=True)
+    for name in args.only or DEMO_MODULES:
+        bpy.ops.wm.read_homefile(use_empty=True)
+        outputs = importlib.import_module(name).build(blend_dir=HERE, image_dir=args.images)
+        for path in outputs:
+            print(f"wrote {pathlib.Path(path).relative_to(ROOT)}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
