@@ -38,12 +38,14 @@ def require_finite(array: np.ndarray, name: str) -> None:
     """Raise :class:`NonFiniteInputError` if ``array`` holds NaN or infinity."""
     if not np.all(np.isfinite(array)):
         bad = int(np.count_nonzero(~np.isfinite(array)))
-        raise NonFiniteInputError(f"{name} contains {bad} non-finite value(s) (NaN or infinity)")
+        raise NonFiniteInputError(
+            "{name} contains {bad} non-finite value(s) (NaN or infinity)", name=name, bad=bad
+        )
 
 
 def require_nonzero_rows(array: np.ndarray, name: str) -> np.ndarray:
     """Return the row norms of ``array``; raise :class:`DegenerateGeometryError` on a zero row."""
     norms = np.linalg.norm(array, axis=-1)
     if np.any(norms == 0.0):
-        raise DegenerateGeometryError(f"{name} has zero length; give a non-zero vector")
+        raise DegenerateGeometryError("{name} has zero length; give a non-zero vector", name=name)
     return norms

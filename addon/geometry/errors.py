@@ -3,10 +3,27 @@
 Every function in ``addon.geometry`` raises one of these for input it cannot answer
 (degenerate, non-finite, too little of it) instead of returning a silent default.
 Operators turn them into an error report; the message is written for the user.
+
+A message is a ``str.format`` template plus its values, so the user interface can
+translate the template before filling it in: ``GeometryError("{name} is zero", name="axis")``.
 """
 
 
-class GeometryError(ValueError):
+class MessageTemplateError(Exception):
+    """An error whose message is a translatable template filled with values."""
+
+    def __init__(self, template: str, **values):
+        super().__init__(template.format(**values) if values else template)
+        self.template = template
+        self.values = values
+
+    def translated(self, translate) -> str:
+        """The message with ``translate`` applied to the template before formatting."""
+        text = translate(self.template)
+        return text.format(**self.values) if self.values else text
+
+
+class GeometryError(MessageTemplateError, ValueError):
     """Input that has no geometric answer; the message says what to change."""
 
 

@@ -9,6 +9,8 @@ result before they write anything, so a cancelled operator leaves the scene unch
 import functools
 import traceback
 
+from bpy.app.translations import pgettext_tip
+
 from ..geometry.errors import GeometryError
 from ..scene.errors import SceneInputError
 
@@ -27,7 +29,7 @@ def reports_errors(method):
         try:
             return method(self, context, *args)
         except USER_ERRORS as error:
-            self.report({"ERROR"}, str(error))
+            self.report({"ERROR"}, error.translated(pgettext_tip))
         except Exception as error:
             traceback.print_exc()
             self.report({"ERROR"}, f"Internal error in CG Geometry: {error!r} (see the console)")
@@ -36,10 +38,16 @@ def reports_errors(method):
     return wrapper
 
 
+def report(operator, level: str, template: str, **values) -> None:
+    """``operator.report`` with a translated ``str.format`` template: ``level`` is e.g. "INFO"."""
+    text = pgettext_tip(template)
+    operator.report({level}, text.format(**values) if values else text)
+
+
 def poll_require(cls, condition: bool, message: str) -> bool:
     """Return ``condition``; when it is false, tell the user why through the poll message."""
     if not condition:
-        cls.poll_message_set(message)
+        cls.poll_message_set(pgettext_tip(message))
     return bool(condition)
 
 
