@@ -1,0 +1,41 @@
+"""The scene snapshot used by "nothing changed" checks sees every kind of change."""
+
+import bpy
+import pytest
+from scene_state import snapshot
+
+
+@pytest.fixture
+def populated_scene():
+    bpy.ops.mesh.primitive_cube_add(location=(1, 2, 3))
+    cube = bpy.context.object
+    cube.data.attributes.new("weight", "FLOAT", "POINT")
+    bpy.ops.object.empty_add(type="SPHERE")
+    cube.keyframe_insert("location", frame=1)
+    return cube
+
+
+def test_snapshot_is_stable(populated_scene):
+    assert snapshot() == snapshot()
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        lambda cube: setattr(cube, "location", (1, 2, 3.000001)),
+        lambda cube: cube.data.vertices[0].co.__setitem__(0, 0.5),
+        lambda cube: cube.data.attributes["weight"].data[3].__setattr__("value", 0.25),
+        lambda cube: cube.data.attributes.new("extra", "FLOAT_COLOR", "CORNER"),
+        lambda cube: bpy.data.objects.new("Extra", None),
+        lambda cube: cube.keyframe_insert("location", frame=5),
+        lambda cube: setattr(bpy.context.scene.cursor, "location", (0, 0, 1)),
+        lambda cube: setattr(cube, "rotation_mode", "QUATERNION"),
+        lambda cube: bpy.data.collections.new("Results"),
+        lambda cube: bpy.data.images.new("Render", 4, 4),
+    ],
+)
+def test_snapshot_sees_changes(populated_scene, change):
+    before = snapshot()
+    change(populated_scene)
+    bpy.context.view_layer.update()
+    assert snapshot() != before

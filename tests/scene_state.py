@@ -1,0 +1,146 @@
+"""A complete, comparable snapshot of the Blender data a CG Geometry operator could touch.
+
+``snapshot()`` returns nested plain Python values (names, exact floats, hashes of bulk
+arrays), so ``snapshot() == before`` checks that a cancelled operator changed nothing:
+objects and their transforms, mesh, point cloud and attribute data, collections,
+images, actions and keyframes, the 3D cursor, and every CG Geometry property.
+"""
+
+import hashlib
+
+import bpy
+import numpy as np
+
+
+def _rna_values(struct, depth: int = 0):
+    """Every property of an RNA struct (property groups recursed) as plain values."""
+    if struct is None or depth > 4:
+        return None
+    values = {}
+    for prop in struct.bl_rna.properties:
+        key = prop.identifier
+        if key == "rna_type":
+            continue
+        value = getattr(struct, key)
+        if prop.type == "POINTER":
+            is_group = isinstance(value, bpy.types.PropertyGroup)
+            values[key] = (
+                _rna_values(value, depth + 1) if is_group else getattr(value, "name", None)
+            )
+        elif prop.type == "COLLECTION":
+            values[key] = [_rna_values(item, depth + 1) for item in value]
+        elif getattr(prop, "is_array", False):
+            values[key] = tuple(value)
+        else:
+            values[key] = value
+    return values
+
+
+def _bulk_hash(collection, attribute: str, width: int, dtype) -> str:
+    buffer = np.empty(len(collection) * width, dtype=dtype)
+    if len(collection):
+        collection.foreach_get(attribute, buffer)
+    return hashlib.sha256(buffer.tobytes()).hexdigest()
+
+
+# Attribute data type -> (foreach field, values per element, dtype).
+ATTRIBUTE_LAYOUT = {
+    "FLOAT": ("value", 1, np.float64),
+    "INT": ("value", 1, np.int32),
+    "INT8": ("value", 1, np.int32),
+    "BOOLEAN": ("value", 1, bool),
+    "FLOAT2": ("vector", 2, np.float64),
+    "INT32_2D": ("value", 2, np.int32),
+    "FLOAT_VECTOR": ("vector", 3, np.float64),
+    "FLOAT_COLOR": ("color", 4, np.float64),
+    "BYTE_COLOR": ("color", 4, np.float64),
+    "QUATERNION": ("value", 4, np.float64),
+    "FLOAT4X4": ("value", 16, np.float64),
+}
+
+
+def _attributes(data) -> dict:
+    state = {}
+    for attribute in data.attributes:
+        layout = ATTRIBUTE_LAYOUT.get(attribute.data_type)
+        digest = _bulk_hash(attribute.data, *layout) if layout else None
+        state[attribute.name] = (attribute.domain, attribute.data_type, digest)
+    return state
+
+
+def _mesh(mesh) -> dict:
+    return {
+        "vertices": _bulk_hash(mesh.vertices, "co", 3, np.float64),
+        "edges": _bulk_hash(mesh.edges, "vertices", 2, np.int32),
+        "loops": _bulk_hash(mesh.loops, "vertex_index", 1, np.int32),
+        "polygon_starts": _bulk_hash(mesh.polygons, "loop_start", 1, np.int32),
+        "selection": _bulk_hash(mesh.vertices, "select", 1, bool),
+        "attributes": _attributes(mesh),
+        "materials": [m.name if m else None for m in mesh.materials],
+    }
+
+
+def _object(obj) -> dict:
+    return {
+        "type": obj.type,
+        "data": getattr(obj.data, "name", None),
+        "parent": obj.parent.name if obj.parent else None,
+        "matrix_world": tuple(tuple(row) for row in obj.matrix_world),
+        "matrix_basis": tuple(tuple(row) for row in obj.matrix_basis),
+        "rotation_mode": obj.rotation_mode,
+        "rotation": (
+            tuple(obj.rotation_quaternion),
+            tuple(obj.rotation_euler),
+            tuple(obj.rotation_axis_angle),
+        ),
+        "hide": (obj.hide_viewport, obj.hide_render, obj.hide_get()),
+        "select": obj.select_get(),
+        "display": (obj.empty_display_type, obj.empty_display_size, obj.display_type),
+        "collections": sorted(c.name for c in obj.users_collection),
+        "custom": sorted(k for k in obj.keys() if k != "cg_geometry"),  # noqa: SIM118
+        "cg_geometry": _rna_values(obj.cg_geometry) if hasattr(obj, "cg_geometry") else None,
+        "modifiers": [(m.name, m.type) for m in obj.modifiers],
+        "action": obj.animation_data.action.name
+        if obj.animation_data and obj.animation_data.action
+        else None,
+    }
+
+
+def _action(action) -> list:
+    keys = []
+    for fcurve in _fcurves(action):
+        points = fcurve.keyframe_points
+        keys.append((fcurve.data_path, fcurve.array_index, _bulk_hash(points, "co", 2, np.float64)))
+    return keys
+
+
+def _fcurves(action):
+    if hasattr(action, "layers"):
+        for layer in action.layers:
+            for strip in layer.strips:
+                for bag in getattr(strip, "channelbags", ()):
+                    yield from bag.fcurves
+    else:  # pragma: no cover - legacy actions
+        yield from action.fcurves
+
+
+def snapshot() -> dict:
+    """The comparable state of ``bpy.data`` and the active scene."""
+    scene = bpy.context.scene
+    return {
+        "objects": {obj.name: _object(obj) for obj in bpy.data.objects},
+        "meshes": {mesh.name: _mesh(mesh) for mesh in bpy.data.meshes},
+        "pointclouds": {
+            cloud.name: _attributes(cloud) for cloud in getattr(bpy.data, "pointclouds", ())
+        },
+        "collections": {c.name: sorted(o.name for o in c.objects) for c in bpy.data.collections},
+        "scene_collection": sorted(c.name for c in scene.collection.children),
+        "images": sorted(image.name for image in bpy.data.images),
+        "actions": {action.name: _action(action) for action in bpy.data.actions},
+        "cursor": (tuple(scene.cursor.location), tuple(scene.cursor.rotation_euler)),
+        "frame": scene.frame_current,
+        "active": bpy.context.view_layer.objects.active.name
+        if bpy.context.view_layer.objects.active
+        else None,
+        "scene_cg_geometry": _rna_values(scene.cg_geometry),
+    }
