@@ -10,10 +10,26 @@ from .errors import (
     InsufficientInputError,
     NonFiniteInputError,
 )
+from .line_fit import (
+    LineFit2D,
+    LineFit3D,
+    PlaneLineFit,
+    fit_line_2d,
+    fit_line_3d,
+    fit_line_in_plane,
+    line_mesh_arrays,
+)
 
 __all__ = [
     "DegenerateGeometryError",
     "GeometryError",
     "InsufficientInputError",
+    "LineFit2D",
+    "LineFit3D",
     "NonFiniteInputError",
+    "PlaneLineFit",
+    "fit_line_2d",
+    "fit_line_3d",
+    "fit_line_in_plane",
+    "line_mesh_arrays",
 ]
