@@ -19,6 +19,8 @@ from .line_fit import (
     fit_line_in_plane,
     line_mesh_arrays,
 )
+from .rays import RayHits, prepare_interval, prepare_rays
+from .spheres import SphereRoots, intersect_rays_spheres, sphere_roots
 
 __all__ = [
     "DegenerateGeometryError",
@@ -28,8 +30,14 @@ __all__ = [
     "LineFit3D",
     "NonFiniteInputError",
     "PlaneLineFit",
+    "RayHits",
+    "SphereRoots",
     "fit_line_2d",
     "fit_line_3d",
     "fit_line_in_plane",
+    "intersect_rays_spheres",
     "line_mesh_arrays",
+    "prepare_interval",
+    "prepare_rays",
+    "sphere_roots",
 ]

@@ -1,0 +1,105 @@
+"""Rays and ray hits shared by every ray caster of the geometry core.
+
+:class:`RayHits` is the one result type of all ray/surface kernels (spheres, ellipsoids,
+quadrics): for each ray the nearest hit's parameter ``t``, the index of the surface
+element that was hit, the hit point and the unit outward normal. :func:`prepare_rays`
+and :func:`prepare_interval` normalise the input once, the same way for every kernel.
+
+A ray is ``X(t) = origin + t * direction``; ``t`` is measured in units of the direction
+as given (a non-unit direction is allowed, a zero-length one is an error).
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._arrays import as_float_array, require_nonzero_rows
+from .errors import NonFiniteInputError
+
+
+@dataclass(frozen=True)
+class RayHits:
+    """Nearest hits of N rays.
+
+    Attributes:
+        t: ``(N,)`` float64, the ray parameter of the hit; ``inf`` where the ray misses.
+        index: ``(N,)`` int64, the index of the element hit; ``-1`` where the ray misses.
+        point: ``(N, 3)`` float64, ``origin + t * direction``; NaN where the ray misses.
+        normal: ``(N, 3)`` float64, the unit outward surface normal; NaN where it misses.
+
+    For a single ray (``(3,)`` input) the kernels return the fields without the leading
+    axis: ``t`` and ``index`` are scalars, ``point`` and ``normal`` have shape ``(3,)``.
+    """
+
+    t: np.ndarray
+    index: np.ndarray
+    point: np.ndarray
+    normal: np.ndarray
+
+    @property
+    def hit(self) -> np.ndarray:
+        """``(N,)`` bool: whether each ray hit something."""
+        return np.asarray(self.index) >= 0
+
+    @classmethod
+    def miss(cls, count: int) -> "RayHits":
+        """The result of ``count`` rays that all miss."""
+        return cls(
+            t=np.full(count, np.inf),
+            index=np.full(count, -1, dtype=np.int64),
+            point=np.full((count, 3), np.nan),
+            normal=np.full((count, 3), np.nan),
+        )
+
+    def single(self) -> "RayHits":
+        """The first ray's hit without the leading axis (for single-ray input)."""
+        return type(self)(**{name: value[0] for name, value in vars(self).items()})
+
+
+def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
+    """Normalise ray input: ``(origins, directions, single)``.
+
+    ``origins`` and ``directions`` are ``(3,)`` or ``(N, 3)`` and broadcast against each
+    other (one origin with many directions and the reverse). Returns two C-contiguous
+    ``(N, 3)`` float64 arrays and whether both inputs were a single ray.
+
+    Raises :class:`NonFiniteInputError` on NaN or infinity,
+    :class:`DegenerateGeometryError` on a zero-length direction and ``ValueError`` on
+    shapes that do not broadcast.
+    """
+    origins, single_origin = as_float_array(origins, "ray origin")
+    directions, single_direction = as_float_array(directions, "ray direction")
+    require_nonzero_rows(directions, "ray direction")
+    try:
+        origins, directions = np.broadcast_arrays(origins, directions)
+    except ValueError:
+        raise ValueError(
+            f"{len(origins)} ray origins do not match {len(directions)} ray directions"
+        ) from None
+    return (
+        np.ascontiguousarray(origins),
+        np.ascontiguousarray(directions),
+        single_origin and single_direction,
+    )
+
+
+def prepare_interval(t_min, t_max, count: int) -> tuple[np.ndarray, np.ndarray]:
+    """Broadcast the accepted ray interval ``t_min <= t <= t_max`` to two ``(count,)`` arrays.
+
+    Each bound is a scalar or one value per ray; infinities are allowed (``t_max=inf``
+    is the usual open end), NaN raises :class:`NonFiniteInputError`. An empty interval
+    (``t_min > t_max``) is allowed: that ray hits nothing.
+    """
+    bounds = []
+    for value, name in ((t_min, "t_min"), (t_max, "t_max")):
+        array = np.asarray(value, dtype=np.float64)
+        if np.any(np.isnan(array)):
+            raise NonFiniteInputError("{name} is NaN; give a number or infinity", name=name)
+        try:
+            bounds.append(np.ascontiguousarray(np.broadcast_to(array, (count,))))
+        except ValueError:
+            raise ValueError(
+                f"{name} must be a scalar or have one value per ray ({count}), "
+                f"not shape {array.shape}"
+            ) from None
+    return bounds[0], bounds[1]
