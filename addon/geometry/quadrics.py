@@ -1,0 +1,620 @@
+"""Quadric surfaces: construction, transformation and exact ray intersection.
+
+A quadric is the zero set of ``f(X) = Xᵀ Q X`` with ``Q`` a symmetric 4×4 matrix and
+``X = (x, y, z, 1)`` homogeneous. Each shape is built in canonical position (centre,
+apex or vertex at the origin, axis along local Z) and placed in the world by an affine
+matrix ``M`` (local → world); its world-space matrix is ``M⁻ᵀ Q M⁻¹``.
+
+The canonical forms are written so that ``f < 0`` is the shape's inside (the solid of a
+closed shape; the side around the axis for open ones): the gradient ``∇f = 2 (Q X)_xyz``
+is then the OUTWARD normal.
+
+=========================  =================================  ===================
+shape                      canonical equation                 parameters
+=========================  =================================  ===================
+sphere                     x² + y² + z² = r²                  radius r
+ellipsoid                  (x/a)² + (y/b)² + (z/c)² = 1       semi-axes a, b, c
+cylinder                   (x/a)² + (y/b)² = 1                radius a = b
+cone (apex at the origin)  (x/a)² + (y/b)² = z²               radius at unit height
+paraboloid (elliptic)      (x/a)² + (y/b)² = z                radii at unit height
+hyperboloid of one sheet   (x/a)² + (y/b)² - (z/c)² = 1       a, b, c
+hyperboloid of two sheets  (z/c)² - (x/a)² - (y/b)² = 1       a, b, c
+=========================  =================================  ===================
+
+Ray intersection (see :func:`intersect_rays_quadrics`) works in each shape's local
+frame: the ray ``o + t d`` maps to ``M⁻¹o + t M⁻¹d`` (the linear part only for ``d``),
+so ``t`` is the same in both frames and the coordinates are centred on the shape.
+Substituting gives ``a t² + 2β t + c = 0`` with (pbrt-v3, ``src/shapes/*.cpp``;
+references.md, "Quadrics")::
+
+    a = Dᵀ Q D,   β = Oᵀ Q D,   c = Oᵀ Q O,    O = (o, 1), D = (d, 0).
+
+The roots use the stable q-form of Ray Tracing Gems ch. 7 (Haines et al. 2019):
+``q = -(β + sign(β) √Δ)``, ``t₁ = q / a``, ``t₂ = c / q``, with the discriminant
+``Δ = β² - a c`` evaluated at the ray's point nearest the parabola's vertex
+(``t₀ = -β/a``) where that point is closer to the shape than the origin: Δ is invariant
+under a shift of ``t``, and at the vertex it is ``-a f(o + t₀ d)``, free of the
+cancellation of ``β² - a c`` for far-away origins. ``a ≈ 0`` (a ray parallel to a
+cylinder's axis or to a cone's generator) is the linear case: the q-form's ``t₂ = c/q``
+is then exactly ``-c / (2β)`` and ``t₁`` is discarded.
+"""
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+
+from ._arrays import require_finite
+from .errors import DegenerateGeometryError, NonFiniteInputError
+from .rays import RayHits, prepare_interval, prepare_rays
+
+# Ray-quadric pairs solved at once; bounds the temporary arrays to a few tens of MB.
+PAIRS_PER_CHUNK = 1 << 17
+# |a| below this many rounding errors of its own computation counts as zero (linear case).
+_LINEAR_TOLERANCE = 16.0 * np.finfo(np.float64).eps
+# A gradient this many rounding errors from zero means a singular point (a cone's apex).
+_SINGULAR_TOLERANCE = 64.0 * np.finfo(np.float64).eps
+# A transform whose smallest/largest singular values fall below this is not invertible.
+_SINGULAR_TRANSFORM = 1e-12
+
+SHAPES = (
+    "SPHERE",
+    "ELLIPSOID",
+    "CYLINDER",
+    "CONE",
+    "PARABOLOID",
+    "HYPERBOLOID_ONE_SHEET",
+    "HYPERBOLOID_TWO_SHEETS",
+)
+CLOSED_SHAPES = frozenset({"SPHERE", "ELLIPSOID"})
+
+
+def transform_quadric(form, matrix) -> np.ndarray:
+    """The quadric ``form`` (4×4) moved by the affine ``matrix`` (4×4): ``M⁻ᵀ Q M⁻¹``.
+
+    A point ``X`` on the original surface maps to ``M X`` on the new one:
+    ``(M X)ᵀ M⁻ᵀ Q M⁻¹ (M X) = Xᵀ Q X = 0``. Raises :class:`DegenerateGeometryError`
+    for a non-invertible ``matrix``.
+    """
+    form = _symmetric_form(form)
+    inverse = _affine_inverse(_affine_matrix(matrix, "matrix"))
+    world = inverse.T @ form @ inverse
+    return 0.5 * (world + world.T)
+
+
+@dataclass(frozen=True, eq=False)
+class Quadric:
+    """A quadric surface: its canonical ``form`` (4×4 symmetric), placed by ``to_world``.
+
+    ``to_world`` is the affine local → world matrix (4×4); ``z_range`` optionally
+    clips the surface to ``z_min ≤ z ≤ z_max`` in the local frame (``None``: unclipped).
+    ``shape`` names the canonical shape (one of :data:`SHAPES`, or ``"GENERAL"``) and
+    ``semi_axes`` its parameters ``(a, b, c)``; they are used for tessellation only.
+    Construction validates everything (see the module's constructors).
+    """
+
+    form: np.ndarray
+    to_world: np.ndarray
+    z_range: tuple[float, float] | None = None
+    shape: str = "GENERAL"
+    semi_axes: tuple[float, float, float] = (1.0, 1.0, 1.0)
+
+    def __post_init__(self):
+        form = _symmetric_form(self.form)
+        to_world = _affine_matrix(self.to_world, "the quadric's transform")
+        object.__setattr__(self, "form", form)
+        object.__setattr__(self, "to_world", to_world)
+        object.__setattr__(self, "from_world", _affine_inverse(to_world))
+        if self.z_range is not None:
+            object.__setattr__(self, "z_range", _height_range(self.z_range))
+        for array in (self.form, self.to_world, self.from_world):
+            array.flags.writeable = False
+
+    @property
+    def world_form(self) -> np.ndarray:
+        """The world-space matrix ``M⁻ᵀ Q M⁻¹`` (4×4)."""
+        world = self.from_world.T @ self.form @ self.from_world
+        return 0.5 * (world + world.T)
+
+    @property
+    def closed(self) -> bool:
+        """True for the bounded shapes (sphere, ellipsoid), whose normal is outward."""
+        return self.shape in CLOSED_SHAPES
+
+    def transformed(self, matrix) -> "Quadric":
+        """This quadric moved by the affine ``matrix`` (applied after its own transform)."""
+        to_world = _affine_matrix(matrix, "matrix") @ self.to_world
+        return Quadric(self.form, to_world, self.z_range, self.shape, self.semi_axes)
+
+    def clipped(self, z_min: float, z_max: float) -> "Quadric":
+        """This quadric clipped to ``z_min ≤ z ≤ z_max`` in its local frame."""
+        return Quadric(self.form, self.to_world, (z_min, z_max), self.shape, self.semi_axes)
+
+    def to_local(self, points) -> np.ndarray:
+        """World ``points (N, 3)`` in the quadric's local frame."""
+        points = np.asarray(points, dtype=np.float64)
+        return points @ self.from_world[:3, :3].T + self.from_world[:3, 3]
+
+    def evaluate(self, points) -> np.ndarray:
+        """The implicit function ``f`` at world ``points (3,)`` or ``(N, 3)``: 0 on the surface."""
+        local = self.to_local(points)
+        homogeneous = np.concatenate([local, np.ones_like(local[..., :1])], axis=-1)
+        return np.einsum("...i,ij,...j->...", homogeneous, self.form, homogeneous)
+
+    def gradient(self, points) -> np.ndarray:
+        """``∇f`` at world ``points`` (world coordinates, unnormalised, outward)."""
+        local = self.to_local(points)
+        local_gradient = 2.0 * (local @ self.form[:3, :3] + self.form[:3, 3])
+        return local_gradient @ self.from_world[:3, :3]
+
+
+# --- constructors ------------------------------------------------------------------------
+
+
+def sphere(radius: float = 1.0, z_range=None) -> Quadric:
+    """A sphere of ``radius`` centred at the origin: x² + y² + z² = r²."""
+    radius = _positive(radius, "radius")
+    return _diagonal("SPHERE", (radius, radius, radius), (1, 1, 1, -1), z_range)
+
+
+def ellipsoid(a: float, b: float, c: float, z_range=None) -> Quadric:
+    """An ellipsoid with semi-axes ``a, b, c`` along x, y, z: (x/a)² + (y/b)² + (z/c)² = 1."""
+    axes = _semi_axes(a, b, c)
+    return _diagonal("ELLIPSOID", axes, (1, 1, 1, -1), z_range)
+
+
+def cylinder(radius: float = 1.0, z_range=None) -> Quadric:
+    """An infinite cylinder of ``radius`` around the z axis (clip it with ``z_range``)."""
+    radius = _positive(radius, "radius")
+    return _diagonal("CYLINDER", (radius, radius, 1.0), (1, 1, 0, -1), z_range)
+
+
+def cone(radius: float = 1.0, z_range=None) -> Quadric:
+    """A double cone with its apex at the origin and ``radius`` at unit height: x² + y² = (r z)²."""
+    radius = _positive(radius, "radius")
+    return _diagonal("CONE", (radius, radius, 1.0), (1, 1, -1, 0), z_range)
+
+
+def paraboloid(a: float = 1.0, b: float | None = None, z_range=None) -> Quadric:
+    """An elliptic paraboloid opening up +z, radii ``a, b`` at unit height: (x/a)² + (y/b)² = z."""
+    a = _positive(a, "a")
+    b = a if b is None else _positive(b, "b")
+    form = np.diag([1.0 / a**2, 1.0 / b**2, 0.0, 0.0])
+    form[2, 3] = form[3, 2] = -0.5
+    return Quadric(form, np.eye(4), z_range, "PARABOLOID", (a, b, 1.0))
+
+
+def hyperboloid_one_sheet(a: float, b: float, c: float, z_range=None) -> Quadric:
+    """A hyperboloid of one sheet around z: (x/a)² + (y/b)² - (z/c)² = 1."""
+    axes = _semi_axes(a, b, c)
+    return _diagonal("HYPERBOLOID_ONE_SHEET", axes, (1, 1, -1, -1), z_range)
+
+
+def hyperboloid_two_sheets(a: float, b: float, c: float, z_range=None) -> Quadric:
+    """A hyperboloid of two sheets with vertices at z = ±c: (z/c)² - (x/a)² - (y/b)² = 1."""
+    axes = _semi_axes(a, b, c)
+    return _diagonal("HYPERBOLOID_TWO_SHEETS", axes, (1, 1, -1, 1), z_range)
+
+
+def canonical_quadric(shape: str, semi_axes, z_range=None, matrix=None) -> Quadric:
+    """The quadric ``shape`` (one of :data:`SHAPES`) from the parameters ``(a, b, c)``.
+
+    The sphere, cylinder and cone use ``a`` as their radius (a non-uniform ``matrix``
+    makes them elliptic); the paraboloid uses ``a, b``; the others all three.
+    ``matrix`` (4×4, optional) places the shape in the world.
+    """
+    a, b, c = (float(value) for value in semi_axes)
+    builders = {
+        "SPHERE": lambda: sphere(a, z_range),
+        "ELLIPSOID": lambda: ellipsoid(a, b, c, z_range),
+        "CYLINDER": lambda: cylinder(a, z_range),
+        "CONE": lambda: cone(a, z_range),
+        "PARABOLOID": lambda: paraboloid(a, b, z_range),
+        "HYPERBOLOID_ONE_SHEET": lambda: hyperboloid_one_sheet(a, b, c, z_range),
+        "HYPERBOLOID_TWO_SHEETS": lambda: hyperboloid_two_sheets(a, b, c, z_range),
+    }
+    if shape not in builders:
+        raise ValueError(f"shape must be one of {SHAPES}, not {shape!r}")
+    quadric = builders[shape]()
+    return quadric if matrix is None else quadric.transformed(matrix)
+
+
+def _diagonal(shape, axes, signs, z_range) -> Quadric:
+    """``Σ signᵢ (xᵢ / axisᵢ)² + sign₃ = 0``; a zero sign drops the term."""
+    scales = np.array([1.0 / axes[0] ** 2, 1.0 / axes[1] ** 2, 1.0 / axes[2] ** 2, 1.0])
+    return Quadric(
+        np.diag(np.asarray(signs, dtype=np.float64) * scales),
+        np.eye(4),
+        z_range,
+        shape,
+        tuple(axes),
+    )
+
+
+# --- ray intersection --------------------------------------------------------------------
+
+
+def intersect_rays_quadrics(origins, directions, quadrics, t_min=0.0, t_max=np.inf) -> RayHits:
+    """Nearest hit of each ray ``o + t d`` with any of ``quadrics``, ``t_min ≤ t ≤ t_max``.
+
+    ``origins``, ``directions``: ``(3,)`` or ``(N, 3)`` (broadcast; directions need not be
+    unit, ``t`` is in their units). ``quadrics``: a :class:`Quadric` or a sequence of them.
+    ``t_min``/``t_max``: scalars or ``(N,)``; both bounds are inclusive. A single ray
+    (``(3,)`` input) gives scalar ``t``/``index`` and ``(3,)`` point/normal.
+
+    Returns :class:`RayHits`: ``t`` (inf on a miss), ``index`` (which quadric, -1 on a
+    miss), ``point``, and ``normal`` the unit gradient (outward; at a singular point such
+    as a cone's apex, where the gradient vanishes, it faces the ray: ``-d/|d|``). Rays
+    lying entirely in the surface (along a cylinder's ruling) count as misses. On a tie
+    the lower quadric index wins. A clipped part is not hit: when the nearer root lies
+    outside ``z_range`` the farther one is tried.
+
+    A ray starting on the surface has a root at ``t ≈ 0`` (inside rounding): pass a small
+    positive ``t_min`` to skip it; the far root is unaffected by ``c ≈ 0``.
+    """
+    origins, directions, single = prepare_rays(origins, directions)
+    quadrics = _quadric_list(quadrics)
+    count = len(origins)
+    t_low, t_high = prepare_interval(t_min, t_max, count)
+    best_t = np.full(count, np.inf)
+    best_index = np.full(count, -1, dtype=np.int64)
+    block = max(1, PAIRS_PER_CHUNK // max(count, 1))
+    ray_block = max(1, PAIRS_PER_CHUNK // min(block, len(quadrics)))
+    for first in range(0, len(quadrics), block):
+        packed = _pack(quadrics[first : first + block])
+        for start in range(0, count, ray_block):
+            rows = slice(start, start + ray_block)
+            t, index = _nearest_roots(
+                origins[rows], directions[rows], packed, t_low[rows], t_high[rows]
+            )
+            closer = t < best_t[rows]
+            best_t[rows] = np.where(closer, t, best_t[rows])
+            best_index[rows] = np.where(closer, index + first, best_index[rows])
+    hits = _hits(origins, directions, quadrics, best_t, best_index)
+    return hits.single() if single else hits
+
+
+class _Packed(NamedTuple):
+    """A block of quadrics as stacked arrays, ready for broadcasting against rays."""
+
+    linear: np.ndarray  # (K, 3, 3): the linear part of the world → local map
+    offset: np.ndarray  # (K, 3): its translation
+    quadratic: np.ndarray  # (K, 3, 3): Q's upper-left block
+    linear_term: np.ndarray  # (K, 3): Q's last column, xyz
+    constant: np.ndarray  # (K,): Q[3, 3]
+    z_low: np.ndarray  # (K,): clip range (±inf when unclipped)
+    z_high: np.ndarray
+    abs_quadratic: np.ndarray  # (K, 3, 3): |Q₃|, for the rounding bound of a
+    scale: np.ndarray  # (K,): max |Q₃|, for the singular-point tolerance
+
+
+def _pack(quadrics) -> _Packed:
+    inverse = np.stack([q.from_world for q in quadrics])
+    forms = np.stack([q.form for q in quadrics])
+    ranges = np.array([q.z_range if q.z_range is not None else (-np.inf, np.inf) for q in quadrics])
+    return _Packed(
+        linear=inverse[:, :3, :3],
+        offset=inverse[:, :3, 3],
+        quadratic=forms[:, :3, :3],
+        linear_term=forms[:, :3, 3],
+        constant=forms[:, 3, 3],
+        z_low=ranges[:, 0],
+        z_high=ranges[:, 1],
+        abs_quadratic=np.abs(forms[:, :3, :3]),
+        scale=np.abs(forms[:, :3, :3]).max(axis=(1, 2)),
+    )
+
+
+def _implicit(points, packed, gradient_half):
+    """``f = pᵀQ₃p + 2 qᵀp + q₀`` at local ``points (K, N, 3)`` given ``Q₃p + q``."""
+    return (
+        np.einsum("kni,kni->kn", points, gradient_half)
+        + np.einsum("kni,ki->kn", points, packed.linear_term)
+        + packed.constant[:, None]
+    )
+
+
+def _nearest_roots(origins, directions, packed, t_low, t_high):
+    """Nearest valid root over a block of quadrics: ``t (N,)`` (inf: none), ``index (N,)``."""
+    local_o = np.einsum("kij,nj->kni", packed.linear, origins) + packed.offset[:, None, :]
+    local_d = np.einsum("kij,nj->kni", packed.linear, directions)
+    half_grad_o = np.einsum("kij,knj->kni", packed.quadratic, local_o) + packed.linear_term[:, None]
+    q_d = np.einsum("kij,knj->kni", packed.quadratic, local_d)
+    a = np.einsum("kni,kni->kn", local_d, q_d)
+    beta = np.einsum("kni,kni->kn", local_d, half_grad_o)
+    c = _implicit(local_o, packed, half_grad_o)
+    # Below the rounding error of its own sum, |d|ᵀ|Q₃||d| ε (Higham, Accuracy and
+    # Stability, §3.1), a is zero: the linear case.
+    abs_d = np.abs(local_d)
+    a_bound = np.einsum("kni,kij,knj->kn", abs_d, packed.abs_quadratic, abs_d)
+    linear = np.abs(a) <= _LINEAR_TOLERANCE * a_bound
+    a = np.where(linear, 0.0, a)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        discriminant = _discriminant(local_o, local_d, packed, a, beta)
+        root = np.sqrt(np.where(discriminant >= 0.0, discriminant, np.nan))
+        q = -(beta + np.copysign(root, beta))
+        far = np.where(linear, np.nan, q / a)
+        near = np.where(q != 0.0, c / q, np.where(linear, np.nan, 0.0))
+        t_best = np.full(a.shape, np.inf)
+        for t in (far, near):
+            z = local_o[..., 2] + t * local_d[..., 2]
+            valid = (
+                np.isfinite(t)
+                & (t >= t_low)
+                & (t <= t_high)
+                & (z >= packed.z_low[:, None])
+                & (z <= packed.z_high[:, None])
+            )
+            t_best = np.where(valid & (t < t_best), t, t_best)
+    index = np.argmin(t_best, axis=0)
+    return np.take_along_axis(t_best, index[None], axis=0)[0], index
+
+
+def _discriminant(local_o, local_d, packed, a, beta):
+    """``Δ = β² - a c``, evaluated at the ray's vertex point when that is nearer the shape."""
+    shift = np.where(a != 0.0, -beta / a, 0.0)
+    vertex = local_o + shift[..., None] * local_d
+    nearer = np.einsum("kni,kni->kn", vertex, vertex) < np.einsum("kni,kni->kn", local_o, local_o)
+    shift = np.where(nearer & np.isfinite(shift), shift, 0.0)
+    start = local_o + shift[..., None] * local_d
+    half_grad = np.einsum("kij,knj->kni", packed.quadratic, start) + packed.linear_term[:, None]
+    beta_s = np.einsum("kni,kni->kn", local_d, half_grad)
+    c_s = _implicit(start, packed, half_grad)
+    return beta_s * beta_s - a * c_s
+
+
+def _hits(origins, directions, quadrics, t, index) -> RayHits:
+    """Points and unit normals of the winning hits."""
+    point = np.full(origins.shape, np.nan)
+    normal = np.full(origins.shape, np.nan)
+    hit = index >= 0
+    if np.any(hit):
+        packed = _pack(quadrics)
+        k = index[hit]
+        o, d, th = origins[hit], directions[hit], t[hit]
+        point[hit] = o + th[:, None] * d
+        local_o = np.einsum("nij,nj->ni", packed.linear[k], o) + packed.offset[k]
+        local_d = np.einsum("nij,nj->ni", packed.linear[k], d)
+        local_p = local_o + th[:, None] * local_d
+        half_grad = np.einsum("nij,nj->ni", packed.quadratic[k], local_p) + packed.linear_term[k]
+        world = np.einsum("nji,nj->ni", packed.linear[k], half_grad)
+        # A gradient within rounding of zero (a cone's apex) has no direction.
+        size = np.maximum(np.abs(local_o).max(axis=1), np.abs(th[:, None] * local_d).max(axis=1))
+        noise = _SINGULAR_TOLERANCE * packed.scale[k] * np.maximum(size, np.finfo(np.float64).tiny)
+        singular = np.abs(half_grad).max(axis=1) <= noise
+        length = np.linalg.norm(world, axis=1)
+        facing = -d / np.linalg.norm(d, axis=1)[:, None]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            unit = world / length[:, None]
+        normal[hit] = np.where((singular | (length == 0.0))[:, None], facing, unit)
+    return RayHits(t=t, index=index.astype(np.int64), point=point, normal=normal)
+
+
+# --- tessellation ------------------------------------------------------------------------
+
+
+class SurfaceMesh(NamedTuple):
+    """A polygon mesh in the quadric's local frame.
+
+    ``vertices (V, 3)``; polygons as ``corners (L,)`` vertex indices, ``starts (F,)`` and
+    ``sizes (F,)`` (3 or 4) into ``corners``; ``edges (E, 2)`` the unique edges.
+    """
+
+    vertices: np.ndarray
+    corners: np.ndarray
+    starts: np.ndarray
+    sizes: np.ndarray
+    edges: np.ndarray
+
+
+def tessellate_quadric(quadric: Quadric, segments: int = 32, rings: int = 16) -> SurfaceMesh:
+    """A mesh of ``quadric`` in its local frame: ``segments`` around, ``rings`` along z.
+
+    Surfaces of revolution scaled by ``a, b`` in x, y: each piece is a grid over a
+    profile parameter ``v`` (angle, height, or hyperbolic angle) with ``z(v)`` and a
+    radius factor ``ρ(v)``; rings where ``ρ = 0`` (poles, apex, vertices) collapse to one
+    vertex with triangles around it. Unbounded shapes need a ``z_range``.
+    """
+    if quadric.shape not in SHAPES:
+        raise DegenerateGeometryError("only the standard quadric shapes can be made into a mesh")
+    if int(segments) < 3 or int(rings) < 1:
+        raise DegenerateGeometryError(
+            "a mesh needs at least 3 segments and 1 ring, not {segments} and {rings}",
+            segments=segments,
+            rings=rings,
+        )
+    if quadric.z_range is None and not quadric.closed:
+        raise DegenerateGeometryError(
+            "an unbounded quadric needs a height range to be made into a mesh"
+        )
+    pieces = _profile_pieces(quadric.shape, quadric.semi_axes, quadric.z_range, int(rings))
+    if not pieces:
+        raise DegenerateGeometryError("the height range contains no part of the surface")
+    a, b, _c = quadric.semi_axes
+    angle = np.linspace(0.0, 2.0 * np.pi, int(segments), endpoint=False)
+    circle = np.stack([a * np.cos(angle), b * np.sin(angle)], axis=1)
+    return _join([_grid(z, rho, circle) for z, rho in pieces])
+
+
+def _profile_pieces(shape, semi_axes, z_range, rings):
+    """``[(z (R,), ρ (R,)), ...]``: each connected piece of the profile within the range."""
+    _a, _b, c = semi_axes
+    low, high = z_range if z_range is not None else (-np.inf, np.inf)
+    pieces = []
+
+    def add(parameter, z_of, rho_of, v_low, v_high):
+        if v_low < v_high:
+            v = parameter(v_low, v_high)
+            pieces.append((z_of(v), rho_of(v)))
+
+    def linear(v_low, v_high):
+        return np.linspace(v_low, v_high, rings + 1)
+
+    if shape in CLOSED_SHAPES:  # z = -c cos θ, ρ = sin θ, θ ∈ [0, π]
+        to_angle = lambda z: np.arccos(np.clip(-z / c, -1.0, 1.0))  # noqa: E731
+        add(linear, lambda v: -c * np.cos(v), np.sin, to_angle(low), to_angle(high))
+    elif shape == "CYLINDER":
+        add(linear, lambda v: v, np.ones_like, low, high)
+    elif shape == "CONE":  # two nappes meeting at the apex z = 0
+        add(linear, lambda v: v, np.abs, low, min(high, 0.0))
+        add(linear, lambda v: v, np.abs, max(low, 0.0), high)
+    elif shape == "PARABOLOID":  # z = v², ρ = v
+        add(linear, np.square, lambda v: v, np.sqrt(max(low, 0.0)), np.sqrt(max(high, 0.0)))
+    elif shape == "HYPERBOLOID_ONE_SHEET":  # z = c sinh v, ρ = cosh v
+        add(linear, lambda v: c * np.sinh(v), np.cosh, np.arcsinh(low / c), np.arcsinh(high / c))
+    else:  # two sheets: z = ±c cosh v, ρ = sinh v, v ≥ 0
+        depth = lambda z: np.arccosh(max(z / c, 1.0))  # noqa: E731
+        if low < -c:
+            reverse = lambda v_low, v_high: linear(v_low, v_high)[::-1]  # noqa: E731
+            add(reverse, lambda v: -c * np.cosh(v), np.sinh, depth(max(-high, c)), depth(-low))
+        if high > c:
+            add(linear, lambda v: c * np.cosh(v), np.sinh, depth(max(low, c)), depth(high))
+    return pieces
+
+
+def _grid(z, rho, circle):
+    """One piece: rings of ``circle`` scaled by ``ρ`` at heights ``z``; ρ = 0 rings collapse."""
+    segments = len(circle)
+    pole = rho <= 1e-12 * np.max(np.abs(rho))
+    counts = np.where(pole, 1, segments)
+    first = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    ring_points = np.concatenate(
+        [
+            rho[:, None, None] * circle[None],
+            np.broadcast_to(z[:, None, None], (len(z), segments, 1)),
+        ],
+        axis=2,
+    )
+    vertices = ring_points[np.arange(segments)[None, :] < counts[:, None]]
+    vertices[first[pole], :2] = 0.0
+    around = np.arange(segments)
+    # Vertex index of (ring, segment): a pole ring has one vertex for every segment.
+    index = first[:, None] + np.where(pole[:, None], 0, around[None, :])
+    lower, upper = index[:-1], index[1:]
+    quad = np.stack(
+        [lower, np.roll(lower, -1, axis=1), np.roll(upper, -1, axis=1), upper], axis=-1
+    ).reshape(-1, 4)
+    band_pole_low = np.repeat(pole[:-1], segments)
+    band_pole_high = np.repeat(pole[1:], segments)
+    drop = band_pole_low & band_pole_high
+    quad, band_pole_low, band_pole_high = quad[~drop], band_pole_low[~drop], band_pole_high[~drop]
+    # A quad touching a pole has a repeated vertex: drop it, leaving a triangle.
+    triangle = band_pole_low | band_pole_high
+    keep_corner = np.ones(quad.shape, dtype=bool)
+    keep_corner[band_pole_low, 1] = False
+    keep_corner[band_pole_high, 2] = False
+    sizes = np.where(triangle, 3, 4)
+    return vertices, quad[keep_corner], sizes
+
+
+def _join(parts) -> SurfaceMesh:
+    """Concatenate pieces into one :class:`SurfaceMesh` and derive its unique edges."""
+    offsets = np.cumsum([0] + [len(v) for v, _, _ in parts])
+    vertices = np.concatenate([v for v, _, _ in parts])
+    corners = np.concatenate([c + offsets[i] for i, (_, c, _) in enumerate(parts)])
+    sizes = np.concatenate([s for _, _, s in parts])
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    following = np.arange(len(corners)) + 1
+    last = starts + sizes - 1
+    following[last] = starts
+    edges = np.sort(np.stack([corners, corners[following]], axis=1), axis=1)
+    return SurfaceMesh(
+        vertices,
+        corners.astype(np.int32),
+        starts.astype(np.int32),
+        sizes.astype(np.int32),
+        np.unique(edges, axis=0).astype(np.int32),
+    )
+
+
+# --- validation --------------------------------------------------------------------------
+
+
+def _positive(value, name: str) -> float:
+    value = float(value)
+    if not np.isfinite(value):
+        raise NonFiniteInputError("{name} is not a finite number", name=name)
+    if value <= 0.0:
+        raise DegenerateGeometryError(
+            "{name} must be positive, not {value}", name=name, value=value
+        )
+    return value
+
+
+def _semi_axes(a, b, c) -> tuple[float, float, float]:
+    return (_positive(a, "semi-axis a"), _positive(b, "semi-axis b"), _positive(c, "semi-axis c"))
+
+
+def _height_range(z_range) -> tuple[float, float]:
+    z_min, z_max = (float(v) for v in z_range)
+    require_finite(np.array([z_min, z_max]), "the height range")
+    if not z_min < z_max:
+        raise DegenerateGeometryError(
+            "the height range is empty: z min ({z_min}) must be below z max ({z_max})",
+            z_min=z_min,
+            z_max=z_max,
+        )
+    return (z_min, z_max)
+
+
+def _symmetric_form(form) -> np.ndarray:
+    form = np.array(form, dtype=np.float64)
+    if form.shape != (4, 4):
+        raise ValueError(f"a quadric's matrix must be 4×4, not {form.shape}")
+    require_finite(form, "the quadric's matrix")
+    if not np.allclose(form, form.T, rtol=1e-12, atol=0.0):
+        raise ValueError("a quadric's matrix must be symmetric")
+    if not np.any(form[:3, :]):
+        raise DegenerateGeometryError(
+            "the quadric's matrix describes no surface (no x, y, z terms)"
+        )
+    return 0.5 * (form + form.T)
+
+
+def _affine_matrix(matrix, name: str) -> np.ndarray:
+    matrix = np.array(matrix, dtype=np.float64)
+    if matrix.shape != (4, 4):
+        raise ValueError(f"{name} must be 4×4, not {matrix.shape}")
+    require_finite(matrix, name)
+    if not np.array_equal(matrix[3], [0.0, 0.0, 0.0, 1.0]):
+        raise DegenerateGeometryError("{name} must be affine (last row 0, 0, 0, 1)", name=name)
+    return matrix
+
+
+def _affine_inverse(matrix: np.ndarray) -> np.ndarray:
+    singular_values = np.linalg.svd(matrix[:3, :3], compute_uv=False)
+    if singular_values[-1] <= _SINGULAR_TRANSFORM * singular_values[0]:
+        raise DegenerateGeometryError(
+            "the quadric's transform is not invertible (a zero or near-zero scale)"
+        )
+    linear_inverse = np.linalg.inv(matrix[:3, :3])
+    inverse = np.eye(4)
+    inverse[:3, :3] = linear_inverse
+    inverse[:3, 3] = -linear_inverse @ matrix[:3, 3]
+    return inverse
+
+
+def _quadric_list(quadrics) -> list[Quadric]:
+    quadrics = [quadrics] if isinstance(quadrics, Quadric) else list(quadrics)
+    if not all(isinstance(q, Quadric) for q in quadrics):
+        raise TypeError("quadrics must be Quadric objects")
+    return quadrics
+
+
+__all__ = [
+    "CLOSED_SHAPES",
+    "SHAPES",
+    "Quadric",
+    "SurfaceMesh",
+    "canonical_quadric",
+    "cone",
+    "cylinder",
+    "ellipsoid",
+    "hyperboloid_one_sheet",
+    "hyperboloid_two_sheets",
+    "intersect_rays_quadrics",
+    "paraboloid",
+    "sphere",
+    "tessellate_quadric",
+    "transform_quadric",
+]
