@@ -84,24 +84,32 @@ def _two_square(a):
     return product, error
 
 
-def _offset_and_c(origins, centers, radii):
-    """``f = o - C`` (rounded) and ``c = |o - C|² - r²`` accurate to a few ulps of ``c``.
+def _dot(u, v):
+    """``u·v`` of component triples, summed in a fixed order (bit-reproducible)."""
+    return (u[0] * v[0] + u[1] * v[1]) + u[2] * v[2]
 
-    The exact difference ``o - C`` is ``high + low``; its square and ``r²`` are split
-    into exact products and summed with compensation (Ogita-Rump-Oishi Sum2).
+
+def _offset_and_c(origins, centers, radii):
+    """``f = o - C`` (rounded, as components) and ``c = |o - C|² - r²`` to a few ulps of ``c``.
+
+    The exact difference ``o - C`` is ``high + low`` per component; the squares of the
+    highs and ``r²`` are split into exact products and summed with compensation
+    (Ogita-Rump-Oishi Sum2); the terms of ``2 high low + low²`` are below rounding of
+    the result and are added plainly.
     """
-    high, low = _two_sum(origins, -centers)
-    squares, square_errors = _two_square(high)
+    high, squares, errors = [], [], []
+    for axis in range(3):
+        h, h_low = _two_sum(origins[..., axis], -centers[..., axis])
+        square, error = _two_square(h)
+        high.append(h)
+        squares.append(square)
+        errors.append(error + (2.0 * h + h_low) * h_low)
     r_square, r_error = _two_square(radii)
-    total, error_0 = _two_sum(squares[..., 0], squares[..., 1])
-    total, error_1 = _two_sum(total, squares[..., 2])
+    total, error_0 = _two_sum(squares[0], squares[1])
+    total, error_1 = _two_sum(total, squares[2])
     total, error_2 = _two_sum(total, -r_square)
-    corrections = (
-        error_0
-        + error_1
-        + error_2
-        - r_error
-        + np.sum(square_errors + (2.0 * high + low) * low, axis=-1)
+    corrections = ((error_0 + error_1) + (error_2 - r_error)) + (
+        (errors[0] + errors[1]) + errors[2]
     )
     return high, total + corrections
 
@@ -111,16 +119,20 @@ def _roots(origins, directions, centers, radii):
 
     ``origins``/``directions``/``centers`` end in an axis of 3, ``radii`` does not.
     ``t_near <= t_far`` are meaningful where ``Δ >= 0``; ``Δ`` has the sign of the
-    textbook discriminant (it is that discriminant divided by ``4 a``).
+    textbook discriminant (it is that discriminant divided by ``4 a``). Written per
+    component with fixed summation order, so a pair gives the same bits whatever the
+    shape of the arrays it is evaluated in.
     """
     f, c = _offset_and_c(origins, centers, radii)
-    a = np.sum(directions * directions, axis=-1)
-    b = -np.sum(f * directions, axis=-1)
-    perpendicular = f + (b / a)[..., np.newaxis] * directions
-    delta = radii * radii - np.sum(perpendicular * perpendicular, axis=-1)
+    d = [directions[..., axis] for axis in range(3)]
+    a = _dot(d, d)
+    b = -_dot(f, d)
+    ratio = b / a
+    perpendicular = [f[axis] + ratio * d[axis] for axis in range(3)]
+    delta = radii * radii - _dot(perpendicular, perpendicular)
     q = b + np.copysign(np.sqrt(np.maximum(a * delta, 0.0)), b)
     t_q = q / a
-    t_c = np.divide(c, q, out=t_q.copy(), where=q != 0.0)
+    t_c = np.divide(c, q, out=np.array(t_q, copy=True), where=q != 0.0)
     return delta, np.minimum(t_q, t_c), np.maximum(t_q, t_c)
 
 

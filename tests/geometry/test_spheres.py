@@ -415,3 +415,25 @@ def test_scaling_the_direction_divides_t(scene, factor):
     np.testing.assert_array_equal(scaled.index, hits.index)
     rows = hits.hit
     np.testing.assert_allclose(scaled.t[rows] * factor, hits.t[rows], rtol=1e-9, atol=1e-9)
+
+
+def test_pair_kernel_gives_the_same_bits_on_flat_candidate_pairs():
+    # An acceleration structure evaluates (ray, sphere) candidate pairs as flat arrays;
+    # the per-pair arithmetic must not depend on the array shape.
+    rng = np.random.default_rng(3)
+    origins, directions = rng.normal(size=(30, 3)) * 4, rng.normal(size=(30, 3))
+    centers, radii = rng.normal(size=(20, 3)) * 4, rng.uniform(0.5, 3.0, size=20)
+    grid = spheres_module._pair_hit_t(
+        origins[:, None], directions[:, None], centers[None], radii[None], 0.0, np.inf
+    )
+    ray_of_pair, sphere_of_pair = (index.ravel() for index in np.indices((30, 20)))
+    flat = spheres_module._pair_hit_t(
+        origins[ray_of_pair],
+        directions[ray_of_pair],
+        centers[sphere_of_pair],
+        radii[sphere_of_pair],
+        0.0,
+        np.inf,
+    )
+    assert np.isfinite(grid).sum() > 20
+    np.testing.assert_array_equal(flat, grid.ravel())
