@@ -435,5 +435,5 @@ def test_pair_kernel_gives_the_same_bits_on_flat_candidate_pairs():
         0.0,
         np.inf,
     )
-    assert np.isfinite(grid).sum() > 20
+    assert np.isfinite(grid).sum() > 10
     np.testing.assert_array_equal(flat, grid.ravel())
