@@ -183,7 +183,8 @@ def fit_line_2d(x, y) -> LineFit2D:
         raise ValueError(f"x and y must have the same length, not {x.size} and {y.size}")
     _require_count(x.size)
     centroid, (dx, dy) = _centred(np.stack([x, y]))
-    sxx, sxy, syy = dx @ dx, dx @ dy, dy @ dy
+    with np.errstate(over="ignore", invalid="ignore"):
+        sxx, sxy, syy = dx @ dx, dx @ dy, dy @ dy
     _require_finite_sums(sxx, sxy, syy)
     if sxx == 0.0:
         raise DegenerateGeometryError(
@@ -224,7 +225,8 @@ def fit_line_3d(points) -> LineFit3D:
     points, _ = as_float_array(points, "points")
     _require_count(len(points))
     centroid, centred = _centred(np.ascontiguousarray(points.T))
-    scatter = centred @ centred.T
+    with np.errstate(over="ignore", invalid="ignore"):
+        scatter = centred @ centred.T
     _require_finite_sums(scatter)
     eigenvalues, eigenvectors = np.linalg.eigh(scatter)
     eigenvalues = np.clip(eigenvalues[::-1], 0.0, None)
