@@ -56,6 +56,32 @@ class RayHits:
         return type(self)(**{name: value[0] for name, value in vars(self).items()})
 
 
+def nearest_in_blocks(ray_count: int, element_count: int, pair_t, pairs_per_block: int):
+    """Each ray's nearest element by brute force over blocks of rays × elements.
+
+    ``pair_t(rays, elements)`` gets two slices and returns the ``(rays, elements)`` array
+    of each pair's hit ``t`` (``inf`` where there is none). Returns ``t`` ``(N,)`` and
+    ``index`` ``(N,)`` int64 (``-1`` on a miss; the lowest index among elements hit at
+    the same ``t``). Blocks hold at most ``pairs_per_block`` pairs, which bounds memory.
+    """
+    best_t = np.full(ray_count, np.inf)
+    best_index = np.full(ray_count, -1, dtype=np.int64)
+    if ray_count == 0 or element_count == 0:
+        return best_t, best_index
+    element_block = min(element_count, pairs_per_block)
+    ray_block = max(1, pairs_per_block // element_block)
+    for ray_start in range(0, ray_count, ray_block):
+        rays = slice(ray_start, ray_start + ray_block)
+        for element_start in range(0, element_count, element_block):
+            t = pair_t(rays, slice(element_start, element_start + element_block))
+            column = np.argmin(t, axis=1)
+            block_t = np.take_along_axis(t, column[:, np.newaxis], axis=1)[:, 0]
+            closer = block_t < best_t[rays]
+            best_t[rays] = np.where(closer, block_t, best_t[rays])
+            best_index[rays] = np.where(closer, column + element_start, best_index[rays])
+    return best_t, best_index
+
+
 def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
     """Normalise ray input: ``(origins, directions, single)``.
 

@@ -39,7 +39,7 @@ import numpy as np
 
 from ._arrays import as_float_array, as_float_vector
 from .errors import DegenerateGeometryError
-from .rays import RayHits, prepare_interval, prepare_rays
+from .rays import RayHits, nearest_in_blocks, prepare_interval, prepare_rays
 
 # Tangency tolerance of sphere_roots: |Δ| <= TANGENT_TOLERANCE * r * (r + |f|) counts as
 # Δ = 0. It bounds the rounding error of the computed Δ (a few ulps of r² from the
@@ -157,31 +157,18 @@ def _nearest_hits_brute_force(origins, directions, centers, radii, t_min, t_max)
     among spheres hit at the same ``t``). Works in blocks of rays × spheres of at most
     :data:`PAIRS_PER_CHUNK` pairs.
     """
-    ray_count, sphere_count = len(origins), len(centers)
-    best_t = np.full(ray_count, np.inf)
-    best_index = np.full(ray_count, -1, dtype=np.int64)
-    if ray_count == 0 or sphere_count == 0:
-        return best_t, best_index
-    sphere_block = min(sphere_count, PAIRS_PER_CHUNK)
-    ray_block = max(1, PAIRS_PER_CHUNK // sphere_block)
-    for ray_start in range(0, ray_count, ray_block):
-        rays = slice(ray_start, ray_start + ray_block)
-        for sphere_start in range(0, sphere_count, sphere_block):
-            spheres = slice(sphere_start, sphere_start + sphere_block)
-            t = _pair_hit_t(
-                origins[rays, np.newaxis],
-                directions[rays, np.newaxis],
-                centers[np.newaxis, spheres],
-                radii[np.newaxis, spheres],
-                t_min[rays, np.newaxis],
-                t_max[rays, np.newaxis],
-            )
-            column = np.argmin(t, axis=1)
-            block_t = np.take_along_axis(t, column[:, np.newaxis], axis=1)[:, 0]
-            closer = block_t < best_t[rays]
-            best_t[rays] = np.where(closer, block_t, best_t[rays])
-            best_index[rays] = np.where(closer, column + sphere_start, best_index[rays])
-    return best_t, best_index
+
+    def pair_t(rays, spheres):
+        return _pair_hit_t(
+            origins[rays, np.newaxis],
+            directions[rays, np.newaxis],
+            centers[np.newaxis, spheres],
+            radii[np.newaxis, spheres],
+            t_min[rays, np.newaxis],
+            t_max[rays, np.newaxis],
+        )
+
+    return nearest_in_blocks(len(origins), len(centers), pair_t, PAIRS_PER_CHUNK)
 
 
 def _hits_from_nearest(origins, directions, centers, radii, t, index) -> RayHits:
