@@ -1,0 +1,87 @@
+"""Points to fit, read in bulk, and the space they are fitted in.
+
+Edit Mode: the selected vertices of every mesh in (multi-object) Edit Mode, each through
+its object's world matrix, so transformed and parented objects count where they are
+seen. Object Mode: the world-space origins of the selected objects. Result objects (the
+"CG Geometry Results" collection) never count as input.
+"""
+
+import numpy as np
+
+from .arrays import (
+    matrix_array,
+    mesh_vertex_positions,
+    mesh_vertex_selection,
+    sync_edit_meshes,
+    transform_points,
+)
+from .errors import SceneInputError
+from .results import RESULT_KEY_PROPERTY
+
+
+def is_result_object(obj) -> bool:
+    """True for the objects CG Geometry writes its results to."""
+    return obj.get(RESULT_KEY_PROPERTY) is not None
+
+
+def selected_vertices_world(objects) -> np.ndarray:
+    """World positions ``(N, 3)`` float64 of the selected vertices of the mesh ``objects``.
+
+    Meshes in Edit Mode are synced first (once per mesh, even when objects share one).
+    """
+    unique = {obj.data.as_pointer(): obj for obj in objects}
+    sync_edit_meshes(unique.values())
+    chunks = [np.empty((0, 3))]
+    for obj in objects:
+        selected = mesh_vertex_selection(obj.data)
+        if selected.any():
+            local = mesh_vertex_positions(obj.data)[selected]
+            chunks.append(transform_points(matrix_array(obj.matrix_world), local))
+    return np.concatenate(chunks)
+
+
+def object_origins(objects) -> np.ndarray:
+    """World positions ``(N, 3)`` float64 of the origins of ``objects``."""
+    origins = [tuple(obj.matrix_world.translation) for obj in objects]
+    return np.array(origins, dtype=np.float64).reshape(-1, 3)
+
+
+def points_to_fit(context) -> tuple[np.ndarray, str]:
+    """The points the line fit uses in ``context``'s mode, and their source.
+
+    Returns ``(points (N, 3), "VERTICES")`` in mesh Edit Mode, ``(points, "OBJECTS")``
+    otherwise.
+    """
+    if context.mode == "EDIT_MESH":
+        objects = [
+            obj
+            for obj in context.objects_in_mode
+            if obj.type == "MESH" and not is_result_object(obj)
+        ]
+        return selected_vertices_world(objects), "VERTICES"
+    objects = [obj for obj in context.selected_objects if not is_result_object(obj)]
+    return object_origins(objects), "OBJECTS"
+
+
+def local_space(context) -> tuple[np.ndarray, np.ndarray]:
+    """The active object's local space: its world matrix ``(4, 4)`` and that matrix's inverse.
+
+    Raises :class:`SceneInputError` without an active object, or when its matrix is
+    singular (a zero scale), since local coordinates do not exist then.
+    """
+    obj = context.active_object
+    if obj is None:
+        raise SceneInputError("Local space needs an active object; make one active first")
+    matrix = matrix_array(obj.matrix_world)
+    if not abs(np.linalg.det(matrix[:3, :3])) > 0.0:
+        raise SceneInputError(
+            "The active object '{name}' has a zero scale, so it has no local space",
+            name=obj.name,
+        )
+    return matrix, np.linalg.inv(matrix)
+
+
+def transform_direction(matrix: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """The unit direction ``(3,)`` that ``direction`` becomes under the 4×4 affine ``matrix``."""
+    mapped = matrix[:3, :3] @ direction
+    return mapped / np.linalg.norm(mapped)
