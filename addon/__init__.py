@@ -11,6 +11,8 @@ import importlib
 # operators, then the user interface that refers to both.
 MODULE_NAMES = (
     "props",
+    "ops.line_fit",
+    "ui.line_fit",
     "ui.menus",
 )
 
