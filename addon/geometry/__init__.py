@@ -56,10 +56,20 @@ from .quaternion import (
 )
 from .rays import RayHits, prepare_interval, prepare_rays
 from .spheres import SphereRoots, intersect_rays_spheres, sphere_roots
+from .surfaces import (
+    EllipsoidGroup,
+    SceneHits,
+    SceneSurfaces,
+    SphereGroup,
+    cast_scene,
+    hit_line_roots,
+    split_sphere_matrices,
+)
 
 __all__ = [
     "EULER_ORDERS",
     "DegenerateGeometryError",
+    "EllipsoidGroup",
     "GeometryError",
     "InsufficientInputError",
     "LineFit2D",
@@ -68,10 +78,14 @@ __all__ = [
     "PlaneLineFit",
     "Quadric",
     "RayHits",
+    "SceneHits",
+    "SceneSurfaces",
+    "SphereGroup",
     "SphereRoots",
     "SurfaceMesh",
     "axis_angle_compatible",
     "canonical_quadric",
+    "cast_scene",
     "cone",
     "cylinder",
     "ellipsoid",
@@ -79,6 +93,7 @@ __all__ = [
     "fit_line_2d",
     "fit_line_3d",
     "fit_line_in_plane",
+    "hit_line_roots",
     "hyperboloid_one_sheet",
     "hyperboloid_two_sheets",
     "intersect_rays_quadrics",
@@ -104,6 +119,7 @@ __all__ = [
     "quat_to_matrix",
     "sphere",
     "sphere_roots",
+    "split_sphere_matrices",
     "tessellate_quadric",
     "transform_quadric",
 ]

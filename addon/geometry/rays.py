@@ -17,7 +17,7 @@ from ._arrays import as_float_array, require_nonzero_rows
 from .errors import NonFiniteInputError
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class RayHits:
     """Nearest hits of N rays.
 
