@@ -46,10 +46,10 @@ import numpy as np
 
 from ._arrays import require_finite
 from .errors import DegenerateGeometryError, NonFiniteInputError
-from .rays import RayHits, prepare_interval, prepare_rays
+from .rays import RayHits, nearest_in_blocks, prepare_interval, prepare_rays
 
 # Ray-quadric pairs solved at once; bounds the temporary arrays to a few tens of MB.
-PAIRS_PER_CHUNK = 1 << 17
+PAIRS_PER_CHUNK = 1 << 16
 # |a| below this many rounding errors of its own computation counts as zero (linear case).
 _LINEAR_TOLERANCE = 16.0 * np.finfo(np.float64).eps
 # A gradient this many rounding errors from zero means a singular point (a cone's apex).
@@ -256,21 +256,17 @@ def intersect_rays_quadrics(origins, directions, quadrics, t_min=0.0, t_max=np.i
     quadrics = _quadric_list(quadrics)
     count = len(origins)
     t_low, t_high = prepare_interval(t_min, t_max, count)
-    best_t = np.full(count, np.inf)
-    best_index = np.full(count, -1, dtype=np.int64)
-    block = max(1, PAIRS_PER_CHUNK // max(count, 1))
-    ray_block = max(1, PAIRS_PER_CHUNK // min(block, len(quadrics)))
-    for first in range(0, len(quadrics), block):
-        packed = _pack(quadrics[first : first + block])
-        for start in range(0, count, ray_block):
-            rows = slice(start, start + ray_block)
-            t, index = _nearest_roots(
-                origins[rows], directions[rows], packed, t_low[rows], t_high[rows]
-            )
-            closer = t < best_t[rows]
-            best_t[rows] = np.where(closer, t, best_t[rows])
-            best_index[rows] = np.where(closer, index + first, best_index[rows])
-    hits = _hits(origins, directions, quadrics, best_t, best_index)
+    if not quadrics:
+        hits = RayHits.miss(count)
+        return hits.single() if single else hits
+    packed = _pack(quadrics)
+
+    def pair_t(rays, elements):
+        block = _Packed(*(field[elements] for field in packed))
+        return _pair_t(origins[rays], directions[rays], block, t_low[rays], t_high[rays]).T
+
+    best_t, best_index = nearest_in_blocks(count, len(quadrics), pair_t, PAIRS_PER_CHUNK)
+    hits = _hits(origins, directions, packed, best_t, best_index)
     return hits.single() if single else hits
 
 
@@ -314,8 +310,8 @@ def _implicit(points, packed, gradient_half):
     )
 
 
-def _nearest_roots(origins, directions, packed, t_low, t_high):
-    """Nearest valid root over a block of quadrics: ``t (N,)`` (inf: none), ``index (N,)``."""
+def _pair_t(origins, directions, packed, t_low, t_high):
+    """The nearest valid root of each quadric × ray pair: ``(K, N)``, inf where none."""
     local_o = np.einsum("kij,nj->kni", packed.linear, origins) + packed.offset[:, None, :]
     local_d = np.einsum("kij,nj->kni", packed.linear, directions)
     half_grad_o = np.einsum("kij,knj->kni", packed.quadratic, local_o) + packed.linear_term[:, None]
@@ -346,8 +342,7 @@ def _nearest_roots(origins, directions, packed, t_low, t_high):
                 & (z <= packed.z_high[:, None])
             )
             t_best = np.where(valid & (t < t_best), t, t_best)
-    index = np.argmin(t_best, axis=0)
-    return np.take_along_axis(t_best, index[None], axis=0)[0], index
+    return t_best
 
 
 def _discriminant(local_o, local_d, packed, a, beta):
@@ -363,13 +358,12 @@ def _discriminant(local_o, local_d, packed, a, beta):
     return beta_s * beta_s - a * c_s
 
 
-def _hits(origins, directions, quadrics, t, index) -> RayHits:
+def _hits(origins, directions, packed, t, index) -> RayHits:
     """Points and unit normals of the winning hits."""
     point = np.full(origins.shape, np.nan)
     normal = np.full(origins.shape, np.nan)
     hit = index >= 0
     if np.any(hit):
-        packed = _pack(quadrics)
         k = index[hit]
         o, d, th = origins[hit], directions[hit], t[hit]
         point[hit] = o + th[:, None] * d
