@@ -39,7 +39,7 @@ cylinder's axis or to a cone's generator) is the linear case: the q-form's ``t�
 is then exactly ``-c / (2β)`` and ``t₁`` is discarded.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
@@ -47,6 +47,7 @@ import numpy as np
 from ._arrays import require_finite
 from .errors import DegenerateGeometryError, NonFiniteInputError
 from .rays import RayHits, nearest_in_blocks, prepare_interval, prepare_rays
+from .spheres import SphereRoots
 
 # Ray-quadric pairs solved at once; bounds the temporary arrays to a few tens of MB.
 PAIRS_PER_CHUNK = 1 << 16
@@ -54,6 +55,8 @@ PAIRS_PER_CHUNK = 1 << 16
 _LINEAR_TOLERANCE = 16.0 * np.finfo(np.float64).eps
 # A gradient this many rounding errors from zero means a singular point (a cone's apex).
 _SINGULAR_TOLERANCE = 64.0 * np.finfo(np.float64).eps
+# |Δ| within this many rounding errors of β² + |a c| is a tangent (quadric_line_roots).
+TANGENT_TOLERANCE = 16.0 * np.finfo(np.float64).eps
 # A transform whose smallest/largest singular values fall below this is not invertible.
 _SINGULAR_TRANSFORM = 1e-12
 
@@ -310,8 +313,26 @@ def _implicit(points, packed, gradient_half):
     )
 
 
-def _pair_t(origins, directions, packed, t_low, t_high):
-    """The nearest valid root of each quadric × ray pair: ``(K, N)``, inf where none."""
+class _Roots(NamedTuple):
+    """Both roots of each quadric × ray pair ``(K, N)`` and what they came from."""
+
+    local_o: np.ndarray  # (K, N, 3): the ray in each quadric's local frame
+    local_d: np.ndarray
+    a: np.ndarray  # the coefficients of a t² + 2β t + c (a = 0: the linear case)
+    beta: np.ndarray
+    c: np.ndarray
+    discriminant: np.ndarray  # Δ = β² - a c
+    far: np.ndarray  # q / a (NaN in the linear case or when Δ < 0)
+    near: np.ndarray  # c / q (NaN when Δ < 0 or the ray lies in the surface)
+
+    def in_clip(self, t, packed) -> np.ndarray:
+        """Whether the points at ``t`` lie within each quadric's height range."""
+        z = self.local_o[..., 2] + t * self.local_d[..., 2]
+        return (z >= packed.z_low[:, None]) & (z <= packed.z_high[:, None])
+
+
+def _roots(origins, directions, packed) -> _Roots:
+    """The roots of every pair of ``origins``/``directions (N, 3)`` and ``packed`` quadrics."""
     local_o = np.einsum("kij,nj->kni", packed.linear, origins) + packed.offset[:, None, :]
     local_d = np.einsum("kij,nj->kni", packed.linear, directions)
     half_grad_o = np.einsum("kij,knj->kni", packed.quadratic, local_o) + packed.linear_term[:, None]
@@ -331,16 +352,16 @@ def _pair_t(origins, directions, packed, t_low, t_high):
         q = -(beta + np.copysign(root, beta))
         far = np.where(linear, np.nan, q / a)
         near = np.where(q != 0.0, c / q, np.where(linear, np.nan, 0.0))
-        t_best = np.full(a.shape, np.inf)
-        for t in (far, near):
-            z = local_o[..., 2] + t * local_d[..., 2]
-            valid = (
-                np.isfinite(t)
-                & (t >= t_low)
-                & (t <= t_high)
-                & (z >= packed.z_low[:, None])
-                & (z <= packed.z_high[:, None])
-            )
+    return _Roots(local_o, local_d, a, beta, c, discriminant, far, near)
+
+
+def _pair_t(origins, directions, packed, t_low, t_high):
+    """The nearest valid root of each quadric × ray pair: ``(K, N)``, inf where none."""
+    roots = _roots(origins, directions, packed)
+    t_best = np.full(roots.a.shape, np.inf)
+    with np.errstate(invalid="ignore"):
+        for t in (roots.far, roots.near):
+            valid = np.isfinite(t) & (t >= t_low) & (t <= t_high) & roots.in_clip(t, packed)
             t_best = np.where(valid & (t < t_best), t, t_best)
     return t_best
 
@@ -382,6 +403,63 @@ def _hits(origins, directions, packed, t, index) -> RayHits:
             unit = world / length[:, None]
         normal[hit] = np.where((singular | (length == 0.0))[:, None], facing, unit)
     return RayHits(t=t, index=index.astype(np.int64), point=point, normal=normal)
+
+
+def quadric_line_roots(quadric: Quadric, origin, direction) -> SphereRoots:
+    """The seed's classification of the whole line ``o + t d`` against ``quadric``.
+
+    ``kind`` is ``"miss"``, ``"tangent"`` (Δ = 0 within :data:`TANGENT_TOLERANCE` of
+    ``β² + |a c|``: one root) or ``"secant"`` (two roots, or one in the linear case);
+    ``t`` holds the roots ascending, negative ones included, that lie within the
+    quadric's height range. A line lying in the surface is a miss.
+    """
+    origins, directions, _single = prepare_rays(origin, direction)
+    packed = _pack([quadric])
+    roots = _roots(origins[:1], directions[:1], packed)
+    a, beta, c = float(roots.a[0, 0]), float(roots.beta[0, 0]), float(roots.c[0, 0])
+    delta = float(roots.discriminant[0, 0])
+    if a != 0.0 and abs(delta) <= TANGENT_TOLERANCE * (beta * beta + abs(a * c)):
+        kind, candidates = "tangent", [-beta / a]
+    else:
+        candidates = [float(t) for t in (roots.near[0, 0], roots.far[0, 0]) if np.isfinite(t)]
+        kind = "secant" if candidates else "miss"
+    inside = [t for t in candidates if roots.in_clip(np.array([[t]]), packed)[0, 0]]
+    if not inside:
+        return SphereRoots("miss", ())
+    return SphereRoots(kind, tuple(sorted(inside)))
+
+
+@dataclass(frozen=True, eq=False)
+class QuadricGroup:
+    """Quadrics as a surface group of :func:`.surfaces.cast_scene` (its ``SurfaceGroup``
+    protocol): ``quadrics`` with per-element ``owner`` (default ``arange(K)``) and
+    ``element`` (default zeros) ``(K,)`` int64 arrays."""
+
+    quadrics: tuple
+    owner: np.ndarray = None
+    element: np.ndarray = None
+    kind: str = field(default="quadric", init=False)
+
+    def __post_init__(self):
+        quadrics = tuple(_quadric_list(self.quadrics))
+        count = len(quadrics)
+        owner = np.arange(count) if self.owner is None else self.owner
+        element = np.zeros(count) if self.element is None else self.element
+        object.__setattr__(self, "quadrics", quadrics)
+        for name, values in (("owner", owner), ("element", element)):
+            array = np.asarray(values, dtype=np.int64).reshape(-1)
+            if array.shape != (count,):
+                raise ValueError(f"{name} must have one entry per quadric ({count})")
+            object.__setattr__(self, name, array)
+
+    def __len__(self) -> int:
+        return len(self.quadrics)
+
+    def intersect(self, origins, directions, t_min, t_max) -> RayHits:
+        return intersect_rays_quadrics(origins, directions, self.quadrics, t_min, t_max)
+
+    def line_roots(self, index: int, origin, direction) -> SphereRoots:
+        return quadric_line_roots(self.quadrics[index], origin, direction)
 
 
 # --- tessellation ------------------------------------------------------------------------
@@ -599,6 +677,7 @@ __all__ = [
     "CLOSED_SHAPES",
     "SHAPES",
     "Quadric",
+    "QuadricGroup",
     "SurfaceMesh",
     "canonical_quadric",
     "cone",
@@ -608,6 +687,7 @@ __all__ = [
     "hyperboloid_two_sheets",
     "intersect_rays_quadrics",
     "paraboloid",
+    "quadric_line_roots",
     "sphere",
     "tessellate_quadric",
     "transform_quadric",

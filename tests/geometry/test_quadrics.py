@@ -690,3 +690,38 @@ def test_bad_rays_and_shapes():
         Quadric(np.arange(16.0).reshape(4, 4), np.eye(4))  # not symmetric
     with pytest.raises(TypeError):
         intersect_rays_quadrics([0, 0, 0], [0, 0, 1], [np.eye(4)])
+
+
+# --- the surface group of cast_scene and the seed's classification ---------------------
+
+
+def test_quadric_line_roots_classify_the_whole_line():
+    from addon.geometry.quadrics import quadric_line_roots
+
+    assert quadric_line_roots(sphere(1), [0, 0, -5], [0, 0, 1]) == ("secant", (4.0, 6.0))
+    assert quadric_line_roots(sphere(1), [1, 0, -5], [0, 0, 1]) == ("tangent", (5.0,))
+    assert quadric_line_roots(sphere(1), [1.5, 0, -5], [0, 0, 1]) == ("miss", ())
+    # Negative roots are kept; the linear case has one root; the clip removes roots.
+    assert quadric_line_roots(sphere(1), [0, 0, 5], [0, 0, 1]) == ("secant", (-6.0, -4.0))
+    assert quadric_line_roots(cone(1), [0, -5, -4], [0, 1, 1]) == ("secant", (4.5,))
+    assert quadric_line_roots(cylinder(1, (0, 1)), [-5, 0, 3.5], [1, 0, -0.5]) == (
+        "secant",
+        (6.0,),
+    )
+    assert quadric_line_roots(cylinder(1, (0, 1)), [-5, 0, 5], [1, 0, 0]) == ("miss", ())
+
+
+def test_quadric_group_follows_the_surface_group_protocol():
+    from addon.geometry.quadrics import QuadricGroup
+
+    shapes = (sphere(1).transformed(placement((0, 0, 5))), cone(1, (0, 3)))
+    group = QuadricGroup(shapes, owner=[7, 9])
+    assert group.kind == "quadric" and len(group) == 2
+    np.testing.assert_array_equal(group.element, [0, 0])
+    origins, directions = np.array([[0, 0, 3.5], [-5, 0, 2]]), np.array([[0, 0, 1.0], [1, 0, 0]])
+    hits = group.intersect(origins, directions, np.zeros(2), np.full(2, np.inf))
+    np.testing.assert_array_equal(hits.index, [0, 1])
+    np.testing.assert_allclose(hits.t, [0.5, 3.0])
+    assert group.line_roots(1, origins[1], directions[1]) == ("secant", (3.0, 7.0))
+    with pytest.raises(ValueError):
+        QuadricGroup(shapes, owner=[1])
