@@ -4,6 +4,17 @@ Everything works on float64 arrays, accepts one element ``(3,)`` or many ``(N, 3
 and raises a :class:`GeometryError` subclass for input without an answer.
 """
 
+from .barycentric import (
+    BarycentricWeights,
+    FaceWeights,
+    barycentric,
+    barycentric_2d,
+    barycentric_batch,
+    face_weights,
+    polygon_weights,
+    polygon_weights_batch,
+    triangulation_colors,
+)
 from .errors import (
     DegenerateGeometryError,
     GeometryError,
@@ -68,8 +79,10 @@ from .surfaces import (
 
 __all__ = [
     "EULER_ORDERS",
+    "BarycentricWeights",
     "DegenerateGeometryError",
     "EllipsoidGroup",
+    "FaceWeights",
     "GeometryError",
     "InsufficientInputError",
     "LineFit2D",
@@ -84,12 +97,16 @@ __all__ = [
     "SphereRoots",
     "SurfaceMesh",
     "axis_angle_compatible",
+    "barycentric",
+    "barycentric_2d",
+    "barycentric_batch",
     "canonical_quadric",
     "cast_scene",
     "cone",
     "cylinder",
     "ellipsoid",
     "euler_filter",
+    "face_weights",
     "fit_line_2d",
     "fit_line_3d",
     "fit_line_in_plane",
@@ -100,6 +117,8 @@ __all__ = [
     "intersect_rays_spheres",
     "line_mesh_arrays",
     "paraboloid",
+    "polygon_weights",
+    "polygon_weights_batch",
     "prepare_interval",
     "prepare_rays",
     "quat_angle",
@@ -122,4 +141,5 @@ __all__ = [
     "split_sphere_matrices",
     "tessellate_quadric",
     "transform_quadric",
+    "triangulation_colors",
 ]

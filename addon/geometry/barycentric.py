@@ -1,0 +1,398 @@
+"""Barycentric coordinates of points on triangles and polygons (the seed's chapter 2).
+
+- :func:`barycentric_2d` is the seed's formula, from the x and y components only. It is
+  kept for teaching and comparison: it divides by zero for every triangle standing
+  perpendicular to the XY plane.
+- :func:`barycentric` / :func:`barycentric_batch` work for triangles in any
+  orientation. Following Ericson (*Real-Time Collision Detection*, §3.4) the weights are
+  ratios of signed areas, never the dot-product (Gram matrix) form that squares the
+  conditioning of sliver triangles. Ericson measures the areas in the coordinate plane
+  that the normal ``m = (b - a) × (c - a)`` is most aligned with; here they are measured
+  along ``m`` itself, ``β = (p - a)·(e₂ × m) / |m|²``, ``γ = (p - a)·(m × e₁) / |m|²``,
+  which is Ericson's ratio with all three projections weighted by ``m_k²`` (the dominant
+  one dominates): as robust, free of the per-triangle axis branch, and it yields the
+  weights of the *orthogonal* projection of ``p`` onto the plane directly, because
+  moving ``p`` along ``m`` does not change the areas.
+- :func:`polygon_weights` / :func:`polygon_weights_batch` are mean value coordinates
+  for n-gons (Floater, CAGD 2003; Hormann & Floater, ACM TOG 2006) with signed angles,
+  so they are defined for non-convex polygons too, equal the triangle weights for
+  ``n = 3`` and are exact on vertices and edges.
+- :func:`face_weights` evaluates a whole mesh's worth of faces (an indexed, ragged
+  polygon array) at once, grouped by face size; :func:`triangulation_colors` colors the
+  corners of triangulated faces red, green and blue so each triangle shows its weights.
+
+Tolerances:
+
+- A triangle has zero area when ``|m| <= DEGENERATE_RTOL · ℓ²`` (``ℓ`` its longest edge):
+  the sine of its smallest angle is below about ``1e-12``. A polygon likewise, with ``m``
+  its Newell area vector projected on the best-fit plane.
+- A point is inside a triangle when every weight is ``>= -tol`` (``INSIDE_TOLERANCE``
+  unless given): a weight is the signed distance to the opposite edge divided by the
+  triangle's height there, so ``tol`` is a fraction of the height. Inside a polygon means
+  a non-zero winding number of the projected point, or a distance to the boundary of at
+  most ``tol`` times the longest edge (mean value weights can be negative inside a
+  non-convex polygon, so their signs cannot decide it).
+"""
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ._arrays import require_finite
+from .errors import DegenerateGeometryError, InsufficientInputError
+
+INSIDE_TOLERANCE = 1e-9
+DEGENERATE_RTOL = 1e-12
+# A point is on an edge (handled exactly, as linear interpolation) when the sine of the
+# angle the edge subtends at the point is within a few rounding errors of zero.
+_EDGE_SINE = 8.0 * np.finfo(np.float64).eps
+
+
+class BarycentricWeights(NamedTuple):
+    """Weights of points on triangles or polygons, with the points' relation to the plane.
+
+    ``weights``: ``(..., k)`` float64, summing to 1 (``k = 3`` for triangles);
+    ``distance``: ``(...,)`` signed distance of the point to the plane, positive on the
+    side the normal points to (counter-clockwise corners seen from there);
+    ``projected``: ``(..., 3)`` the point projected orthogonally onto the plane;
+    ``inside``: ``(...,)`` bool, see the module notes for the tolerance;
+    ``valid``: ``(...,)`` bool, False for a zero-area triangle or polygon (whose other
+    fields are NaN and False). The strict functions raise instead, so there it is all True.
+    """
+
+    weights: np.ndarray
+    distance: np.ndarray
+    projected: np.ndarray
+    inside: np.ndarray
+    valid: np.ndarray
+
+
+def _vectors(values, name: str, width: int = 3) -> np.ndarray:
+    array = np.asarray(values, dtype=np.float64)
+    if array.ndim == 0 or array.shape[-1] != width:
+        raise ValueError(f"{name} must have shape ({width},) or (N, {width}), not {array.shape}")
+    require_finite(array, name)
+    return array
+
+
+def _dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return np.einsum("...i,...i->...", u, v)
+
+
+def barycentric_2d(x, a, b, c) -> np.ndarray:
+    """The seed's 2D weights ``(α, β, γ)`` of ``x`` in triangle ``abc``, from x and y only.
+
+    ``den = (By - Cy)(Ax - Cx) + (Cx - Bx)(Ay - Cy)``,
+    ``α = ((By - Cy)(Xx - Cx) + (Cx - Bx)(Xy - Cy)) / den``,
+    ``β = ((Cy - Ay)(Xx - Cx) + (Ax - Cx)(Xy - Cy)) / den``, ``γ = 1 - α - β``.
+
+    Inputs are ``(2,)``/``(3,)`` or ``(N, 2)``/``(N, 3)`` (any z is ignored) and broadcast;
+    returns ``(..., 3)``. Raises :class:`DegenerateGeometryError` where ``den`` is zero:
+    a triangle collinear in XY, which includes every triangle perpendicular to the XY plane.
+    """
+    arrays = []
+    for value, name in ((x, "x"), (a, "a"), (b, "b"), (c, "c")):
+        array = np.asarray(value, dtype=np.float64)
+        if array.ndim == 0 or array.shape[-1] not in (2, 3):
+            raise ValueError(f"{name} must have 2 or 3 components, not shape {array.shape}")
+        require_finite(array, name)
+        arrays.append(array[..., :2])
+    (xx, xy), (ax, ay), (bx, by), (cx, cy) = (np.moveaxis(v, -1, 0) for v in arrays)
+    den = (by - cy) * (ax - cx) + (cx - bx) * (ay - cy)
+    if np.any(den == 0.0):
+        raise DegenerateGeometryError(
+            "The 2D barycentric formula divides by zero: the triangle's projection onto "
+            "the XY plane is a line (use the 3D weights for triangles in any orientation)"
+        )
+    alpha = ((by - cy) * (xx - cx) + (cx - bx) * (xy - cy)) / den
+    beta = ((cy - ay) * (xx - cx) + (ax - cx) * (xy - cy)) / den
+    return np.stack(np.broadcast_arrays(alpha, beta, 1.0 - alpha - beta), axis=-1)
+
+
+def barycentric_batch(points, a, b, c, tol: float = INSIDE_TOLERANCE) -> BarycentricWeights:
+    """Weights of ``points`` on triangles ``abc`` in 3D; zero-area triangles marked invalid.
+
+    All four inputs are ``(3,)`` or ``(N, 3)`` and broadcast against each other (many
+    points on one triangle, one point on many triangles, or pairwise). The point is
+    projected orthogonally onto each triangle's plane; see the module notes for the
+    formula (Ericson's ratio of signed areas) and the tolerances. Returns
+    :class:`BarycentricWeights` with ``weights (..., 3) = (α, β, γ)``; rows of zero-area
+    triangles have ``valid`` False, NaN weights and ``inside`` False.
+    """
+    p, a, b, c = np.broadcast_arrays(
+        *(_vectors(v, n) for v, n in ((points, "points"), (a, "a"), (b, "b"), (c, "c")))
+    )
+    e1, e2, d = b - a, c - a, p - a
+    m = np.cross(e1, e2)
+    mm = _dot(m, m)
+    longest = np.maximum(np.maximum(_dot(e1, e1), _dot(e2, e2)), _dot(c - b, c - b))
+    valid = np.sqrt(mm) > DEGENERATE_RTOL * longest
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inverse = np.where(valid, 1.0 / mm, np.nan)
+        beta = _dot(d, np.cross(e2, m)) * inverse
+        gamma = _dot(d, np.cross(m, e1)) * inverse
+        unit = m * np.sqrt(inverse)[..., np.newaxis]
+    weights = np.stack((1.0 - beta - gamma, beta, gamma), axis=-1)
+    distance = _dot(d, unit)
+    projected = p - distance[..., np.newaxis] * unit
+    inside = valid & np.all(weights >= -tol, axis=-1)
+    return BarycentricWeights(weights, distance, projected, inside, valid)
+
+
+def barycentric(points, a, b, c, tol: float = INSIDE_TOLERANCE) -> BarycentricWeights:
+    """Like :func:`barycentric_batch`, but a zero-area triangle raises.
+
+    Raises :class:`DegenerateGeometryError` (never silent 1/3 weights) and
+    :class:`NonFiniteInputError` on NaN or infinity.
+    """
+    result = barycentric_batch(points, a, b, c, tol)
+    _require_valid(result.valid, "triangle")
+    return result
+
+
+def _require_valid(valid: np.ndarray, kind: str) -> None:
+    if np.all(valid):
+        return
+    if valid.ndim == 0:
+        raise DegenerateGeometryError(
+            "The {kind} has zero area (its vertices are collinear or coincide)", kind=kind
+        )
+    raise DegenerateGeometryError(
+        "{count} of {total} {kind}s have zero area (their vertices are collinear or coincide)",
+        count=int(np.count_nonzero(~valid)),
+        total=valid.size,
+        kind=kind,
+    )
+
+
+def _polygon_planes(polygons: np.ndarray):
+    """Best-fit planes of polygons ``(R, n, 3)``: centroid, in-plane basis, normal, validity.
+
+    The plane is the least-squares one (through the centroid, normal along the eigenvector
+    of the smallest eigenvalue of the scatter matrix), with the normal oriented along the
+    Newell area vector so the corners run counter-clockwise around it.
+    """
+    centroid = polygons.mean(axis=1)
+    centred = polygons - centroid[:, np.newaxis]
+    _, vectors = np.linalg.eigh(np.einsum("rni,rnj->rij", centred, centred))
+    normal, u = vectors[..., 0], vectors[..., 2]
+    following = np.roll(centred, -1, axis=1)
+    newell = np.cross(centred, following).sum(axis=1)
+    area = _dot(newell, normal)
+    normal = np.where((area < 0.0)[:, np.newaxis], -normal, normal)
+    edges = following - centred
+    longest = np.einsum("rni,rni->rn", edges, edges).max(axis=1)
+    valid = np.abs(area) > DEGENERATE_RTOL * longest
+    return centroid, u, np.cross(normal, u), normal, longest, valid
+
+
+def _mean_value_weights(s: np.ndarray):
+    """Mean value weights from ``s = vᵢ - x`` in 2D, ``(R, n, 2)``; plus winding and boundary.
+
+    Hormann & Floater (2006), with signed angles αᵢ at x between sᵢ and sᵢ₊₁:
+    ``wᵢ = (tan(αᵢ₋₁/2) + tan(αᵢ/2)) / rᵢ``, normalised. ``tan(α/2)`` is evaluated as
+    ``2A / (r r' + D)`` when ``D >= 0`` and as ``(r r' - D) / 2A`` otherwise (``2A = r r' sin α``,
+    ``D = r r' cos α``), so neither form cancels. A point on a vertex gets that vertex's
+    unit weight, a point on an edge the linear interpolation of its end points.
+    """
+    rows, n = s.shape[:2]
+    s_next = np.roll(s, -1, axis=1)
+    r = np.hypot(s[..., 0], s[..., 1])
+    r_next = np.roll(r, -1, axis=1)
+    area2 = s[..., 0] * s_next[..., 1] - s[..., 1] * s_next[..., 0]
+    dot = np.einsum("rni,rni->rn", s, s_next)
+    rr = r * r_next
+    on_vertex = r == 0.0
+    on_edge = (dot < 0.0) & (np.abs(area2) <= _EDGE_SINE * rr)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tan_half = np.where(dot >= 0.0, area2 / (rr + dot), (rr - dot) / area2)
+        w = (np.roll(tan_half, 1, axis=1) + tan_half) / r
+        weights = w / w.sum(axis=1, keepdims=True)
+    vertex_rows = on_vertex.any(axis=1)
+    edge_rows = on_edge.any(axis=1) & ~vertex_rows
+    index = np.arange(rows)
+    if vertex_rows.any():
+        hit = np.argmax(on_vertex, axis=1)[vertex_rows]
+        weights[vertex_rows] = 0.0
+        weights[index[vertex_rows], hit] = 1.0
+    if edge_rows.any():
+        hit = np.argmax(on_edge, axis=1)[edge_rows]
+        ends = (hit + 1) % n
+        r0, r1 = r[edge_rows, hit], r[edge_rows, ends]
+        weights[edge_rows] = 0.0
+        weights[index[edge_rows], hit] = r1 / (r0 + r1)
+        weights[index[edge_rows], ends] = r0 / (r0 + r1)
+    winding = np.arctan2(area2, dot).sum(axis=1) / (2.0 * np.pi)
+    edge = s_next - s
+    t = np.clip(-np.einsum("rni,rni->rn", s, edge) / np.maximum(_squared(edge), 1e-300), 0, 1)
+    boundary = np.sqrt(_squared(s + t[..., np.newaxis] * edge)).min(axis=1)
+    finite = np.all(np.isfinite(weights), axis=1)
+    return weights, winding, boundary, finite
+
+
+def _squared(v: np.ndarray) -> np.ndarray:
+    return np.einsum("...i,...i->...", v, v)
+
+
+def polygon_weights_batch(points, polygons, tol: float = INSIDE_TOLERANCE) -> BarycentricWeights:
+    """Mean value coordinates of ``points`` on polygons; zero-area polygons marked invalid.
+
+    ``polygons`` is one polygon ``(n, 3)`` or ``F`` polygons of the same size
+    ``(F, n, 3)``, corners in order, ``n >= 3``; ``points`` is ``(3,)`` or ``(N, 3)``
+    (one per polygon when both are many). Each polygon and point is projected onto the
+    polygon's best-fit (least-squares) plane, which is the polygon's own plane when it
+    is planar; the weights are those of the projected point in the projected polygon.
+    For a non-planar polygon ``Σ wᵢ vᵢ`` therefore lies off the plane by ``Σ wᵢ hᵢ``
+    (``hᵢ`` the corners' heights), while ``projected`` is on it.
+
+    Returns :class:`BarycentricWeights` with ``weights (..., n)``.
+    """
+    polygon_array = _vectors(polygons, "polygon")
+    if polygon_array.ndim not in (2, 3):
+        raise ValueError(f"polygon must have shape (n, 3) or (F, n, 3), not {polygon_array.shape}")
+    if polygon_array.shape[-2] < 3:
+        raise InsufficientInputError(
+            "A polygon needs at least 3 corners, not {count}", count=polygon_array.shape[-2]
+        )
+    point_array = _vectors(points, "points")
+    if point_array.ndim > 2:
+        raise ValueError(f"points must have shape (3,) or (N, 3), not {point_array.shape}")
+    single = point_array.ndim == 1 and polygon_array.ndim == 2
+    many_polygons = polygon_array.ndim == 3
+    polygon_rows = polygon_array if many_polygons else polygon_array[np.newaxis]
+    point_rows = np.atleast_2d(point_array)
+    centroid, u, v, normal, longest, valid = _polygon_planes(polygon_rows)
+    rows = np.broadcast_shapes((len(point_rows),), (len(polygon_rows),))[0]
+    if not many_polygons:
+        centroid, u, v, normal, longest, valid = (
+            np.broadcast_to(x, (rows, *x.shape[1:]))
+            for x in (centroid, u, v, normal, longest, valid)
+        )
+        polygon_rows = np.broadcast_to(polygon_rows, (rows, *polygon_rows.shape[1:]))
+    point_rows = np.broadcast_to(point_rows, (rows, 3))
+    basis = np.stack((u, v), axis=-1)
+    corners_2d = np.einsum("rni,rij->rnj", polygon_rows - centroid[:, np.newaxis], basis)
+    point_2d = np.einsum("ri,rij->rj", point_rows - centroid, basis)
+    weights, winding, boundary, finite = _mean_value_weights(corners_2d - point_2d[:, np.newaxis])
+    valid = valid & finite
+    distance = _dot(point_rows - centroid, normal)
+    projected = point_rows - distance[:, np.newaxis] * normal
+    inside = valid & ((np.abs(winding) > 0.5) | (boundary <= tol * np.sqrt(longest)))
+    weights = np.where(valid[:, np.newaxis], weights, np.nan)
+    distance = np.where(valid, distance, np.nan)
+    projected = np.where(valid[:, np.newaxis], projected, np.nan)
+    result = BarycentricWeights(weights, distance, projected, inside, valid)
+    return BarycentricWeights(*(x[0] for x in result)) if single else result
+
+
+def polygon_weights(point, polygon, tol: float = INSIDE_TOLERANCE) -> BarycentricWeights:
+    """Like :func:`polygon_weights_batch`, but a zero-area polygon raises.
+
+    Raises :class:`DegenerateGeometryError` for a polygon whose corners are collinear or
+    coincide (or whose weights are undefined, as for some self-intersecting polygons),
+    :class:`InsufficientInputError` for fewer than 3 corners.
+    """
+    result = polygon_weights_batch(point, polygon, tol)
+    _require_valid(np.asarray(result.valid), "polygon")
+    return result
+
+
+class FaceWeights(NamedTuple):
+    """Weights of query points on many faces of a mesh (see :func:`face_weights`).
+
+    ``weights``: ``(C,)`` float64, one per corner of the given faces, face after face
+    (the corners of face ``i`` are ``weights[offsets[i]:offsets[i] + sizes[i]]``);
+    ``offsets``: ``(F,)`` int; ``distance``, ``inside``, ``valid``: ``(F,)``;
+    ``projected``: ``(F, 3)``. Zero-area faces have ``valid`` False and NaN values.
+    """
+
+    weights: np.ndarray
+    offsets: np.ndarray
+    distance: np.ndarray
+    projected: np.ndarray
+    inside: np.ndarray
+    valid: np.ndarray
+
+
+def face_weights(
+    points, positions, corner_vertices, face_starts, face_sizes, tol: float = INSIDE_TOLERANCE
+) -> FaceWeights:
+    """Weights of ``points`` on faces given as a ragged, indexed polygon array.
+
+    ``positions (V, 3)`` vertex positions; ``corner_vertices (L,)`` the vertex of each
+    corner; face ``i`` has corners ``face_starts[i] .. face_starts[i] + face_sizes[i] - 1``
+    (Blender's ``loop_start``/``loop_total``). ``points`` is ``(3,)`` (one point for all
+    faces) or ``(F, 3)``. Triangles use :func:`barycentric_batch`, larger faces
+    :func:`polygon_weights_batch`, vectorised per face size. Returns :class:`FaceWeights`.
+    """
+    positions = _vectors(positions, "positions")
+    starts = np.asarray(face_starts, dtype=np.int64)
+    sizes = np.asarray(face_sizes, dtype=np.int64)
+    corner_vertices = np.asarray(corner_vertices, dtype=np.int64)
+    count = len(starts)
+    point_rows = np.broadcast_to(_vectors(points, "points"), (count, 3))
+    if count and sizes.min() < 3:
+        raise InsufficientInputError(
+            "A polygon needs at least 3 corners, not {count}", count=int(sizes.min())
+        )
+    offsets = np.zeros(count, dtype=np.int64)
+    np.cumsum(sizes[:-1], out=offsets[1:])
+    weights = np.empty(int(sizes.sum()))
+    distance = np.empty(count)
+    projected = np.empty((count, 3))
+    inside = np.empty(count, dtype=bool)
+    valid = np.empty(count, dtype=bool)
+    for size in np.unique(sizes):
+        faces = np.flatnonzero(sizes == size)
+        ring = np.arange(size)
+        corners = positions[corner_vertices[starts[faces, np.newaxis] + ring]]
+        if size == 3:
+            result = barycentric_batch(
+                point_rows[faces], corners[:, 0], corners[:, 1], corners[:, 2], tol
+            )
+        else:
+            result = polygon_weights_batch(point_rows[faces], corners, tol)
+        weights[offsets[faces, np.newaxis] + ring] = result.weights
+        distance[faces] = result.distance
+        projected[faces] = result.projected
+        inside[faces] = result.inside
+        valid[faces] = result.valid
+    return FaceWeights(weights, offsets, distance, projected, inside, valid)
+
+
+def triangulation_colors(triangles, faces, corner_count: int) -> np.ndarray:
+    """Color index 0, 1 or 2 per corner, so every triangle has one corner of each color.
+
+    ``triangles (T, 3)`` corner indices of the triangulations of some faces, ``faces (T,)``
+    the face each triangle belongs to. The triangulation of a polygon is a tree of
+    triangles joined by diagonals, so such a coloring exists and is unique up to a
+    permutation: the first triangle of each face gets 0, 1, 2 in corner order and each
+    triangle sharing two colored corners gets the third color for its remaining one,
+    vectorised over all faces. Returns ``(corner_count,)`` int8, ``-1`` for corners in no
+    triangle. Raises :class:`DegenerateGeometryError` if some triangles cannot be
+    colored (not the triangulation of a polygon).
+    """
+    triangles = np.asarray(triangles, dtype=np.int64).reshape(-1, 3)
+    colors = np.full(corner_count, -1, dtype=np.int8)
+    _, seeds = np.unique(np.asarray(faces), return_index=True)
+    colors[triangles[seeds]] = np.array([0, 1, 2], dtype=np.int8)
+    pending = np.setdiff1d(np.arange(len(triangles)), seeds, assume_unique=True)
+    while pending.size:
+        corner_colors = colors[triangles[pending]]
+        known = corner_colors >= 0
+        known_count = known.sum(axis=1)
+        ready = known_count == 2
+        if not ready.any():
+            break
+        rows = pending[ready]
+        missing = np.argmin(known[ready], axis=1)
+        third = 3 - np.where(known[ready], corner_colors[ready], 0).sum(axis=1)
+        colors[triangles[rows, missing]] = third
+        pending = pending[known_count < 2]
+    bad = np.any(np.sort(colors[triangles], axis=1) != np.arange(3), axis=1)
+    if bad.any():
+        raise DegenerateGeometryError(
+            "{count} triangle(s) cannot get one red, one green and one blue corner",
+            count=int(np.count_nonzero(bad)),
+        )
+    return colors
