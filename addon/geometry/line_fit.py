@@ -322,7 +322,7 @@ def _require_finite_sums(*sums) -> None:
 
 
 def _number(value: float) -> str:
-    return f"{value:.6g}"
+    return f"{value + 0.0:.6g}"  # + 0.0 turns -0.0 into 0.0
 
 
 def _vector(values) -> str:

@@ -24,7 +24,7 @@ from ..props.line_fit import (
 from ..scene.arrays import transform_points
 from ..scene.errors import SceneInputError
 from ..scene.points import local_space, points_to_fit, transform_direction
-from ..scene.results import edge_mesh, upsert_result
+from ..scene.results import edge_mesh, find_result, upsert_result
 from .common import poll_require, poll_selected_objects, report, reports_errors
 
 RESULT_KEY = "line_fit"
@@ -65,6 +65,12 @@ class CG_OT_fit_line(bpy.types.Operator):
 
     @reports_errors
     def execute(self, context):
+        previous = find_result(context.scene, RESULT_KEY)
+        if previous is not None and previous.mode == "EDIT":
+            raise SceneInputError(
+                "Take '{name}' out of Edit Mode first: a result being edited cannot be replaced",
+                name=previous.name,
+            )
         points, source = points_to_fit(context)
         if len(points) < 2:
             if source == "VERTICES":

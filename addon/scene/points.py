@@ -27,10 +27,9 @@ def is_result_object(obj) -> bool:
 def selected_vertices_world(objects) -> np.ndarray:
     """World positions ``(N, 3)`` float64 of the selected vertices of the mesh ``objects``.
 
-    Meshes in Edit Mode are synced first (once per mesh, even when objects share one).
+    Meshes in Edit Mode are synced first, so the reads see the edit mesh.
     """
-    unique = {obj.data.as_pointer(): obj for obj in objects}
-    sync_edit_meshes(unique.values())
+    sync_edit_meshes(objects)
     chunks = [np.empty((0, 3))]
     for obj in objects:
         selected = mesh_vertex_selection(obj.data)
