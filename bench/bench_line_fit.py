@@ -1,0 +1,119 @@
+"""Benchmark: ``cg_geometry.fit_line`` on 1,000,000 selected vertices, end to end.
+
+    python bench/bench_line_fit.py [--vertices N] [--repeats R]
+
+Installs the freshly built extension into a headless Blender, builds a mesh of N loose
+vertices scattered around a line, selects them all in Edit Mode and times the operator
+(bulk reads, fit, result object). Target: under 0.5 s for 1,000,000 vertices with the
+residual edges off. Printed beside it, measured in the same run: the bare bulk reads
+the operator cannot avoid (sync of the edit mesh, ``foreach_get`` of positions and
+selection) and the pure numpy fit, so the ratios show where the time goes.
+"""
+
+import argparse
+import importlib
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tools"))
+
+import extension  # noqa: E402
+import headless  # noqa: E402
+
+TARGET_SECONDS = 0.5
+
+
+def timed(function, repeats: int) -> float:
+    """The median wall time of ``function()`` over ``repeats`` runs, in seconds."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def build_scene(bpy, np, count: int):
+    """A mesh of ``count`` loose vertices near a line, all selected, in Edit Mode."""
+    bpy.ops.wm.read_homefile(use_empty=True)
+    rng = np.random.default_rng(0)
+    t = rng.uniform(-10, 10, (count, 1))
+    points = t * np.array([0.6, 0.64, 0.48]) + 0.05 * rng.normal(size=(count, 3))
+    mesh = bpy.data.meshes.new("Cloud")
+    mesh.vertices.add(count)
+    mesh.vertices.foreach_set("co", points.astype(np.float32).ravel())
+    mesh.vertices.foreach_set("select", np.ones(count, dtype=bool))
+    mesh.update()
+    obj = bpy.data.objects.new("Cloud", mesh)
+    obj.location = (1e3, -2e3, 5e2)
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.update()
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.mode_set(mode="EDIT")
+    return obj
+
+
+def bulk_reads(np, obj, count: int):
+    """What any bulk reader must do: sync the edit mesh, read positions and selection."""
+    obj.update_from_editmode()
+    positions = np.empty(count * 3, dtype=np.float32)
+    selection = np.empty(count, dtype=bool)
+    obj.data.vertices.foreach_get("co", positions)
+    obj.data.vertices.foreach_get("select", selection)
+    return positions.reshape(-1, 3)[selection]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--vertices", type=int, default=1_000_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args(headless.script_args())
+    zip_path = extension.build(pathlib.Path(tempfile.mkdtemp(prefix="cg_geometry_bench_")))
+    bpy = headless.start(zip_path)
+    import numpy as np
+
+    geometry = importlib.import_module(f"{headless.EXTENSION_MODULE}.addon.geometry")
+
+    n, repeats = args.vertices, args.repeats
+    obj = build_scene(bpy, np, n)
+    print(f"line fit, {n:,} selected vertices in Edit Mode, median of {repeats} runs")
+
+    reads = timed(lambda: bulk_reads(np, obj, n), repeats)
+    points = bulk_reads(np, obj, n).astype(np.float64)
+    core = timed(lambda: geometry.fit_line_3d(points), repeats)
+    rows = [
+        ("baseline: sync + foreach_get co, select", reads),
+        ("baseline: core fit_line_3d", core),
+    ]
+    cases = [
+        ("fit_line, Orthogonal 3D", {}),
+        ("fit_line, Least squares y = ax + b (XY)", {"method": "LEAST_SQUARES"}),
+        ("fit_line, Orthogonal 3D + residual edges", {"residual_edges": True}),
+        (
+            "fit_line, Least squares + residual edges",
+            {"method": "LEAST_SQUARES", "residual_edges": True},
+        ),
+    ]
+    for label, options in cases:
+        result = bpy.ops.cg_geometry.fit_line(**options)
+        assert result == {"FINISHED"}, result
+        rows.append((label, timed(lambda o=options: bpy.ops.cg_geometry.fit_line(**o), repeats)))
+
+    print(f"{'case':46s} {'seconds':>8s} {'target/time':>12s} {'time/baseline':>14s}")
+    for label, seconds in rows:
+        print(
+            f"{label:46s} {seconds:8.3f} {TARGET_SECONDS / seconds:12.2f} "
+            f"{seconds / (reads + core):14.2f}"
+        )
+    print(f"target {TARGET_SECONDS} s (residual edges off); target/time > 1 meets it.")
+    print("time/baseline: time over (bulk reads + core fit) of the same run.")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
