@@ -82,7 +82,7 @@ class CG_OT_fit_line(bpy.types.Operator):
                 "Select at least 2 objects to fit a line through their origins ({count} selected)",
                 count=len(points),
             )
-        to_world = to_space = None
+        to_world = None  # the fit space's world matrix, when it is not world space
         if self.method == "ORTHOGONAL":
             fit = fit_line_3d(points)
         else:

@@ -281,6 +281,10 @@ def test_feet_are_orthogonal_projections():
 def test_equation_text():
     fit = fit_line_3d([[1, 2, 3], [1, 2, 5]])
     assert fit.equation() == "X(t) = (1, 2, 4) + t (0, 0, 1)"
+    # The sign flip leaves a negative zero in y; the text shows it as 0.
+    fit = fit_line_3d([[0, 0, 0], [1, 0, -0.2], [2, 0, -0.4]])
+    assert math.copysign(1, fit.direction[1]) == -1
+    assert fit.equation() == "X(t) = (1, 0, -0.2) + t (0.980581, 0, -0.196116)"
 
 
 @pytest.mark.parametrize("seed", range(4))
