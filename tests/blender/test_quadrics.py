@@ -1,0 +1,264 @@
+"""Quadric Empties in real Blender, against the installed extension: adding, editing
+with a live wire preview, converting to a mesh, undo, bad input and the panels.
+
+Expected geometry is checked against the canonical equations written out here and
+against ``mathutils`` transforms, not against the add-on's own core.
+"""
+
+import math
+
+import bpy
+import numpy as np
+import pytest
+from mathutils import Matrix, Vector
+from scene_state import snapshot
+
+from helpers import ADDON_MODULE, view3d_context
+
+SHAPES = (
+    "SPHERE",
+    "ELLIPSOID",
+    "CYLINDER",
+    "CONE",
+    "PARABOLOID",
+    "HYPERBOLOID_ONE_SHEET",
+    "HYPERBOLOID_TWO_SHEETS",
+)
+
+
+def implicit(shape, radius, axes, points):
+    """The canonical equation of each shape, written out independently of the add-on."""
+    x, y, z = np.asarray(points, dtype=float).T
+    a, b, c = axes
+    return {
+        "SPHERE": x**2 + y**2 + z**2 - radius**2,
+        "ELLIPSOID": (x / a) ** 2 + (y / b) ** 2 + (z / c) ** 2 - 1,
+        "CYLINDER": x**2 + y**2 - radius**2,
+        "CONE": x**2 + y**2 - (radius * z) ** 2,
+        "PARABOLOID": (x / a) ** 2 + (y / b) ** 2 - z,
+        "HYPERBOLOID_ONE_SHEET": (x / a) ** 2 + (y / b) ** 2 - (z / c) ** 2 - 1,
+        "HYPERBOLOID_TWO_SHEETS": (z / c) ** 2 - (x / a) ** 2 - (y / b) ** 2 - 1,
+    }[shape]
+
+
+def add_quadric(**options):
+    with view3d_context():
+        assert bpy.ops.cg_geometry.add_quadric(**options) == {"FINISHED"}
+    return bpy.context.active_object
+
+
+def preview_mesh(obj):
+    collection = obj.instance_collection
+    assert collection is not None and obj.instance_type == "COLLECTION"
+    (holder,) = collection.objects
+    return holder.data
+
+
+def local_vertices(mesh) -> np.ndarray:
+    return np.array([tuple(v.co) for v in mesh.vertices])
+
+
+# --- adding ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("shape", SHAPES)
+def test_add_quadric_makes_an_empty_with_a_matching_wire_preview(shape):
+    obj = add_quadric(shape=shape, radius=0.75, semi_axes=(1.5, 0.5, 1.25), location=(1, 2, 3))
+    assert obj.type == "EMPTY" and obj.select_get()
+    assert tuple(obj.location) == pytest.approx((1, 2, 3))
+    settings = obj.cg_geometry.quadric
+    assert settings.enabled and settings.shape == shape
+    mesh = preview_mesh(obj)
+    assert len(mesh.vertices) > 20 and len(mesh.edges) > 20 and len(mesh.polygons) == 0
+    points = local_vertices(mesh)
+    residual = implicit(shape, 0.75, (1.5, 0.5, 1.25), points)
+    assert np.abs(residual).max() < 1e-5  # float32 vertices
+    assert points[:, 2].min() >= -2 - 1e-6 and points[:, 2].max() <= 2 + 1e-6
+    # The preview is not part of the scene: only the Empty is.
+    assert [o.name for o in bpy.context.scene.objects] == [obj.name]
+    assert obj.empty_display_type != "SPHERE"  # never mistaken for a sphere Empty
+
+
+def test_add_quadric_is_in_the_add_menu_and_undoes():
+    menu = bpy.types.CG_MT_add
+    assert "cg_geometry.add_quadric" in menu.ADD_OPERATORS
+    bpy.ops.ed.undo_push()
+    before = snapshot()
+    add_quadric(shape="CONE")
+    assert len(bpy.data.objects) == 2  # the Empty and its preview holder
+    bpy.ops.ed.undo_push(message="Add Quadric")
+    bpy.ops.ed.undo()
+    assert snapshot() == before
+
+
+@pytest.mark.parametrize(
+    ("options", "message"),
+    [
+        ({"shape": "SPHERE", "radius": 0.0}, "radius must be positive"),
+        ({"shape": "ELLIPSOID", "semi_axes": (1, 0, 1)}, "semi-axis b"),
+        ({"shape": "CYLINDER", "z_min": 1.0, "z_max": 1.0}, "height range is empty"),
+        ({"shape": "CONE", "use_clip": True, "z_min": 2.0, "z_max": -1.0}, "height range is empty"),
+        ({"shape": "PARABOLOID", "z_min": -3.0, "z_max": -1.0}, "no part of the surface"),
+    ],
+)
+def test_add_quadric_bad_input_changes_nothing(options, message, capsys):
+    before = snapshot()
+    with view3d_context(), pytest.raises(RuntimeError, match=message):
+        bpy.ops.cg_geometry.add_quadric(**options)
+    assert snapshot() == before
+
+
+# --- editing: the preview follows the parameters -----------------------------------------
+
+
+def test_changing_parameters_rebuilds_the_preview():
+    obj = add_quadric(shape="SPHERE", radius=1.0)
+    settings = obj.cg_geometry.quadric
+    settings.radius = 2.5
+    points = local_vertices(preview_mesh(obj))
+    np.testing.assert_allclose(np.linalg.norm(points, axis=1), 2.5, rtol=1e-6)
+    settings.shape = "CYLINDER"
+    settings.z_min, settings.z_max = -0.5, 3.0
+    points = local_vertices(preview_mesh(obj))
+    np.testing.assert_allclose(np.hypot(points[:, 0], points[:, 1]), 2.5, rtol=1e-6)
+    assert points[:, 2].min() == pytest.approx(-0.5) and points[:, 2].max() == pytest.approx(3.0)
+    settings.segments, settings.rings = 8, 2
+    assert len(preview_mesh(obj).vertices) == 8 * 3
+    # Only one preview mesh exists: the old ones are removed.
+    previews = [m for m in bpy.data.meshes if m.get("cg_geometry_quadric_preview")]
+    assert len(previews) == 1
+
+
+def test_parameters_without_a_surface_keep_the_last_preview_and_the_panel_says_why():
+    from importlib import import_module
+
+    quadrics = import_module(f"{ADDON_MODULE}.addon.scene.quadrics")
+    obj = add_quadric(shape="CYLINDER")
+    settings = obj.cg_geometry.quadric
+    count = len(preview_mesh(obj).vertices)
+    settings.z_max = settings.z_min  # an empty range
+    assert len(preview_mesh(obj).vertices) == count
+    assert "height range is empty" in quadrics.settings_problem(settings)
+    settings.z_max = settings.z_min + 1
+    assert quadrics.settings_problem(settings) is None
+
+
+def test_turning_an_empty_into_a_quadric_and_back():
+    obj = bpy.data.objects.new("Plain", None)
+    bpy.context.scene.collection.objects.link(obj)
+    settings = obj.cg_geometry.quadric
+    assert not settings.enabled and obj.instance_collection is None
+    settings.enabled = True
+    collection = obj.instance_collection
+    assert collection is not None and len(collection.objects) == 1
+    names = collection.name, collection.objects[0].name
+    settings.enabled = False
+    assert obj.instance_collection is None and obj.instance_type == "NONE"
+    # Removed, nothing left behind.
+    assert names[0] not in bpy.data.collections and names[1] not in bpy.data.objects
+    assert not [m for m in bpy.data.meshes if m.get("cg_geometry_quadric_preview")]
+
+
+def test_a_duplicate_gets_its_own_preview_when_edited():
+    obj = add_quadric(shape="SPHERE")
+    with view3d_context():
+        bpy.ops.object.duplicate()
+    copy = bpy.context.active_object
+    assert copy is not obj and copy.instance_collection == obj.instance_collection
+    copy.cg_geometry.quadric.radius = 3.0
+    assert copy.instance_collection != obj.instance_collection
+    np.testing.assert_allclose(
+        np.linalg.norm(local_vertices(preview_mesh(copy)), axis=1), 3.0, rtol=1e-6
+    )
+    np.testing.assert_allclose(
+        np.linalg.norm(local_vertices(preview_mesh(obj)), axis=1), 1.0, rtol=1e-6
+    )
+
+
+# --- quadric to mesh ----------------------------------------------------------------------
+
+
+def test_quadric_to_mesh_makes_a_renderable_mesh_in_place():
+    obj = add_quadric(shape="HYPERBOLOID_ONE_SHEET", semi_axes=(1, 2, 0.5), location=(3, 0, 1))
+    obj.rotation_euler = (0.3, -0.4, 1.1)
+    obj.scale = (1.0, 2.0, 0.5)
+    bpy.context.view_layer.update()
+    with view3d_context():
+        assert bpy.ops.cg_geometry.quadric_to_mesh(segments=24, rings=10) == {"FINISHED"}
+    result = bpy.context.active_object
+    assert result.type == "MESH" and result.name == f"{obj.name} Mesh"
+    assert result.users_collection == obj.users_collection
+    mesh = result.data
+    assert len(mesh.polygons) == 24 * 10 and not result.hide_render
+    assert all(p.use_smooth for p in mesh.polygons)
+    # Every vertex, taken back into the Empty's frame by mathutils, satisfies the equation.
+    inverse = obj.matrix_world.inverted()
+    local = np.array([tuple(inverse @ (result.matrix_world @ v.co)) for v in mesh.vertices])
+    assert np.abs(implicit("HYPERBOLOID_ONE_SHEET", 1, (1, 2, 0.5), local)).max() < 1e-4
+    assert obj.name in bpy.data.objects  # the quadric stays
+
+
+def test_quadric_to_mesh_poll_undo_and_bad_input():
+    with view3d_context():
+        assert not bpy.ops.cg_geometry.quadric_to_mesh.poll()
+    good = add_quadric(shape="SPHERE")
+    bad = add_quadric(shape="CONE")
+    bad.scale = (1, 0, 1)  # a singular transform
+    bpy.context.view_layer.update()
+    good.select_set(True)
+    bpy.ops.ed.undo_push()
+    before = snapshot()
+    with view3d_context(), pytest.raises(RuntimeError, match="not invertible"):
+        bpy.ops.cg_geometry.quadric_to_mesh()
+    assert snapshot() == before  # the good one was not converted either
+    bad.scale = (1, 1, 1)
+    bpy.context.view_layer.update()
+    bpy.ops.ed.undo_push()
+    before = snapshot()
+    with view3d_context():
+        assert bpy.ops.cg_geometry.quadric_to_mesh() == {"FINISHED"}
+    assert len([o for o in bpy.context.scene.objects if o.type == "MESH"]) == 2
+    bpy.ops.ed.undo_push(message="Quadric to Mesh")
+    bpy.ops.ed.undo()
+    assert snapshot() == before
+
+
+# --- world-space quadrics from the scene -----------------------------------------------------
+
+
+def test_world_quadric_follows_parenting_and_scale():
+    from importlib import import_module
+
+    quadrics = import_module(f"{ADDON_MODULE}.addon.scene.quadrics")
+    parent = bpy.data.objects.new("Parent", None)
+    bpy.context.scene.collection.objects.link(parent)
+    parent.location = (0, 0, 5)
+    parent.rotation_euler = (0, math.pi / 2, 0)
+    obj = add_quadric(shape="SPHERE", radius=1.0, location=(0, 0, 0))
+    obj.parent = parent
+    obj.scale = (2, 1, 1)
+    bpy.context.view_layer.update()
+    (quadric,) = quadrics.world_quadrics(bpy.context, [obj])
+    # A point on the local X axis at 2 (scale 2, radius 1), placed by mathutils.
+    point = obj.matrix_world @ Vector((1, 0, 0))
+    assert abs(quadric.evaluate(np.array(point))) < 1e-12
+    assert quadric.evaluate(np.array(obj.matrix_world.translation)) < 0  # the centre is inside
+    np.testing.assert_allclose(quadric.to_world, np.array(obj.matrix_world), atol=1e-12)
+    assert Matrix(quadric.to_world.tolist()) == obj.matrix_world
+
+
+# --- panels -------------------------------------------------------------------------------
+
+
+def test_panels_are_registered_and_poll():
+    assert bpy.types.VIEW3D_PT_cg_quadric.is_registered
+    assert bpy.types.OBJECT_PT_cg_quadric.is_registered
+    assert bpy.types.VIEW3D_PT_cg_quadric.bl_category == "CG Geometry"
+    assert bpy.types.VIEW3D_PT_cg_quadric.poll(bpy.context)
+    empty = add_quadric()
+    assert bpy.types.OBJECT_PT_cg_quadric.poll(bpy.context)
+    empty.select_set(False)
+    mesh_object = bpy.data.objects.new("M", bpy.data.meshes.new("M"))
+    bpy.context.scene.collection.objects.link(mesh_object)
+    bpy.context.view_layer.objects.active = mesh_object
+    assert not bpy.types.OBJECT_PT_cg_quadric.poll(bpy.context)
