@@ -274,50 +274,77 @@ def intersect_rays_quadrics(origins, directions, quadrics, t_min=0.0, t_max=np.i
 
 
 class _Packed(NamedTuple):
-    """A block of quadrics as stacked arrays, ready for broadcasting against rays."""
+    """A block of K quadrics as stacked arrays with a unit axis after K, so that each
+    entry broadcasts against ``(N,)`` ray coordinates to ``(K, N)``."""
 
-    linear: np.ndarray  # (K, 3, 3): the linear part of the world → local map
-    offset: np.ndarray  # (K, 3): its translation
-    quadratic: np.ndarray  # (K, 3, 3): Q's upper-left block
-    linear_term: np.ndarray  # (K, 3): Q's last column, xyz
-    constant: np.ndarray  # (K,): Q[3, 3]
-    z_low: np.ndarray  # (K,): clip range (±inf when unclipped)
+    linear: np.ndarray  # (K, 1, 3, 3): the linear part of the world → local map
+    offset: np.ndarray  # (K, 1, 3): its translation
+    quadratic: np.ndarray  # (K, 1, 3, 3): Q's upper-left block Q₃
+    linear_term: np.ndarray  # (K, 1, 3): Q's last column, xyz (q)
+    constant: np.ndarray  # (K, 1): Q[3, 3]
+    z_low: np.ndarray  # (K, 1): clip range (±inf when unclipped)
     z_high: np.ndarray
-    abs_quadratic: np.ndarray  # (K, 3, 3): |Q₃|, for the rounding bound of a
-    scale: np.ndarray  # (K,): max |Q₃|, for the singular-point tolerance
+    abs_quadratic: np.ndarray  # (K, 1, 3, 3): |Q₃|, for the rounding bound of a
+    scale: np.ndarray  # (K, 1): max |Q₃|, for the singular-point tolerance
 
 
 def _pack(quadrics) -> _Packed:
-    inverse = np.stack([q.from_world for q in quadrics])
-    forms = np.stack([q.form for q in quadrics])
+    inverse = np.stack([q.from_world for q in quadrics])[:, None]
+    forms = np.stack([q.form for q in quadrics])[:, None]
     ranges = np.array([q.z_range if q.z_range is not None else (-np.inf, np.inf) for q in quadrics])
     return _Packed(
-        linear=inverse[:, :3, :3],
-        offset=inverse[:, :3, 3],
-        quadratic=forms[:, :3, :3],
-        linear_term=forms[:, :3, 3],
-        constant=forms[:, 3, 3],
-        z_low=ranges[:, 0],
-        z_high=ranges[:, 1],
-        abs_quadratic=np.abs(forms[:, :3, :3]),
-        scale=np.abs(forms[:, :3, :3]).max(axis=(1, 2)),
+        linear=inverse[..., :3, :3],
+        offset=inverse[..., :3, 3],
+        quadratic=forms[..., :3, :3],
+        linear_term=forms[..., :3, 3],
+        constant=forms[..., 3, 3],
+        z_low=ranges[:, :1],
+        z_high=ranges[:, 1:],
+        abs_quadratic=np.abs(forms[..., :3, :3]),
+        scale=np.abs(forms[..., :3, :3]).max(axis=(-2, -1)),
     )
 
 
-def _implicit(points, packed, gradient_half):
-    """``f = pᵀQ₃p + 2 qᵀp + q₀`` at local ``points (K, N, 3)`` given ``Q₃p + q``."""
-    return (
-        np.einsum("kni,kni->kn", points, gradient_half)
-        + np.einsum("kni,ki->kn", points, packed.linear_term)
-        + packed.constant[:, None]
-    )
+# The kernels below hold vectors as lists of three coordinate arrays (structure of arrays)
+# and apply 3×3 maps by explicit sums: elementwise arithmetic gives every ray the same
+# bits whatever its block (a batched matmul does not), and runs faster than einsum.
+
+
+def _apply(matrices, vectors, offset=None) -> list:
+    """``M v (+ offset)`` with ``matrices (..., 3, 3)`` broadcast against the coordinates."""
+    return [
+        matrices[..., i, 0] * vectors[0]
+        + matrices[..., i, 1] * vectors[1]
+        + matrices[..., i, 2] * vectors[2]
+        + (0.0 if offset is None else offset[..., i])
+        for i in range(3)
+    ]
+
+
+def _dot(u, v):
+    return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+
+
+def _along(origin, t, direction) -> list:
+    return [origin[i] + t * direction[i] for i in range(3)]
+
+
+def _implicit(points, packed, half_gradient):
+    """``f = pᵀQ₃p + 2 qᵀp + q₀`` at local ``points`` given ``Q₃p + q``."""
+    linear_term = [packed.linear_term[..., i] for i in range(3)]
+    return _dot(points, half_gradient) + _dot(points, linear_term) + packed.constant
+
+
+def _half_gradient(points, packed) -> list:
+    """``Q₃ p + q`` (half the gradient) at local ``points``."""
+    return _apply(packed.quadratic, points, packed.linear_term)
 
 
 class _Roots(NamedTuple):
     """Both roots of each quadric × ray pair ``(K, N)`` and what they came from."""
 
-    local_o: np.ndarray  # (K, N, 3): the ray in each quadric's local frame
-    local_d: np.ndarray
+    local_o: list  # 3 × (K, N): the ray in each quadric's local frame
+    local_d: list
     a: np.ndarray  # the coefficients of a t² + 2β t + c (a = 0: the linear case)
     beta: np.ndarray
     c: np.ndarray
@@ -327,24 +354,22 @@ class _Roots(NamedTuple):
 
     def in_clip(self, t, packed) -> np.ndarray:
         """Whether the points at ``t`` lie within each quadric's height range."""
-        z = self.local_o[..., 2] + t * self.local_d[..., 2]
-        return (z >= packed.z_low[:, None]) & (z <= packed.z_high[:, None])
+        z = self.local_o[2] + t * self.local_d[2]
+        return (z >= packed.z_low) & (z <= packed.z_high)
 
 
 def _roots(origins, directions, packed) -> _Roots:
     """The roots of every pair of ``origins``/``directions (N, 3)`` and ``packed`` quadrics."""
-    local_o = np.einsum("kij,nj->kni", packed.linear, origins) + packed.offset[:, None, :]
-    local_d = np.einsum("kij,nj->kni", packed.linear, directions)
-    half_grad_o = np.einsum("kij,knj->kni", packed.quadratic, local_o) + packed.linear_term[:, None]
-    q_d = np.einsum("kij,knj->kni", packed.quadratic, local_d)
-    a = np.einsum("kni,kni->kn", local_d, q_d)
-    beta = np.einsum("kni,kni->kn", local_d, half_grad_o)
+    local_o = _apply(packed.linear, origins.T, packed.offset)
+    local_d = _apply(packed.linear, directions.T)
+    half_grad_o = _half_gradient(local_o, packed)
+    a = _dot(local_d, _apply(packed.quadratic, local_d))
+    beta = _dot(local_d, half_grad_o)
     c = _implicit(local_o, packed, half_grad_o)
     # Below the rounding error of its own sum, |d|ᵀ|Q₃||d| ε (Higham, Accuracy and
     # Stability, §3.1), a is zero: the linear case.
-    abs_d = np.abs(local_d)
-    a_bound = np.einsum("kni,kij,knj->kn", abs_d, packed.abs_quadratic, abs_d)
-    linear = np.abs(a) <= _LINEAR_TOLERANCE * a_bound
+    abs_d = [np.abs(x) for x in local_d]
+    linear = np.abs(a) <= _LINEAR_TOLERANCE * _dot(abs_d, _apply(packed.abs_quadratic, abs_d))
     a = np.where(linear, 0.0, a)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         discriminant = _discriminant(local_o, local_d, packed, a, beta)
@@ -369,14 +394,12 @@ def _pair_t(origins, directions, packed, t_low, t_high):
 def _discriminant(local_o, local_d, packed, a, beta):
     """``Δ = β² - a c``, evaluated at the ray's vertex point when that is nearer the shape."""
     shift = np.where(a != 0.0, -beta / a, 0.0)
-    vertex = local_o + shift[..., None] * local_d
-    nearer = np.einsum("kni,kni->kn", vertex, vertex) < np.einsum("kni,kni->kn", local_o, local_o)
-    shift = np.where(nearer & np.isfinite(shift), shift, 0.0)
-    start = local_o + shift[..., None] * local_d
-    half_grad = np.einsum("kij,knj->kni", packed.quadratic, start) + packed.linear_term[:, None]
-    beta_s = np.einsum("kni,kni->kn", local_d, half_grad)
-    c_s = _implicit(start, packed, half_grad)
-    return beta_s * beta_s - a * c_s
+    vertex = _along(local_o, shift, local_d)
+    nearer = (_dot(vertex, vertex) < _dot(local_o, local_o)) & np.isfinite(shift)
+    start = _along(local_o, np.where(nearer, shift, 0.0), local_d)
+    half_grad = _half_gradient(start, packed)
+    beta_s = _dot(local_d, half_grad)
+    return beta_s * beta_s - a * _implicit(start, packed, half_grad)
 
 
 def _hits(origins, directions, packed, t, index) -> RayHits:
@@ -388,15 +411,21 @@ def _hits(origins, directions, packed, t, index) -> RayHits:
         k = index[hit]
         o, d, th = origins[hit], directions[hit], t[hit]
         point[hit] = o + th[:, None] * d
-        local_o = np.einsum("nij,nj->ni", packed.linear[k], o) + packed.offset[k]
-        local_d = np.einsum("nij,nj->ni", packed.linear[k], d)
-        local_p = local_o + th[:, None] * local_d
-        half_grad = np.einsum("nij,nj->ni", packed.quadratic[k], local_p) + packed.linear_term[k]
-        world = np.einsum("nji,nj->ni", packed.linear[k], half_grad)
+        linear = packed.linear[k, 0]
+        local_o = _apply(linear, o.T, packed.offset[k, 0])
+        local_d = _apply(linear, d.T)
+        local_p = _along(local_o, th, local_d)
+        half_grad = _apply(packed.quadratic[k, 0], local_p, packed.linear_term[k, 0])
+        world = np.stack(_apply(linear.transpose(0, 2, 1), half_grad), axis=1)  # A⁻ᵀ ∇f
         # A gradient within rounding of zero (a cone's apex) has no direction.
-        size = np.maximum(np.abs(local_o).max(axis=1), np.abs(th[:, None] * local_d).max(axis=1))
-        noise = _SINGULAR_TOLERANCE * packed.scale[k] * np.maximum(size, np.finfo(np.float64).tiny)
-        singular = np.abs(half_grad).max(axis=1) <= noise
+        size = np.maximum(
+            np.abs(np.stack(local_o, axis=1)).max(axis=1),
+            np.abs(th[:, None] * np.stack(local_d, axis=1)).max(axis=1),
+        )
+        noise = (
+            _SINGULAR_TOLERANCE * packed.scale[k, 0] * np.maximum(size, np.finfo(np.float64).tiny)
+        )
+        singular = np.abs(np.stack(half_grad, axis=1)).max(axis=1) <= noise
         length = np.linalg.norm(world, axis=1)
         facing = -d / np.linalg.norm(d, axis=1)[:, None]
         with np.errstate(invalid="ignore", divide="ignore"):
