@@ -12,7 +12,9 @@ import importlib
 MODULE_NAMES = (
     "props",
     "ops.line_fit",
+    "ops.ray_cast",
     "ui.line_fit",
+    "ui.ray_cast",
     "ui.menus",
 )
 

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._arrays import as_float_array, require_nonzero_rows
-from .errors import NonFiniteInputError
+from ._arrays import as_float_array
+from .errors import DegenerateGeometryError, NonFiniteInputError
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,12 +90,23 @@ def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
     ``(N, 3)`` float64 arrays and whether both inputs were a single ray.
 
     Raises :class:`NonFiniteInputError` on NaN or infinity,
-    :class:`DegenerateGeometryError` on a zero-length direction and ``ValueError`` on
-    shapes that do not broadcast.
+    :class:`DegenerateGeometryError` on a zero-length direction (or one so short or so
+    long that its squared length under- or overflows) and ``ValueError`` on shapes that
+    do not broadcast.
     """
     origins, single_origin = as_float_array(origins, "ray origin")
     directions, single_direction = as_float_array(directions, "ray direction")
-    require_nonzero_rows(directions, "ray direction")
+    with np.errstate(over="ignore", under="ignore"):
+        squared = np.einsum("ij,ij->i", directions, directions)
+    if np.any(squared == 0.0):
+        raise DegenerateGeometryError(
+            "ray direction has zero length (or is too short to square in floating point); "
+            "give a non-zero vector"
+        )
+    if not np.all(np.isfinite(squared)):
+        raise DegenerateGeometryError(
+            "ray direction is too long to square in floating point; scale it down"
+        )
     try:
         origins, directions = np.broadcast_arrays(origins, directions)
     except ValueError:

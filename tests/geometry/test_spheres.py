@@ -191,6 +191,14 @@ def test_bad_interval_and_shapes():
         intersect_rays_spheres([0, 0, 0], [0, 0, 1, 0], [0, 0, 5], 1)
 
 
+def test_directions_whose_squared_length_under_or_overflows():
+    with pytest.raises(DegenerateGeometryError, match="too short"):
+        intersect_rays_spheres([0, 0, 0], [1e-170, 0, 0], [5, 0, 0], 1.0)
+    with pytest.raises(DegenerateGeometryError, match="too long"):
+        intersect_rays_spheres([0, 0, 0], [1e200, 0, 0], [5, 0, 0], 1.0)
+    assert intersect_rays_spheres([0, 0, 0], [1e150, 0, 0], [5, 0, 0], 1.0).t == 4e-150
+
+
 def test_zero_radius_message_names_the_sphere():
     with pytest.raises(DegenerateGeometryError, match="sphere 1 has radius 0"):
         intersect_rays_spheres([0, 0, 0], [0, 0, 1], [[0, 0, 5], [0, 0, 9]], [1.0, 0.0])

@@ -1,0 +1,106 @@
+"""Analytic surfaces of the scene for ray casting, and the default ray.
+
+An analytic sphere is an Empty with display type 'SPHERE': the unit sphere under
+``matrix_world @ Scale(empty_display_size)``, read from the evaluated depsgraph (so
+animation, constraints and drivers count). A translated, uniformly scaled and rotated
+Empty is a sphere of radius ``empty_display_size × scale``; a parented, sheared or
+non-uniformly scaled one is an ellipsoid (see :mod:`..geometry.surfaces`). A negative
+scale mirrors the sphere and is allowed. Hidden Empties and CG Geometry's own result
+objects are skipped.
+"""
+
+import numpy as np
+
+from ..geometry.surfaces import SceneSurfaces, singular_transforms
+from .arrays import matrix_array
+from .errors import SceneInputError
+from .points import is_result_object
+
+
+def is_analytic_sphere(obj) -> bool:
+    """True for a sphere Empty that is not one of CG Geometry's result objects."""
+    return obj.type == "EMPTY" and obj.empty_display_type == "SPHERE" and not is_result_object(obj)
+
+
+def sphere_empties(context, selected_only: bool = False) -> list:
+    """The visible analytic sphere Empties of the view layer (only selected ones if asked)."""
+    candidates = context.selected_objects if selected_only else context.visible_objects
+    return [obj for obj in candidates if is_analytic_sphere(obj) and obj.visible_get()]
+
+
+def unit_sphere_matrices(context, objects) -> np.ndarray:
+    """``(K, 4, 4)`` float64: each Empty's evaluated world matrix times its display size."""
+    depsgraph = context.evaluated_depsgraph_get()
+    matrices = np.empty((len(objects), 4, 4))
+    for row, obj in enumerate(objects):
+        evaluated = obj.evaluated_get(depsgraph)
+        matrices[row] = matrix_array(evaluated.matrix_world)
+        matrices[row, :3, :3] *= evaluated.empty_display_size
+    return matrices
+
+
+def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces, list]:
+    """The scene's analytic surfaces and their owner objects (``owner`` indexes the list).
+
+    Raises :class:`SceneInputError` naming the object when there is no sphere Empty to
+    cast against, or when an Empty's world matrix is non-finite or singular (a zero
+    scale on some axis, its own or a parent's).
+    """
+    objects = sphere_empties(context, selected_only)
+    if not objects:
+        if selected_only:
+            raise SceneInputError(
+                "No selected sphere Empty to cast against: select one, or turn off Selected Only"
+            )
+        raise SceneInputError(
+            "No visible sphere Empty to cast against: add one with "
+            "Add › CG Geometry › Analytic Sphere (or an Empty with display type Sphere)"
+        )
+    matrices = unit_sphere_matrices(context, objects)
+    non_finite = np.flatnonzero(~np.all(np.isfinite(matrices), axis=(1, 2)))
+    if non_finite.size:
+        raise SceneInputError(
+            'Sphere Empty "{name}" has a non-finite transform (NaN or infinity); '
+            "fix its location, rotation and scale (and its parents')",
+            name=objects[non_finite[0]].name,
+        )
+    singular = np.flatnonzero(singular_transforms(matrices))
+    if singular.size:
+        raise SceneInputError(
+            'Sphere Empty "{name}" has a zero scale on some axis (its world matrix is '
+            "singular); give every axis a non-zero scale (check its parents too)",
+            name=objects[singular[0]].name,
+        )
+    return SceneSurfaces.from_sphere_matrices(matrices), objects
+
+
+def _ray_frame(context) -> tuple[np.ndarray, str]:
+    """The world matrix the default ray comes from and its name (object or 3D cursor)."""
+    obj = context.active_object
+    if obj is not None:
+        return matrix_array(obj.matrix_world), obj.name
+    return matrix_array(context.scene.cursor.matrix), "3D Cursor"
+
+
+def default_origin(context) -> np.ndarray:
+    """The default ray origin: the active object's world location, else the 3D cursor's."""
+    matrix, _ = _ray_frame(context)
+    return matrix[:3, 3].copy()
+
+
+def default_direction(context) -> np.ndarray:
+    """The default ray direction: the active object's local −Z axis in world space (unit),
+    else the 3D cursor's −Z axis.
+
+    Raises :class:`SceneInputError` when the active object has a zero scale along Z.
+    """
+    matrix, source = _ray_frame(context)
+    direction = -matrix[:3, 2]
+    length = float(np.linalg.norm(direction))
+    if not np.isfinite(length) or length == 0.0:
+        raise SceneInputError(
+            '"{source}" has no −Z axis to cast along (zero scale on Z); '
+            "give it a non-zero scale or set the ray direction",
+            source=source,
+        )
+    return direction / length

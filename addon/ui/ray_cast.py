@@ -1,0 +1,79 @@
+"""The "Ray Casting" sidebar panel: settings, the casting buttons and the last hit."""
+
+import bpy
+
+from ..ops.ray_cast import CG_OT_add_analytic_sphere, CG_OT_cast_ray, CG_OT_pick_ray
+from .common import CGSidebarPanel
+
+ROOT_LABELS = {"MISS": "No real roots", "TANGENT": "Root", "SECANT": "Roots"}
+
+
+def _value_row(layout, name: str, value: str) -> None:
+    """A row with a translatable ``name`` and a ``value`` (a number: not translated)."""
+    row = layout.row()
+    row.label(text=name)
+    row.label(text=value, translate=False)
+
+
+def _vector(values) -> str:
+    return "(" + ", ".join(f"{v:.4g}" for v in values) + ")"
+
+
+def _pass_settings(operator, props) -> None:
+    operator.selected_only = props.selected_only
+    operator.show_results = props.show_results
+    operator.miss_length = props.miss_length
+
+
+class VIEW3D_PT_cg_ray_casting(CGSidebarPanel, bpy.types.Panel):
+    """Cast rays against analytic sphere Empties and show the last hit."""
+
+    bl_idname = "VIEW3D_PT_cg_ray_casting"
+    bl_label = "Ray Casting"
+
+    @classmethod
+    def poll(cls, context):
+        return context.mode == "OBJECT"
+
+    def draw(self, context):
+        layout = self.layout
+        props = context.scene.cg_geometry.ray
+        column = layout.column()
+        column.use_property_split = True
+        column.prop(props, "selected_only")
+        column.prop(props, "show_results")
+        column.prop(props, "miss_length")
+        source = context.active_object.name if context.active_object else "3D Cursor"
+        layout.label(text=f"{source} −Z", icon="EMPTY_SINGLE_ARROW", translate=False)
+        row = layout.row(align=True)
+        _pass_settings(row.operator(CG_OT_cast_ray.bl_idname, icon="LIGHT_SUN"), props)
+        _pass_settings(row.operator(CG_OT_pick_ray.bl_idname, icon="RESTRICT_SELECT_OFF"), props)
+        layout.operator(CG_OT_add_analytic_sphere.bl_idname, icon="SPHERE")
+        if props.has_result:
+            self._draw_result(layout.box(), props)
+
+    @staticmethod
+    def _draw_result(box, props) -> None:
+        box.label(text="Last Ray", icon="INFO")
+        _value_row(box, "Origin", _vector(props.origin))
+        _value_row(box, "Direction", _vector(props.direction))
+        if not props.hit:
+            box.label(text="Miss")
+            return
+        row = box.row()
+        row.label(text="Hit")
+        row.label(text=props.object_name, translate=False)
+        row = box.row()
+        row.label(text="Surface")
+        row.prop(props, "surface", text="", emboss=False)
+        _value_row(box, "t", f"{props.t:.6g}")
+        _value_row(box, "Point", _vector(props.point))
+        _value_row(box, "Normal", _vector(props.normal))
+        row = box.row()
+        row.label(text="Line")
+        row.prop(props, "kind", text="", emboss=False)
+        roots = ", ".join(f"{t:.6g}" for t in props.roots[: props.root_count])
+        _value_row(box, ROOT_LABELS[props.kind], roots)
+
+
+register, unregister = bpy.utils.register_classes_factory((VIEW3D_PT_cg_ray_casting,))
