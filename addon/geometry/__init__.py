@@ -48,6 +48,7 @@ from .quadrics import (
 from .quaternion import (
     EULER_ORDERS,
     axis_angle_compatible,
+    axis_angle_filter,
     euler_filter,
     quat_angle,
     quat_conjugate,
@@ -97,6 +98,7 @@ __all__ = [
     "SphereRoots",
     "SurfaceMesh",
     "axis_angle_compatible",
+    "axis_angle_filter",
     "barycentric",
     "barycentric_2d",
     "barycentric_batch",

@@ -203,6 +203,27 @@ def axis_angle_compatible(q, ref_axis, ref_angle) -> tuple[np.ndarray, np.ndarra
     return _out(axis, single), _out(angle, single)
 
 
+def axis_angle_filter(quats, start=None) -> tuple[np.ndarray, np.ndarray]:
+    """Axes ``(K, 3)`` and angles ``(K,)`` for a sequence of orientations ``(K, 4)``, continuous.
+
+    Each element is made compatible with the previous one (:func:`axis_angle_compatible`),
+    so the axis does not flip and the angle does not jump by whole turns between keys.
+    ``start`` is an ``(axis, angle)`` pair for the first element to follow; without it
+    the first takes its shortest form (angle in ``[0, π]``).
+    """
+    quats, _ = _unit_quats(quats, "quats")
+    if start is None:
+        first = quats[0] if quats[0, 0] >= 0.0 else -quats[0]
+        previous_axis, previous_angle = quat_to_axis_angle(first)
+    else:
+        previous_axis, previous_angle = start
+    axes, angles = np.empty((len(quats), 3)), np.empty(len(quats))
+    for index, q in enumerate(quats):
+        previous_axis, previous_angle = axis_angle_compatible(q, previous_axis, previous_angle)
+        axes[index], angles[index] = previous_axis, previous_angle
+    return axes, angles
+
+
 # -- matrices ---------------------------------------------------------------------------
 
 
