@@ -13,8 +13,10 @@ MODULE_NAMES = (
     "props",
     "ops.line_fit",
     "ops.ray_cast",
+    "ops.quaternion",
     "ui.line_fit",
     "ui.ray_cast",
+    "ui.quaternion",
     "ui.menus",
 )
 
