@@ -14,9 +14,11 @@ MODULE_NAMES = (
     "ops.line_fit",
     "ops.ray_cast",
     "ops.quaternion",
+    "ops.barycentric",
     "ui.line_fit",
     "ui.ray_cast",
     "ui.quaternion",
+    "ui.barycentric",
     "ui.menus",
 )
 
