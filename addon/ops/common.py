@@ -21,21 +21,33 @@ def reports_errors(method):
     """Decorate ``execute``/``invoke``/``modal``: errors become an ERROR report + CANCELLED.
 
     Domain errors are reported with their own message. Anything else is a bug: it is
-    reported as an internal error and its traceback goes to the system console.
+    reported as an internal error and its traceback goes to the system console. The
+    wrapper keeps the method's exact arity, which Blender checks at registration.
     """
 
-    @functools.wraps(method)
-    def wrapper(self, context, *args):
+    def guarded(self, context, *event):
         try:
-            return method(self, context, *args)
+            return method(self, context, *event)
         except USER_ERRORS as error:
             self.report({"ERROR"}, error.translated(pgettext_tip))
-        except Exception as error:
+        except Exception as error:  # the last line of defence for the user
             traceback.print_exc()
             self.report({"ERROR"}, f"Internal error in CG Geometry: {error!r} (see the console)")
         return {"CANCELLED"}
 
-    return wrapper
+    if method.__code__.co_argcount == 3:
+
+        @functools.wraps(method)
+        def with_event(self, context, event):
+            return guarded(self, context, event)
+
+        return with_event
+
+    @functools.wraps(method)
+    def without_event(self, context):
+        return guarded(self, context)
+
+    return without_event
 
 
 def report(operator, level: str, template: str, **values) -> None:
