@@ -96,6 +96,7 @@ class TransformBlock:
         self.objects = list(objects)
         self.collection = collection
         self._raw: dict[str, np.ndarray] = {}
+        self._tagged = np.zeros(len(self.objects), dtype=bool)
 
     def __len__(self) -> int:
         return len(self.objects)
@@ -135,7 +136,7 @@ class TransformBlock:
         """Write ``values[rows]`` into channel ``name``; the other rows keep their exact bits.
 
         ``foreach_set`` skips RNA's update callbacks, so the changed objects are tagged
-        for the depsgraph here (attribute writes tag themselves).
+        for the depsgraph here, once each (attribute writes tag themselves).
         """
         width, dtype = FIELDS[name]
         merged = self.raw(name).copy()
@@ -143,8 +144,9 @@ class TransformBlock:
         merged = np.ascontiguousarray(merged, dtype=dtype).reshape(len(self), width)
         if self.collection is not None:
             self.collection.foreach_set(name, merged.reshape(-1))
-            for index in np.flatnonzero(rows):
+            for index in np.flatnonzero(rows & ~self._tagged):
                 self.objects[index].update_tag(refresh={"OBJECT"})
+            self._tagged |= rows
         else:
             for index in np.flatnonzero(rows):
                 value = merged[index]
