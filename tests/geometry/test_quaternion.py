@@ -16,6 +16,7 @@ from addon.geometry import (
     DegenerateGeometryError,
     NonFiniteInputError,
     axis_angle_compatible,
+    axis_angle_filter,
     euler_filter,
     quat_angle,
     quat_conjugate,
@@ -588,3 +589,21 @@ def test_make_continuous():
     assert np.all(np.einsum("ij,ij->i", continuous[1:], continuous[:-1]) > 0)
     assert same_rotation(continuous, q)
     assert np.array_equal(continuous[0], q[0])
+
+
+def test_axis_angle_filter_keeps_the_axis_through_the_identity():
+    # A swing about +Z from -60° to +60° passes the identity, where the shortest form's
+    # axis flips to -Z; the filtered angle keeps going on one axis.
+    angles = np.radians(np.arange(-60, 61, 15))
+    q = quat_from_axis_angle([0, 0, 1], angles)
+    axes, filtered = axis_angle_filter(q)
+    assert np.allclose(axes, [0, 0, -1]) or np.allclose(axes, [0, 0, 1])
+    assert np.allclose(np.abs(np.diff(filtered)), np.radians(15))
+    assert same_rotation(quat_from_axis_angle(axes, filtered), q)
+
+
+def test_axis_angle_filter_unwraps_whole_turns_from_a_start():
+    q = quat_from_axis_angle([1, 0, 0], np.radians(np.arange(0, 721, 45)))
+    axes, angles = axis_angle_filter(q, start=([1, 0, 0], 0.0))
+    assert np.allclose(axes, [1, 0, 0])
+    assert np.allclose(angles, np.radians(np.arange(0, 721, 45)))
