@@ -10,7 +10,7 @@ class CG_MT_add(bpy.types.Menu):
     bl_label = "CG Geometry"
 
     # Operator ids shown in Add › CG Geometry, in menu order; features append theirs.
-    ADD_OPERATORS: tuple[str, ...] = ("cg_geometry.add_analytic_sphere",)
+    ADD_OPERATORS: tuple[str, ...] = ("cg_geometry.add_analytic_sphere", "cg_geometry.add_quadric")
 
     def draw(self, context):
         for idname in self.ADD_OPERATORS:
