@@ -624,6 +624,8 @@ def key_euler_spin(obj):
 @pytest.mark.parametrize("target", ["QUATERNION", "AXIS_ANGLE", "ZXY", "YXZ"])
 def test_convert_rekeys_the_animation(target):
     obj = add_empty("Spinning", mode="XYZ")
+    obj.delta_rotation_euler = (0.2, -0.1, 0.3)  # applies in Euler modes only
+    obj.delta_rotation_quaternion = Quaternion((1, 0, 0), 0.5)  # in Quaternion mode only
     frames = key_euler_spin(obj)
     select_only([obj])
     expected = [evaluated_quaternion(obj, f) for f in frames]
@@ -716,15 +718,24 @@ def test_panel_menu_and_settings_are_registered():
         assert hasattr(bpy.ops.cg_geometry, name)
 
 
-def test_panel_settings_drive_the_operator_like_its_button():
-    """The panel's button copies these settings; the same values give the same rotation."""
+def test_panel_settings_are_operator_settings(installed_addon):
+    """The panel's buttons copy these settings onto the operators: the names must match."""
+    ui = importlib.import_module(f"{installed_addon}.addon.ui.quaternion")
     props = bpy.context.scene.cg_geometry.quaternion
+    pairs = [
+        (bpy.ops.cg_geometry.rotate_quaternion, (*ui.ROTATE_SETTINGS, "use_quaternion_mode")),
+        (bpy.ops.cg_geometry.slerp_keyframes, ui.SLERP_SETTINGS),
+    ]
+    for operator, names in pairs:
+        operator_properties = operator.get_rna_type().properties
+        for name in names:
+            assert name in operator_properties and hasattr(props, name), name
+            assert operator_properties[name].type == props.bl_rna.properties[name].type, name
     props.input_mode, props.axis, props.angle = "AXIS_ANGLE", (0, 1, 0), 0.3
-    props.orientation, props.pivot = "GLOBAL", "INDIVIDUAL_ORIGINS"
+    props.pivot = "INDIVIDUAL_ORIGINS"
     obj = random_scene(1)[0]
     select_only([obj])
     before = world(obj)
-    settings = {name: getattr(props, name) for name in ("input_mode", "axis", "angle", "pivot")}
-    rotate(**settings)
+    rotate(**{name: getattr(props, name) for name in ui.ROTATE_SETTINGS})
     expected = rotation_about(Quaternion((0, 1, 0), 0.3), before[:3, 3]) @ before
     assert np.allclose(world(obj), expected, atol=2e-5)
