@@ -34,7 +34,7 @@ RAY_KEY, RAY_NAME = "ray", "Ray"
 HIT_KEY, HIT_NAME = "ray_hit", "Ray Hit"
 # The hit arrow's size as a fraction of the drawn ray's length.
 HIT_ARROW_FRACTION = 0.1
-SURFACE_NAMES = {"sphere": "SPHERE", "ellipsoid": "ELLIPSOID"}
+SURFACE_NAMES = {"sphere": "SPHERE", "ellipsoid": "ELLIPSOID", "quadric": "QUADRIC"}
 
 
 class RayResult(NamedTuple):
@@ -126,7 +126,7 @@ def _vector(values) -> str:
 def summary(result: RayResult) -> tuple[str, dict]:
     """A report template and its values describing ``result``."""
     if result.target is None:
-        return "Miss: the ray hits none of the {count} sphere Empties", {
+        return "Miss: the ray hits none of the {count} analytic surfaces", {
             "count": result.sphere_count
         }
     return (

@@ -16,6 +16,7 @@ KIND_ITEMS = (
 SURFACE_ITEMS = (
     ("SPHERE", "Sphere", "A sphere Empty whose world matrix is a scaled rotation"),
     ("ELLIPSOID", "Ellipsoid", "A rotated, parented or non-uniformly scaled sphere Empty"),
+    ("QUADRIC", "Quadric", "A quadric Empty (cylinder, cone, paraboloid, hyperboloid, ...)"),
     ("OTHER", "Other", "Another kind of analytic surface"),
 )
 

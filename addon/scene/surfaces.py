@@ -6,20 +6,28 @@ animation, constraints and drivers count). A translated, uniformly scaled and ro
 Empty is a sphere of radius ``empty_display_size × scale``; a parented, sheared or
 non-uniformly scaled one is an ellipsoid (see :mod:`..geometry.surfaces`). A negative
 scale mirrors the sphere and is allowed. Hidden Empties and CG Geometry's own result
-objects are skipped.
+objects are skipped. Quadric Empties (see :mod:`.quadrics`) join as one extra
+:class:`~..geometry.quadrics.QuadricGroup`, after the sphere Empties in the owner list.
 """
 
 import numpy as np
 
+from ..geometry.quadrics import QuadricGroup
 from ..geometry.surfaces import SceneSurfaces, singular_transforms
 from .arrays import matrix_array
 from .errors import SceneInputError
 from .points import is_result_object
+from .quadrics import is_quadric, quadric_empties, world_quadrics
 
 
 def is_analytic_sphere(obj) -> bool:
-    """True for a sphere Empty that is not one of CG Geometry's result objects."""
-    return obj.type == "EMPTY" and obj.empty_display_type == "SPHERE" and not is_result_object(obj)
+    """True for a sphere Empty that is not one of CG Geometry's result objects (or a quadric)."""
+    return (
+        obj.type == "EMPTY"
+        and obj.empty_display_type == "SPHERE"
+        and not is_result_object(obj)
+        and not is_quadric(obj)
+    )
 
 
 def sphere_empties(context, selected_only: bool = False) -> list:
@@ -42,19 +50,22 @@ def unit_sphere_matrices(context, objects) -> np.ndarray:
 def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces, list]:
     """The scene's analytic surfaces and their owner objects (``owner`` indexes the list).
 
-    Raises :class:`SceneInputError` naming the object when there is no sphere Empty to
-    cast against, or when an Empty's world matrix is non-finite or singular (a zero
-    scale on some axis, its own or a parent's).
+    Raises :class:`SceneInputError` naming the object when there is no sphere or quadric
+    Empty to cast against, when an Empty's world matrix is non-finite or singular (a
+    zero scale on some axis, its own or a parent's), or when a quadric's parameters
+    describe no surface.
     """
     objects = sphere_empties(context, selected_only)
-    if not objects:
+    quadric_objects = quadric_empties(context, selected_only)
+    if not objects and not quadric_objects:
         if selected_only:
             raise SceneInputError(
-                "No selected sphere Empty to cast against: select one, or turn off Selected Only"
+                "No selected sphere Empty or quadric to cast against: select one, "
+                "or turn off Selected Only"
             )
         raise SceneInputError(
-            "No visible sphere Empty to cast against: add one with "
-            "Add › CG Geometry › Analytic Sphere (or an Empty with display type Sphere)"
+            "No visible sphere Empty or quadric to cast against: add one with "
+            "Add › CG Geometry › Analytic Sphere or Quadric (or an Empty with display type Sphere)"
         )
     matrices = unit_sphere_matrices(context, objects)
     non_finite = np.flatnonzero(~np.all(np.isfinite(matrices), axis=(1, 2)))
@@ -71,7 +82,12 @@ def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces,
             "singular); give every axis a non-zero scale (check its parents too)",
             name=objects[singular[0]].name,
         )
-    return SceneSurfaces.from_sphere_matrices(matrices), objects
+    quadrics = QuadricGroup(
+        world_quadrics(context, quadric_objects),
+        owner=np.arange(len(objects), len(objects) + len(quadric_objects)),
+    )
+    surfaces = SceneSurfaces.from_sphere_matrices(matrices, extra=(quadrics,))
+    return surfaces, objects + quadric_objects
 
 
 def _ray_frame(context) -> tuple[np.ndarray, str]:

@@ -262,3 +262,117 @@ def test_panels_are_registered_and_poll():
     bpy.context.scene.collection.objects.link(mesh_object)
     bpy.context.view_layer.objects.active = mesh_object
     assert not bpy.types.OBJECT_PT_cg_quadric.poll(bpy.context)
+
+
+# --- ray casting includes quadrics --------------------------------------------------------
+
+
+def add_sphere_empty(name, location, size=1.0):
+    obj = bpy.data.objects.new(name, None)
+    obj.empty_display_type = "SPHERE"
+    obj.empty_display_size = size
+    obj.location = location
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.update()
+    return obj
+
+
+def cast(**options):
+    assert bpy.ops.cg_geometry.cast_ray(**options) == {"FINISHED"}
+    return bpy.context.scene.cg_geometry.ray
+
+
+def test_cast_ray_hits_a_quadric_in_front_of_a_sphere():
+    add_sphere_empty("Ball", (0, 0, -10))
+    # A cylinder of radius 2 lying along world X (rotated 90° about Y) at z = -4.
+    tube = add_quadric(
+        shape="CYLINDER", radius=2.0, location=(0, 0, -4), rotation=(0, math.pi / 2, 0)
+    )
+    ray = cast(origin=(0, 0, 0), direction=(0, 0, -1))
+    assert ray.hit and ray.object_name == tube.name and ray.surface == "QUADRIC"
+    assert ray.t == pytest.approx(2.0, abs=1e-6)  # the cylinder's top at z = -2
+    assert tuple(ray.normal) == pytest.approx((0, 0, 1), abs=1e-6)
+    assert ray.kind == "SECANT" and tuple(ray.roots) == pytest.approx((2.0, 6.0), abs=1e-6)
+    # The "Ray Hit" arrow stands on the cylinder.
+    arrow = next(o for o in bpy.data.objects if o.get("cg_geometry_result") == "ray_hit")
+    assert tuple(arrow.matrix_world.translation) == pytest.approx((0, 0, -2), abs=1e-6)
+
+
+def test_cast_ray_nearest_over_spheres_and_quadrics():
+    ball = add_sphere_empty("Ball", (0, 0, -3), size=1.0)
+    add_quadric(shape="PARABOLOID", semi_axes=(1, 1, 1), location=(0, 0, -20))
+    ray = cast(origin=(0, 0, 0), direction=(0, 0, -1))
+    assert ray.object_name == ball.name and ray.surface == "SPHERE" and ray.t == pytest.approx(2.0)
+    # Moving the sphere aside, the ray reaches the paraboloid's vertex at z = -20.
+    ball.location.x = 5
+    bpy.context.view_layer.update()
+    ray = cast(origin=(0, 0, 0), direction=(0, 0, -1))
+    assert ray.surface == "QUADRIC" and ray.t == pytest.approx(20.0, abs=1e-5)
+
+
+def test_cast_ray_passes_through_a_clipped_away_part():
+    ball = add_sphere_empty("Ball", (0, 0, -10))
+    # A cone along world Z with apex at z = -3, clipped to its upper nappe: a ray from above
+    # along the axis first meets the apex; with the clip starting at z = 1, it does not.
+    cone = add_quadric(
+        shape="CONE", radius=1.0, location=(0, 0, -3), use_clip=True, z_min=1.0, z_max=2.0
+    )
+    ray = cast(origin=(0, 0, 0), direction=(0, 0, -1))
+    assert ray.object_name == ball.name
+    cone.cg_geometry.quadric.z_min = 0.0
+    ray = cast(origin=(0, 0, 0), direction=(0, 0, -1))
+    assert ray.object_name == cone.name and ray.t == pytest.approx(3.0, abs=1e-6)
+
+
+def test_a_quadric_alone_is_enough_and_hidden_or_disabled_ones_are_skipped():
+    tube = add_quadric(shape="HYPERBOLOID_ONE_SHEET", semi_axes=(1, 1, 1), location=(0, 5, 0))
+    # From the origin along +Y: the waist circle x² + (y-5)² = 1 at y = 4.
+    ray = cast(origin=(0, 0, 0), direction=(0, 1, 0))
+    assert ray.object_name == tube.name and ray.t == pytest.approx(4.0, abs=1e-6)
+    tube.hide_set(True)
+    with pytest.raises(RuntimeError, match="No visible sphere Empty or quadric"):
+        bpy.ops.cg_geometry.cast_ray(origin=(0, 0, 0), direction=(0, 1, 0))
+    tube.hide_set(False)
+    tube.cg_geometry.quadric.enabled = False
+    with pytest.raises(RuntimeError, match="No visible sphere Empty or quadric"):
+        bpy.ops.cg_geometry.cast_ray(origin=(0, 0, 0), direction=(0, 1, 0))
+
+
+def test_a_sphere_display_empty_marked_as_quadric_counts_once_as_a_quadric():
+    obj = add_sphere_empty("Both", (0, 0, -5), size=1.0)
+    settings = obj.cg_geometry.quadric
+    settings.shape, settings.radius = "SPHERE", 2.0
+    settings.enabled = True
+    ray = cast(origin=(0, 0, 0), direction=(0, 0, -1))
+    assert ray.surface == "QUADRIC" and ray.t == pytest.approx(3.0, abs=1e-6)
+
+
+def test_cast_ray_with_a_bad_quadric_names_it_and_changes_nothing():
+    add_sphere_empty("Ball", (0, 0, -10))
+    bad = add_quadric(shape="ELLIPSOID", location=(5, 0, 0))
+    bad.cg_geometry.quadric.semi_axes = (1, 0, 1)
+    before = snapshot()
+    with pytest.raises(RuntimeError, match=f'Quadric "{bad.name}": semi-axis b must be positive'):
+        bpy.ops.cg_geometry.cast_ray(origin=(0, 0, 0), direction=(0, 0, -1))
+    assert snapshot() == before
+    bad.cg_geometry.quadric.semi_axes = (1, 1, 1)
+    bad.scale = (0, 1, 1)
+    bpy.context.view_layer.update()
+    before = snapshot()
+    with pytest.raises(RuntimeError, match="not invertible"):
+        bpy.ops.cg_geometry.cast_ray(origin=(0, 0, 0), direction=(0, 0, -1))
+    assert snapshot() == before
+
+
+def test_pick_ray_surfaces_include_quadrics():
+    # pick_ray casts the view ray through scene_surfaces, like cast_ray: check that the
+    # surfaces it gets hold the quadric (the modal operator itself needs real mouse events).
+    from importlib import import_module
+
+    surfaces_module = import_module(f"{ADDON_MODULE}.addon.scene.surfaces")
+    ball = add_sphere_empty("Ball", (0, 0, -10))
+    tube = add_quadric(shape="CYLINDER", location=(3, 0, 0))
+    surfaces, objects = surfaces_module.scene_surfaces(bpy.context)
+    assert objects == [ball, tube]
+    assert [group.kind for group in surfaces.groups] == ["sphere", "ellipsoid", "quadric"]
+    assert list(surfaces.groups[2].owner) == [1]
