@@ -32,6 +32,7 @@ from .line_fit import (
 )
 from .quadrics import (
     Quadric,
+    QuadricGroup,
     SurfaceMesh,
     canonical_quadric,
     cone,
@@ -41,6 +42,7 @@ from .quadrics import (
     hyperboloid_two_sheets,
     intersect_rays_quadrics,
     paraboloid,
+    quadric_line_roots,
     sphere,
     tessellate_quadric,
     transform_quadric,
@@ -91,6 +93,7 @@ __all__ = [
     "NonFiniteInputError",
     "PlaneLineFit",
     "Quadric",
+    "QuadricGroup",
     "RayHits",
     "SceneHits",
     "SceneSurfaces",
@@ -123,6 +126,7 @@ __all__ = [
     "polygon_weights_batch",
     "prepare_interval",
     "prepare_rays",
+    "quadric_line_roots",
     "quat_angle",
     "quat_conjugate",
     "quat_from_axis_angle",

@@ -184,7 +184,7 @@ class CG_OT_add_analytic_sphere(bpy.types.Operator):
 
 
 class CG_OT_cast_ray(bpy.types.Operator):
-    """Cast a ray against the visible sphere Empties: from the active object along its −Z axis (or from the 3D cursor), or from the given origin and direction"""
+    """Cast a ray against the visible sphere and quadric Empties: from the active object along its −Z axis (or from the 3D cursor), or from the given origin and direction"""
 
     bl_idname = "cg_geometry.cast_ray"
     bl_label = "Cast Ray"
