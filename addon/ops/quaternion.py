@@ -315,23 +315,15 @@ class CG_OT_slerp_keyframes(bpy.types.Operator):
             end = -end  # the shorter way round, also for Blender's component interpolation
         frames, values, interpolation = self.keys_to_insert(context, start, end)
 
-        had_other_keys = obj.rotation_mode != "QUATERNION" and any(
-            keyframes.channel_fcurves(keyframes.channelbag(obj), CHANNELS[int(block.modes[0])], 4)
+        source = CHANNELS[int(block.modes[0])]
+        had_other_keys = source != "rotation_quaternion" and any(
+            keyframes.channel_fcurves(keyframes.channelbag(obj), source, FIELDS[source][0])
         )
         obj.rotation_mode = "QUATERNION"
         obj.rotation_quaternion = start
-        bag = keyframes.ensure_channelbag(obj, "rotation_quaternion", float(frames[0]))
-        fcurves = keyframes.channel_fcurves(bag, "rotation_quaternion", 4)
-        removed = 0
-        for index, fcurve in enumerate(fcurves):
-            if fcurve is None:
-                fcurve = bag.fcurves.new(
-                    "rotation_quaternion", index=index, group_name=keyframes.GROUP_NAME
-                )
-                fcurves[index] = fcurve
-            removed = max(
-                removed, keyframes.replace_keys(fcurve, frames, values[:, index], interpolation)
-            )
+        fcurves, removed = keyframes.key_channel(
+            obj, "rotation_quaternion", frames, values, interpolation
+        )
         current = keyframes.evaluate(fcurves, np.array([context.scene.frame_current]), start)
         obj.rotation_quaternion = current[0]
 
@@ -344,7 +336,7 @@ class CG_OT_slerp_keyframes(bpy.types.Operator):
                 "{name} now uses Quaternion mode; its keys on {channel} no longer apply "
                 "(Convert Rotation Mode first keeps such animation)",
                 name=obj.name,
-                channel=CHANNELS[int(block.modes[0])],
+                channel=source,
             )
         report(
             self,

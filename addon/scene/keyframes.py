@@ -111,6 +111,21 @@ def replace_keys(fcurve, frames: np.ndarray, values: np.ndarray, interpolations)
     return len(inside)
 
 
+def key_channel(obj, data_path: str, frames, values, interpolations) -> tuple[list, int]:
+    """Key ``values`` ``(K, width)`` at ``frames`` on ``obj``'s ``data_path``, replacing its
+    keys in that frame range (action, slot and curves are created when missing).
+
+    Returns the channel's F-Curves and how many old keys one curve lost at most."""
+    bag = ensure_channelbag(obj, data_path, float(frames[0]))
+    fcurves = channel_fcurves(bag, data_path, values.shape[1])
+    removed = 0
+    for index, fcurve in enumerate(fcurves):
+        if fcurve is None:
+            fcurves[index] = fcurve = bag.fcurves.new(data_path, index=index, group_name=GROUP_NAME)
+        removed = max(removed, replace_keys(fcurve, frames, values[:, index], interpolations))
+    return fcurves, removed
+
+
 def rewrite_channel(bag, old_fcurves, data_path: str, frames, values, interpolations) -> None:
     """Replace the F-Curves ``old_fcurves`` (any channel) by new curves of ``data_path``
     holding ``values`` ``(K, width)`` at ``frames`` (in their group, or Blender's)."""
