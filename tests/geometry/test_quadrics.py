@@ -606,6 +606,19 @@ def test_tessellation_lies_on_the_surface_within_the_range(shape):
         assert len(set(face)) == size
 
 
+@pytest.mark.parametrize("shape", SHAPES)
+def test_tessellation_faces_point_outward(shape):
+    # Each face's winding normal agrees with the gradient (the outward normal) at its centre.
+    quadric = canonical_quadric(shape, (1.5, 0.75, 1.0), (-2.5, 3.0))
+    mesh = tessellate_quadric(quadric, segments=16, rings=8)
+    first = mesh.vertices[mesh.corners[mesh.starts]]
+    second = mesh.vertices[mesh.corners[mesh.starts + 1]]
+    third = mesh.vertices[mesh.corners[mesh.starts + 2]]
+    winding = np.cross(second - first, third - first)
+    centre = (first + second + third) / 3
+    assert np.all(np.einsum("ij,ij->i", winding, quadric.gradient(centre)) > 0)
+
+
 def test_tessellation_topology():
     # A full sphere is a closed surface: V - E + F = 2, all edges shared by two faces.
     mesh = tessellate_quadric(sphere(1), segments=16, rings=8)
