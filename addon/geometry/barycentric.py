@@ -43,9 +43,11 @@ from .errors import DegenerateGeometryError, InsufficientInputError
 
 INSIDE_TOLERANCE = 1e-9
 DEGENERATE_RTOL = 1e-12
-# A point is on an edge (handled exactly, as linear interpolation) when the sine of the
-# angle the edge subtends at the point is within a few rounding errors of zero.
-_EDGE_SINE = 8.0 * np.finfo(np.float64).eps
+# A point is on a corner (its weight is exactly 1) when it is within a rounding error of
+# it, relative to the farthest corner; on an edge (linear interpolation of its ends) when
+# the sine of the angle the edge subtends at the point is within a few rounding errors of 0.
+_EPS = np.finfo(np.float64).eps
+_EDGE_SINE = 8.0 * _EPS
 
 
 class BarycentricWeights(NamedTuple):
@@ -76,7 +78,20 @@ def _vectors(values, name: str, width: int = 3) -> np.ndarray:
 
 
 def _dot(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-    return np.einsum("...i,...i->...", u, v)
+    """Dot products over the last axis of 3-vectors (written out: faster than einsum)."""
+    return u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1] + u[..., 2] * v[..., 2]
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Cross products over the last axis of 3-vectors."""
+    return np.stack(
+        (
+            u[..., 1] * v[..., 2] - u[..., 2] * v[..., 1],
+            u[..., 2] * v[..., 0] - u[..., 0] * v[..., 2],
+            u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0],
+        ),
+        axis=-1,
+    )
 
 
 def barycentric_2d(x, a, b, c) -> np.ndarray:
@@ -123,14 +138,14 @@ def barycentric_batch(points, a, b, c, tol: float = INSIDE_TOLERANCE) -> Barycen
         *(_vectors(v, n) for v, n in ((points, "points"), (a, "a"), (b, "b"), (c, "c")))
     )
     e1, e2, d = b - a, c - a, p - a
-    m = np.cross(e1, e2)
+    m = _cross(e1, e2)
     mm = _dot(m, m)
     longest = np.maximum(np.maximum(_dot(e1, e1), _dot(e2, e2)), _dot(c - b, c - b))
     valid = np.sqrt(mm) > DEGENERATE_RTOL * longest
     with np.errstate(divide="ignore", invalid="ignore"):
         inverse = np.where(valid, 1.0 / mm, np.nan)
-        beta = _dot(d, np.cross(e2, m)) * inverse
-        gamma = _dot(d, np.cross(m, e1)) * inverse
+        beta = _dot(d, _cross(e2, m)) * inverse
+        gamma = _dot(d, _cross(m, e1)) * inverse
         unit = m * np.sqrt(inverse)[..., np.newaxis]
     weights = np.stack((1.0 - beta - gamma, beta, gamma), axis=-1)
     distance = _dot(d, unit)
@@ -155,10 +170,10 @@ def _require_valid(valid: np.ndarray, kind: str) -> None:
         return
     if valid.ndim == 0:
         raise DegenerateGeometryError(
-            "The {kind} has zero area (its vertices are collinear or coincide)", kind=kind
+            "The {kind} has zero area (its corners are collinear or coincide)", kind=kind
         )
     raise DegenerateGeometryError(
-        "{count} of {total} {kind}s have zero area (their vertices are collinear or coincide)",
+        "{count} of {total} {kind}s have zero area (their corners are collinear or coincide)",
         count=int(np.count_nonzero(~valid)),
         total=valid.size,
         kind=kind,
@@ -170,41 +185,52 @@ def _polygon_planes(polygons: np.ndarray):
 
     The plane is the least-squares one (through the centroid, normal along the eigenvector
     of the smallest eigenvalue of the scatter matrix), with the normal oriented along the
-    Newell area vector so the corners run counter-clockwise around it.
+    Newell area vector so the corners run counter-clockwise around it. ``longest`` is the
+    squared length of the longest edge.
     """
     centroid = polygons.mean(axis=1)
     centred = polygons - centroid[:, np.newaxis]
-    _, vectors = np.linalg.eigh(np.einsum("rni,rnj->rij", centred, centred))
+    x, y, z = centred[..., 0], centred[..., 1], centred[..., 2]
+    xy, xz, yz = (x * y).sum(1), (x * z).sum(1), (y * z).sum(1)
+    scatter = np.stack(
+        [(x * x).sum(1), xy, xz, xy, (y * y).sum(1), yz, xz, yz, (z * z).sum(1)], axis=-1
+    ).reshape(-1, 3, 3)
+    _, vectors = np.linalg.eigh(scatter)
     normal, u = vectors[..., 0], vectors[..., 2]
     following = np.roll(centred, -1, axis=1)
-    newell = np.cross(centred, following).sum(axis=1)
-    area = _dot(newell, normal)
+    area = _dot(_cross(centred, following).sum(axis=1), normal)
     normal = np.where((area < 0.0)[:, np.newaxis], -normal, normal)
     edges = following - centred
-    longest = np.einsum("rni,rni->rn", edges, edges).max(axis=1)
+    longest = _dot(edges, edges).max(axis=1)
     valid = np.abs(area) > DEGENERATE_RTOL * longest
-    return centroid, u, np.cross(normal, u), normal, longest, valid
+    return centroid, u, _cross(normal, u), normal, longest, valid
 
 
-def _mean_value_weights(s: np.ndarray):
-    """Mean value weights from ``s = vᵢ - x`` in 2D, ``(R, n, 2)``; plus winding and boundary.
+def _mean_value_weights(sx: np.ndarray, sy: np.ndarray):
+    """Mean value weights from ``s = vᵢ - x`` in 2D (components ``(R, n)``); winding, boundary.
 
     Hormann & Floater (2006), with signed angles αᵢ at x between sᵢ and sᵢ₊₁:
     ``wᵢ = (tan(αᵢ₋₁/2) + tan(αᵢ/2)) / rᵢ``, normalised. ``tan(α/2)`` is evaluated as
     ``2A / (r r' + D)`` when ``D >= 0`` and as ``(r r' - D) / 2A`` otherwise (``2A = r r' sin α``,
     ``D = r r' cos α``), so neither form cancels. A point on a vertex gets that vertex's
-    unit weight, a point on an edge the linear interpolation of its end points.
+    unit weight, a point on an edge the linear interpolation of its end points (within
+    rounding, see ``_EPS`` and ``_EDGE_SINE``). Also returns the winding number of the
+    polygon around x and x's distance to the boundary.
     """
-    rows, n = s.shape[:2]
-    s_next = np.roll(s, -1, axis=1)
-    r = np.hypot(s[..., 0], s[..., 1])
-    r_next = np.roll(r, -1, axis=1)
-    area2 = s[..., 0] * s_next[..., 1] - s[..., 1] * s_next[..., 0]
-    dot = np.einsum("rni,rni->rn", s, s_next)
-    rr = r * r_next
-    on_vertex = r == 0.0
+    rows, n = sx.shape
+    # Mean value coordinates are scale invariant: scaling by the farthest corner keeps
+    # the products below from underflowing for points extremely close to a corner.
+    scale = np.hypot(sx, sy).max(axis=1, keepdims=True)
+    scale[scale == 0.0] = 1.0
+    sx, sy = sx / scale, sy / scale
+    nx, ny = np.roll(sx, -1, axis=1), np.roll(sy, -1, axis=1)
+    r = np.hypot(sx, sy)
+    rr = r * np.roll(r, -1, axis=1)
+    area2 = sx * ny - sy * nx
+    dot = sx * nx + sy * ny
+    on_vertex = r <= _EPS
     on_edge = (dot < 0.0) & (np.abs(area2) <= _EDGE_SINE * rr)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # corner rows: below
         tan_half = np.where(dot >= 0.0, area2 / (rr + dot), (rr - dot) / area2)
         w = (np.roll(tan_half, 1, axis=1) + tan_half) / r
         weights = w / w.sum(axis=1, keepdims=True)
@@ -223,15 +249,11 @@ def _mean_value_weights(s: np.ndarray):
         weights[index[edge_rows], hit] = r1 / (r0 + r1)
         weights[index[edge_rows], ends] = r0 / (r0 + r1)
     winding = np.arctan2(area2, dot).sum(axis=1) / (2.0 * np.pi)
-    edge = s_next - s
-    t = np.clip(-np.einsum("rni,rni->rn", s, edge) / np.maximum(_squared(edge), 1e-300), 0, 1)
-    boundary = np.sqrt(_squared(s + t[..., np.newaxis] * edge)).min(axis=1)
+    ex, ey = nx - sx, ny - sy
+    t = np.clip(-(sx * ex + sy * ey) / np.maximum(ex * ex + ey * ey, 1e-300), 0.0, 1.0)
+    boundary = np.hypot(sx + t * ex, sy + t * ey).min(axis=1) * scale[:, 0]
     finite = np.all(np.isfinite(weights), axis=1)
     return weights, winding, boundary, finite
-
-
-def _squared(v: np.ndarray) -> np.ndarray:
-    return np.einsum("...i,...i->...", v, v)
 
 
 def polygon_weights_batch(points, polygons, tol: float = INSIDE_TOLERANCE) -> BarycentricWeights:
@@ -270,10 +292,12 @@ def polygon_weights_batch(points, polygons, tol: float = INSIDE_TOLERANCE) -> Ba
         )
         polygon_rows = np.broadcast_to(polygon_rows, (rows, *polygon_rows.shape[1:]))
     point_rows = np.broadcast_to(point_rows, (rows, 3))
-    basis = np.stack((u, v), axis=-1)
-    corners_2d = np.einsum("rni,rij->rnj", polygon_rows - centroid[:, np.newaxis], basis)
-    point_2d = np.einsum("ri,rij->rj", point_rows - centroid, basis)
-    weights, winding, boundary, finite = _mean_value_weights(corners_2d - point_2d[:, np.newaxis])
+    # Corners relative to the point, in the plane's basis (a corner equal to the point is
+    # exactly zero there, so vertices are hit exactly).
+    relative = polygon_rows - point_rows[:, np.newaxis]
+    weights, winding, boundary, finite = _mean_value_weights(
+        _dot(relative, u[:, np.newaxis]), _dot(relative, v[:, np.newaxis])
+    )
     valid = valid & finite
     distance = _dot(point_rows - centroid, normal)
     projected = point_rows - distance[:, np.newaxis] * normal

@@ -16,16 +16,16 @@ from typing import NamedTuple
 import bpy
 import numpy as np
 
-from ..geometry import DegenerateGeometryError, face_weights, triangulation_colors
+from ..geometry import DegenerateGeometryError, face_weights
 from ..props.barycentric import COLOR_TYPE_ITEMS, MAX_CORNERS, MAX_ROWS, SOURCE_ITEMS
 from ..scene.arrays import attribute_array
 from ..scene.errors import SceneInputError
 from ..scene.faces import (
     check_color_attribute,
+    corner_color_indices,
     edit_mesh_objects,
     face_attribute,
     face_offsets,
-    face_triangles,
     object_mode,
     read_selected_faces,
     show_color_attributes,
@@ -37,7 +37,7 @@ from .common import poll_edit_mesh, report, reports_errors
 
 COLOR_ATTRIBUTE = "barycentric"
 # Corner color per color index 0, 1, 2: red, green, blue (opaque).
-RGB = np.array([[1, 0, 0, 1], [0, 1, 0, 1], [0, 0, 1, 1]], dtype=np.float32)
+RGB = ((1, 0, 0, 1), (0, 1, 0, 1), (0, 0, 1, 1))
 # Blender stores float32 coordinates: a point snapped onto an edge is off it by about
 # 1e-7 of the face's size, so it should still count as inside.
 DEFAULT_TOLERANCE = 1e-6
@@ -313,14 +313,13 @@ class CG_OT_barycentric_colors(bpy.types.Operator):
                 mesh = obj.data
                 selected = np.flatnonzero(attribute_array(mesh, ".select_poly")[:, 0])
                 starts, sizes = face_offsets(mesh)
-                corners, owners = face_triangles(mesh, selected, starts[selected], sizes[selected])
-                colors = triangulation_colors(corners, owners, len(mesh.loops))
-                plans.append((mesh, RGB[colors], colors >= 0))
+                starts, sizes = starts[selected], sizes[selected]
+                plans.append((mesh, corner_color_indices(mesh, selected, starts, sizes)))
                 faces += len(selected)
-                triangles += len(corners)
+                triangles += int(sizes.sum()) - 2 * len(selected)
             # Everything is computed: from here on the meshes change.
-            for mesh, rgba, written in plans:
-                write_corner_colors(mesh, COLOR_ATTRIBUTE, self.data_type, rgba, written)
+            for mesh, colors in plans:
+                write_corner_colors(mesh, COLOR_ATTRIBUTE, self.data_type, RGB, colors)
         if self.show_in_viewport:
             show_color_attributes(context.screen)
         report(

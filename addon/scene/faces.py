@@ -6,12 +6,12 @@ into the mesh (``update_from_editmode``) and yields a temporary copy of it: chea
 Blender shares the arrays between the two until one of them changes, and its attributes
 read at native speed (:func:`.arrays.attribute_array`). The copy is removed afterwards.
 
-Triangulation. :func:`face_triangles` gives the triangles Blender draws and renders a mesh
-with (``Mesh.loop_triangles``): a triangle as it is; a quad split along its 0–2 diagonal
-unless that folds the quad, then along 1–3 (``corner_tris_calc`` in Blender's
-``mesh_tessellate.cc`` with ``is_quad_flip_v3_first_third_fast``, evaluated here in
-float32 in Blender's order of operations); larger faces from ``Mesh.loop_triangles``
-itself (read only when such faces are involved: that read is slow).
+Triangulation. :func:`corner_color_indices` follows the triangles Blender draws and
+renders a mesh with (``Mesh.loop_triangles``): a triangle as it is; a quad split along
+its 0–2 diagonal unless that folds the quad, then along 1–3 (``corner_tris_calc`` in
+Blender's ``mesh_tessellate.cc`` with ``is_quad_flip_v3_first_third_fast``, evaluated
+here in float32 in Blender's order of operations); larger faces from
+``Mesh.loop_triangles`` itself (read only when such faces are involved: that read is slow).
 
 Writing. Attributes of a mesh in Edit Mode can only be written in bulk outside it:
 :func:`object_mode` leaves Edit Mode for a ``with`` block and re-enters it for the same
@@ -24,6 +24,7 @@ from typing import NamedTuple
 import bpy
 import numpy as np
 
+from ..geometry import triangulation_colors
 from .arrays import attribute_array, matrix_array, transform_points
 from .errors import SceneInputError
 
@@ -119,61 +120,74 @@ def read_selected_faces(obj) -> MeshFaces:
     )
 
 
-def quad_flips(p0: np.ndarray, p1: np.ndarray, p2: np.ndarray, p3: np.ndarray) -> np.ndarray:
-    """Blender's ``is_quad_flip_v3_first_third_fast`` for quads ``(Q, 3)`` float32 corners.
+def quad_flips(corners: np.ndarray) -> np.ndarray:
+    """Blender's ``is_quad_flip_v3_first_third_fast`` for quads given as ``(4, 3, Q)`` float32.
 
-    True where corners 1 and 3 lie on the same side of the 0–2 diagonal, i.e. splitting
-    along it would fold the quad: ``((p1-p0) × (p2-p0))·((p3-p0) × (p2-p0)) > 0``, in
-    float32 and in the order ``BLI_math`` evaluates it, so borderline quads split the same.
+    ``corners[k, c]`` is coordinate ``c`` of corner ``k`` of every quad (component-major,
+    so the arithmetic runs on contiguous arrays). True where corners 1 and 3 lie on the
+    same side of the 0–2 diagonal, i.e. splitting along it would fold the quad:
+    ``((p1-p0) × (p2-p0))·((p3-p0) × (p2-p0)) > 0``, in float32 and in the order
+    ``BLI_math`` evaluates it, so borderline quads split the same way.
     """
+    p0, p1, p2, p3 = corners
     d12, d13, d14 = p1 - p0, p2 - p0, p3 - p0
 
     def cross(u, v):
-        return (
-            u[:, 1] * v[:, 2] - u[:, 2] * v[:, 1],
-            u[:, 2] * v[:, 0] - u[:, 0] * v[:, 2],
-            u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0],
-        )
+        return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
 
     a, b = cross(d12, d13), cross(d14, d13)
     return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2] > np.float32(0.0)
 
 
-def face_triangles(mesh, faces: np.ndarray, starts: np.ndarray, sizes: np.ndarray):
-    """Blender's triangles of ``faces`` of ``mesh`` (not in Edit Mode), as corner indices.
+# Color indices of a quad's corners giving each of its triangles one corner of each color:
+# split along 0–2 the triangles are (0, 1, 2) and (0, 2, 3), so the colors are 0 1 2 1;
+# split along 1–3 they are (0, 1, 3) and (1, 2, 3), so 0 1 0 2.
+QUAD_COLORS = np.array([[0, 1, 2, 1], [0, 1, 0, 2]], dtype=np.int8)
 
-    Returns ``triangles (T, 3)`` int64 and ``owners (T,)`` (the face of each triangle); a
-    face's first triangle comes before its others.
+
+def ngon_triangles(mesh, faces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Blender's triangles of ``faces`` of ``mesh``: corner indices ``(T, 3)``, faces ``(T,)``.
+
+    Read from ``Mesh.loop_triangles`` (slow for large meshes: use it for n-gons only).
     """
+    count = len(mesh.loop_triangles)
+    loops = np.empty(count * 3, dtype=np.int32)
+    mesh.loop_triangles.foreach_get("loops", loops)
+    polygon = np.empty(count, dtype=np.int32)
+    mesh.loop_triangle_polygons.foreach_get("value", polygon)
+    wanted = np.zeros(len(mesh.polygons), dtype=bool)
+    wanted[faces] = True
+    keep = wanted[polygon]
+    return loops.reshape(-1, 3)[keep], polygon[keep]
+
+
+def corner_color_indices(mesh, faces: np.ndarray, starts: np.ndarray, sizes: np.ndarray):
+    """Color index per corner of ``mesh`` (not in Edit Mode): each of Blender's triangles of
+    ``faces`` gets one corner of color 0, one of 1 and one of 2; other corners get -1.
+
+    Triangles take 0 1 2 in corner order, quads :data:`QUAD_COLORS` by their split
+    (:func:`quad_flips`), larger faces the coloring of their ``loop_triangles``
+    (:func:`triangulation_colors`: every triangle has its three colors there too, a corner
+    shared by several triangles has the one color all of them agree on).
+    """
+    colors = np.full(len(mesh.loops), -1, dtype=np.int8)
     ring = np.arange(4)
-    triangles, owners = [], []
     three = sizes == 3
-    triangles.append(starts[three, np.newaxis] + ring[:3])
-    owners.append(faces[three])
+    colors[starts[three, np.newaxis] + ring[:3]] = ring[:3]
     four = sizes == 4
     if four.any():
         corners = starts[four, np.newaxis] + ring
-        positions = _vector_attribute(mesh, "position", 3, np.float32)
+        positions = _vector_attribute(mesh, "position", 3, np.float32).T.copy()
         corner_vertices = _vector_attribute(mesh, ".corner_vert", 1, np.int32)[:, 0]
-        p = positions[corner_vertices[corners]]
-        flips = quad_flips(p[:, 0], p[:, 1], p[:, 2], p[:, 3])[:, np.newaxis]
-        first = np.where(flips, [0, 1, 3], [0, 1, 2])
-        second = np.where(flips, [1, 2, 3], [0, 2, 3])
-        triangles += [np.take_along_axis(corners, first, 1), np.take_along_axis(corners, second, 1)]
-        owners += [faces[four], faces[four]]
+        vertices = np.take(corner_vertices, corners.T)  # (4, Q)
+        flips = quad_flips(np.take(positions, vertices, axis=1).transpose(1, 0, 2))
+        colors[corners] = np.take(QUAD_COLORS, flips.view(np.int8), axis=0)
     larger = sizes > 4
     if larger.any():
-        count = len(mesh.loop_triangles)
-        loops = np.empty(count * 3, dtype=np.int32)
-        mesh.loop_triangles.foreach_get("loops", loops)
-        polygon = np.empty(count, dtype=np.int32)
-        mesh.loop_triangle_polygons.foreach_get("value", polygon)
-        wanted = np.zeros(len(mesh.polygons), dtype=bool)
-        wanted[faces[larger]] = True
-        keep = wanted[polygon]
-        triangles.append(loops.reshape(-1, 3)[keep])
-        owners.append(polygon[keep])
-    return np.concatenate(triangles).astype(np.int64), np.concatenate(owners)
+        triangles, owners = ngon_triangles(mesh, faces[larger])
+        ngon = triangulation_colors(triangles, owners, len(mesh.loops))
+        np.copyto(colors, ngon, where=ngon >= 0)
+    return colors
 
 
 def check_color_attribute(mesh, name: str) -> None:
@@ -192,28 +206,30 @@ def check_color_attribute(mesh, name: str) -> None:
         )
 
 
-def write_corner_colors(mesh, name: str, data_type: str, colors, written) -> None:
-    """Set corner color attribute ``name`` of ``mesh`` (not in Edit Mode) where ``written``.
+def write_corner_colors(mesh, name: str, data_type: str, palette, index) -> None:
+    """Set corner color attribute ``name`` of ``mesh`` (not in Edit Mode) from a palette.
 
-    ``colors (L, 4)`` RGBA, ``written (L,)`` bool. Corners not written keep the values an
-    existing attribute of that name had, or black when it is new; an existing attribute of
-    the other color type is replaced by one of ``data_type``. The attribute becomes the
-    active color attribute, so the viewport's Attribute coloring shows it.
+    Corner ``i`` gets ``palette[index[i]]`` (RGBA rows, ``index (L,)`` int); corners with
+    index -1 keep the values an existing attribute of that name had, or opaque black when
+    it is new. An existing attribute of the other color type is replaced by one of
+    ``data_type``. The attribute becomes the active color attribute, so the viewport's
+    Attribute coloring shows it.
     """
+    # float32 throughout: foreach_set converts any other dtype element by element.
+    black = np.array([[0, 0, 0, 1]], dtype=np.float32)
+    values = np.take(np.vstack([np.asarray(palette, dtype=np.float32), black]), index, axis=0)
     attribute = mesh.attributes.get(name)
-    if attribute is None:
-        values = np.zeros((len(mesh.loops), 4), dtype=np.float32)
-        values[:, 3] = 1.0
-    else:
-        values = np.empty(len(mesh.loops) * 4, dtype=np.float32)
-        attribute.data.foreach_get(COLOR_FIELDS[attribute.data_type], values)
-        values = values.reshape(-1, 4)
+    if attribute is not None:
+        kept = index < 0
+        if kept.any():
+            previous = np.empty(len(mesh.loops) * 4, dtype=np.float32)
+            attribute.data.foreach_get(COLOR_FIELDS[attribute.data_type], previous)
+            np.copyto(values, previous.reshape(-1, 4), where=kept[:, np.newaxis])
         if attribute.data_type != data_type:
             mesh.attributes.remove(attribute)
             attribute = None
     if attribute is None:
         attribute = mesh.color_attributes.new(name, data_type, "CORNER")
-    values[written] = colors[written]
     attribute.data.foreach_set(COLOR_FIELDS[data_type], values.ravel())
     mesh.color_attributes.active_color = attribute
     mesh.update()

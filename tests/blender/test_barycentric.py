@@ -341,23 +341,27 @@ def test_colors_refuse_an_attribute_of_that_name_that_is_no_corner_color():
     assert bpy.context.mode == "EDIT_MESH"
 
 
-def test_quad_splits_match_blenders_loop_triangles():
+def test_colors_follow_blenders_split_of_random_quads():
+    # Non-planar, nearly planar (often concave) and with a corner on the 0-2 diagonal:
+    # the split Blender's loop_triangles use must be the one colored.
     rng = np.random.default_rng(7)
     count = 400
     quads = rng.normal(size=(count, 4, 3)).astype(np.float32)
-    quads[: count // 2, :, 2] *= 0.05  # nearly planar, often concave
-    quads[: count // 4, 2] = quads[: count // 4, 0] + 0.5 * (
-        quads[: count // 4, 1] - quads[: count // 4, 0]
+    quads[: count // 2, :, 2] *= 0.05
+    quads[: count // 4, 1] = quads[: count // 4, 0] + 0.5 * (
+        quads[: count // 4, 2] - quads[: count // 4, 0]
     )
-    vertices = quads.reshape(-1, 3)
-    obj = add_mesh("Quads", vertices, np.arange(count * 4).reshape(-1, 4))
-    mesh = obj.data
-    faces = addon_module("scene.faces")
-    starts, sizes = faces.face_offsets(mesh)
-    triangles, owners = faces.face_triangles(mesh, np.arange(count), starts, sizes)
-    ours = {(int(o), tuple(sorted(t))) for o, t in zip(owners, triangles.tolist(), strict=True)}
-    blenders = {(t.polygon_index, tuple(sorted(t.loops))) for t in mesh.loop_triangles}
-    assert ours == blenders
+    obj = add_mesh("Quads", quads.reshape(-1, 3), np.arange(count * 4).reshape(-1, 4))
+    enter_edit_mode([obj], faces={obj: range(count)})
+    bpy.ops.cg_geometry.barycentric_colors()
+    bpy.ops.object.mode_set(mode="OBJECT")
+    colors = corner_colors(obj.data)[:, :3]
+    flipped = 0
+    for triangle in obj.data.loop_triangles:
+        rgb = colors[list(triangle.loops)]
+        assert rgb.sum(axis=0).tolist() == [1, 1, 1], triangle.polygon_index
+        flipped += 4 * triangle.polygon_index not in triangle.loops
+    assert 0 < flipped < count  # both splits occur
 
 
 # --- interpolation ---------------------------------------------------------------------------

@@ -350,6 +350,12 @@ def test_vertices_are_exact():
         assert weights.tolist() == np.eye(len(L_SHAPE))[i].tolist()
 
 
+@pytest.mark.parametrize("offset", [1e-300, 1e-200, 1e-12])
+def test_points_next_to_a_vertex_do_not_overflow(offset):
+    weights = polygon_weights(L_SHAPE[2] + [-offset, 0, 0], L_SHAPE).weights
+    np.testing.assert_allclose(weights, np.eye(len(L_SHAPE))[2], atol=1e-11)
+
+
 @pytest.mark.parametrize(("t", "edge"), [(0.25, 0), (0.5, 2), (0.875, 5), (1e-9, 3)])
 def test_edges_are_linear_interpolation(t, edge):
     start, end = L_SHAPE[edge], L_SHAPE[(edge + 1) % len(L_SHAPE)]

@@ -1,0 +1,146 @@
+"""Benchmark: barycentric colors and weights on large selections, end to end through the operators.
+
+    python bench/bench_barycentric.py [--color-faces N] [--weight-faces N] [--repeats R]
+
+Installs the freshly built extension into a headless Blender, builds grids of quads
+(all faces selected, in Edit Mode) and times:
+
+- ``cg_geometry.barycentric_colors`` on 1,000,000 faces (target: under 1 s). Printed
+  beside it, measured in the same run: Blender's own Edit Mode round trip (Object Mode
+  and back), which any bulk write to a mesh in Edit Mode has to pay, since edit-mesh
+  layers have no bulk access.
+- ``cg_geometry.barycentric_weights`` of the 3D cursor on 100,000 faces (target: under
+  0.5 s), on quads (mean value coordinates) and on the same grid triangulated (triangle
+  weights). Printed beside it: the sync of the edit mesh (``update_from_editmode``) and
+  the pure numpy ``face_weights`` on the same arrays.
+
+Ratios are target / measured: above 1 means faster than the target.
+"""
+
+import argparse
+import importlib
+import math
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tools"))
+
+import extension  # noqa: E402
+import headless  # noqa: E402
+
+COLORS_TARGET = 1.0
+WEIGHTS_TARGET = 0.5
+
+
+def timed(function, repeats: int) -> float:
+    """The median wall time of ``function()`` over ``repeats`` runs, in seconds."""
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        function()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def grid_object(bpy, np, faces: int, name: str):
+    """A slightly wavy grid of at least ``faces`` quads (bulk writes), all selected, in Edit Mode."""
+    bpy.ops.wm.read_homefile(use_empty=True)
+    nx = round(math.sqrt(faces))
+    ny = -(-faces // nx)
+    x, y = np.meshgrid(np.linspace(0, 10, nx + 1), np.linspace(0, 10, ny + 1))
+    z = 0.1 * np.sin(x) * np.cos(y)
+    positions = np.column_stack([x.ravel(), y.ravel(), z.ravel()]).astype(np.float32)
+    index = np.arange((nx + 1) * (ny + 1)).reshape(ny + 1, nx + 1)
+    quads = np.stack(
+        [index[:-1, :-1], index[:-1, 1:], index[1:, 1:], index[1:, :-1]], axis=-1
+    ).reshape(-1, 4)
+    mesh = bpy.data.meshes.new(name)
+    mesh.vertices.add(len(positions))
+    mesh.vertices.foreach_set("co", positions.ravel())
+    mesh.loops.add(quads.size)
+    mesh.loops.foreach_set("vertex_index", quads.astype(np.int32).ravel())
+    mesh.polygons.add(len(quads))
+    mesh.polygons.foreach_set("loop_start", np.arange(0, quads.size, 4, dtype=np.int32))
+    mesh.update(calc_edges=True)
+    obj = bpy.data.objects.new(name, mesh)
+    obj.rotation_euler = (0.3, 0.2, 0.1)
+    obj.scale = (1.0, 2.0, 0.5)
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.update()
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    bpy.context.scene.cursor.location = obj.matrix_world @ obj.data.vertices[len(positions) // 2].co
+    return obj
+
+
+def line(label: str, seconds: float, target: float | None = None) -> None:
+    ratio = f"   target/measured = {target / seconds:5.2f}" if target else ""
+    print(f"  {label:<58s} {seconds * 1000:9.1f} ms{ratio}")
+
+
+def bench_colors(bpy, np, faces: int, repeats: int) -> None:
+    obj = grid_object(bpy, np, faces, "Colors")
+    print(f"barycentric_colors: {len(obj.data.polygons):,} selected quads")
+
+    def round_trip():
+        bpy.ops.object.mode_set(mode="OBJECT")
+        bpy.ops.object.mode_set(mode="EDIT")
+
+    baseline = timed(round_trip, repeats)
+    colors = timed(bpy.ops.cg_geometry.barycentric_colors, repeats)
+    line("operator (FLOAT_COLOR)", colors, COLORS_TARGET)
+    line("  baseline: Blender's Edit Mode round trip alone", baseline)
+    line("  the operator's own work (operator - round trip)", colors - baseline)
+    byte = timed(lambda: bpy.ops.cg_geometry.barycentric_colors(data_type="BYTE_COLOR"), repeats)
+    line("operator (BYTE_COLOR)", byte, COLORS_TARGET)
+
+
+def bench_weights(bpy, np, geometry, faces: int, repeats: int, triangulate: bool) -> None:
+    obj = grid_object(bpy, np, faces // 2 if triangulate else faces, "Weights")
+    if triangulate:
+        bpy.ops.mesh.select_all(action="SELECT")
+        bpy.ops.mesh.quads_convert_to_tris()
+        bpy.ops.mesh.select_all(action="SELECT")
+    obj.update_from_editmode()
+    kind = "triangles" if triangulate else "quads"
+    print(f"barycentric_weights of the cursor: {len(obj.data.polygons):,} selected {kind}")
+    weights = timed(bpy.ops.cg_geometry.barycentric_weights, repeats)
+    line("operator", weights, WEIGHTS_TARGET)
+    line("  baseline: update_from_editmode alone", timed(obj.update_from_editmode, repeats))
+    faces_module = importlib.import_module(f"{headless.EXTENSION_MODULE}.addon.scene.faces")
+    selection = faces_module.read_selected_faces(obj)
+    point = np.array(tuple(bpy.context.scene.cursor.location))
+    core = timed(
+        lambda: geometry.face_weights(
+            point, selection.positions, selection.corner_vertices, selection.starts, selection.sizes
+        ),
+        repeats,
+    )
+    line("  of which pure numpy face_weights", core)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--color-faces", type=int, default=1_000_000)
+    parser.add_argument("--weight-faces", type=int, default=100_000)
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args(headless.script_args())
+    zip_path = extension.build(pathlib.Path(tempfile.mkdtemp(prefix="cg_geometry_bench_")))
+    bpy = headless.start(zip_path)
+    import numpy as np
+
+    geometry = importlib.import_module(f"{headless.EXTENSION_MODULE}.addon.geometry")
+    bench_colors(bpy, np, args.color_faces, args.repeats)
+    for triangulate in (False, True):
+        bench_weights(bpy, np, geometry, args.weight_faces, args.repeats, triangulate)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
