@@ -16,7 +16,8 @@
 - :func:`polygon_weights` / :func:`polygon_weights_batch` are mean value coordinates
   for n-gons (Floater, CAGD 2003; Hormann & Floater, ACM TOG 2006) with signed angles,
   so they are defined for non-convex polygons too, equal the triangle weights for
-  ``n = 3`` and are exact on vertices and edges.
+  ``n = 3`` and are exact on vertices and edges. A non-planar polygon is projected onto
+  its best-fit plane in Newell's sense (the plane of Blender's face normal).
 - :func:`face_weights` evaluates a whole mesh's worth of faces (an indexed, ragged
   polygon array) at once, grouped by face size; :func:`triangulation_colors` colors the
   corners of triangulated faces red, green and blue so each triangle shows its weights.
@@ -25,7 +26,7 @@ Tolerances:
 
 - A triangle has zero area when ``|m| <= DEGENERATE_RTOL · ℓ²`` (``ℓ`` its longest edge):
   the sine of its smallest angle is below about ``1e-12``. A polygon likewise, with ``m``
-  its Newell area vector projected on the best-fit plane.
+  its Newell area vector (for a triangle the same ``m``).
 - A point is inside a triangle when every weight is ``>= -tol`` (``INSIDE_TOLERANCE``
   unless given): a weight is the signed distance to the opposite edge divided by the
   triangle's height there, so ``tol`` is a fraction of the height. Inside a polygon means
@@ -181,28 +182,30 @@ def _require_valid(valid: np.ndarray, kind: str) -> None:
 
 
 def _polygon_planes(polygons: np.ndarray):
-    """Best-fit planes of polygons ``(R, n, 3)``: centroid, in-plane basis, normal, validity.
+    """Planes of polygons ``(R, n, 3)``: centroid, in-plane basis ``u``, ``v``, normal, validity.
 
-    The plane is the least-squares one (through the centroid, normal along the eigenvector
-    of the smallest eigenvalue of the scatter matrix), with the normal oriented along the
-    Newell area vector so the corners run counter-clockwise around it. ``longest`` is the
-    squared length of the longest edge.
+    The plane passes through the centroid of the corners, with Newell's normal, the unit
+    area vector ``Σ (vᵢ - c) × (vᵢ₊₁ - c)`` (Newell's method, see Tampieri, Graphics
+    Gems III): the polygon's own plane when it is planar, else the plane on which its
+    projection has the largest area, and the normal Blender gives the face. The corners
+    run counter-clockwise around it. ``longest`` is the squared longest edge.
     """
     centroid = polygons.mean(axis=1)
     centred = polygons - centroid[:, np.newaxis]
-    x, y, z = centred[..., 0], centred[..., 1], centred[..., 2]
-    xy, xz, yz = (x * y).sum(1), (x * z).sum(1), (y * z).sum(1)
-    scatter = np.stack(
-        [(x * x).sum(1), xy, xz, xy, (y * y).sum(1), yz, xz, yz, (z * z).sum(1)], axis=-1
-    ).reshape(-1, 3, 3)
-    _, vectors = np.linalg.eigh(scatter)
-    normal, u = vectors[..., 0], vectors[..., 2]
     following = np.roll(centred, -1, axis=1)
-    area = _dot(_cross(centred, following).sum(axis=1), normal)
-    normal = np.where((area < 0.0)[:, np.newaxis], -normal, normal)
+    newell = _cross(centred, following).sum(axis=1)
+    area = np.sqrt(_dot(newell, newell))
     edges = following - centred
     longest = _dot(edges, edges).max(axis=1)
-    valid = np.abs(area) > DEGENERATE_RTOL * longest
+    valid = area > DEGENERATE_RTOL * longest
+    with np.errstate(divide="ignore", invalid="ignore"):
+        normal = newell / area[:, np.newaxis]
+    # u: perpendicular to the normal and to the axis it is least aligned with.
+    helper = np.zeros_like(normal)
+    helper[np.arange(len(normal)), np.argmin(np.abs(normal), axis=1)] = 1.0
+    u = _cross(helper, normal)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u /= np.sqrt(_dot(u, u))[:, np.newaxis]
     return centroid, u, _cross(normal, u), normal, longest, valid
 
 
@@ -262,10 +265,11 @@ def polygon_weights_batch(points, polygons, tol: float = INSIDE_TOLERANCE) -> Ba
     ``polygons`` is one polygon ``(n, 3)`` or ``F`` polygons of the same size
     ``(F, n, 3)``, corners in order, ``n >= 3``; ``points`` is ``(3,)`` or ``(N, 3)``
     (one per polygon when both are many). Each polygon and point is projected onto the
-    polygon's best-fit (least-squares) plane, which is the polygon's own plane when it
-    is planar; the weights are those of the projected point in the projected polygon.
-    For a non-planar polygon ``Σ wᵢ vᵢ`` therefore lies off the plane by ``Σ wᵢ hᵢ``
-    (``hᵢ`` the corners' heights), while ``projected`` is on it.
+    polygon's best-fit plane in Newell's sense (through the centroid, normal along the
+    area vector: the polygon's own plane when it is planar, else the plane of largest
+    projected area; Blender's face normal); the weights are those of the projected point
+    in the projected polygon. For a non-planar polygon ``Σ wᵢ vᵢ`` therefore lies off
+    the plane by ``Σ wᵢ hᵢ`` (``hᵢ`` the corners' heights), while ``projected`` is on it.
 
     Returns :class:`BarycentricWeights` with ``weights (..., n)``.
     """

@@ -182,6 +182,10 @@ def report_weights(operator, weights: Weights) -> None:
         count=len(weights.order),
         inside=weights.inside,
     )
+    report_skipped(operator, weights)
+
+
+def report_skipped(operator, weights: Weights) -> None:
     if weights.degenerate:
         report(
             operator,
@@ -272,6 +276,7 @@ class CG_OT_interpolate_at_point(QueryPointProperties, bpy.types.Operator):
             object=mesh.obj.name,
             value="(" + ", ".join(f"{v:.6g}" for v in value) + ")",
         )
+        report_skipped(self, weights)
         if not inside and values.domain != "FACE":
             report(
                 self,

@@ -140,6 +140,20 @@ def test_the_active_face_comes_first_even_when_it_does_not_contain_the_point():
     assert [f.face for f in props.faces] == [0, 1]  # containing first, then by distance
 
 
+def test_distance_to_a_non_planar_quad_is_along_blenders_face_normal():
+    obj = add_mesh("Skew", [(0, 0, 0), (2, 0, 0.3), (2.2, 1.8, -0.1), (0, 2, 0.2)], [(0, 1, 2, 3)])
+    enter_edit_mode([obj], faces={obj: [0]})
+    cursor = Vector((1.1, 0.8, 0.9))
+    bpy.context.scene.cursor.location = cursor
+    bpy.ops.cg_geometry.barycentric_weights()
+    face = weights_props().active
+    normal = obj.data.polygons[0].normal
+    offset = cursor - Vector(face.projected)
+    assert offset.cross(normal).length == pytest.approx(0.0, abs=1e-6)
+    assert face.distance == pytest.approx(offset.dot(normal), abs=1e-6)
+    assert face.distance > 0
+
+
 def test_a_triangle_perpendicular_to_xy_works():
     obj = add_mesh("Wall", [(0, 0, 0), (0, 2, 0), (0, 0, 2)], [(0, 1, 2)])
     enter_edit_mode([obj], faces={obj: [0]})

@@ -375,6 +375,20 @@ def test_non_planar_polygon_projects_onto_the_best_fit_plane():
     np.testing.assert_allclose(result.projected, [0.5, 0.5, 0.0], atol=1e-14)
 
 
+def test_non_planar_polygons_use_newells_normal():
+    # An asymmetric skew pentagon: its least-squares and Newell planes differ.
+    polygon = np.array([[0, 0, 0], [2, 0, 0.4], [2.5, 1.5, -0.2], [1, 2.5, 0.3], [-0.5, 1, 0.1]])
+    point = np.array([0.9, 1.1, 0.7])
+    frac = [[Fraction(float(x)) for x in v] for v in polygon]
+    newell = [sum(_cross(frac[i], frac[(i + 1) % 5])[k] for i in range(5)) for k in range(3)]
+    newell = np.array([float(x) for x in newell])
+    unit = newell / np.linalg.norm(newell)
+    result = polygon_weights(point, polygon)
+    np.testing.assert_allclose(np.cross(point - result.projected, unit), 0, atol=1e-14)
+    assert result.distance == pytest.approx((point - polygon.mean(axis=0)) @ unit, abs=1e-14)
+    assert result.weights.sum() == pytest.approx(1.0, abs=1e-14)
+
+
 def test_polygon_distance_sign_follows_the_corner_order():
     assert polygon_weights([0.5, 0.5, 2], SQUARE).distance == pytest.approx(2)
     assert polygon_weights([0.5, 0.5, 2], SQUARE[::-1]).distance == pytest.approx(-2)
