@@ -20,7 +20,15 @@ sys.path[:0] = [str(ROOT / "tools"), str(HERE)]
 import headless  # noqa: E402
 
 # One module per demo, in the order they are built.
-DEMO_MODULES = ("overview",)
+DEMO_MODULES = (
+    "overview",
+    "ray_spheres",
+    "ray_ellipsoid",
+    "quadrics",
+    "barycentric",
+    "quaternion_slerp",
+    "line_fit",
+)
 
 
 def main() -> int:
@@ -28,14 +36,16 @@ def main() -> int:
     parser.add_argument("--zip", type=pathlib.Path, help="extension zip to install first")
     parser.add_argument("--only", nargs="*", help="build only these demos")
     parser.add_argument("--images", type=pathlib.Path, default=ROOT / "docs" / "images")
+    parser.add_argument("--blends", type=pathlib.Path, default=HERE, help="where to save")
     args = parser.parse_args(headless.script_args())
     bpy = headless.start(args.zip)
-    args.images.mkdir(parents=True, exist_ok=True)
+    for folder in (args.images, args.blends):
+        folder.mkdir(parents=True, exist_ok=True)
     for name in args.only or DEMO_MODULES:
         bpy.ops.wm.read_homefile(use_empty=True)
-        outputs = importlib.import_module(name).build(blend_dir=HERE, image_dir=args.images)
+        outputs = importlib.import_module(name).build(blend_dir=args.blends, image_dir=args.images)
         for path in outputs:
-            print(f"wrote {pathlib.Path(path).relative_to(ROOT)}")
+            print(f"wrote {path}")
     return 0
 
 

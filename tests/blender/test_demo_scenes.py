@@ -1,0 +1,301 @@
+"""The committed demo files: each opens headless, ready to try, and its feature works in it.
+
+Each test opens ``demo_scenes/<name>.blend`` with ``wm.open_mainfile`` (the installed
+add-on stays enabled), runs the feature's operator the way the README text block says,
+and checks the result against an independent computation. The files are also checked to
+be what the builder script makes today (rebuilt in memory and compared object by object),
+small, and laid out as promised: the sidebar open and the README showing.
+"""
+
+import importlib
+import math
+import pathlib
+import re
+import struct
+import sys
+
+import bpy
+import numpy as np
+import pytest
+from scene_state import snapshot
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+DEMO_DIR = ROOT / "demo_scenes"
+IMAGE_DIR = ROOT / "docs" / "images"
+if str(DEMO_DIR) not in sys.path:
+    sys.path.append(str(DEMO_DIR))
+
+from build_demos import DEMO_MODULES  # noqa: E402
+
+MAX_BLEND_BYTES = 1 << 20
+MAX_IMAGE_BYTES = 100_000
+MAX_IMAGE_SIZE = (480, 320)
+
+
+def demo(name: str):
+    return importlib.import_module(name)
+
+
+def open_demo(name: str):
+    """Open the committed demo file ``name`` (its builder module's BLEND)."""
+    bpy.ops.wm.open_mainfile(filepath=str(DEMO_DIR / demo(name).BLEND))
+    return bpy.context.scene
+
+
+def world_matrix(obj) -> np.ndarray:
+    return np.array(obj.matrix_world, dtype=np.float64)
+
+
+def emitter_ray(name: str = "Ray Emitter"):
+    """The default ray of Cast Ray from the emitter: its location and unit −Z axis."""
+    matrix = world_matrix(bpy.data.objects[name])
+    direction = -matrix[:3, 2]
+    return matrix[:3, 3], direction / np.linalg.norm(direction)
+
+
+def nearest_root(a: float, b: float, c: float) -> float:
+    """The smaller root of a t² + b t + c = 0, by the textbook formula (a different
+    arithmetic from the add-on's, so agreement is a real check)."""
+    return (-b - math.sqrt(b * b - 4.0 * a * c)) / (2.0 * a)
+
+
+@pytest.mark.parametrize("name", DEMO_MODULES)
+def test_demo_file_is_small_and_opens_ready(name):
+    path = DEMO_DIR / demo(name).BLEND
+    assert path.stat().st_size < MAX_BLEND_BYTES
+    open_demo(name)
+    text = bpy.data.texts["README"]
+    assert "CG Geometry" in text.as_string()
+    screen = bpy.context.window.screen
+    views = [a.spaces.active for a in screen.areas if a.type == "VIEW_3D"]
+    assert views and all(view.show_region_ui for view in views)
+    editors = [a.spaces.active for a in screen.areas if a.type == "TEXT_EDITOR"]
+    assert [editor.text for editor in editors] == [text]
+
+
+# Edge numbering: Blender derives the edges of faces in parallel, so their order (and the
+# corner-to-edge map) may differ from run to run; the edges are compared as a set.
+EDGE_ORDER_ATTRIBUTES = (".edge_verts", ".corner_edge", ".select_edge")
+
+
+def _scene_of_file(path: pathlib.Path) -> dict:
+    """The file's scene state, with each mesh's edges as a sorted list, and its README."""
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    if bpy.context.mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+    state = snapshot()
+    for name, mesh in state["meshes"].items():
+        del mesh["edges"]
+        for attribute in EDGE_ORDER_ATTRIBUTES:
+            mesh["attributes"].pop(attribute, None)
+        mesh["edge_set"] = sorted(tuple(sorted(e.vertices)) for e in bpy.data.meshes[name].edges)
+    state["readme"] = bpy.data.texts["README"].as_string()
+    return state
+
+
+@pytest.mark.parametrize("name", DEMO_MODULES)
+def test_demo_file_is_reproducible_from_its_script(name, tmp_path):
+    """The builder's file today has the committed file's objects, data and settings.
+
+    Both are compared as saved and opened again: saving normalises some mesh data (the
+    face order of a fresh UV sphere, for one), so a file is compared with a file.
+    """
+    committed = _scene_of_file(DEMO_DIR / demo(name).BLEND)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    demo(name).set_up()
+    rebuilt = tmp_path / demo(name).BLEND
+    demo("common").save_blend(rebuilt)
+    assert _scene_of_file(rebuilt) == committed
+
+
+def test_ray_spheres_cast_hits_the_large_sphere():
+    open_demo("ray_spheres")
+    assert bpy.context.active_object.name == "Ray Emitter"
+    origin, direction = emitter_ray()
+    bpy.ops.cg_geometry.cast_ray()
+    ray = bpy.context.scene.cg_geometry.ray
+    assert (ray.hit, ray.object_name, ray.surface, ray.kind) == (
+        True,
+        "Sphere Large",
+        "SPHERE",
+        "SECANT",
+    )
+    sphere = bpy.data.objects["Sphere Large"]
+    centre = world_matrix(sphere)[:3, 3]
+    radius = sphere.empty_display_size
+    f = origin - centre
+    expected = nearest_root(1.0, 2.0 * f @ direction, f @ f - radius * radius)
+    assert ray.t == pytest.approx(expected, rel=1e-6)  # ray.t is stored as float32
+    assert np.allclose(ray.point, origin + expected * direction, atol=1e-5)
+    assert {"Ray", "Ray Hit"} <= set(bpy.data.objects.keys())
+
+
+def test_ray_ellipsoid_cast_hits_the_exact_ellipsoid():
+    open_demo("ray_ellipsoid")
+    origin, direction = emitter_ray()
+    bpy.ops.cg_geometry.cast_ray()
+    ray = bpy.context.scene.cg_geometry.ray
+    assert (ray.hit, ray.object_name, ray.surface) == (True, "Ellipsoid", "ELLIPSOID")
+    # In the Empty's local frame the ellipsoid is the unit sphere (display size 1).
+    inverse = np.linalg.inv(world_matrix(bpy.data.objects["Ellipsoid"]))
+    o = inverse[:3, :3] @ origin + inverse[:3, 3]
+    d = inverse[:3, :3] @ direction
+    expected = nearest_root(d @ d, 2.0 * o @ d, o @ o - 1.0)
+    assert ray.t == pytest.approx(expected, rel=1e-6)
+    point = np.asarray(ray.point)
+    local = inverse[:3, :3] @ point + inverse[:3, 3]
+    assert np.linalg.norm(local) == pytest.approx(1.0, abs=1e-5)
+
+
+def test_quadrics_cast_hits_the_clipped_cylinder():
+    open_demo("quadrics")
+    origin, direction = emitter_ray()
+    bpy.ops.cg_geometry.cast_ray()
+    ray = bpy.context.scene.cg_geometry.ray
+    assert (ray.hit, ray.object_name, ray.surface) == (True, "Cylinder", "QUADRIC")
+    cylinder = bpy.data.objects["Cylinder"]
+    radius = cylinder.cg_geometry.quadric.radius
+    inverse = np.linalg.inv(world_matrix(cylinder))
+    o = inverse[:3, :3] @ origin + inverse[:3, 3]
+    d = inverse[:3, :3] @ direction
+    # x² + y² = r² in the local frame.
+    expected = nearest_root(d[:2] @ d[:2], 2.0 * o[:2] @ d[:2], o[:2] @ o[:2] - radius**2)
+    assert ray.t == pytest.approx(expected, rel=1e-6)
+    assert 0.0 <= (o + expected * d)[2] <= 2.0  # inside the clipped height range
+    quadrics = [obj for obj in bpy.data.objects if obj.cg_geometry.quadric.enabled]
+    assert len(quadrics) == len(demo("quadrics").QUADRICS)
+
+
+def test_barycentric_weights_of_the_cursor_on_the_triangle():
+    scene = open_demo("barycentric")
+    assert bpy.context.mode == "EDIT_MESH"
+    bpy.ops.cg_geometry.barycentric_weights()
+    props = scene.cg_geometry.barycentric
+    assert (props.face_count, props.inside_count) == (4, 1)
+    active = props.active
+    assert (active.object_name, active.face, active.inside) == ("Faces", 0, True)
+    weights = [corner.weight for corner in active.corners]
+    assert weights == pytest.approx(demo("barycentric").CURSOR_WEIGHTS, abs=1e-6)
+    # The weights rebuild the cursor from the triangle's world corners.
+    rebuilt = sum(
+        (corner.weight * np.asarray(corner.position) for corner in active.corners), np.zeros(3)
+    )
+    assert np.allclose(rebuilt, scene.cursor.location, atol=1e-5)
+
+
+def test_barycentric_colors_give_every_triangle_red_green_blue():
+    open_demo("barycentric")
+    bpy.ops.cg_geometry.barycentric_colors(show_in_viewport=False)
+    bpy.ops.object.mode_set(mode="OBJECT")
+    mesh = bpy.data.objects["Faces"].data
+    colors = np.empty(len(mesh.loops) * 4, dtype=np.float32)
+    mesh.color_attributes["barycentric"].data.foreach_get("color", colors)
+    colors = colors.reshape(-1, 4)[:, :3]
+    triangle = colors[:3]  # face 0 is the triangle: one corner of each primary color
+    assert sorted(map(tuple, triangle)) == [(0, 0, 1), (0, 1, 0), (1, 0, 0)]
+    assert np.all(colors.sum(axis=1) == 1.0)
+
+
+def test_quaternion_slerp_keys_from_the_panel_settings():
+    scene = open_demo("quaternion_slerp")
+    props = scene.cg_geometry.quaternion
+    pointer = bpy.context.active_object
+    target = props.target_object
+    assert (pointer.name, target.name) == ("Pointer", "Target Pose")
+    start = pointer.matrix_world.to_quaternion()
+    end = target.matrix_world.to_quaternion()
+    bpy.ops.cg_geometry.slerp_keyframes(
+        target=props.target,
+        target_name=target.name,
+        frame_start=props.frame_start,
+        frame_end=props.frame_end,
+        keys=props.keys,
+    )
+    middle = (props.frame_start + props.frame_end) // 2
+    share = (middle - props.frame_start) / (props.frame_end - props.frame_start)
+    for frame, expected in (
+        (props.frame_start, start),
+        (middle, start.slerp(end, share)),
+        (props.frame_end, end),
+    ):
+        scene.frame_set(frame)
+        rotation = pointer.matrix_world.to_quaternion()
+        assert rotation.rotation_difference(expected).angle == pytest.approx(0.0, abs=1e-5)
+    assert scene.cg_geometry.quaternion.slerp_deviation < math.radians(1e-3)
+
+
+def test_quaternion_slerp_turns_about_a_fixed_axis_at_constant_speed():
+    """Every frame's orientation lies on the arc: the same axis, evenly spaced angles."""
+    scene = open_demo("quaternion_slerp")
+    props = scene.cg_geometry.quaternion
+    pointer = bpy.context.active_object
+    start = pointer.matrix_world.to_quaternion()
+    bpy.ops.cg_geometry.slerp_keyframes(
+        target_name=props.target_object.name,
+        frame_start=props.frame_start,
+        frame_end=props.frame_end,
+    )
+    module = demo("quaternion_slerp")
+    axis = np.array(module.TARGET_AXIS) / np.linalg.norm(module.TARGET_AXIS)
+    frames = range(props.frame_start, props.frame_end + 1)
+    for index, frame in enumerate(frames):
+        scene.frame_set(frame)
+        turn = start.rotation_difference(pointer.matrix_world.to_quaternion())
+        expected = module.TARGET_ANGLE * index / (len(frames) - 1)
+        assert turn.angle == pytest.approx(expected, abs=1e-5)
+        if index:
+            assert np.allclose(turn.axis, axis, atol=1e-4)
+
+
+def test_line_fit_with_the_panel_settings_matches_ordinary_least_squares():
+    scene = open_demo("line_fit")
+    assert bpy.context.mode == "EDIT_MESH"
+    settings = scene.cg_geometry.line_fit
+    bpy.ops.cg_geometry.fit_line(
+        method=settings.method,
+        plane=settings.plane,
+        space=settings.space,
+        residual_edges=settings.residual_edges,
+    )
+    samples = bpy.data.objects["Samples"]
+    points = np.array([samples.matrix_world @ v.co for v in samples.data.vertices])
+    x, y = points[:, 0], points[:, 1]
+    # Closed-form OLS from centred sums.
+    slope = ((x - x.mean()) @ (y - y.mean())) / ((x - x.mean()) @ (x - x.mean()))
+    intercept = y.mean() - slope * x.mean()
+    assert settings.slope == pytest.approx(slope, rel=1e-6)
+    assert settings.intercept == pytest.approx(intercept, rel=1e-6)
+    assert settings.point_count == len(points) == demo("line_fit").SAMPLE_COUNT
+    assert settings.slope == pytest.approx(demo("line_fit").SLOPE, abs=0.1)
+    fitted = bpy.data.objects["Fitted Line"]
+    assert len(fitted.data.edges) == 1 + len(points)  # the line and one residual each
+
+
+def test_line_fit_orthogonal_in_the_demo():
+    scene = open_demo("line_fit")
+    bpy.ops.cg_geometry.fit_line(method="ORTHOGONAL")
+    samples = bpy.data.objects["Samples"]
+    points = np.array([samples.matrix_world @ v.co for v in samples.data.vertices])
+    centred = points - points.mean(axis=0)
+    direction = np.linalg.svd(centred)[2][0]
+    fit = scene.cg_geometry.line_fit
+    assert abs(np.dot(fit.direction, direction)) == pytest.approx(1.0, abs=1e-6)
+    assert np.allclose(fit.point, points.mean(axis=0), atol=1e-5)
+
+
+def _png_size(path: pathlib.Path) -> tuple[int, int]:
+    header = path.read_bytes()[:24]
+    assert header[:8] == b"\x89PNG\r\n\x1a\n", f"{path.name} is not a PNG"
+    return struct.unpack(">II", header[16:24])
+
+
+def test_readme_pictures_exist_and_are_small():
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    referenced = sorted(set(re.findall(r"docs/images/([\w.-]+\.png)", readme)))
+    assert referenced, "the README shows no pictures"
+    for name in referenced:
+        path = IMAGE_DIR / name
+        assert path.exists(), f"README shows {name}, which is missing"
+        assert path.stat().st_size < MAX_IMAGE_BYTES
+        width, height = _png_size(path)
+        assert width <= MAX_IMAGE_SIZE[0] and height <= MAX_IMAGE_SIZE[1]
