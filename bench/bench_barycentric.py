@@ -14,7 +14,8 @@ Installs the freshly built extension into a headless Blender, builds grids of qu
   weights). Printed beside it: the sync of the edit mesh (``update_from_editmode``) and
   the pure numpy ``face_weights`` on the same arrays.
 
-Ratios are target / measured: above 1 means faster than the target.
+Times are the best of the repeats, with the median beside it (the machine may be
+shared). Ratios are target / best: above 1 means faster than the target.
 """
 
 import argparse
@@ -36,14 +37,18 @@ COLORS_TARGET = 1.0
 WEIGHTS_TARGET = 0.5
 
 
-def timed(function, repeats: int) -> float:
-    """The median wall time of ``function()`` over ``repeats`` runs, in seconds."""
-    times = []
+def timed(*functions, repeats: int) -> list[list[float]]:
+    """Wall times in seconds of each of ``functions``, called in turn ``repeats`` times.
+
+    Interleaving keeps a baseline and the operator it is compared with under the same load.
+    """
+    times = [[] for _ in functions]
     for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+        for function, samples in zip(functions, times, strict=True):
+            start = time.perf_counter()
+            function()
+            samples.append(time.perf_counter() - start)
+    return times
 
 
 def grid_object(bpy, np, faces: int, name: str):
@@ -79,9 +84,10 @@ def grid_object(bpy, np, faces: int, name: str):
     return obj
 
 
-def line(label: str, seconds: float, target: float | None = None) -> None:
-    ratio = f"   target/measured = {target / seconds:5.2f}" if target else ""
-    print(f"  {label:<58s} {seconds * 1000:9.1f} ms{ratio}")
+def line(label: str, samples: list[float], target: float | None = None) -> None:
+    best, median = min(samples), statistics.median(samples)
+    ratio = f"   target/best = {target / best:5.2f}" if target else ""
+    print(f"  {label:<52s} {best * 1000:8.1f} ms (median {median * 1000:7.1f}){ratio}")
 
 
 def bench_colors(bpy, np, faces: int, repeats: int) -> None:
@@ -92,12 +98,17 @@ def bench_colors(bpy, np, faces: int, repeats: int) -> None:
         bpy.ops.object.mode_set(mode="OBJECT")
         bpy.ops.object.mode_set(mode="EDIT")
 
-    baseline = timed(round_trip, repeats)
-    colors = timed(bpy.ops.cg_geometry.barycentric_colors, repeats)
+    bpy.ops.cg_geometry.barycentric_colors()  # the attribute exists in both from here on
+    colors, baseline = timed(bpy.ops.cg_geometry.barycentric_colors, round_trip, repeats=repeats)
     line("operator (FLOAT_COLOR)", colors, COLORS_TARGET)
     line("  baseline: Blender's Edit Mode round trip alone", baseline)
-    line("  the operator's own work (operator - round trip)", colors - baseline)
-    byte = timed(lambda: bpy.ops.cg_geometry.barycentric_colors(data_type="BYTE_COLOR"), repeats)
+    own = statistics.median(c - b for c, b in zip(colors, baseline, strict=True))
+    print(
+        f"  {'  the operator’s own work (median of operator - round trip)':<52s} {own * 1000:8.1f} ms"
+    )
+    (byte,) = timed(
+        lambda: bpy.ops.cg_geometry.barycentric_colors(data_type="BYTE_COLOR"), repeats=repeats
+    )
     line("operator (BYTE_COLOR)", byte, COLORS_TARGET)
 
 
@@ -110,19 +121,21 @@ def bench_weights(bpy, np, geometry, faces: int, repeats: int, triangulate: bool
     obj.update_from_editmode()
     kind = "triangles" if triangulate else "quads"
     print(f"barycentric_weights of the cursor: {len(obj.data.polygons):,} selected {kind}")
-    weights = timed(bpy.ops.cg_geometry.barycentric_weights, repeats)
-    line("operator", weights, WEIGHTS_TARGET)
-    line("  baseline: update_from_editmode alone", timed(obj.update_from_editmode, repeats))
     faces_module = importlib.import_module(f"{headless.EXTENSION_MODULE}.addon.scene.faces")
     selection = faces_module.read_selected_faces(obj)
     point = np.array(tuple(bpy.context.scene.cursor.location))
-    core = timed(
-        lambda: geometry.face_weights(
+
+    def core():
+        geometry.face_weights(
             point, selection.positions, selection.corner_vertices, selection.starts, selection.sizes
-        ),
-        repeats,
+        )
+
+    weights, sync, numpy_only = timed(
+        bpy.ops.cg_geometry.barycentric_weights, obj.update_from_editmode, core, repeats=repeats
     )
-    line("  of which pure numpy face_weights", core)
+    line("operator", weights, WEIGHTS_TARGET)
+    line("  baseline: update_from_editmode alone", sync)
+    line("  of which pure numpy face_weights", numpy_only)
 
 
 def main() -> int:

@@ -76,14 +76,16 @@ class Weights(NamedTuple):
     """Weights of the query point on the selected faces of all meshes in Edit Mode.
 
     ``meshes``/``results`` per mesh; a face is addressed by ``(mesh index, row)``.
-    ``order`` lists the faces with weights: those containing the projected point first,
-    then by distance to their plane. ``active`` is the mesh's active face when it is
+    ``order`` lists the first faces with weights (enough for the panel's table): those
+    containing the projected point first, then by distance to their plane; ``count`` is
+    the number of faces with weights. ``active`` is the mesh's active face when it is
     selected and has weights (``active_is_mesh_active``), else the first in ``order``.
     """
 
     meshes: list
     results: list
     order: list
+    count: int
     active: tuple
     active_is_mesh_active: bool
     degenerate: int
@@ -113,7 +115,8 @@ def compute_weights(context, point: np.ndarray, tolerance: float) -> Weights:
         )
     candidates = np.flatnonzero(valid)
     ranked = candidates[np.lexsort((np.abs(distance[candidates]), ~inside[candidates]))]
-    order = list(zip(mesh_index[ranked].tolist(), row[ranked].tolist(), strict=True))
+    shown = ranked[: MAX_ROWS + 1]
+    order = list(zip(mesh_index[shown].tolist(), row[shown].tolist(), strict=True))
     active, is_mesh_active = order[0], False
     first = meshes[0]
     if first.obj == context.view_layer.objects.active and first.active_face >= 0:
@@ -124,6 +127,7 @@ def compute_weights(context, point: np.ndarray, tolerance: float) -> Weights:
         meshes,
         results,
         order,
+        len(candidates),
         active,
         is_mesh_active,
         degenerate=int(np.count_nonzero(~valid)),
@@ -163,7 +167,7 @@ def store_weights(props, point: np.ndarray, weights: Weights) -> None:
     """Write the last weights to ``scene.cg_geometry.barycentric``."""
     props.has_result = True
     props.query_point = point
-    props.face_count = len(weights.order)
+    props.face_count = weights.count
     props.inside_count = weights.inside
     props.degenerate_count = weights.degenerate
     props.active_is_mesh_active = weights.active_is_mesh_active
@@ -179,7 +183,7 @@ def report_weights(operator, weights: Weights) -> None:
         operator,
         "INFO",
         "Weights on {count} face(s); {inside} contain the projected point",
-        count=len(weights.order),
+        count=weights.count,
         inside=weights.inside,
     )
     report_skipped(operator, weights)

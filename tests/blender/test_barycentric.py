@@ -180,6 +180,20 @@ def test_a_given_point_instead_of_the_cursor_and_multi_object_editing():
     assert bpy.context.mode == "EDIT_MESH"
 
 
+def test_the_table_is_capped_but_every_face_is_counted():
+    bpy.ops.mesh.primitive_grid_add(x_subdivisions=12, y_subdivisions=12, size=2)
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    bpy.context.scene.cursor.location = (0.05, 0.05, 0.5)
+    bpy.ops.cg_geometry.barycentric_weights()
+    props = weights_props()
+    cap = addon_module("props.barycentric").MAX_ROWS
+    assert (props.face_count, props.inside_count, len(props.faces)) == (144, 1, cap)
+    assert props.active.inside and not any(f.inside for f in props.faces)
+    distances = [abs(f.distance) for f in props.faces]
+    assert distances == sorted(distances)
+
+
 def test_degenerate_faces_are_reported_and_skipped():
     vertices = [(0, 0, 0), (1, 0, 0), (0, 1, 0), (2, 0, 0), (3, 0, 0), (4, 0, 0)]
     obj = add_mesh("Mixed", vertices, [(0, 1, 2), (3, 4, 5)])
