@@ -2,11 +2,14 @@
 
 ``snapshot()`` returns nested plain Python values (names, exact floats, hashes of bulk
 arrays), so ``snapshot() == before`` checks that a cancelled operator changed nothing:
-objects and their transforms, mesh, point cloud and attribute data, collections,
-images, actions and keyframes, the 3D cursor, and every CG Geometry property.
+objects and their transforms, mesh, point cloud and attribute data, collections (and
+their visibility), images, actions and keyframes, libraries, the scene camera, the 3D
+cursor, and every CG Geometry property. NaN compares equal to NaN (a scene holding NaN
+must still compare equal to itself).
 """
 
 import hashlib
+import math
 
 import bpy
 import numpy as np
@@ -83,7 +86,7 @@ def _mesh(mesh) -> dict:
 def _object(obj) -> dict:
     return {
         "type": obj.type,
-        "data": getattr(obj.data, "name", None),
+        "data": getattr(obj.data, "name_full", None),
         "parent": obj.parent.name if obj.parent else None,
         "matrix_world": tuple(tuple(row) for row in obj.matrix_world),
         "matrix_basis": tuple(tuple(row) for row in obj.matrix_basis),
@@ -124,16 +127,42 @@ def _fcurves(action):
         yield from action.fcurves
 
 
+def _nan_safe(value):
+    """``value`` with every float NaN replaced by the string "nan" (NaN != NaN otherwise)."""
+    if isinstance(value, float):
+        return "nan" if math.isnan(value) else value
+    if isinstance(value, dict):
+        return {key: _nan_safe(item) for key, item in value.items()}
+    if isinstance(value, (list, tuple)):
+        return type(value)(_nan_safe(item) for item in value)
+    return value
+
+
+def _layer_collections(layer) -> dict:
+    """Exclude and hide flags of every layer collection under ``layer``, by name."""
+    state = {}
+    for child in layer.children:
+        state[child.name] = (child.exclude, child.hide_viewport)
+        state.update(_layer_collections(child))
+    return state
+
+
 def snapshot() -> dict:
     """The comparable state of ``bpy.data`` and the active scene."""
+    return _nan_safe(_state())
+
+
+def _state() -> dict:
     scene = bpy.context.scene
     return {
-        "objects": {obj.name: _object(obj) for obj in bpy.data.objects},
-        "meshes": {mesh.name: _mesh(mesh) for mesh in bpy.data.meshes},
+        "objects": {obj.name_full: _object(obj) for obj in bpy.data.objects},
+        "meshes": {mesh.name_full: _mesh(mesh) for mesh in bpy.data.meshes},
         "pointclouds": {
-            cloud.name: _attributes(cloud) for cloud in getattr(bpy.data, "pointclouds", ())
+            cloud.name_full: _attributes(cloud) for cloud in getattr(bpy.data, "pointclouds", ())
         },
-        "collections": {c.name: sorted(o.name for o in c.objects) for c in bpy.data.collections},
+        "collections": {
+            c.name_full: sorted(o.name_full for o in c.objects) for c in bpy.data.collections
+        },
         "scene_collection": sorted(c.name for c in scene.collection.children),
         "images": sorted(image.name for image in bpy.data.images),
         "actions": {action.name: _action(action) for action in bpy.data.actions},
@@ -143,4 +172,12 @@ def snapshot() -> dict:
         if bpy.context.view_layer.objects.active
         else None,
         "scene_cg_geometry": _rna_values(scene.cg_geometry),
+        "camera": scene.camera.name if scene.camera else None,
+        "collection_flags": {
+            c.name_full: (c.hide_viewport, c.hide_render, c.hide_select)
+            for c in bpy.data.collections
+        },
+        "layer_collections": _layer_collections(bpy.context.view_layer.layer_collection),
+        "active_collection": bpy.context.view_layer.active_layer_collection.name,
+        "libraries": sorted(library.filepath for library in bpy.data.libraries),
     }

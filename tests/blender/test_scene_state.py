@@ -1,5 +1,7 @@
 """The scene snapshot used by "nothing changed" checks sees every kind of change."""
 
+import math
+
 import bpy
 import pytest
 from scene_state import snapshot
@@ -32,10 +34,35 @@ def test_snapshot_is_stable(populated_scene):
         lambda cube: setattr(cube, "rotation_mode", "QUATERNION"),
         lambda cube: bpy.data.collections.new("Results"),
         lambda cube: bpy.data.images.new("Render", 4, 4),
+        lambda cube: setattr(bpy.context.scene, "camera", cube),
+        lambda cube: setattr(cube, "location", (math.nan, 2, 3)),
     ],
 )
 def test_snapshot_sees_changes(populated_scene, change):
     before = snapshot()
     change(populated_scene)
     bpy.context.view_layer.update()
+    assert snapshot() != before
+
+
+def test_snapshot_compares_nan_equal_to_nan(populated_scene):
+    populated_scene.location = (math.nan, 0, 0)
+    populated_scene.data.vertices[0].co = (math.nan, 0, 0)
+    bpy.context.view_layer.update()
+    assert snapshot() == snapshot()
+
+
+@pytest.mark.parametrize(
+    "change",
+    [
+        lambda child: setattr(child, "hide_render", True),
+        lambda child: setattr(child, "hide_viewport", True),
+        lambda child: setattr(bpy.context.view_layer.layer_collection.children[0], "exclude", True),
+    ],
+)
+def test_snapshot_sees_collection_visibility(populated_scene, change):
+    collection = bpy.data.collections.new("Child")
+    bpy.context.scene.collection.children.link(collection)
+    before = snapshot()
+    change(collection)
     assert snapshot() != before
