@@ -231,7 +231,9 @@ def intersect_rays_spheres(origins, directions, centers, radii, t_min=0.0, t_max
     origins, directions, single = prepare_rays(origins, directions)
     centers, radii = prepare_spheres(centers, radii)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
-    t, index = _nearest_hits_brute_force(origins, directions, centers, radii, t_min, t_max)
+    from .accel import nearest_sphere_hits  # builds on this module: brute force when small
+
+    t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max)
     hits = _hits_from_nearest(origins, directions, centers, radii, t, index)
     return hits.single() if single else hits
 
