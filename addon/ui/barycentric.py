@@ -8,6 +8,7 @@ and the drawing helpers are imported inside the draw callback. The handle lives 
 """
 
 import bpy
+from bpy.app.translations import pgettext_iface
 
 from .common import CGSidebarPanel
 
@@ -155,7 +156,7 @@ class VIEW3D_PT_cg_barycentric(CGSidebarPanel, bpy.types.Panel):
             for other in props.faces:
                 weights = " ".join(f"{c.weight:.3f}" for c in other.corners)
                 more = " …" if other.corner_count > len(other.corners) else ""
-                mark = "in" if other.inside else "out"
+                mark = pgettext_iface("Inside" if other.inside else "Outside")
                 table.label(
                     text=f"{other.object_name}:{other.face}  {weights}{more}  {mark}  "
                     f"d={other.distance:.3g}",
