@@ -34,8 +34,11 @@ def enter_edit_mode(objects, vertices=None, faces=None, active=None):
     """Make ``objects`` the selection, enter Edit Mode and select the given elements.
 
     ``vertices``/``faces`` map an object to the indices to select (everything else is
-    deselected); ``None`` selects all. Returns after the selection is in the edit mesh.
+    deselected; edges and faces follow the vertices, or vertices and edges the faces);
+    ``None`` selects all. The selection is set through bmesh in Edit Mode: setting
+    ``edge.select`` on a mesh whose edges ``from_pydata`` computed crashes Blender 5.0.1.
     """
+    import bmesh
     import bpy
 
     if bpy.context.mode != "OBJECT":
@@ -43,26 +46,21 @@ def enter_edit_mode(objects, vertices=None, faces=None, active=None):
     for obj in bpy.context.view_layer.objects:
         obj.select_set(obj in objects)
     bpy.context.view_layer.objects.active = active or objects[0]
+    bpy.ops.object.mode_set(mode="EDIT")
     for obj in objects:
-        mesh = obj.data
+        edit_mesh = bmesh.from_edit_mesh(obj.data)
         if faces is not None:
             chosen = set(faces.get(obj, ()))
-            for face in mesh.polygons:
-                face.select = face.index in chosen
-            chosen_vertices = {v for f in mesh.polygons if f.select for v in f.vertices}
-            for vertex in mesh.vertices:
-                vertex.select = vertex.index in chosen_vertices
-            for edge in mesh.edges:
-                edge.select = all(v in chosen_vertices for v in edge.vertices)
+            elements, select_mode = edit_mesh.faces, {"FACE"}
         elif vertices is not None:
             chosen = set(vertices.get(obj, ()))
-            for vertex in mesh.vertices:
-                vertex.select = vertex.index in chosen
-            for edge in mesh.edges:
-                edge.select = all(v in chosen for v in edge.vertices)
-            for face in mesh.polygons:
-                face.select = all(v in chosen for v in face.vertices)
+            elements, select_mode = edit_mesh.verts, {"VERT"}
         else:
-            for element in (*mesh.vertices, *mesh.edges, *mesh.polygons):
-                element.select = True
-    bpy.ops.object.mode_set(mode="EDIT")
+            chosen, elements, select_mode = None, edit_mesh.verts, {"VERT"}
+        for element in (*edit_mesh.verts, *edit_mesh.edges, *edit_mesh.faces):
+            element.select = False
+        for element in elements:
+            element.select = chosen is None or element.index in chosen
+        edit_mesh.select_mode = select_mode
+        edit_mesh.select_flush_mode()
+        bmesh.update_edit_mesh(obj.data)
