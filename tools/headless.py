@@ -1,12 +1,16 @@
 """Start headless Blender with CG Geometry enabled, from either kind of script run.
 
 Works both as ``blender --background --python script.py -- ARGS`` (Blender's own
-executable) and as ``python script.py ARGS`` with the ``bpy`` module. In the second
-case the user folder is a throwaway directory, so nothing touches the real user's
-configuration; the extension is installed from the given zip, exactly as a user
-installs it, or taken as already installed.
+executable) and as ``python script.py ARGS`` with the ``bpy`` module. The extension is
+installed from the given zip, exactly as a user installs it, or taken as already
+installed. In the second case, installing from a zip goes to a throwaway user folder, so
+nothing touches the real user's configuration; without a zip the user's own folder (and
+the extension installed there) is used.
 """
 
+import argparse
+import contextlib
+import ctypes
 import os
 import pathlib
 import sys
@@ -21,9 +25,42 @@ def script_args(argv: list[str] | None = None) -> list[str]:
     return argv[argv.index("--") + 1 :] if "--" in argv else argv[1:]
 
 
+def argument_parser(description: str) -> argparse.ArgumentParser:
+    """An argument parser with the option every headless script has: ``--zip``."""
+    parser = argparse.ArgumentParser(description=description)
+    parser.add_argument(
+        "--zip",
+        type=pathlib.Path,
+        help="extension zip to install first (default: use the installed extension)",
+    )
+    return parser
+
+
+def _flush_all() -> None:
+    """Flush Python's and C's stdout buffers (Blender writes its log through C stdio)."""
+    sys.stdout.flush()
+    with contextlib.suppress(OSError, AttributeError):
+        ctypes.CDLL(None).fflush(None)
+
+
+@contextlib.contextmanager
+def log_to_stderr():
+    """Inside the block, whatever goes to stdout (Blender's log and operator reports
+    included) goes to stderr, so a script's own result on stdout stays parseable."""
+    _flush_all()
+    saved = os.dup(1)
+    os.dup2(2, 1)
+    try:
+        yield
+    finally:
+        _flush_all()
+        os.dup2(saved, 1)
+        os.close(saved)
+
+
 def start(zip_path: pathlib.Path | None = None):
     """Import ``bpy``, install ``zip_path`` if given, enable the extension; return ``bpy``."""
-    if "bpy" not in sys.modules:
+    if "bpy" not in sys.modules and zip_path is not None:
         os.environ.setdefault("BLENDER_USER_RESOURCES", tempfile.mkdtemp(prefix="cg_geometry_"))
     import bpy
 

@@ -220,7 +220,7 @@ def test_quaternion_slerp_keys_from_the_panel_settings():
     ):
         scene.frame_set(frame)
         rotation = pointer.matrix_world.to_quaternion()
-        assert rotation.rotation_difference(expected).angle == pytest.approx(0.0, abs=1e-5)
+        assert np.allclose(rotation.to_matrix(), expected.to_matrix(), atol=1e-6)
     assert scene.cg_geometry.quaternion.slerp_deviation < math.radians(1e-3)
 
 
