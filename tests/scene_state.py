@@ -148,7 +148,14 @@ def _layer_collections(layer) -> dict:
 
 
 def snapshot() -> dict:
-    """The comparable state of ``bpy.data`` and the active scene."""
+    """The comparable state of ``bpy.data`` and the active scene.
+
+    Meshes in Edit Mode are synced from their edit meshes first (``update_from_editmode``),
+    so the snapshot sees what Edit Mode shows and what saving the file would keep.
+    """
+    for obj in bpy.context.objects_in_mode:
+        if obj.type == "MESH":
+            obj.update_from_editmode()
     return _nan_safe(_state())
 
 

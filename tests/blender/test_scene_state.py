@@ -66,3 +66,16 @@ def test_snapshot_sees_collection_visibility(populated_scene, change):
     before = snapshot()
     change(collection)
     assert snapshot() != before
+
+
+def test_snapshot_sees_edit_mode_changes(populated_scene):
+    import bmesh
+
+    bpy.context.view_layer.objects.active = populated_scene
+    bpy.ops.object.mode_set(mode="EDIT")
+    before = snapshot()
+    edit = bmesh.from_edit_mesh(populated_scene.data)
+    edit.verts.ensure_lookup_table()
+    edit.verts[0].co.x += 0.5
+    bmesh.update_edit_mesh(populated_scene.data)
+    assert snapshot() != before
