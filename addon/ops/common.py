@@ -7,9 +7,10 @@ result before they write anything, so a cancelled operator leaves the scene unch
 """
 
 import functools
+import math
 import traceback
 
-from bpy.app.translations import pgettext_tip
+from bpy.app.translations import pgettext_iface, pgettext_tip
 
 from ..geometry.errors import GeometryError
 from ..scene.errors import SceneInputError
@@ -54,6 +55,22 @@ def report(operator, level: str, template: str, **values) -> None:
     """``operator.report`` with a translated ``str.format`` template: ``level`` is e.g. "INFO"."""
     text = pgettext_tip(template)
     operator.report({level}, text.format(**values) if values else text)
+
+
+def require_finite_properties(operator, *names: str) -> None:
+    """Raise :class:`SceneInputError` if one of the float properties among ``names`` of
+    ``operator`` holds NaN or infinity (RNA's range clamping lets NaN through)."""
+    for name in names:
+        prop = operator.properties.bl_rna.properties[name]
+        if prop.type != "FLOAT":
+            continue
+        value = getattr(operator, name)
+        values = tuple(value) if prop.is_array else (value,)
+        if not all(math.isfinite(v) for v in values):
+            raise SceneInputError(
+                "{name} must be a finite number (not NaN or infinity)",
+                name=pgettext_iface(prop.name),
+            )
 
 
 def poll_require(cls, condition: bool, message: str) -> bool:

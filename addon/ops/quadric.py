@@ -12,6 +12,7 @@ from mathutils import Matrix
 
 from ..props.quadric import draw_parameters, parameter_annotations
 from ..scene.arrays import matrix_array
+from ..scene.collections import editable_collections, editable_layer_collection
 from ..scene.quadrics import (
     is_quadric,
     local_quadric,
@@ -19,7 +20,13 @@ from ..scene.quadrics import (
     polygon_mesh,
     surface_mesh,
 )
-from .common import poll_object_mode, poll_require, report, reports_errors
+from .common import (
+    poll_object_mode,
+    poll_require,
+    report,
+    reports_errors,
+    require_finite_properties,
+)
 
 # The settings copied from the operator to the new Empty (the preview flag goes last).
 PARAMETERS = tuple(parameter_annotations())
@@ -49,8 +56,11 @@ class CG_OT_add_quadric(AddObjectHelper, bpy.types.Operator):
 
     @reports_errors
     def execute(self, context):
+        require_finite_properties(self, *PARAMETERS, "location", "rotation")
         surface_mesh(self, 3, 1)  # raises on parameters without a surface: nothing added yet
-        obj = object_data_add(context, None, operator=self, name="Quadric")
+        layer = editable_layer_collection(context.view_layer, context.collection)
+        with context.temp_override(layer_collection=layer):
+            obj = object_data_add(context, None, operator=self, name="Quadric")
         obj.empty_display_type = "PLAIN_AXES"
         obj.empty_display_size = 0.25
         settings = obj.cg_geometry.quadric
@@ -100,14 +110,18 @@ class CG_OT_quadric_to_mesh(bpy.types.Operator):
                 built.append(
                     (obj, Matrix(matrix), surface_mesh(settings, self.segments, self.rings))
                 )
+        # A quadric from a library goes to the nearest collection that can take objects.
+        targets = [
+            editable_collections(context.view_layer, obj.users_collection) for obj, *_ in built
+        ]
 
         for obj in context.selected_objects:
             obj.select_set(False)
-        for obj, matrix, mesh in built:
+        for (obj, matrix, mesh), collections in zip(built, targets, strict=True):
             name = f"{obj.name} Mesh"
             result = bpy.data.objects.new(name, polygon_mesh(name, mesh, self.smooth))
             result.matrix_world = matrix
-            for collection in obj.users_collection:
+            for collection in collections:
                 collection.objects.link(result)
             result.select_set(True)
             context.view_layer.objects.active = result

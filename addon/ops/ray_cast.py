@@ -25,10 +25,18 @@ from mathutils import Matrix, Vector
 from ..geometry.spheres import SphereRoots
 from ..geometry.surfaces import SceneHits, cast_scene, hit_line_roots
 from ..props.ray import miss_length_property, selected_only_property, show_results_property
+from ..scene.collections import editable_layer_collection
 from ..scene.results import edge_mesh, remove_result, upsert_result
 from ..scene.surfaces import default_direction, default_origin, scene_surfaces
 from ..scene.view_rays import region_ray
-from .common import USER_ERRORS, poll_object_mode, poll_require, report, reports_errors
+from .common import (
+    USER_ERRORS,
+    poll_object_mode,
+    poll_require,
+    report,
+    reports_errors,
+    require_finite_properties,
+)
 
 RAY_KEY, RAY_NAME = "ray", "Ray"
 HIT_KEY, HIT_NAME = "ray_hit", "Ray Hit"
@@ -171,11 +179,13 @@ class CG_OT_add_analytic_sphere(bpy.types.Operator):
     def execute(self, context):
         if not self.properties.is_property_set("location"):
             self.location = context.scene.cursor.location
+        require_finite_properties(self, "radius", "location")
+        collection = editable_layer_collection(context.view_layer, context.collection).collection
         obj = bpy.data.objects.new("Analytic Sphere", None)
         obj.empty_display_type = "SPHERE"
         obj.empty_display_size = self.radius
         obj.location = self.location
-        context.collection.objects.link(obj)
+        collection.objects.link(obj)
         for other in context.selected_objects:
             other.select_set(False)
         obj.select_set(True)
