@@ -52,6 +52,7 @@ from ..scene.transforms import (
     delta_quaternions,
     locked_changes,
     rechannel,
+    require_finite_transforms,
     rotate_in_world,
     selection_collection,
     sequence_values,
@@ -70,6 +71,14 @@ def _names(objects, mask) -> str:
     chosen = [obj.name for obj, flag in zip(objects, mask, strict=True) if flag]
     shown = ", ".join(chosen[:NAMES_SHOWN])
     return shown if len(chosen) <= NAMES_SHOWN else f"{shown} and {len(chosen) - NAMES_SHOWN} more"
+
+
+def _is_editable(obj) -> bool:
+    """False for linked objects and for library overrides Blender keeps non-editable (system
+    overrides; ``Object.is_editable`` is True for them, ``selected_editable_objects``
+    leaves them out)."""
+    override = obj.override_library
+    return obj.is_editable and not (override is not None and override.is_system_override)
 
 
 def _view_rotation(context):
@@ -143,6 +152,7 @@ class CG_OT_rotate_quaternion(bpy.types.Operator):
             raise SceneInputError("Select at least one (editable) object to rotate")
         context.view_layer.update()  # matrix_world is stale after scripted changes
         block = TransformBlock(objects, selection_collection(context, objects))
+        require_finite_transforms(block)
         world_quats = self.world_rotations(context, block, rotation)
         pivots = self.pivots(context, block)
         channel = channel_quaternions(block)
@@ -297,7 +307,7 @@ class CG_OT_slerp_keyframes(bpy.types.Operator):
     @reports_errors
     def execute(self, context):
         obj = context.active_object
-        if obj is None or not obj.is_editable:
+        if obj is None or not _is_editable(obj):
             raise SceneInputError("Make the (editable) object to animate active")
         if self.frame_end <= self.frame_start:
             raise SceneInputError(
@@ -307,6 +317,7 @@ class CG_OT_slerp_keyframes(bpy.types.Operator):
             )
         context.view_layer.update()
         block = TransformBlock([obj])
+        require_finite_transforms(block)
         quaternion_mode = np.array([QUATERNION], dtype=np.int32)
         channel = channel_quaternions(block)
         start = rechannel(block, channel, quaternion_mode)[0]
@@ -358,8 +369,9 @@ class CG_OT_slerp_keyframes(bpy.types.Operator):
         object's world orientation (through the parent frame and the delta rotation)."""
         if self.target == "QUATERNION":
             return quat_normalize(tuple(self.target_quaternion))
-        target = self.target_object(context, block.objects[0])
-        orientation = world_orientations(TransformBlock([target]))[0]
+        target = TransformBlock([self.target_object(context, block.objects[0])])
+        require_finite_transforms(target)
+        orientation = world_orientations(target)[0]
         parent = ParentFrames(block, channel).rotation[0]
         delta = delta_quaternions(block, np.array([QUATERNION], dtype=np.int32))[0]
         return quat_multiply(

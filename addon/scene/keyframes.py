@@ -115,7 +115,9 @@ def key_channel(obj, data_path: str, frames, values, interpolations) -> tuple[li
     """Key ``values`` ``(K, width)`` at ``frames`` on ``obj``'s ``data_path``, replacing its
     keys in that frame range (action, slot and curves are created when missing).
 
-    Returns the channel's F-Curves and how many old keys one curve lost at most."""
+    Returns the channel's F-Curves and how many old keys one curve lost at most (the
+    key that creates a missing action is not an old key)."""
+    created = channelbag(obj) is None
     bag = ensure_channelbag(obj, data_path, float(frames[0]))
     fcurves = channel_fcurves(bag, data_path, values.shape[1])
     removed = 0
@@ -123,7 +125,7 @@ def key_channel(obj, data_path: str, frames, values, interpolations) -> tuple[li
         if fcurve is None:
             fcurves[index] = fcurve = bag.fcurves.new(data_path, index=index, group_name=GROUP_NAME)
         removed = max(removed, replace_keys(fcurve, frames, values[:, index], interpolations))
-    return fcurves, removed
+    return fcurves, 0 if created else removed
 
 
 def rewrite_channel(bag, old_fcurves, data_path: str, frames, values, interpolations) -> None:

@@ -32,6 +32,7 @@ from ..geometry import (
     quat_to_euler,
     quat_to_matrix,
 )
+from .errors import SceneInputError
 
 # RNA enum values of Object.rotation_mode (what foreach_get returns).
 MODE_CODES = {
@@ -152,6 +153,18 @@ class TransformBlock:
                 value = merged[index]
                 setattr(self.objects[index], name, value.tolist() if width > 1 else value[0].item())
         self._raw[name] = merged if width > 1 else merged[:, 0]
+
+
+def require_finite_transforms(block: TransformBlock) -> None:
+    """Raise :class:`SceneInputError` naming the first object whose ``matrix_world`` holds
+    NaN or infinity (no rotation or pivot is defined for it)."""
+    bad = np.flatnonzero(~np.all(np.isfinite(block.world), axis=(1, 2)))
+    if bad.size:
+        raise SceneInputError(
+            '"{name}" has a non-finite transform (NaN or infinity); fix its location, '
+            "rotation and scale (and its parents')",
+            name=block.objects[int(bad[0])].name,
+        )
 
 
 # -- rotation channels as quaternions ---------------------------------------------------
