@@ -66,12 +66,18 @@ def local_space(context) -> tuple[np.ndarray, np.ndarray]:
     """The active object's local space: its world matrix ``(4, 4)`` and that matrix's inverse.
 
     Raises :class:`SceneInputError` without an active object, or when its matrix is
-    singular (a zero scale), since local coordinates do not exist then.
+    non-finite or singular (a zero scale), since local coordinates do not exist then.
     """
     obj = context.active_object
     if obj is None:
         raise SceneInputError("Local space needs an active object; make one active first")
     matrix = matrix_array(obj.matrix_world)
+    if not np.all(np.isfinite(matrix)):
+        raise SceneInputError(
+            "The active object '{name}' has a non-finite transform (NaN or infinity), so it "
+            "has no local space",
+            name=obj.name,
+        )
     if not abs(np.linalg.det(matrix[:3, :3])) > 0.0:
         raise SceneInputError(
             "The active object '{name}' has a zero scale, so it has no local space",

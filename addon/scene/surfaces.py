@@ -108,12 +108,19 @@ def default_direction(context) -> np.ndarray:
     """The default ray direction: the active object's local −Z axis in world space (unit),
     else the 3D cursor's −Z axis.
 
-    Raises :class:`SceneInputError` when the active object has a zero scale along Z.
+    Raises :class:`SceneInputError` when the active object has a zero scale along Z or a
+    non-finite world matrix.
     """
     matrix, source = _ray_frame(context)
+    if not np.all(np.isfinite(matrix)):
+        raise SceneInputError(
+            '"{source}" has a non-finite transform (NaN or infinity); fix its location, '
+            "rotation and scale, or set the ray origin and direction",
+            source=source,
+        )
     direction = -matrix[:3, 2]
     length = float(np.linalg.norm(direction))
-    if not np.isfinite(length) or length == 0.0:
+    if length == 0.0:
         raise SceneInputError(
             '"{source}" has no −Z axis to cast along (zero scale on Z); '
             "give it a non-zero scale or set the ray direction",
