@@ -2,22 +2,30 @@
 
 Each result object carries the ID property ``cg_geometry_result`` with a key (for
 example ``"ray"``). Writing a result with the same key again reuses the object and
-swaps its data, so repeated runs never leave duplicates behind.
+swaps its data, so repeated runs never leave duplicates behind. Results linked from a
+library are left alone: new results go to a local collection.
 """
 
 import bpy
 import numpy as np
 
+from .collections import is_editable
+
 RESULTS_COLLECTION_NAME = "CG Geometry Results"
 RESULT_KEY_PROPERTY = "cg_geometry_result"
 
 
+def _local_results_collections(scene):
+    """The results collections of ``scene`` that CG Geometry may write to: not the ones
+    linked from a library (or overridden), whose changes would never be saved."""
+    for collection in scene.collection.children:
+        if collection.get(RESULT_KEY_PROPERTY) == "collection" and is_editable(collection):
+            yield collection
+
+
 def results_collection(scene) -> "bpy.types.Collection":
     """The results collection linked to ``scene``, created on first use."""
-    collection = next(
-        (c for c in scene.collection.children if c.get(RESULT_KEY_PROPERTY) == "collection"),
-        None,
-    )
+    collection = next(_local_results_collections(scene), None)
     if collection is None:
         collection = bpy.data.collections.new(RESULTS_COLLECTION_NAME)
         collection[RESULT_KEY_PROPERTY] = "collection"
@@ -27,11 +35,10 @@ def results_collection(scene) -> "bpy.types.Collection":
 
 def find_result(scene, key: str):
     """The result object with ``key`` in ``scene``'s results collection, or None."""
-    for collection in scene.collection.children:
-        if collection.get(RESULT_KEY_PROPERTY) == "collection":
-            for obj in collection.objects:
-                if obj.get(RESULT_KEY_PROPERTY) == key:
-                    return obj
+    for collection in _local_results_collections(scene):
+        for obj in collection.objects:
+            if obj.get(RESULT_KEY_PROPERTY) == key:
+                return obj
     return None
 
 
