@@ -33,7 +33,7 @@ from ..scene.faces import (
     write_corner_colors,
 )
 from ..ui.barycentric import update_overlay
-from .common import poll_edit_mesh, report, reports_errors
+from .common import poll_edit_mesh, report, reports_errors, require_finite_properties
 
 COLOR_ATTRIBUTE = "barycentric"
 # Corner color per color index 0, 1, 2: red, green, blue (opaque).
@@ -61,6 +61,8 @@ class QueryPointProperties:
     )
 
     def query_point(self, context) -> np.ndarray:
+        """The query point (world space); raises for a non-finite point or tolerance."""
+        require_finite_properties(self, "point", "tolerance")
         location = context.scene.cursor.location if self.source == "CURSOR" else self.point
         return np.array(tuple(location), dtype=np.float64)
 
