@@ -109,6 +109,15 @@ def _object(obj) -> dict:
     }
 
 
+def _image(image) -> tuple:
+    """Source, size, whether it is packed, and a hash of its pixels."""
+    pixels = np.empty(len(image.pixels), dtype=np.float32)
+    if len(pixels):
+        image.pixels.foreach_get(pixels)
+    digest = hashlib.sha256(pixels.tobytes()).hexdigest()
+    return (image.source, tuple(image.size), image.packed_file is not None, digest)
+
+
 def _action(action) -> list:
     keys = []
     for fcurve in _fcurves(action):
@@ -171,7 +180,7 @@ def _state() -> dict:
             c.name_full: sorted(o.name_full for o in c.objects) for c in bpy.data.collections
         },
         "scene_collection": sorted(c.name for c in scene.collection.children),
-        "images": sorted(image.name for image in bpy.data.images),
+        "images": {image.name_full: _image(image) for image in bpy.data.images},
         "actions": {action.name: _action(action) for action in bpy.data.actions},
         "cursor": (tuple(scene.cursor.location), tuple(scene.cursor.rotation_euler)),
         "frame": scene.frame_current,
@@ -188,3 +197,15 @@ def _state() -> dict:
         "active_collection": bpy.context.view_layer.active_layer_collection.name,
         "libraries": sorted(library.filepath for library in bpy.data.libraries),
     }
+
+
+def differences(before: dict, after: dict, path: str = "") -> list[str]:
+    """Where two snapshots differ, as ``path: before != after`` lines (for assert messages)."""
+    if before == after:
+        return []
+    if isinstance(before, dict) and isinstance(after, dict):
+        lines = []
+        for key in sorted(set(before) | set(after), key=str):
+            lines += differences(before.get(key), after.get(key), f"{path}/{key}")
+        return lines
+    return [f"{path}: {before!r} != {after!r}"]

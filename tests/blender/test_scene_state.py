@@ -45,6 +45,15 @@ def test_snapshot_sees_changes(populated_scene, change):
     assert snapshot() != before
 
 
+def test_snapshot_sees_image_pixels(populated_scene):
+    image = bpy.data.images.new("Render", 4, 4, float_buffer=True)
+    before = snapshot()
+    pixels = [0.0] * len(image.pixels)
+    pixels[5] = 0.5
+    image.pixels.foreach_set(pixels)
+    assert snapshot() != before
+
+
 def test_snapshot_compares_nan_equal_to_nan(populated_scene):
     populated_scene.location = (math.nan, 0, 0)
     populated_scene.data.vertices[0].co = (math.nan, 0, 0)
