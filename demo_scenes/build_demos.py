@@ -25,6 +25,7 @@ DEMO_MODULES = (
     "ray_spheres",
     "ray_ellipsoid",
     "quadrics",
+    "ray_point_cloud",
     "barycentric",
     "quaternion_slerp",
     "line_fit",

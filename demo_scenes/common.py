@@ -58,9 +58,11 @@ def add_mesh(name: str, vertices, faces=(), edges=(), collection=None):
 
 def make_active(obj, *others):
     """Select ``obj`` (and ``others``) only, and make ``obj`` the active object."""
-    for other in bpy.context.view_layer.objects:
+    view_layer = bpy.context.view_layer
+    view_layer.update()  # objects linked since the last update join view_layer.objects
+    for other in view_layer.objects:
         other.select_set(other == obj or other in others)
-    bpy.context.view_layer.objects.active = obj
+    view_layer.objects.active = obj
 
 
 def add_ray_emitter(location, look_at, name="Ray Emitter"):
@@ -154,6 +156,37 @@ def render_workbench(path: pathlib.Path, color_type="MATERIAL", light="STUDIO"):
     return path
 
 
+def render_analytic(path: pathlib.Path, render_pass="LAMBERT", supersample=2):
+    """Render the analytic surfaces from the scene camera (the extension's
+    ``render_surfaces``, exact rays) to an 8-bit RGB PNG on the picture background.
+
+    Rendered at ``supersample`` times the picture size and averaged down, so the edges
+    are antialiased like the Workbench pictures.
+    """
+    import importlib
+
+    import headless
+
+    render = importlib.import_module(f"{headless.EXTENSION_MODULE}.addon.ops.render")
+    settings = bpy.context.scene.render
+    width, height = PICTURE_SIZE
+    settings.resolution_x, settings.resolution_y = width * supersample, height * supersample
+    settings.resolution_percentage = 100
+    pixels = render.render_surfaces(bpy.context, render_pass).image.astype(np.float64)
+    alpha = pixels[..., 3:]
+    rgb = pixels[..., :3] * alpha + np.asarray(PICTURE_BACKGROUND) * (1.0 - alpha)
+    rgb = rgb.reshape(height, supersample, width, supersample, 3).mean(axis=(1, 3))
+    image = bpy.data.images.new(path.stem, width, height, alpha=False, float_buffer=False)
+    image.colorspace_settings.name = "Non-Color"  # the pass's values as they are
+    rgba = np.concatenate((rgb, np.ones((height, width, 1))), axis=2)
+    image.pixels.foreach_set(rgba.astype(np.float32).ravel())
+    image.filepath_raw = str(path)
+    image.file_format = "PNG"
+    image.save()
+    bpy.data.images.remove(image)
+    return path
+
+
 def tube_curve(name: str, polylines, radius: float, color, collection=None):
     """A curve object of poly splines with a round bevel: edges and paths that render.
 
@@ -196,5 +229,6 @@ def dots(name: str, points, radius: float, color, collection=None):
 
 def save_blend(path: pathlib.Path):
     """Save the current file to ``path``, compressed (relative paths, no backup file)."""
+    bpy.context.preferences.filepaths.save_version = 0  # no "name.blend1" backups
     bpy.ops.wm.save_as_mainfile(filepath=str(path), check_existing=False, copy=False, compress=True)
     return path

@@ -12,11 +12,13 @@ from common import (
     add_ray_emitter,
     add_sun,
     make_active,
+    render_analytic,
     save_blend,
     set_up_screen,
 )
 
 BLEND = "quadrics.blend"
+IMAGE = "quadrics_normal.png"
 # (name, add_quadric options) of each quadric; every one is clipped to its height range.
 QUADRICS = (
     ("Cylinder", {"shape": "CYLINDER", "radius": 0.8, "z_min": 0.0, "z_max": 2.0,
@@ -70,4 +72,4 @@ def set_up():
 
 def build(blend_dir, image_dir):
     set_up()
-    return [save_blend(blend_dir / BLEND)]
+    return [save_blend(blend_dir / BLEND), render_analytic(image_dir / IMAGE, "NORMAL")]

@@ -11,11 +11,13 @@ from common import (
     add_ray_emitter,
     add_sun,
     make_active,
+    render_analytic,
     save_blend,
     set_up_screen,
 )
 
 BLEND = "ray_spheres.blend"
+IMAGE = "ray_spheres.png"
 # (name, radius, centre) of each analytic sphere.
 SPHERES = (
     ("Sphere Small", 0.6, (-2.5, 0.0, 0.6)),
@@ -38,7 +40,7 @@ def set_up():
     add_spheres()
     emitter = add_ray_emitter(EMITTER_LOCATION, EMITTER_TARGET)
     make_active(emitter)
-    add_camera((7.0, -9.0, 6.0), look_at=(0.5, 0.0, 1.0))
+    add_camera((8.0, -11.0, 6.5), look_at=(0.9, 0.3, 1.0))
     add_sun()
     text = add_instructions(
         "CG Geometry: ray casting against analytic spheres",
@@ -63,4 +65,4 @@ def set_up():
 
 def build(blend_dir, image_dir):
     set_up()
-    return [save_blend(blend_dir / BLEND)]
+    return [save_blend(blend_dir / BLEND), render_analytic(image_dir / IMAGE, "LAMBERT")]

@@ -19,6 +19,8 @@ import numpy as np
 import pytest
 from scene_state import snapshot
 
+from helpers import ADDON_MODULE
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DEMO_DIR = ROOT / "demo_scenes"
 IMAGE_DIR = ROOT / "docs" / "images"
@@ -164,6 +166,78 @@ def test_quadrics_cast_hits_the_clipped_cylinder():
     assert 0.0 <= (o + expected * d)[2] <= 2.0  # inside the clipped height range
     quadrics = [obj for obj in bpy.data.objects if obj.cg_geometry.quadric.enabled]
     assert len(quadrics) == len(demo("quadrics").QUADRICS)
+
+
+def cloud_spheres(name: str = "Point Cloud") -> tuple[np.ndarray, np.ndarray]:
+    """World centres and radii of the point cloud's points (its world matrix is identity
+    in the demo, checked here)."""
+    cloud = bpy.data.objects[name]
+    assert np.allclose(world_matrix(cloud), np.eye(4))
+    count = len(cloud.data.points)
+    positions = np.empty(count * 3, dtype=np.float32)
+    radii = np.empty(count, dtype=np.float32)
+    cloud.data.attributes["position"].data.foreach_get("vector", positions)
+    cloud.data.attributes["radius"].data.foreach_get("value", radii)
+    return positions.reshape(-1, 3).astype(np.float64), radii.astype(np.float64)
+
+
+def nearest_sphere_hits(origins, directions, centres, radii):
+    """Brute force over every (ray, sphere) pair with the textbook roots: ``t`` (inf on a
+    miss) and the sphere index of each ray's nearest hit with t >= 0."""
+    f = origins[:, None, :] - centres[None, :, :]
+    a = np.einsum("ij,ij->i", directions, directions)[:, None]
+    b = np.einsum("rkj,rj->rk", f, directions)
+    c = np.einsum("rkj,rkj->rk", f, f) - radii[None, :] ** 2
+    disc = b * b - a * c
+    root = np.sqrt(np.where(disc >= 0.0, disc, np.nan))
+    near, far = (-b - root) / a, (-b + root) / a
+    t = np.where(near >= 0.0, near, far)
+    t = np.where(np.isfinite(t) & (t >= 0.0), t, np.inf)
+    index = np.argmin(t, axis=1)
+    return t[np.arange(len(t)), index], index
+
+
+def test_ray_point_cloud_cast_hits_the_nearest_point():
+    scene = open_demo("ray_point_cloud")
+    origin, direction = emitter_ray()
+    bpy.ops.cg_geometry.cast_ray()
+    ray = scene.cg_geometry.ray
+    assert (ray.hit, ray.object_name, ray.surface) == (True, "Point Cloud", "POINT")
+    centres, radii = cloud_spheres()
+    assert len(radii) == demo("ray_point_cloud").POINT_COUNT
+    t, index = nearest_sphere_hits(origin[None], direction[None], centres, radii)
+    assert ray.point_index == index[0]
+    assert ray.t == pytest.approx(t[0], rel=1e-6)
+
+
+def test_ray_point_cloud_renders_the_exact_depth_from_the_camera():
+    """The analytic render's depth against brute force through Blender's camera frame."""
+    scene = open_demo("ray_point_cloud")
+    scene.render.resolution_percentage = 5  # 48 × 32 pixels
+    bpy.ops.cg_geometry.render_spheres(render_pass="DEPTH")
+    props = scene.cg_geometry.render
+    assert (props.has_result, props.width, props.height) == (True, 48, 32)
+    assert props.hit_pixels > 0 and "CG Geometry Render" in bpy.data.images
+    render = importlib.import_module(f"{ADDON_MODULE}.addon.ops.render")
+    result = render.render_surfaces(bpy.context, "DEPTH")
+    # Pixel centres on Blender's own view frame (its corners at distance 1 in front).
+    camera = scene.camera
+    corners = np.array([tuple(v) for v in camera.data.view_frame(scene=scene)])
+    top_right, bottom_right, bottom_left = corners[0], corners[1], corners[2]
+    u = (np.arange(result.width) + 0.5) / result.width
+    v = (np.arange(result.height) + 0.5) / result.height
+    across, up = top_right - bottom_right, bottom_right - bottom_left
+    local = bottom_left + v[:, None, None] * across + u[None, :, None] * up
+    matrix = world_matrix(camera)
+    directions = local.reshape(-1, 3) @ matrix[:3, :3].T
+    origins = np.broadcast_to(matrix[:3, 3], directions.shape)
+    t, _ = nearest_sphere_hits(origins, directions, *cloud_spheres())
+    depth = (t * np.linalg.norm(directions, axis=1)).reshape(result.height, result.width)
+    assert np.array_equal(np.isfinite(depth), np.isfinite(result.depth))
+    hit = np.isfinite(depth)
+    assert hit.sum() == props.hit_pixels
+    # view_frame's corners are float32, so the reference rays are good to about 1e-7.
+    assert np.allclose(result.depth[hit], depth[hit], rtol=1e-6)
 
 
 def test_barycentric_weights_of_the_cursor_on_the_triangle():

@@ -6,6 +6,7 @@ output values are checked against independent computations, not just its exit co
 """
 
 import csv
+import importlib
 import io
 import json
 import pathlib
@@ -17,12 +18,17 @@ import numpy as np
 import pytest
 from mathutils import Quaternion
 
+from helpers import ADDON_MODULE
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "examples"
 DEMOS = ROOT / "demo_scenes"
 sys.path.append(str(ROOT / "tools"))
 
 import headless  # noqa: E402
+
+sys.path.append(str(DEMOS))
+from quadrics import QUADRICS as QUADRIC_NAMES  # noqa: E402
 
 
 def run_example(name: str, *args, zip_path) -> subprocess.CompletedProcess:
@@ -212,3 +218,44 @@ def test_rotate_objects_rejects_an_unknown_object(extension_zip, tmp_path):
     )
     assert completed.returncode != 0
     assert "no object Nobody" in completed.stderr
+
+
+def test_render_surfaces_png_matches_the_render(extension_zip, tmp_path):
+    blend, png = DEMOS / "quadrics.blend", tmp_path / "normal.png"
+    completed = run_example(
+        "render_surfaces.py", blend, "--output", png, "--pass", "NORMAL",
+        "--resolution", 48, 32, zip_path=extension_zip,
+    )  # fmt: skip
+    assert completed.returncode == 0, completed.stderr
+    summary = json.loads(completed.stdout)
+    assert (summary["pass"], summary["width"], summary["height"]) == ("NORMAL", 48, 32)
+    assert sorted(summary["objects"]) == sorted(name for name, _ in QUADRIC_NAMES)
+    # The same render here, in this process: the PNG holds its pixels (8 bits each).
+    bpy.ops.wm.open_mainfile(filepath=str(blend))
+    settings = bpy.context.scene.render
+    settings.resolution_x, settings.resolution_y, settings.resolution_percentage = 48, 32, 100
+    render = importlib.import_module(f"{ADDON_MODULE}.addon.ops.render")
+    expected = render.render_surfaces(bpy.context, "NORMAL")
+    assert summary["hit_pixels"] == expected.hit_pixels > 0
+    image = bpy.data.images.load(str(png))
+    image.colorspace_settings.name = "Non-Color"  # the PNG's values, not linearised
+    pixels = np.empty(48 * 32 * 4, dtype=np.float32)
+    image.pixels.foreach_get(pixels)
+    assert np.allclose(pixels.reshape(32, 48, 4), expected.image, atol=1.0 / 255 + 1e-6)
+    hit = expected.object_index >= 0
+    normals = expected.normal[hit]
+    assert np.allclose(np.linalg.norm(normals, axis=1), 1.0)
+    assert np.allclose(pixels.reshape(32, 48, 4)[hit][:, :3], (normals + 1) / 2, atol=0.005)
+
+
+def test_render_surfaces_reports_a_scene_without_a_camera(extension_zip, tmp_path):
+    bpy.ops.wm.read_homefile(use_empty=True)
+    bpy.ops.cg_geometry.add_analytic_sphere()
+    blend = tmp_path / "no_camera.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    completed = run_example(
+        "render_surfaces.py", blend, "--output", tmp_path / "x.png", zip_path=extension_zip
+    )
+    assert completed.returncode == 1
+    assert "The scene has no camera" in completed.stderr
+    assert not (tmp_path / "x.png").exists()
