@@ -15,6 +15,7 @@ from .barycentric import (
     polygon_weights_batch,
     triangulation_colors,
 )
+from .camera import CameraParameters, CameraRays, camera_rays, render_size, shade_pass
 from .errors import (
     DegenerateGeometryError,
     GeometryError,
@@ -83,6 +84,8 @@ from .surfaces import (
 __all__ = [
     "EULER_ORDERS",
     "BarycentricWeights",
+    "CameraParameters",
+    "CameraRays",
     "DegenerateGeometryError",
     "EllipsoidGroup",
     "FaceWeights",
@@ -105,6 +108,7 @@ __all__ = [
     "barycentric",
     "barycentric_2d",
     "barycentric_batch",
+    "camera_rays",
     "canonical_quadric",
     "cast_scene",
     "cone",
@@ -142,6 +146,8 @@ __all__ = [
     "quat_to_axis_angle",
     "quat_to_euler",
     "quat_to_matrix",
+    "render_size",
+    "shade_pass",
     "sphere",
     "sphere_roots",
     "split_sphere_matrices",

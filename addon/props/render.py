@@ -1,10 +1,35 @@
-"""Properties of the analytic surface render (pass, output image)."""
+"""Properties of the analytic surface render: the pass to show and the last render."""
 
 import bpy
+
+PASS_ITEMS = (
+    ("LAMBERT", "Lambert", "Diffuse shading with a light at the camera"),
+    ("DEPTH", "Depth", "Distance from the camera: bright near, dark far"),
+    ("NORMAL", "Normal", "World-space surface normal as colour, (n + 1) / 2"),
+    ("INDEX", "Object / Point Index", "A false colour per object (per point for point clouds)"),
+)
+
+
+def render_pass_property():
+    return bpy.props.EnumProperty(
+        name="Pass",
+        items=PASS_ITEMS,
+        default="LAMBERT",
+        description="What the image shows of each pixel's hit",
+    )
 
 
 class CGGeometryRenderProps(bpy.types.PropertyGroup):
     """Properties of the analytic surface render (pass, output image)."""
+
+    render_pass: render_pass_property()
+    has_result: bpy.props.BoolProperty(name="Has Result", default=False)
+    image_name: bpy.props.StringProperty(name="Image", description="The image last rendered")
+    width: bpy.props.IntProperty(name="Width", min=0)
+    height: bpy.props.IntProperty(name="Height", min=0)
+    hit_pixels: bpy.props.IntProperty(name="Pixels Hit", min=0)
+    surface_count: bpy.props.IntProperty(name="Surfaces", min=0)
+    seconds: bpy.props.FloatProperty(name="Time", min=0.0, subtype="TIME_ABSOLUTE")
 
 
 CLASSES = (CGGeometryRenderProps,)

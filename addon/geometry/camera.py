@@ -1,0 +1,225 @@
+"""Primary camera rays the way Blender's camera defines them, and image passes of their hits.
+
+The view plane follows Blender's ``BKE_camera_params_compute_viewplane``
+(``source/blender/blenkernel/intern/camera.cc``): the sensor size is the sensor width
+unless the fit is vertical; the fit is horizontal when ``AUTO`` and the image is at least
+as wide as it is tall (pixel aspect included); then, with ``winx``/``winy`` the render
+size in pixels and ``ycor = aspect_y / aspect_x``,
+
+- ``viewfac = winx`` (horizontal fit) or ``ycor · winy`` (vertical fit),
+- ``pixsize = sensor / lens / viewfac`` (perspective, on the plane at distance 1) or
+  ``ortho_scale / viewfac`` (orthographic),
+- the plane spans ``x ∈ ±winx/2 + shift_x · viewfac`` and
+  ``y ∈ ±ycor · winy/2 + shift_y · viewfac``, times ``pixsize``.
+
+A pixel's ray goes through its centre. Perspective rays start at the camera and pass
+through ``(x, y, -1)`` in camera space; orthographic rays start at ``(x, y, 0)`` and run
+along ``-z``. Directions are unit length, so ``t`` is the distance from the camera (its
+plane, for orthographic) in world units, and the clipping distances (planes
+perpendicular to the view axis, as in Blender) become per-ray bounds on ``t``. The
+camera's world matrix loses its scale first, as Cycles does.
+
+Pixels are ordered like Blender image pixels: rows from the bottom, left to right.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._arrays import require_finite
+from .errors import DegenerateGeometryError
+
+SENSOR_FITS = ("AUTO", "HORIZONTAL", "VERTICAL")
+PASSES = ("DEPTH", "NORMAL", "INDEX", "LAMBERT")
+
+_GOLDEN_RATIO_CONJUGATE = 0.6180339887498949
+
+
+@dataclass(frozen=True)
+class CameraParameters:
+    """What a camera ray needs of a Blender camera and the render settings.
+
+    ``matrix`` is the camera's ``(4, 4)`` world matrix; ``resolution`` the render size
+    in pixels after the resolution percentage (see :func:`render_size`); lengths are in
+    Blender units except ``lens`` and the sensor, in millimetres.
+    """
+
+    matrix: np.ndarray
+    resolution: tuple[int, int]
+    orthographic: bool = False
+    lens: float = 50.0
+    ortho_scale: float = 6.0
+    sensor_width: float = 36.0
+    sensor_height: float = 24.0
+    sensor_fit: str = "AUTO"
+    shift: tuple[float, float] = (0.0, 0.0)
+    pixel_aspect: tuple[float, float] = (1.0, 1.0)
+    clip: tuple[float, float] = (0.1, 1000.0)
+
+
+@dataclass(frozen=True)
+class CameraRays:
+    """One ray per pixel: ``origins`` ``(3,)`` (perspective) or ``(N, 3)``, unit
+    ``directions`` ``(N, 3)``, the clipping bounds ``t_min``/``t_max`` ``(N,)``, and the
+    image ``width`` × ``height`` (``N = width · height``, rows from the bottom)."""
+
+    origins: np.ndarray
+    directions: np.ndarray
+    t_min: np.ndarray
+    t_max: np.ndarray
+    width: int
+    height: int
+
+
+def render_size(resolution_x: int, resolution_y: int, percentage: int) -> tuple[int, int]:
+    """The rendered image size: Blender's ``resolution · percentage / 100``, rounded down."""
+    return (int(resolution_x) * int(percentage)) // 100, (
+        int(resolution_y) * int(percentage)
+    ) // 100
+
+
+def _validate(camera: CameraParameters) -> None:
+    width, height = camera.resolution
+    if width < 1 or height < 1:
+        raise DegenerateGeometryError(
+            "the render size is {width} × {height} pixels; it needs at least one pixel",
+            width=width,
+            height=height,
+        )
+    if camera.sensor_fit not in SENSOR_FITS:
+        raise ValueError(f"sensor_fit must be one of {SENSOR_FITS}, not {camera.sensor_fit!r}")
+    values = (
+        camera.lens,
+        camera.ortho_scale,
+        camera.sensor_width,
+        camera.sensor_height,
+        *camera.pixel_aspect,
+    )
+    require_finite(np.array([*values, *camera.shift, *camera.clip]), "camera settings")
+    if min(values) <= 0.0:
+        raise DegenerateGeometryError(
+            "the camera's lens, sensor, orthographic scale and pixel aspect must be positive"
+        )
+    if not 0.0 <= camera.clip[0] < camera.clip[1]:
+        raise DegenerateGeometryError(
+            "the camera clips from {start} to {end}; give 0 <= clip start < clip end",
+            start=camera.clip[0],
+            end=camera.clip[1],
+        )
+
+
+def view_plane(camera: CameraParameters) -> tuple[float, float, float, float]:
+    """``(x_min, x_max, y_min, y_max)`` of the view plane in camera space (see the module).
+
+    For a perspective camera the plane lies at distance 1 in front of the camera; for an
+    orthographic one it is the camera's own plane.
+    """
+    _validate(camera)
+    width, height = camera.resolution
+    aspect_x, aspect_y = camera.pixel_aspect
+    y_correction = aspect_y / aspect_x
+    horizontal = camera.sensor_fit == "HORIZONTAL" or (
+        camera.sensor_fit == "AUTO" and aspect_x * width >= aspect_y * height
+    )
+    view_factor = width if horizontal else y_correction * height
+    if camera.orthographic:
+        size = camera.ortho_scale
+    else:
+        sensor = camera.sensor_height if camera.sensor_fit == "VERTICAL" else camera.sensor_width
+        size = sensor / camera.lens
+    pixel = size / view_factor
+    dx, dy = camera.shift[0] * view_factor, camera.shift[1] * view_factor
+    return (
+        (-0.5 * width + dx) * pixel,
+        (0.5 * width + dx) * pixel,
+        (-0.5 * y_correction * height + dy) * pixel,
+        (0.5 * y_correction * height + dy) * pixel,
+    )
+
+
+def rigid_part(matrix) -> np.ndarray:
+    """The world matrix without scale: unit rotation columns, same translation.
+
+    Raises :class:`DegenerateGeometryError` on a zero scale.
+    """
+    matrix = np.asarray(matrix, dtype=np.float64).reshape(4, 4)
+    require_finite(matrix, "camera matrix")
+    lengths = np.linalg.norm(matrix[:3, :3], axis=0)
+    if np.any(lengths == 0.0):
+        raise DegenerateGeometryError("the camera has a zero scale; give every axis a scale")
+    rigid = matrix.copy()
+    rigid[:3, :3] /= lengths
+    return rigid
+
+
+def camera_rays(camera: CameraParameters) -> CameraRays:
+    """One ray through each pixel centre (see the module docstring for the model)."""
+    x_min, x_max, y_min, y_max = view_plane(camera)
+    width, height = camera.resolution
+    x = x_min + (np.arange(width) + 0.5) * ((x_max - x_min) / width)
+    y = y_min + (np.arange(height) + 0.5) * ((y_max - y_min) / height)
+    rigid = rigid_part(camera.matrix)
+    rotation, location = rigid[:3, :3], rigid[:3, 3]
+    count = width * height
+    plane_x = np.tile(x, height)
+    plane_y = np.repeat(y, width)
+    start, end = camera.clip
+    if camera.orthographic:
+        origins = location + np.outer(plane_x, rotation[:, 0]) + np.outer(plane_y, rotation[:, 1])
+        directions = np.broadcast_to(-rotation[:, 2], (count, 3)).copy()
+        return CameraRays(
+            origins, directions, np.full(count, start), np.full(count, end), width, height
+        )
+    local = np.stack((plane_x, plane_y, np.full(count, -1.0)), axis=1)
+    length = np.sqrt(plane_x * plane_x + plane_y * plane_y + 1.0)
+    directions = (local / length[:, np.newaxis]) @ rotation.T
+    return CameraRays(location.copy(), directions, start * length, end * length, width, height)
+
+
+# --- image passes of camera-ray hits -----------------------------------------------------
+
+
+def false_colors(keys: np.ndarray) -> np.ndarray:
+    """Distinct, stable colours ``(N, 3)`` in ``[0, 1]`` for integer ``keys`` ``(N,)``.
+
+    Hues step by the golden ratio (consecutive keys get far-apart hues) at full
+    saturation and value; the HSV → RGB conversion is the standard hexcone one.
+    """
+    hue = np.mod(np.asarray(keys, dtype=np.float64) * _GOLDEN_RATIO_CONJUGATE, 1.0) * 6.0
+    k = np.mod(np.array([5.0, 3.0, 1.0]) + hue[:, np.newaxis], 6.0)
+    return 1.0 - np.clip(np.minimum(k, 4.0 - k), 0.0, 1.0)
+
+
+def shade_pass(
+    render_pass: str, t, normals, directions, keys, width: int, height: int
+) -> np.ndarray:
+    """A display image ``(height, width, 4)`` float32 of one pass of camera-ray hits.
+
+    ``t`` ``(N,)`` (``inf`` where nothing is hit), unit ``normals`` and ``directions``
+    ``(N, 3)``, ``keys`` ``(N,)`` integers naming what was hit. Alpha is 1 on hits and 0
+    on the background (black). Passes:
+
+    - ``"DEPTH"``: ``1`` at the nearest hit falling linearly to ``0.1`` at the farthest;
+    - ``"NORMAL"``: the world normal as colour, ``(n + 1) / 2``;
+    - ``"INDEX"``: :func:`false_colors` of ``keys``;
+    - ``"LAMBERT"``: ``max(0, -n·d)``, a light at the camera.
+    """
+    if render_pass not in PASSES:
+        raise ValueError(f"render_pass must be one of {PASSES}, not {render_pass!r}")
+    hit = np.isfinite(t)
+    rgb = np.zeros((len(t), 3))
+    rows = np.flatnonzero(hit)
+    if rows.size:
+        if render_pass == "DEPTH":
+            near, far = float(t[rows].min()), float(t[rows].max())
+            span = far - near if far > near else 1.0
+            rgb[rows] = (1.0 - 0.9 * (t[rows] - near) / span)[:, np.newaxis]
+        elif render_pass == "NORMAL":
+            rgb[rows] = 0.5 * (normals[rows] + 1.0)
+        elif render_pass == "INDEX":
+            rgb[rows] = false_colors(keys[rows])
+        else:
+            facing = -np.sum(normals[rows] * directions[rows], axis=1)
+            rgb[rows] = np.maximum(facing, 0.0)[:, np.newaxis]
+    image = np.concatenate((rgb, hit[:, np.newaxis]), axis=1).astype(np.float32)
+    return image.reshape(height, width, 4)
