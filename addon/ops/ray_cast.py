@@ -42,7 +42,12 @@ RAY_KEY, RAY_NAME = "ray", "Ray"
 HIT_KEY, HIT_NAME = "ray_hit", "Ray Hit"
 # The hit arrow's size as a fraction of the drawn ray's length.
 HIT_ARROW_FRACTION = 0.1
-SURFACE_NAMES = {"sphere": "SPHERE", "ellipsoid": "ELLIPSOID", "quadric": "QUADRIC"}
+SURFACE_NAMES = {
+    "sphere": "SPHERE",
+    "ellipsoid": "ELLIPSOID",
+    "quadric": "QUADRIC",
+    "point": "POINT",
+}
 
 
 class RayResult(NamedTuple):
@@ -83,6 +88,7 @@ def store_result(props, result: RayResult) -> None:
     props.direction = result.direction
     props.object_name = result.target.name if hit else ""
     props.surface = SURFACE_NAMES.get(result.surface, "OTHER")
+    props.point_index = int(result.hits.element) if result.surface == "point" else -1
     props.t = float(result.hits.t) if hit else 0.0
     props.point = result.hits.point if hit else (0.0, 0.0, 0.0)
     props.normal = result.hits.normal if hit else (0.0, 0.0, 0.0)
@@ -142,7 +148,8 @@ def summary(result: RayResult) -> tuple[str, dict]:
         "the line is {kind}, roots t = {roots}",
         {
             "name": result.target.name,
-            "surface": pgettext_tip(result.surface),
+            "surface": pgettext_tip(result.surface)
+            + (f" {int(result.hits.element)}" if result.surface == "point" else ""),
             "t": float(result.hits.t),
             "point": _vector(result.hits.point),
             "normal": _vector(result.hits.normal),

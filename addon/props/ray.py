@@ -17,6 +17,7 @@ SURFACE_ITEMS = (
     ("SPHERE", "Sphere", "A sphere Empty whose world matrix is a scaled rotation"),
     ("ELLIPSOID", "Ellipsoid", "A rotated, parented or non-uniformly scaled sphere Empty"),
     ("QUADRIC", "Quadric", "A quadric Empty (cylinder, cone, paraboloid, hyperboloid, ...)"),
+    ("POINT", "Point Cloud Point", "A point of a point cloud: a sphere of the point's radius"),
     ("OTHER", "Other", "Another kind of analytic surface"),
 )
 
@@ -61,6 +62,9 @@ class CGGeometryRayProps(bpy.types.PropertyGroup):
     direction: bpy.props.FloatVectorProperty(name="Direction", size=3, subtype="DIRECTION")
     object_name: bpy.props.StringProperty(name="Object", description="The sphere Empty hit")
     surface: bpy.props.EnumProperty(name="Surface", items=SURFACE_ITEMS)
+    point_index: bpy.props.IntProperty(
+        name="Point Index", default=-1, description="The point hit, for a point cloud"
+    )
     t: bpy.props.FloatProperty(name="t", description="Ray parameter of the hit")
     point: bpy.props.FloatVectorProperty(name="Point", size=3, subtype="TRANSLATION")
     normal: bpy.props.FloatVectorProperty(name="Normal", size=3, subtype="DIRECTION")

@@ -7,7 +7,9 @@ Empty is a sphere of radius ``empty_display_size × scale``; a parented, sheared
 non-uniformly scaled one is an ellipsoid (see :mod:`..geometry.surfaces`). A negative
 scale mirrors the sphere and is allowed. Hidden Empties and CG Geometry's own result
 objects are skipped. Quadric Empties (see :mod:`.quadrics`) join as one extra
-:class:`~..geometry.quadrics.QuadricGroup`, after the sphere Empties in the owner list.
+:class:`~..geometry.quadrics.QuadricGroup`, after the sphere Empties in the owner list,
+and the points of the evaluated point clouds (see :mod:`.point_clouds`) as one more,
+after the quadrics.
 """
 
 import numpy as np
@@ -16,6 +18,7 @@ from ..geometry.quadrics import QuadricGroup
 from ..geometry.surfaces import SceneSurfaces, singular_transforms
 from .arrays import matrix_array
 from .errors import SceneInputError
+from .point_clouds import point_cloud_spheres
 from .points import is_result_object
 from .quadrics import is_quadric, quadric_empties, world_quadrics
 
@@ -51,21 +54,25 @@ def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces,
     """The scene's analytic surfaces and their owner objects (``owner`` indexes the list).
 
     Raises :class:`SceneInputError` naming the object when there is no sphere or quadric
-    Empty to cast against, when an Empty's world matrix is non-finite or singular (a
-    zero scale on some axis, its own or a parent's), or when a quadric's parameters
-    describe no surface.
+    Empty nor point cloud to cast against, when an Empty's world matrix is non-finite or
+    singular (a zero scale on some axis, its own or a parent's), when a quadric's
+    parameters describe no surface, or when a point cloud has non-finite points.
     """
     objects = sphere_empties(context, selected_only)
     quadric_objects = quadric_empties(context, selected_only)
-    if not objects and not quadric_objects:
+    points, cloud_objects = point_cloud_spheres(
+        context, selected_only, first_owner=len(objects) + len(quadric_objects)
+    )
+    if not objects and not quadric_objects and not len(points):
         if selected_only:
             raise SceneInputError(
-                "No selected sphere Empty or quadric to cast against: select one, "
-                "or turn off Selected Only"
+                "No selected sphere Empty or quadric to cast against, nor a point cloud: "
+                "select one, or turn off Selected Only"
             )
         raise SceneInputError(
-            "No visible sphere Empty or quadric to cast against: add one with "
-            "Add › CG Geometry › Analytic Sphere or Quadric (or an Empty with display type Sphere)"
+            "No visible sphere Empty or quadric to cast against, nor a point cloud: add one "
+            "with Add › CG Geometry › Analytic Sphere or Quadric (or an Empty with display "
+            "type Sphere)"
         )
     matrices = unit_sphere_matrices(context, objects)
     non_finite = np.flatnonzero(~np.all(np.isfinite(matrices), axis=(1, 2)))
@@ -86,8 +93,9 @@ def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces,
         world_quadrics(context, quadric_objects),
         owner=np.arange(len(objects), len(objects) + len(quadric_objects)),
     )
-    surfaces = SceneSurfaces.from_sphere_matrices(matrices, extra=(quadrics,))
-    return surfaces, objects + quadric_objects
+    extra = (quadrics, points) if len(points) else (quadrics,)
+    surfaces = SceneSurfaces.from_sphere_matrices(matrices, extra=extra)
+    return surfaces, objects + quadric_objects + cloud_objects
 
 
 def _ray_frame(context) -> tuple[np.ndarray, str]:

@@ -66,6 +66,8 @@ class VIEW3D_PT_cg_ray_casting(CGSidebarPanel, bpy.types.Panel):
         row = box.row()
         row.label(text="Surface")
         row.prop(props, "surface", text="", emboss=False)
+        if props.surface == "POINT":
+            _value_row(box, "Point Index", f"{props.point_index}")
         _value_row(box, "t", f"{props.t:.6g}")
         _value_row(box, "Point", _vector(props.point))
         _value_row(box, "Normal", _vector(props.normal))

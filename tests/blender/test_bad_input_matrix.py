@@ -139,6 +139,7 @@ CAST_RAY = {
     "nan_rotation": Error(r'"Mesh" has a non-finite transform'),
     "nan_other_object": Error(r'Sphere Empty "Sphere" has a non-finite transform'),
     "nan_quadric": Error(r'Quadric "Quadric": radius is not a finite number'),
+    "nan_point_cloud": Error(r'Point cloud "Points" has a non-finite position'),
     "zero_arguments": [
         variant(Error("direction has zero length"), direction=(0, 0, 0)),
         variant(Done(), origin=(0, 0, 0), direction=(0, 0, -1)),
