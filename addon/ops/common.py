@@ -10,7 +10,7 @@ import functools
 import math
 import traceback
 
-from bpy.app.translations import pgettext_iface, pgettext_tip
+from bpy.app.translations import pgettext_iface, pgettext_rpt, pgettext_tip
 
 from ..geometry.errors import GeometryError
 from ..scene.errors import SceneInputError
@@ -30,10 +30,15 @@ def reports_errors(method):
         try:
             return method(self, context, *event)
         except USER_ERRORS as error:
-            self.report({"ERROR"}, error.translated(pgettext_tip))
+            self.report({"ERROR"}, error.translated(pgettext_rpt))
         except Exception as error:  # the last line of defence for the user
             traceback.print_exc()
-            self.report({"ERROR"}, f"Internal error in CG Geometry: {error!r} (see the console)")
+            report(
+                self,
+                "ERROR",
+                "Internal error in CG Geometry: {error} (see the console)",
+                error=repr(error),
+            )
         return {"CANCELLED"}
 
     if method.__code__.co_argcount == 3:
@@ -53,7 +58,7 @@ def reports_errors(method):
 
 def report(operator, level: str, template: str, **values) -> None:
     """``operator.report`` with a translated ``str.format`` template: ``level`` is e.g. "INFO"."""
-    text = pgettext_tip(template)
+    text = pgettext_rpt(template)
     operator.report({level}, text.format(**values) if values else text)
 
 
