@@ -16,11 +16,13 @@ MODULE_NAMES = (
     "ops.quadric",
     "ops.quaternion",
     "ops.barycentric",
+    "ops.render",
     "ui.line_fit",
     "ui.ray_cast",
     "ui.quadric",
     "ui.quaternion",
     "ui.barycentric",
+    "ui.render",
     "ui.menus",
 )
 

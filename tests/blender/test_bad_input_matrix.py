@@ -155,6 +155,9 @@ CAST_RAY = {
 
 # Picking rays is modal: each click casts (bad input is then a warning in the header,
 # through the same cast as cast_ray); only the poll can be checked without events.
+# No hostile scene has a scene camera: the render stops there, before reading any surface.
+RENDER = dict.fromkeys(CASES, Error("The scene has no camera"))
+
 PICK_RAY = {**in_object_mode(Starts()), **in_edit_mode(OBJECT_MODE), "no_view3d": Poll("3D View")}
 
 FEW_OBJECTS = Error(r"Select at least 2 objects to fit a line through their origins")
@@ -379,6 +382,7 @@ MATRIX = {
     "add_quadric": ADD_QUADRIC,
     "cast_ray": CAST_RAY,
     "pick_ray": PICK_RAY,
+    "render_spheres": RENDER,
     "fit_line": FIT_LINE,
     "rotate_quaternion": ROTATE,
     "slerp_keyframes": SLERP,
