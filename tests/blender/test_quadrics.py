@@ -376,3 +376,53 @@ def test_pick_ray_surfaces_include_quadrics():
     assert objects == [ball, tube]
     assert [group.kind for group in surfaces.groups] == ["sphere", "ellipsoid", "quadric"]
     assert list(surfaces.groups[2].owner) == [1]
+
+
+# --- the analytic render includes quadrics -----------------------------------------------
+
+
+def add_camera(size=(41, 41)):
+    """A camera at (0, -10, 0) looking along +Y, made the scene camera."""
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    camera.location = (0, -10, 0)
+    camera.rotation_euler = (math.pi / 2, 0, 0)
+    scene = bpy.context.scene
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    scene.render.resolution_x, scene.render.resolution_y = size
+    scene.render.resolution_percentage = 100
+    bpy.context.view_layer.update()
+    return camera
+
+
+def test_render_shows_a_quadric_in_front_of_a_sphere():
+    from importlib import import_module
+
+    render = import_module(f"{ADDON_MODULE}.addon.ops.render")
+    add_camera()
+    add_sphere_empty("Ball", (0, 5, 0), size=3.0)
+    # A vertical cylinder of radius 0.5 through the origin, clipped to |z| ≤ 0.5 locally.
+    tube = add_quadric(shape="CYLINDER", radius=0.5, use_clip=True, z_min=-0.5, z_max=0.5)
+    result = render.render_surfaces(bpy.context, "DEPTH")
+    centre = result.depth.shape[0] // 2, result.depth.shape[1] // 2
+    assert result.objects[result.object_index[centre]] == tube.name
+    assert result.depth[centre] == pytest.approx(10.0 - 0.5, abs=1e-6)
+    np.testing.assert_allclose(result.normal[centre], (0, -1, 0), atol=1e-6)
+    # Around the clipped cylinder the sphere behind shows: both surfaces are in the image.
+    names = {result.objects[i] for i in np.unique(result.object_index) if i >= 0}
+    assert names == {"Ball", tube.name}
+    # Turning the quadric off leaves the sphere alone at the centre.
+    tube.cg_geometry.quadric.enabled = False
+    result = render.render_surfaces(bpy.context, "DEPTH")
+    assert result.objects == ("Ball",)
+    assert result.depth[centre] == pytest.approx(10.0 + 5.0 - 3.0, abs=1e-6)
+
+
+def test_render_operator_with_only_quadrics():
+    add_camera(size=(16, 12))
+    add_quadric(shape="HYPERBOLOID_TWO_SHEETS", semi_axes=(1, 1, 1), rotation=(math.pi / 2, 0, 0))
+    assert bpy.ops.cg_geometry.render_spheres(render_pass="LAMBERT") == {"FINISHED"}
+    props = bpy.context.scene.cg_geometry.render
+    assert props.has_result and props.hit_pixels > 0 and props.surface_count == 1
+    image = bpy.data.images["CG Geometry Render"]
+    assert tuple(image.size) == (16, 12)
