@@ -383,6 +383,8 @@ def blender_line_sphere(origins, directions, centers, radii, subset):
 
 
 def render_benchmark(bpy, centers, radii, repeats: int):
+    from mathutils import Matrix
+
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
     for index, (center, radius) in enumerate(zip(centers, radii, strict=True)):
@@ -394,7 +396,7 @@ def render_benchmark(bpy, centers, radii, repeats: int):
     data = bpy.data.cameras.new("Camera")
     data.lens = 36.0 / (2.0 * np.tan(np.radians(20.0)))
     cam = bpy.data.objects.new("Camera", data)
-    cam.matrix_world = [list(row) for row in look_at(CAMERA_POSITION, [0.0, 0.0, 0.0])]
+    cam.matrix_world = Matrix(look_at(CAMERA_POSITION, [0.0, 0.0, 0.0]).tolist())
     scene.collection.objects.link(cam)
     scene.camera = cam
     scene.render.resolution_x, scene.render.resolution_y = RENDER_SIZE

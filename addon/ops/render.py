@@ -134,15 +134,17 @@ class RenderJob:
 def write_image(result: RenderResult, show_in_editors=()) -> "bpy.types.Image":
     """Write ``result`` into the Image "CG Geometry Render" (created or resized).
 
-    An 8-bit image, packed as PNG into the file: it saves with the .blend, and undo and
-    redo restore its pixels (a generated image's pixels are in no undo step otherwise).
-    The exact values are in the :class:`RenderResult`.
+    An 8-bit image, packed as PNG into the file and kept by a fake user: it saves with
+    the .blend even when no editor shows it, and undo and redo restore its pixels (a
+    generated image's pixels are in no undo step otherwise). The exact values are in
+    the :class:`RenderResult`.
     """
     image = bpy.data.images.get(IMAGE_NAME)
     if image is not None and tuple(image.size) != (result.width, result.height):
         image.scale(result.width, result.height)
     if image is None:
         image = bpy.data.images.new(IMAGE_NAME, result.width, result.height, alpha=True)
+        image.use_fake_user = True
     image.colorspace_settings.name = "Non-Color"
     image.file_format = "PNG"
     image.pixels.foreach_set(result.image.ravel())
