@@ -7,9 +7,10 @@ provides its own ``register()`` and ``unregister()``.
 
 import importlib
 
-# Registered in this order, unregistered in reverse: property groups first, then
-# operators, then the user interface that refers to both.
+# Registered in this order, unregistered in reverse: the interface translations, property
+# groups, then operators, then the user interface that refers to both.
 MODULE_NAMES = (
+    "translations",
     "props",
     "ops.line_fit",
     "ops.ray_cast",

@@ -1,0 +1,716 @@
+"""Czech (čeština, locale ``cs_CZ``): every user-facing string of CG Geometry.
+
+The terms follow the seed document ("Geometrie pro počítačovou grafiku"): paprsek,
+kulová plocha / koule, sečna, tečna, barycentrické souřadnice, kvadriky, kvaterniony,
+aproximace přímky metodou nejmenších čtverců; Blender's own Czech terms otherwise
+(síť, stěna, vrchol, editační režim, 3D kurzor). An "Empty" stays "Empty": the object
+type has no settled Czech name.
+
+``OPERATOR_LABELS`` are looked up in the "Operator" context, ``MESSAGES`` in the
+default one. Placeholders (``{name}``, ``{t:.9g}``) are kept exactly: the values are
+filled in after translation. ``UNCHANGED`` lists the strings that read the same in
+Czech (symbols, variable names, the add-on's name), so the coverage test knows they
+were not forgotten; they need no entry.
+"""
+
+LOCALE = "cs_CZ"
+OPERATOR_CONTEXT = "Operator"  # bpy.app.translations.contexts.operator_default
+DEFAULT_CONTEXT = "*"  # bpy.app.translations.contexts.default
+
+# fmt: off
+UNCHANGED = frozenset(
+    {
+        "CG Geometry", "Paraboloid", "Lambert", "A", "B", "C", "a", "b", "t", "R²", "λ₂/λ₁", "w, x, y, z",
+        "x² + y² + z² = r²", "(x/a)² + (y/b)² + (z/c)² = 1", "(x/a)² + (y/b)² - (z/c)² = 1",
+    }
+)
+
+OPERATOR_LABELS = {
+    "Analytic Sphere": "Analytická koule",
+    "Cast Ray": "Vrhnout paprsek",
+    "Pick Ray": "Paprsek kliknutím",
+    "Quadric": "Kvadrika",
+    "Quadric to Mesh": "Kvadrika na síť",
+    "Render Analytic Surfaces": "Vykreslit analytické plochy",
+    "Barycentric Weights": "Barycentrické váhy",
+    "Barycentric Colors": "Barycentrické barvy",
+    "Interpolate at Point": "Interpolovat v bodě",
+    "Rotate by Quaternion": "Otočit kvaternionem",
+    "Slerp Keyframes": "Klíčové snímky slerp",
+    "Convert Rotation Mode": "Převést režim rotace",
+    "Fit Line": "Proložit přímku",
+}
+
+# Shared by several tools: poll messages, common words, input checks of the core.
+COMMON = {
+    "Switch to Object Mode first": "Nejprve přepněte do objektového režimu",
+    "Internal error in CG Geometry: {error} (see the console)":
+        "Vnitřní chyba v CG Geometry: {error} (podrobnosti v konzoli)",
+    "Enter Edit Mode on a mesh first": "Nejprve přejděte do editačního režimu sítě",
+    "Select at least one object": "Vyberte alespoň jeden objekt",
+    "{name} must be a finite number (not NaN or infinity)":
+        "{name} musí být konečné číslo (ne NaN ani nekonečno)",
+    "{name} contains {bad} non-finite value(s) (NaN or infinity)":
+        "„{name}“ obsahuje nekonečné hodnoty nebo NaN (počet: {bad})",
+    "{name} has zero length; give a non-zero vector":
+        "„{name}“ má nulovou délku; zadejte nenulový vektor",
+    '"{name}" has a non-finite transform (NaN or infinity); fix its location, rotation and '
+    "scale (and its parents')":
+        "„{name}“ má transformaci s NaN nebo nekonečnem; opravte jeho polohu, rotaci a "
+        "měřítko (i u rodičů)",
+    "Point": "Bod",
+    "Points": "Body",
+    "Object": "Objekt",
+    "Objects": "Objekty",
+    "Location": "Poloha",
+    "Radius": "Poloměr",
+    "Direction": "Směr",
+    "Normal": "Normála",
+    "Angle": "Úhel",
+    "Axis": "Osa",
+    "Mode": "Režim",
+    "Global": "Globální",
+    "Local": "Lokální",
+    "View": "Pohled",
+    "Has Result": "Má výsledek",
+    "Has Value": "Má hodnotu",
+    "Value": "Hodnota",
+    "Last": "Poslední",
+}
+
+RAY_CASTING = {
+    # Panel, settings and results.
+    "Ray Casting": "Vrhání paprsků",
+    "Last Ray": "Poslední paprsek",
+    "Origin": "Počátek",
+    "Hit": "Zásah",
+    "Miss": "Mimo",
+    "Surface": "Plocha",
+    "Line": "Přímka",
+    "Root": "Kořen",
+    "Roots": "Kořeny",
+    "No real roots": "Žádné reálné kořeny",
+    "Sphere": "Koule",
+    "Ellipsoid": "Elipsoid",
+    "Other": "Jiná",
+    "Tangent": "Tečna",
+    "Secant": "Sečna",
+    "Classification": "Klasifikace",
+    "The seed's classification": "Klasifikace podle výchozího textu",
+    "D < 0: the line does not meet the sphere": "D < 0: přímka kulovou plochu neprotíná",
+    "D = 0: the line touches the sphere in one point":
+        "D = 0: přímka se kulové plochy dotýká v jednom bodě",
+    "D > 0: the line crosses the sphere in two points":
+        "D > 0: přímka protíná kulovou plochu ve dvou bodech",
+    "A sphere Empty whose world matrix is a scaled rotation":
+        "Kulový Empty, jehož světová matice je rotace se stejnoměrným měřítkem",
+    "A rotated, parented or non-uniformly scaled sphere Empty":
+        "Otočený, rodičovsky vázaný nebo nestejnoměrně škálovaný kulový Empty",
+    "A quadric Empty (cylinder, cone, paraboloid, hyperboloid, ...)":
+        "Empty s kvadrikou (válec, kužel, paraboloid, hyperboloid, …)",
+    "Another kind of analytic surface": "Jiný druh analytické plochy",
+    "Point Cloud Point": "Bod mračna bodů",
+    "A point of a point cloud: a sphere of the point's radius":
+        "Bod mračna bodů: koule o poloměru bodu",
+    "Point Index": "Index bodu",
+    "The point hit, for a point cloud": "Zasažený bod mračna bodů",
+    'Point cloud "{name}" has a non-finite {what} (NaN or infinity) at {where}; fix the '
+    "point cloud or the modifiers that make it":
+        "Mračno bodů „{name}“ má v „{where}“ nekonečnou hodnotu nebo NaN („{what}“); opravte "
+        "mračno bodů nebo modifikátory, které ho vytvářejí",
+    "The sphere Empty hit": "Zasažený kulový Empty",
+    "Ray parameter of the hit": "Parametr t paprsku v bodě zásahu",
+    "The real roots t of the line, ascending": "Reálné kořeny t přímky, vzestupně",
+    "Selected Only": "Jen vybrané",
+    "Cast against the selected sphere Empties only, not all visible ones":
+        "Vrhat jen na vybrané kulové Empty, ne na všechny viditelné",
+    "Result Objects": "Objekty výsledku",
+    'Draw the ray and the hit point as objects in "CG Geometry Results"':
+        "Zobrazit paprsek a bod zásahu jako objekty v kolekci „CG Geometry Results“",
+    "Miss Length": "Délka při minutí",
+    "Length of the ray object drawn when the ray hits nothing":
+        "Délka zobrazeného paprsku, který nic nezasáhne",
+    # Operators.
+    "Add an analytic sphere: an Empty displayed as a sphere, whose size is the radius":
+        "Přidat analytickou kouli: Empty zobrazený jako koule, jehož velikost je poloměr",
+    "Centre of the sphere": "Střed koule",
+    "Radius of the sphere (the Empty's display size)":
+        "Poloměr koule (velikost zobrazení Empty)",
+    "Cast a ray against the visible sphere and quadric Empties: from the active object "
+    "along its −Z axis (or from the 3D cursor), or from the given origin and direction":
+        "Vrhnout paprsek na viditelné kulové Empty a kvadriky: z aktivního objektu ve "
+        "směru jeho osy −Z (nebo z 3D kurzoru), nebo ze zadaného počátku a směru",
+    "Start of the ray (default: the active object's location, or the 3D cursor)":
+        "Počátek paprsku (výchozí: poloha aktivního objektu nebo 3D kurzor)",
+    "Direction of the ray (default: the active object's or the cursor's −Z axis)":
+        "Směr paprsku (výchozí: osa −Z aktivního objektu nebo kurzoru)",
+    "Click in the 3D View to cast a ray from the view through the mouse position; Esc or "
+    "right-click to finish":
+        "Kliknutím do 3D pohledu vrhnete paprsek z pohledu přes polohu myši; Esc nebo "
+        "pravé tlačítko nástroj ukončí",
+    # Reports and errors.
+    'Hit "{name}" ({surface}) at t = {t:.9g}, point {point}, normal {normal}; the line is '
+    "{kind}, roots t = {roots}":
+        "Zásah „{name}“ ({surface}) v t = {t:.9g}, bod {point}, normála {normal}; přímka "
+        "je {kind}, kořeny t = {roots}",
+    "Miss: the ray hits none of the {count} analytic surfaces":
+        "Mimo: paprsek nezasáhl žádnou z analytických ploch (počet: {count})",
+    "Use it in a 3D View": "Použijte ve 3D pohledu",
+    "Click to cast a ray": "Kliknutím vrhnete paprsek",
+    "Esc / right-click: finish": "Esc / pravé tlačítko: konec",
+    "No selected sphere Empty or quadric to cast against, nor a point cloud: select one, "
+    "or turn off Selected Only":
+        "Není vybrán žádný kulový Empty, kvadrika ani mračno bodů, na které by šlo vrhat: "
+        "vyberte některý, nebo vypněte Jen vybrané",
+    "No visible sphere Empty or quadric to cast against, nor a point cloud: add one with "
+    "Add › CG Geometry › Analytic Sphere or Quadric (or an Empty with display type Sphere)":
+        "Není vidět žádný kulový Empty, kvadrika ani mračno bodů, na které by šlo vrhat: "
+        "přidejte je přes Přidat › CG Geometry › Analytická koule nebo Kvadrika (nebo "
+        "Empty se zobrazením Koule)",
+    'Sphere Empty "{name}" has a non-finite transform (NaN or infinity); fix its location, '
+    "rotation and scale (and its parents')":
+        "Kulový Empty „{name}“ má transformaci s NaN nebo nekonečnem; opravte jeho polohu, "
+        "rotaci a měřítko (i u rodičů)",
+    'Sphere Empty "{name}" has a zero scale on some axis (its world matrix is singular); '
+    "give every axis a non-zero scale (check its parents too)":
+        "Kulový Empty „{name}“ má v některé ose nulové měřítko (jeho světová matice je "
+        "singulární); dejte každé ose nenulové měřítko (zkontrolujte i rodiče)",
+    '"{source}" has a non-finite transform (NaN or infinity); fix its location, rotation '
+    "and scale, or set the ray origin and direction":
+        "„{source}“ má transformaci s NaN nebo nekonečnem; opravte jeho polohu, rotaci a "
+        "měřítko, nebo zadejte počátek a směr paprsku",
+    '"{source}" has no −Z axis to cast along (zero scale on Z); give it a non-zero scale or '
+    "set the ray direction":
+        "„{source}“ nemá osu −Z, podél které by šlo vrhat (nulové měřítko v Z); dejte mu "
+        "nenulové měřítko, nebo zadejte směr paprsku",
+    # The core's checks.
+    "ray direction has zero length (or is too short to square in floating point); give a "
+    "non-zero vector":
+        "směr paprsku má nulovou délku (nebo je příliš krátký na umocnění v plovoucí "
+        "čárce); zadejte nenulový vektor",
+    "ray direction is too long to square in floating point; scale it down":
+        "směr paprsku je příliš dlouhý na umocnění v plovoucí čárce; zmenšete ho",
+    "{name} is NaN; give a number or infinity": "„{name}“ je NaN; zadejte číslo nebo nekonečno",
+    "sphere {index} has radius {radius}; the radius must be greater than zero":
+        "koule {index} má poloměr {radius}; poloměr musí být větší než nula",
+    "transform {index} is not affine (its bottom row is not 0, 0, 0, 1)":
+        "transformace {index} není afinní (její poslední řádek není 0, 0, 0, 1)",
+    "transform {index} is singular (a zero scale on some axis); give every axis a non-zero "
+    "scale":
+        "transformace {index} je singulární (nulové měřítko v některé ose); dejte každé ose "
+        "nenulové měřítko",
+    # Kinds of surfaces and lines, filled into the hit report.
+    "sphere": "koule",
+    "ellipsoid": "elipsoid",
+    "quadric": "kvadrika",
+    "point": "bod",
+    "secant": "sečna",
+    "tangent": "tečna",
+    "miss": "mimo",
+}
+
+QUADRICS = {
+    "Quadric": "Kvadrika",
+    "CG Geometry Quadric": "Kvadrika (CG Geometry)",
+    "Quadric Surface": "Kvadratická plocha",
+    "This Empty is an analytic quadric surface: ray casts and analytic renders hit its "
+    "exact surface":
+        "Tento Empty je analytická kvadratická plocha: paprsky i analytický render zasahují "
+        "její přesný povrch",
+    "Add an analytic quadric surface: an Empty whose shape is exact for ray casting and "
+    "rendering":
+        "Přidat analytickou kvadratickou plochu: Empty, jehož tvar je přesný pro vrhání "
+        "paprsků i render",
+    "Make a mesh with faces of each selected quadric (its displayed height range), where "
+    "the quadric is":
+        "Vytvořit síť se stěnami z každé vybrané kvadriky (v jejím zobrazeném rozsahu "
+        "výšky), tam, kde kvadrika je",
+    "Shape": "Tvar",
+    "Which quadric surface": "Která kvadratická plocha",
+    "Cylinder": "Válec",
+    "Cone": "Kužel",
+    "Hyperboloid of One Sheet": "Jednodílný hyperboloid",
+    "Hyperboloid of Two Sheets": "Dvoudílný hyperboloid",
+    "x² + y² = r², around the local Z axis": "x² + y² = r², kolem lokální osy Z",
+    "x² + y² = (r z)²: a double cone, apex at the origin":
+        "x² + y² = (r z)²: dvojitý kužel s vrcholem v počátku",
+    "(x/a)² + (y/b)² = z, opening up +Z": "(x/a)² + (y/b)² = z, otevřený směrem +Z",
+    "(z/c)² - (x/a)² - (y/b)² = 1, vertices at z = ±c":
+        "(z/c)² - (x/a)² - (y/b)² = 1, vrcholy v z = ±c",
+    "Radius (sphere, cylinder); radius at height 1 (cone)":
+        "Poloměr (koule, válec); poloměr ve výšce 1 (kužel)",
+    "Semi-Axes": "Poloosy",
+    "Semi-axes a, b, c along local X, Y, Z (for the paraboloid: its radii at height 1 "
+    "along X and Y)":
+        "Poloosy a, b, c podél lokálních os X, Y, Z (u paraboloidu: jeho poloměry ve "
+        "výšce 1 podél X a Y)",
+    "Clip Height": "Oříznout výšku",
+    "Keep only the part with Z Min ≤ z ≤ Z Max in the Empty's local frame (otherwise open "
+    "shapes extend to infinity; the range is then only the preview's)":
+        "Ponechat jen část se Z min ≤ z ≤ Z max v lokální soustavě Empty (jinak otevřené "
+        "tvary sahají do nekonečna a rozsah platí jen pro náhled)",
+    "Z Min": "Z min",
+    "Z Max": "Z max",
+    "Lower end of the height range (local Z)": "Dolní mez rozsahu výšky (lokální Z)",
+    "Upper end of the height range (local Z)": "Horní mez rozsahu výšky (lokální Z)",
+    "Segments": "Segmenty",
+    "Rings": "Prstence",
+    "Vertices around the axis": "Počet vrcholů kolem osy",
+    "Bands along the axis (per connected piece)": "Počet pásů podél osy (na každou souvislou část)",
+    "Preview resolution around the axis": "Rozlišení náhledu kolem osy",
+    "Preview resolution along the axis (per connected piece)":
+        "Rozlišení náhledu podél osy (na každou souvislou část)",
+    "Shade Smooth": "Hladké stínování",
+    "Preview": "Náhled",
+    "Add Quadric": "Přidat kvadriku",
+    "To Mesh": "Na síť",
+    "Make an Empty active to edit its quadric": "Aktivujte Empty, chcete-li upravit jeho kvadriku",
+    "Made {count} mesh(es) from quadrics": "Z kvadrik vytvořeno sítí: {count}",
+    "Select a quadric Empty (Add › CG Geometry › Quadric)":
+        "Vyberte Empty s kvadrikou (Přidat › CG Geometry › Kvadrika)",
+    'Quadric "{name}": {problem}': "Kvadrika „{name}“: {problem}",
+    "only the standard quadric shapes can be made into a mesh":
+        "na síť lze převést jen standardní tvary kvadrik",
+    "a mesh needs at least 3 segments and 1 ring, not {segments} and {rings}":
+        "síť potřebuje alespoň 3 segmenty a 1 prstenec, ne {segments} a {rings}",
+    "an unbounded quadric needs a height range to be made into a mesh":
+        "neomezená kvadrika potřebuje pro převod na síť rozsah výšky",
+    "the height range contains no part of the surface": "v rozsahu výšky neleží žádná část plochy",
+    "{name} is not a finite number": "„{name}“ není konečné číslo",
+    "{name} must be positive, not {value}": "„{name}“ musí být kladné, ne {value}",
+    "the height range is empty: z min ({z_min}) must be below z max ({z_max})":
+        "rozsah výšky je prázdný: z min ({z_min}) musí být menší než z max ({z_max})",
+    "the quadric's matrix describes no surface (no x, y, z terms)":
+        "matice kvadriky nepopisuje žádnou plochu (chybí členy s x, y, z)",
+    "{name} must be affine (last row 0, 0, 0, 1)":
+        "„{name}“ musí být afinní (poslední řádek 0, 0, 0, 1)",
+    "the quadric's transform is not invertible (a zero or near-zero scale)":
+        "transformace kvadriky není invertovatelná (nulové nebo téměř nulové měřítko)",
+}
+
+RENDER = {
+    "Analytic Render": "Analytický render",
+    "Render the analytic surfaces (sphere Empties, ellipsoids, quadrics, point clouds) from "
+    'the scene camera into the image "CG Geometry Render"; Esc cancels':
+        "Vykreslit analytické plochy (kulové Empty, elipsoidy, kvadriky, mračna bodů) z "
+        "kamery scény do obrázku „CG Geometry Render“; Esc vykreslování zruší",
+    "Pass": "Průchod",
+    "What the image shows of each pixel's hit": "Co obrázek ukazuje ze zásahu v každém pixelu",
+    "Diffuse shading with a light at the camera": "Difuzní stínování se světlem v místě kamery",
+    "Depth": "Hloubka",
+    "Distance from the camera: bright near, dark far":
+        "Vzdálenost od kamery: blízko světlé, daleko tmavé",
+    "World-space surface normal as colour, (n + 1) / 2":
+        "Normála plochy ve světových souřadnicích jako barva, (n + 1) / 2",
+    "Object / Point Index": "Index objektu / bodu",
+    "A false colour per object (per point for point clouds)":
+        "Nepravá barva pro každý objekt (u mračen bodů pro každý bod)",
+    "Image": "Obrázek",
+    "The image last rendered": "Naposledy vykreslený obrázek",
+    "Width": "Šířka",
+    "Height": "Výška",
+    "Size": "Velikost",
+    "Pixels Hit": "Zasažené pixely",
+    "Surfaces": "Plochy",
+    "Time": "Čas",
+    "The scene has no camera": "Scéna nemá kameru",
+    "The scene has no camera: add a camera and make it the active camera (Scene "
+    "Properties › Camera)":
+        "Scéna nemá kameru: přidejte kameru a nastavte ji jako aktivní (Vlastnosti scény "
+        "› Kamera)",
+    'The scene camera "{name}" is not a camera object; make a camera the scene camera':
+        "Kamera scény „{name}“ není objekt typu kamera; jako kameru scény nastavte kameru",
+    'The camera "{name}" is panoramic; only perspective and orthographic cameras can '
+    "render analytic surfaces":
+        "Kamera „{name}“ je panoramatická; analytické plochy umí vykreslit jen perspektivní "
+        "a ortografická kamera",
+    'Rendered {width} × {height} pixels ({render_pass}) in {seconds:.2f} s: {hit} hit; see '
+    'the image "{image}"':
+        "Vykresleno {width} × {height} pixelů ({render_pass}) za {seconds:.2f} s, zasaženo: "
+        "{hit}; výsledek je v obrázku „{image}“",
+    "Render cancelled; the image was not changed": "Vykreslování zrušeno; obrázek se nezměnil",
+    "the camera clips from {start} to {end}; give 0 <= clip start < clip end":
+        "kamera ořezává od {start} do {end}; zadejte 0 <= začátek ořezu < konec ořezu",
+    "the camera has a zero scale; give every axis a scale":
+        "kamera má nulové měřítko; dejte každé ose nenulové měřítko",
+    "the render size is {width} × {height} pixels; it needs at least one pixel":
+        "velikost renderu je {width} × {height} pixelů; potřebuje alespoň jeden pixel",
+    "the camera's lens, sensor, orthographic scale and pixel aspect must be positive":
+        "ohnisko, snímač, ortografické měřítko a poměr stran pixelu kamery musí být kladné",
+}
+
+BARYCENTRIC = {
+    "Barycentric": "Barycentrické souřadnice",
+    "Barycentric weights of the 3D cursor (or a point) on every selected face, the point "
+    "projected onto each face":
+        "Barycentrické váhy 3D kurzoru (nebo bodu) na každé vybrané stěně; bod se promítne "
+        "do roviny každé stěny",
+    "Interpolate an attribute (UV map, color, float or vector) at the query point on the "
+    "active face with its barycentric weights":
+        "Interpolovat atribut (UV mapu, barvu, číslo nebo vektor) v dotazovaném bodě na "
+        "aktivní stěně pomocí jeho barycentrických vah",
+    'Color the corners of each triangle of the selected faces red, green and blue '
+    '(attribute "barycentric"), so the shading shows the barycentric weights':
+        "Obarvit rohy každého trojúhelníku vybraných stěn červeně, zeleně a modře (atribut "
+        "„barycentric“), takže stínování ukazuje barycentrické váhy",
+    # Settings.
+    "Query Point": "Dotazovaný bod",
+    "3D Cursor": "3D kurzor",
+    "The 3D cursor's location (world space)": "Poloha 3D kurzoru (ve světových souřadnicích)",
+    "The point given below (world space)": "Bod zadaný níže (ve světových souřadnicích)",
+    "World-space query point": "Dotazovaný bod ve světových souřadnicích",
+    "Inside Tolerance": "Tolerance uvnitř",
+    "How far outside a face a point may be and still count as inside it, as a fraction of "
+    "the face's height (triangles) or longest edge (polygons)":
+        "Jak daleko vně stěny smí bod ležet, aby se ještě počítal jako uvnitř; jako podíl "
+        "výšky stěny (trojúhelníky) nebo nejdelší hrany (mnohoúhelníky)",
+    "Attribute": "Atribut",
+    "Name of the attribute to interpolate": "Název atributu k interpolaci",
+    "The attribute to interpolate at the query point": "Atribut k interpolaci v dotazovaném bodě",
+    "Color Type": "Typ barvy",
+    "Float": "Plovoucí čárka",
+    "Byte": "Bajt",
+    "32-bit float color per face corner": "32bitová barva v plovoucí čárce pro každý roh stěny",
+    "8-bit color per face corner (smaller, slower to write)":
+        "8bitová barva pro každý roh stěny (menší, pomalejší zápis)",
+    "Show in Viewport": "Zobrazit v pohledu",
+    "Switch the 3D Views to Solid shading colored by the attribute":
+        "Přepnout 3D pohledy na plné stínování obarvené podle atributu",
+    "Overlay": "Překryv",
+    "Write the weights next to the corners and mark the projected points":
+        "Vypsat váhy u rohů a označit promítnuté body",
+    # Results.
+    "Vertex": "Vrchol",
+    "Weight": "Váha",
+    "Position": "Poloha",
+    "Face": "Stěna",
+    "Faces": "Stěny",
+    "Corners": "Rohy",
+    "Inside": "Uvnitř",
+    "Outside": "Vně",
+    "Distance to Plane": "Vzdálenost od roviny",
+    "Projected Point": "Promítnutý bod",
+    "Active Face": "Aktivní stěna",
+    "Nearest Face": "Nejbližší stěna",
+    "The face shown first is the mesh's active face": "První zobrazená stěna je aktivní stěna sítě",
+    "Faces with weights": "Stěny s vahami",
+    "Containing": "Obsahující",
+    "Faces containing it": "Stěny, které bod obsahují",
+    "Containing the Point": "Obsahující bod",
+    "Zero Area": "Nulový obsah",
+    "Zero Area, Skipped": "Nulový obsah, vynecháno",
+    "Selected faces skipped for having zero area": "Vybrané stěny vynechané kvůli nulovému obsahu",
+    "More Corners": "Další rohy",
+    "More Faces": "Další stěny",
+    "Other Selected Faces": "Další vybrané stěny",
+    "Domain": "Doména",
+    "Data Type": "Datový typ",
+    "Components": "Složky",
+    "Enter Edit Mode and select faces": "Přejděte do editačního režimu a vyberte stěny",
+    "Outside the face: extrapolated": "Mimo stěnu: extrapolováno",
+    # Reports and errors.
+    "No face is selected; select faces in Edit Mode first":
+        "Není vybrána žádná stěna; nejprve vyberte stěny v editačním režimu",
+    "All {count} selected face(s) have zero area, so no weights exist; select faces with "
+    "area":
+        "Všechny vybrané stěny (počet: {count}) mají nulový obsah, takže váhy neexistují; "
+        "vyberte stěny s nenulovým obsahem",
+    "Weights on {count} face(s); {inside} contain the projected point":
+        "Váhy na stěnách: {count}; promítnutý bod obsahuje: {inside}",
+    "Skipped {count} selected face(s) with zero area":
+        "Vynechány vybrané stěny s nulovým obsahem: {count}",
+    "Choose the attribute to interpolate": "Zvolte atribut k interpolaci",
+    "'{attribute}' at the query point on face {face} of '{object}': {value}":
+        "„{attribute}“ v dotazovaném bodě na stěně {face} objektu „{object}“: {value}",
+    "The query point projects outside the face, so the value is extrapolated":
+        "Dotazovaný bod se promítá mimo stěnu, hodnota je tedy extrapolována",
+    "Colored {faces} face(s), {triangles} triangle(s), on {meshes} mesh(es)":
+        "Obarveno stěn: {faces}, trojúhelníků: {triangles}, sítí: {meshes}",
+    "The mesh '{mesh}' already has an attribute '{name}' ({data_type} on {domain}); rename "
+    "or remove it first":
+        "Síť „{mesh}“ už má atribut „{name}“ ({data_type} v doméně {domain}); nejprve ho "
+        "přejmenujte nebo odstraňte",
+    "The mesh '{mesh}' has no attribute named '{name}'; pick one it has":
+        "Síť „{mesh}“ nemá atribut „{name}“; zvolte některý, který má",
+    "The attribute '{name}' is stored on the {domain} domain; only point, face corner and "
+    "face attributes can be interpolated on a face":
+        "Atribut „{name}“ je uložen v doméně {domain}; na stěně lze interpolovat jen "
+        "atributy bodů, rohů stěn a stěn",
+    "The attribute '{name}' holds {data_type} values, which cannot be interpolated; pick a "
+    "float, vector, UV or color attribute":
+        "Atribut „{name}“ obsahuje hodnoty typu {data_type}, které nelze interpolovat; "
+        "zvolte číselný, vektorový, UV nebo barevný atribut",
+    # The core's checks.
+    "The 2D barycentric formula divides by zero: the triangle's projection onto the XY "
+    "plane is a line (use the 3D weights for triangles in any orientation)":
+        "2D vzorec barycentrických souřadnic dělí nulou: průmět trojúhelníku do roviny XY je "
+        "úsečka (pro trojúhelníky v libovolné poloze použijte 3D váhy)",
+    "The {kind} has zero area (its corners are collinear or coincide)":
+        "Útvar „{kind}“ má nulový obsah (jeho rohy leží na přímce nebo splývají)",
+    "{count} of {total} {kind}s have zero area (their corners are collinear or coincide)":
+        "{count} z {total} útvarů „{kind}“ má nulový obsah (rohy leží na přímce nebo "
+        "splývají)",
+    "A polygon needs at least 3 corners, not {count}":
+        "Mnohoúhelník potřebuje alespoň 3 rohy, ne {count}",
+    "{count} triangle(s) cannot get one red, one green and one blue corner":
+        "Trojúhelníkům nelze dát po jednom červeném, zeleném a modrém rohu (počet: {count})",
+}
+
+QUATERNION = {
+    "Quaternion": "Kvaternion",
+    "Quaternion Rotation": "Rotace kvaterniony",
+    "Rotate the selected objects by an exact quaternion (axis and angle, or w, x, y, z) "
+    "about a pivot, whatever their rotation mode":
+        "Otočit vybrané objekty o přesný kvaternion (osa a úhel, nebo w, x, y, z) kolem "
+        "středu otáčení, v libovolném režimu rotace",
+    "Animate the active object's rotation by slerp from its current orientation to a "
+    "target, with quaternion keyframes":
+        "Animovat rotaci aktivního objektu sférickou lineární interpolací (slerp) z jeho "
+        "současné orientace do cílové, pomocí klíčových snímků kvaternionu",
+    "Convert the selected objects to another rotation mode without changing their "
+    "orientation, including their rotation keyframes":
+        "Převést vybrané objekty na jiný režim rotace beze změny jejich orientace, včetně "
+        "klíčových snímků rotace",
+    # Rotate.
+    "Rotation": "Rotace",
+    "How it is given": "Jak je zadána",
+    "Axis and Angle": "Osa a úhel",
+    "Rotate by an angle about an axis": "Otočit o úhel kolem osy",
+    "Rotate by a quaternion (w, x, y, z); it is normalised":
+        "Otočit kvaternionem (w, x, y, z); znormuje se",
+    "Rotation axis": "Osa rotace",
+    "Rotation angle": "Úhel rotace",
+    "Rotation as (w, x, y, z)": "Rotace jako (w, x, y, z)",
+    "Orientation": "Orientace",
+    "Axes the rotation is given in": "Osy, ve kterých je rotace zadána",
+    "The axis is in world coordinates": "Osa je ve světových souřadnicích",
+    "The axis is in each object's own (world-space) axes":
+        "Osa je ve vlastních osách každého objektu (ve světovém prostoru)",
+    "The axis is in the 3D View's axes (X right, Y up, Z towards you)":
+        "Osa je v osách 3D pohledu (X doprava, Y nahoru, Z k vám)",
+    "Pivot": "Střed otáčení",
+    "Point the objects turn about": "Bod, kolem kterého se objekty otáčejí",
+    "Individual Origins": "Vlastní počátky",
+    "Each object turns about its own origin": "Každý objekt se otáčí kolem svého počátku",
+    "Median Point": "Střední bod",
+    "About the mean of the selected objects' origins": "Kolem průměru počátků vybraných objektů",
+    "About the 3D cursor": "Kolem 3D kurzoru",
+    "Active Object": "Aktivní objekt",
+    "About the active object's origin": "Kolem počátku aktivního objektu",
+    "Switch to Quaternion": "Přepnout na kvaternion",
+    "Set the rotated objects' rotation mode to Quaternion (otherwise each keeps its mode)":
+        "Nastavit otáčeným objektům režim rotace Kvaternion (jinak si každý ponechá svůj)",
+    "Rotate Selected": "Otočit vybrané",
+    "Rotate": "Otočit",
+    # Slerp.
+    "Slerp Active Object": "Slerp aktivního objektu",
+    "Target": "Cíl",
+    "Where the motion ends": "Kde pohyb končí",
+    "End at another object's world orientation": "Skončit ve světové orientaci jiného objektu",
+    "End at a given value of the rotation channel (w, x, y, z)":
+        "Skončit v zadané hodnotě kanálu rotace (w, x, y, z)",
+    "Target Object": "Cílový objekt",
+    "Object whose world orientation to reach (empty: the other selected object)":
+        "Objekt, jehož světové orientace se má dosáhnout (prázdné: druhý vybraný objekt)",
+    "Object whose orientation to reach": "Objekt, jehož orientace se má dosáhnout",
+    "Final rotation channel value (w, x, y, z)": "Koncová hodnota kanálu rotace (w, x, y, z)",
+    "Start": "Začátek",
+    "End": "Konec",
+    "First frame": "První snímek",
+    "Last frame": "Poslední snímek",
+    "Keys": "Klíče",
+    "Which keys to insert": "Které klíče vložit",
+    "Every Frame": "Každý snímek",
+    "A key on every frame, computed by slerp: the animation is a true slerp":
+        "Klíč na každém snímku, spočtený slerpem: animace je skutečný slerp",
+    "Two Keys": "Dva klíče",
+    "Keys at the two ends only: Blender then interpolates the four components (not a slerp)":
+        "Klíče jen na obou koncích: Blender pak interpoluje čtyři složky (to není slerp)",
+    "Insert Keys": "Vložit klíče",
+    "Deviation": "Odchylka",
+    "Largest angle between Blender's interpolation of the keys and the slerp":
+        "Největší úhel mezi interpolací klíčů v Blenderu a slerpem",
+    "At Frame": "Ve snímku",
+    "Frame of the largest deviation": "Snímek největší odchylky",
+    "Object last animated": "Naposledy animovaný objekt",
+    "Max Deviation": "Největší odchylka",
+    # Convert.
+    "Convert Rotation Mode": "Převést režim rotace",
+    "Convert": "Převést",
+    "Rotation mode to convert to": "Cílový režim rotace",
+    "Quaternion (WXYZ)": "Kvaternion (WXYZ)",
+    "No gimbal lock": "Bez blokace kardanu (gimbal lock)",
+    "XYZ Euler": "Eulerovy úhly XYZ",
+    "XZY Euler": "Eulerovy úhly XZY",
+    "YXZ Euler": "Eulerovy úhly YXZ",
+    "YZX Euler": "Eulerovy úhly YZX",
+    "ZXY Euler": "Eulerovy úhly ZXY",
+    "ZYX Euler": "Eulerovy úhly ZYX",
+    "X first, then Y, then Z": "Nejprve X, pak Y, pak Z",
+    "X first, then Z, then Y": "Nejprve X, pak Z, pak Y",
+    "Y first, then X, then Z": "Nejprve Y, pak X, pak Z",
+    "Y first, then Z, then X": "Nejprve Y, pak Z, pak X",
+    "Z first, then X, then Y": "Nejprve Z, pak X, pak Y",
+    "Z first, then Y, then X": "Nejprve Z, pak Y, pak X",
+    "Axis Angle": "Osa a úhel",
+    "Angle about an axis (W = angle)": "Úhel kolem osy (W = úhel)",
+    # Reports and errors.
+    "Select at least one (editable) object to rotate":
+        "Vyberte alespoň jeden (upravitelný) objekt k otočení",
+    "Nothing was rotated: {locked} object(s) have locked channels the rotation would change, "
+    "{carried} move with a selected parent, {zero} have zero scale":
+        "Nic nebylo otočeno: zamčené kanály, které by rotace změnila: {locked}; pohybují se "
+        "s vybraným rodičem: {carried}; nulové měřítko: {zero}",
+    "No 3D View here to take the view axes from: rotated in global axes instead":
+        "Zde není 3D pohled, ze kterého by šlo vzít osy pohledu: otočeno v globálních osách",
+    "There is no active object to turn about; make one active":
+        "Není žádný aktivní objekt, kolem kterého by šlo otáčet; aktivujte některý",
+    "Skipped {count} object(s) whose locked channels the rotation would change: {names}":
+        "Vynechány objekty se zamčenými kanály, které by rotace změnila ({count}): {names}",
+    "Skipped {count} parented object(s) with a zero scale: {names}":
+        "Vynechány objekty s rodičem a nulovým měřítkem ({count}): {names}",
+    "{count} object(s) have a non-uniformly scaled parent: they get the nearest rotation, "
+    "which cannot match exactly ({names})":
+        "Objekty s nestejnoměrně škálovaným rodičem ({count}) dostanou nejbližší rotaci, "
+        "která nemůže přesně odpovídat ({names})",
+    "Rotated {count} object(s) by {angle:.6g}°; {carried} moved with their parent":
+        "Otočeno objektů: {count}, o {angle:.6g}°; s rodičem se pohnulo: {carried}",
+    "Make the object to animate active": "Aktivujte objekt, který se má animovat",
+    "Make the (editable) object to animate active":
+        "Aktivujte (upravitelný) objekt, který se má animovat",
+    "The end frame ({end}) must come after the start frame ({start})":
+        "Koncový snímek ({end}) musí následovat po počátečním ({start})",
+    "{name} now uses Quaternion mode; its keys on {channel} no longer apply (Convert "
+    "Rotation Mode first keeps such animation)":
+        "{name} nyní používá režim Kvaternion; jeho klíče na {channel} už neplatí (Převést "
+        "režim rotace předem takovou animaci zachová)",
+    "Keyed {name} from frame {start} to {end} ({count} keys, {removed} old keys replaced); "
+    "largest deviation from slerp {deviation:.4g}° at frame {frame:.4g}":
+        "Klíče pro {name} od snímku {start} do {end} (klíčů: {count}, nahrazeno starých: "
+        "{removed}); největší odchylka od slerpu {deviation:.4g}° ve snímku {frame:.4g}",
+    "There is no object '{name}' in this scene to take the orientation from":
+        "V této scéně není objekt „{name}“, ze kterého by šlo vzít orientaci",
+    "Choose the target object, or select exactly one object besides the active one "
+    "({count} selected)":
+        "Zvolte cílový objekt, nebo vyberte kromě aktivního právě jeden další objekt "
+        "(vybráno: {count})",
+    "The target must be another object than the animated one":
+        "Cílem musí být jiný objekt než ten animovaný",
+    "Select at least one (editable) object to convert":
+        "Vyberte alespoň jeden (upravitelný) objekt k převodu",
+    "All selected objects already use {mode}": "Všechny vybrané objekty už používají {mode}",
+    "Converted {count} object(s) to {mode} ({keyed} with rotation keys, re-keyed); {same} "
+    "already used it":
+        "Převedeno objektů na {mode}: {count} (s klíči rotace, nově zaklíčováno: {keyed}); "
+        "už ho používalo: {same}",
+    # The core's checks.
+    "{name} is a zero quaternion and has no inverse":
+        "„{name}“ je nulový kvaternion a nemá inverzi",
+    "{name} is a zero quaternion, which is no rotation; give a non-zero (w, x, y, z)":
+        "„{name}“ je nulový kvaternion, který není rotací; zadejte nenulové (w, x, y, z)",
+    "{name} is not a rotation matrix (orthonormal with determinant +1)":
+        "„{name}“ není matice rotace (ortonormální s determinantem +1)",
+}
+
+LINE_FIT = {
+    "Line Fit": "Proložení přímky",
+    "Fit a least-squares line to the selected vertices (Edit Mode) or to the origins of the "
+    "selected objects (Object Mode)":
+        "Proložit přímku metodou nejmenších čtverců vybranými vrcholy (editační režim) nebo "
+        "počátky vybraných objektů (objektový režim)",
+    "Method": "Metoda",
+    "How to fit": "Jak prokládat",
+    "Orthogonal 3D": "Ortogonální 3D",
+    "Total least squares: the line through the centroid that minimises the perpendicular "
+    "distances in 3D":
+        "Úplná metoda nejmenších čtverců: přímka těžištěm, která minimalizuje kolmé "
+        "vzdálenosti ve 3D",
+    "Least Squares y = ax + b": "Nejmenší čtverce y = ax + b",
+    "Ordinary least squares in a coordinate plane: minimises the vertical distances":
+        "Obyčejná metoda nejmenších čtverců v souřadnicové rovině: minimalizuje svislé "
+        "vzdálenosti",
+    "Plane": "Rovina",
+    "Plane of y = a x + b": "Rovina přímky y = a x + b",
+    "Fit y = a x + b in the XY plane": "Proložit y = a x + b v rovině XY",
+    "Fit z = a x + b in the XZ plane": "Proložit z = a x + b v rovině XZ",
+    "Fit z = a y + b in the YZ plane": "Proložit z = a y + b v rovině YZ",
+    "Space": "Prostor",
+    "Space of the plane": "Prostor roviny",
+    "The plane's axes are the world axes": "Osy roviny jsou osy světa",
+    "The plane's axes are the active object's local axes":
+        "Osy roviny jsou lokální osy aktivního objektu",
+    "Residual Edges": "Hrany reziduí",
+    "Add an edge from each point to the line (its residual)":
+        "Přidat hranu z každého bodu k přímce (jeho reziduum)",
+    # Results.
+    "Last Fit": "Poslední proložení",
+    "Equation": "Rovnice",
+    "Vertices": "Vrcholy",
+    "Object Origins": "Počátky objektů",
+    "The selected vertices of the meshes in Edit Mode": "Vybrané vrcholy sítí v editačním režimu",
+    "The origins of the selected objects": "Počátky vybraných objektů",
+    "Slope of y = a x + b": "Směrnice přímky y = a x + b",
+    "Intercept of y = a x + b": "Úsek přímky y = a x + b na ose y",
+    "Angle of the line to the plane's x axis, in degrees": "Úhel přímky s osou x roviny, ve stupních",
+    "Coefficient of determination": "Koeficient determinace",
+    "Ratio of the two largest eigenvalues: 0 for collinear points, 1 when the points prefer "
+    "no direction":
+        "Poměr dvou největších vlastních čísel: 0 pro body na přímce, 1, když body žádný "
+        "směr neupřednostňují",
+    "A point of the line (world space)": "Bod přímky (ve světových souřadnicích)",
+    "Unit direction (world space)": "Jednotkový směr (ve světových souřadnicích)",
+    "RMS Residual": "Střední kvadratické reziduum",
+    "Max Residual": "Největší reziduum",
+    # Reports and errors.
+    "Use Object Mode, or Edit Mode on meshes": "Použijte objektový režim, nebo editační režim sítí",
+    "Take '{name}' out of Edit Mode first: a result being edited cannot be replaced":
+        "Nejprve ukončete editační režim objektu „{name}“: upravovaný výsledek nelze nahradit",
+    "Select at least 2 vertices to fit a line ({count} selected)":
+        "Pro proložení přímky vyberte alespoň 2 vrcholy (vybráno: {count})",
+    "Select at least 2 objects to fit a line through their origins ({count} selected)":
+        "Pro proložení přímky jejich počátky vyberte alespoň 2 objekty (vybráno: {count})",
+    "Fitted a line to {count} points: {equation} (RMS residual {rms:.4g})":
+        "Přímka proložena body (počet: {count}): {equation} (střední kvadratické reziduum "
+        "{rms:.4g})",
+    "The direction is poorly defined (λ₂/λ₁ = {ratio:.3f}): the points do not follow a line":
+        "Směr je špatně určen (λ₂/λ₁ = {ratio:.3f}): body neleží podél přímky",
+    "Local space needs an active object; make one active first":
+        "Lokální prostor potřebuje aktivní objekt; nejprve některý aktivujte",
+    "The active object '{name}' has a non-finite transform (NaN or infinity), so it has no "
+    "local space":
+        "Aktivní objekt „{name}“ má transformaci s NaN nebo nekonečnem, takže nemá lokální "
+        "prostor",
+    "The active object '{name}' has a zero scale, so it has no local space":
+        "Aktivní objekt „{name}“ má nulové měřítko, takže nemá lokální prostor",
+    # The core's checks.
+    "All {count} points have the same x = {x:.6g}: the line is vertical, which y = a x + b "
+    "cannot represent; use the orthogonal fit instead":
+        "Všechny body (počet: {count}) mají stejné x = {x:.6g}: přímka je svislá, a tu "
+        "y = a x + b nevyjádří; použijte ortogonální proložení",
+    "All {count} points coincide at ({x:.6g}, {y:.6g}, {z:.6g}): a line needs at least 2 "
+    "distinct points":
+        "Všechny body (počet: {count}) splývají v ({x:.6g}, {y:.6g}, {z:.6g}): přímka "
+        "potřebuje alespoň 2 různé body",
+    "A line fit needs at least 2 points; got {count}":
+        "Proložení přímky potřebuje alespoň 2 body; zadáno: {count}",
+    "The points are spread too far apart to fit in double precision (overflow)":
+        "Body jsou od sebe příliš daleko na výpočet ve dvojité přesnosti (přetečení)",
+}
+# fmt: on
+
+MESSAGES = {
+    **COMMON,
+    **RAY_CASTING,
+    **QUADRICS,
+    **RENDER,
+    **BARYCENTRIC,
+    **QUATERNION,
+    **LINE_FIT,
+}
+
+
+def translations() -> dict[tuple[str, str], str]:
+    """``{(context, English): Czech}`` for ``bpy.app.translations.register``."""
+    labels = {(OPERATOR_CONTEXT, text): czech for text, czech in OPERATOR_LABELS.items()}
+    messages = {(DEFAULT_CONTEXT, text): czech for text, czech in MESSAGES.items()}
+    return {**messages, **labels}
