@@ -482,7 +482,7 @@ def print_table(rows, embree_reason, ray_count, point_count):
     print(f"Rays against analytic spheres: {ray_count:,} rays per set, one CPU core")
     if embree_reason:
         print(f"Embree native: skipped ({embree_reason}); no ratios.")
-    header = f"{'scene':<16} {'rays':<11} {'implementation':<42} {'build ms':>9} {'Mrays/s':>8} {'× Embree':>9} {'agree %':>8} {'max |Δt|':>9} {'checked':>7} {'peak MiB':>9}"
+    header = f"{'scene':<16} {'rays':<11} {'implementation':<42} {'build ms':>9} {'rays/s':>9} {'× Embree':>9} {'agree %':>8} {'max |Δt|':>9} {'checked':>7} {'peak MiB':>9}"
     print(header)
     print("-" * len(header))
     for scene_name, ray_name, name, result, ratio, agreement, delta, checked in rows:
@@ -490,7 +490,7 @@ def print_table(rows, embree_reason, ray_count, point_count):
         ratio_text = f"{ratio:9.3f}" if ratio is not None else f"{'n/a':>9}"
         print(
             f"{scene_name:<16} {ray_name:<11} {name:<42} {result['build'] * 1e3:9.1f} "
-            f"{ray_count / result['seconds'] / 1e6:8.3f} {ratio_text} {agreement:8.3f} {delta:9.1e} {checked:7d} {peak}"
+            f"{ray_count / result['seconds']:9.3g} {ratio_text} {agreement:8.3f} {delta:9.1e} {checked:7d} {peak}"
         )
     print(f"(100,000 spheres scene: {point_count:,} spheres)")
 

@@ -10,25 +10,31 @@ spheres):
      rays together with the 3D-DDA of Amanatides and Woo ("A Fast Voxel Traversal
      Algorithm for Ray Tracing", Eurographics 1987): cell by cell in order along each
      ray, a ray stops as soon as its nearest hit lies before the exit of its cell;
-   - :func:`shared_origin_candidates`, for rays that share an origin (camera rays): a
-     grid in the view's angular domain. Directions are mapped to the plane ``z = 1``
-     of a frame around their mean direction (the gnomonic projection), and each sphere
-     covers the cells of the bounding box of its silhouette there, bounded by its tangent
-     lines (Mara and McGuire, "2D Polyhedral Bounds of a Clipped, Perspective-Projected
-     3D Sphere", JCGT 2013);
+   - :class:`AngularGrid`, for rays that share an origin (camera rays): a grid in the
+     view's angular domain. Directions are mapped to the plane ``z = 1`` of a frame
+     around their mean direction (the gnomonic projection), and each sphere covers the
+     cells of the bounding box of its silhouette there, bounded by its tangent lines
+     (Mara and McGuire, "2D Polyhedral Bounds of a Clipped, Perspective-Projected 3D
+     Sphere", JCGT 2013);
    - every pair, when there are few spheres.
 
 2. A conservative cull with the textbook discriminant ``b'² - a c`` and a margin a million
-   times its rounding error, and the exact kernel :func:`.spheres._pair_hit_t` on the
-   pairs that pass. That is the same arithmetic as the brute-force kernel, so ``t`` and
-   ``index`` are bit-identical to brute force, ties included (the lowest sphere index
-   among hits at the same ``t``).
+   times its rounding error, then the exact kernel :func:`.spheres._pair_hit_t` on the
+   pairs that pass, nearest candidates first (a pair whose lowest possible ``t`` is past
+   the nearest hit found is dropped). That is the arithmetic of the brute-force kernel,
+   so ``t`` and ``index`` are bit-identical to brute force, ties included (the lowest
+   sphere index among hits at the same ``t``).
 
 Why a grid rather than a BVH: numpy pays per array element and per call, not per
 branch. A breadth-first BVH descent tests every (ray, node) pair down to the leaves
-before any hit is known, so it cannot stop a ray at its first hit; the DDA walk visits
-cells in ray order and retires a ray at its first hit. On the benchmark scenes (uniform
-spheres and point clouds) it does about half the element work of a binary BVH.
+before any hit is known, so it cannot retire a ray at its first hit, and over 1,000
+random spheres a ray meets an estimated 40 boxes of a binary BVH on the way; the DDA
+walk visits cells in ray order (about 11 cells and 6 candidate spheres per incoherent
+ray in the benchmark's 1,000-sphere scene, measured) and retires a ray at its first hit.
+
+Limits: a uniform grid adapts badly to a few spheres far from all the others (most
+spheres then share a few cells: correct, but slower); spheres that reach the plane of a
+shared ray origin go with every ray of that origin.
 """
 
 import numpy as np

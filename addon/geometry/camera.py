@@ -206,20 +206,20 @@ def shade_pass(
     """
     if render_pass not in PASSES:
         raise ValueError(f"render_pass must be one of {PASSES}, not {render_pass!r}")
-    hit = np.isfinite(t)
-    rgb = np.zeros((len(t), 3))
-    rows = np.flatnonzero(hit)
+    image = np.zeros((len(t), 4), dtype=np.float32)
+    rows = np.flatnonzero(np.isfinite(t))
     if rows.size:
         if render_pass == "DEPTH":
-            near, far = float(t[rows].min()), float(t[rows].max())
+            hit_t = t[rows]
+            near, far = float(hit_t.min()), float(hit_t.max())
             span = far - near if far > near else 1.0
-            rgb[rows] = (1.0 - 0.9 * (t[rows] - near) / span)[:, np.newaxis]
+            image[rows, :3] = (1.0 - 0.9 * (hit_t - near) / span)[:, np.newaxis]
         elif render_pass == "NORMAL":
-            rgb[rows] = 0.5 * (normals[rows] + 1.0)
+            image[rows, :3] = 0.5 * (normals[rows] + 1.0)
         elif render_pass == "INDEX":
-            rgb[rows] = false_colors(keys[rows])
+            image[rows, :3] = false_colors(keys[rows])
         else:
-            facing = -np.sum(normals[rows] * directions[rows], axis=1)
-            rgb[rows] = np.maximum(facing, 0.0)[:, np.newaxis]
-    image = np.concatenate((rgb, hit[:, np.newaxis]), axis=1).astype(np.float32)
+            facing = -np.einsum("ij,ij->i", normals[rows], directions[rows])
+            image[rows, :3] = np.maximum(facing, 0.0)[:, np.newaxis]
+        image[rows, 3] = 1.0
     return image.reshape(height, width, 4)
