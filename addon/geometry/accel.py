@@ -245,6 +245,9 @@ def _exact_in_rounds(rays, spheres, ray_ids, sphere_ids, lower, shared):
     larger bound cannot win, not even a tie).
     """
     starts = _segment_starts(ray_ids)
+    if len(starts) == len(ray_ids):  # one candidate per ray: nothing to order
+        _merge_exact(rays, spheres, ray_ids, sphere_ids, shared)
+        return
     smallest = np.minimum.reduceat(lower, starts)
     first = lower == np.repeat(smallest, np.diff(np.append(starts, len(lower))))
     chosen = np.flatnonzero(first)
