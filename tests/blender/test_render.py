@@ -14,7 +14,7 @@ from bpy_extras.object_utils import world_to_camera_view
 from mathutils import Vector
 from scene_state import snapshot
 
-from helpers import ADDON_MODULE
+from helpers import ADDON_MODULE, view3d_override_args
 
 IMAGE = "CG Geometry Render"
 
@@ -255,3 +255,20 @@ def test_undo_removes_the_new_image():
     assert IMAGE in bpy.data.images
     bpy.ops.ed.undo()
     assert IMAGE not in bpy.data.images
+
+
+def test_invoked_render_steps_through_the_modal_timer_to_the_same_image():
+    """From the user interface the render runs in steps on a timer (here two)."""
+    add_sphere("Ball", size=2.0)
+    add_camera(size=(800, 600))
+    module = render_module()
+    assert 1.5 * module.RAYS_PER_STEP < 800 * 600
+    with bpy.context.temp_override(**view3d_override_args()):
+        assert bpy.ops.cg_geometry.render_spheres("INVOKE_DEFAULT", render_pass="DEPTH") == {
+            "FINISHED"
+        }
+    pixels = np.empty(800 * 600 * 4, dtype=np.float32)
+    bpy.data.images[IMAGE].pixels.foreach_get(pixels)
+    expected = render("DEPTH").image
+    np.testing.assert_allclose(pixels.reshape(600, 800, 4), expected, atol=0.5 / 255 + 1e-6)
+    assert bpy.context.scene.cg_geometry.render.hit_pixels == int(np.sum(expected[..., 3]))
