@@ -4,7 +4,8 @@ Two sources, as Blender's own message extraction (``bl_i18n_utils``) has them:
 
 - **RNA** (:func:`rna_messages`, needs ``bpy`` with the add-on enabled): the registered
   operators (label in their translation context, "Operator"; description; properties),
-  panels and menus (label, description, the sidebar tab), and property groups (each
+  panels and menus (label, tooltip: ``bl_description`` or the docstring, the sidebar
+  tab), and property groups (each
   property's name and description, enum items' names and descriptions). Names equal to
   their identifier are skipped, as Blender's extraction does. Properties that come from
   Blender's own mixins (``AddObjectHelper``) are Blender's strings, not ours.
@@ -359,8 +360,11 @@ def rna_messages(package: str) -> dict[tuple[str, str], list[str]]:
             source = f"bpy.types.{cls.__name__}"
             context = getattr(cls, "bl_translation_context", "") or DEFAULT_CONTEXT
             add(context, cls.bl_label, source)
-            if cls.bl_rna.description:
-                add(DEFAULT_CONTEXT, cls.bl_rna.description, source)
+            # Blender takes a panel's or menu's tooltip from bl_description, else from
+            # the class docstring as it stands (bpy_rna.cc, bpy_class_validate).
+            description = cls.__dict__.get("bl_description") or cls.__doc__
+            if description:
+                add(DEFAULT_CONTEXT, description, source)
             if getattr(cls, "bl_category", ""):
                 add(DEFAULT_CONTEXT, cls.bl_category, source)
     for cls in ours(bpy.types.PropertyGroup):

@@ -81,6 +81,9 @@ COMMON = {
 RAY_CASTING = {
     # Panel, settings and results.
     "Ray Casting": "Vrhání paprsků",
+    "Cast rays against analytic sphere Empties and show the last hit.":
+        "Vrhat paprsky na analytické kulové Empty a ukázat poslední zásah.",
+    "Add analytic CG Geometry objects.": "Přidat analytické objekty CG Geometry.",
     "Last Ray": "Poslední paprsek",
     "Origin": "Počátek",
     "Hit": "Zásah",
@@ -212,6 +215,10 @@ RAY_CASTING = {
 QUADRICS = {
     "Quadric": "Kvadrika",
     "CG Geometry Quadric": "Kvadrika (CG Geometry)",
+    "Exact quadric surfaces: add one, edit the active one, make a mesh of it.":
+        "Přesné kvadratické plochy: přidat, upravit aktivní, převést na síť.",
+    "The quadric settings of the active Empty, in Object properties.":
+        "Nastavení kvadriky aktivního Empty ve vlastnostech objektu.",
     "Quadric Surface": "Kvadratická plocha",
     "This Empty is an analytic quadric surface: ray casts and analytic renders hit its "
     "exact surface":
@@ -290,6 +297,8 @@ QUADRICS = {
 
 RENDER = {
     "Analytic Render": "Analytický render",
+    "Render the analytic surfaces from the scene camera, one exact ray per pixel.":
+        "Vykreslit analytické plochy z kamery scény, jeden přesný paprsek na pixel.",
     "Render the analytic surfaces (sphere Empties, ellipsoids, quadrics, point clouds) from "
     'the scene camera into the image "CG Geometry Render"; Esc cancels':
         "Vykreslit analytické plochy (kulové Empty, elipsoidy, kvadriky, mračna bodů) z "
@@ -341,6 +350,8 @@ RENDER = {
 
 BARYCENTRIC = {
     "Barycentric": "Barycentrické souřadnice",
+    "Barycentric weights of a point on the selected faces.":
+        "Barycentrické váhy bodu na vybraných stěnách.",
     "Barycentric weights of the 3D cursor (or a point) on every selected face, the point "
     "projected onto each face":
         "Barycentrické váhy 3D kurzoru (nebo bodu) na každé vybrané stěně; bod se promítne "
@@ -459,6 +470,10 @@ BARYCENTRIC = {
 QUATERNION = {
     "Quaternion": "Kvaternion",
     "Quaternion Rotation": "Rotace kvaterniony",
+    "The active object's rotation as a quaternion, and the quaternion tools.":
+        "Rotace aktivního objektu jako kvaternion a nástroje pro kvaterniony.",
+    "Rotate by exact quaternions, slerp keyframes, convert rotation modes.":
+        "Otáčet přesnými kvaterniony, klíčové snímky slerp, převod režimů rotace.",
     "Rotate the selected objects by an exact quaternion (axis and angle, or w, x, y, z) "
     "about a pivot, whatever their rotation mode":
         "Otočit vybrané objekty o přesný kvaternion (osa a úhel, nebo w, x, y, z) kolem "
@@ -614,6 +629,8 @@ QUATERNION = {
 
 LINE_FIT = {
     "Line Fit": "Proložení přímky",
+    "Least-squares line through the selected vertices or object origins.":
+        "Přímka metodou nejmenších čtverců vybranými vrcholy nebo počátky objektů.",
     "Fit a least-squares line to the selected vertices (Edit Mode) or to the origins of the "
     "selected objects (Object Mode)":
         "Proložit přímku metodou nejmenších čtverců vybranými vrcholy (editační režim) nebo "
