@@ -13,6 +13,7 @@ after the quadrics.
 """
 
 import numpy as np
+from bpy.app.translations import pgettext_iface
 
 from ..geometry.quadrics import QuadricGroup
 from ..geometry.surfaces import SceneSurfaces, singular_transforms
@@ -103,7 +104,7 @@ def _ray_frame(context) -> tuple[np.ndarray, str]:
     obj = context.active_object
     if obj is not None:
         return matrix_array(obj.matrix_world), obj.name
-    return matrix_array(context.scene.cursor.matrix), "3D Cursor"
+    return matrix_array(context.scene.cursor.matrix), pgettext_iface("3D Cursor")
 
 
 def default_origin(context) -> np.ndarray:

@@ -1,6 +1,7 @@
 """The "Ray Casting" sidebar panel: settings, the casting buttons and the last hit."""
 
 import bpy
+from bpy.app.translations import pgettext_iface
 
 from ..ops.ray_cast import CG_OT_add_analytic_sphere, CG_OT_cast_ray, CG_OT_pick_ray
 from .common import CGSidebarPanel
@@ -43,7 +44,8 @@ class VIEW3D_PT_cg_ray_casting(CGSidebarPanel, bpy.types.Panel):
         column.prop(props, "selected_only")
         column.prop(props, "show_results")
         column.prop(props, "miss_length")
-        source = context.active_object.name if context.active_object else "3D Cursor"
+        obj = context.active_object
+        source = obj.name if obj is not None else pgettext_iface("3D Cursor")
         layout.label(text=f"{source} −Z", icon="EMPTY_SINGLE_ARROW", translate=False)
         row = layout.row(align=True)
         _pass_settings(row.operator(CG_OT_cast_ray.bl_idname, icon="LIGHT_SUN"), props)
