@@ -7,6 +7,7 @@ Empty is, so it renders, exports and can be edited like any mesh.
 """
 
 import bpy
+import numpy as np
 from bpy_extras.object_utils import AddObjectHelper, object_data_add
 from mathutils import Matrix
 
@@ -28,6 +29,8 @@ from .common import (
     require_finite_properties,
 )
 
+# A world matrix further than this from location · rotation · scale (per entry) is sheared.
+SHEAR_TOLERANCE = 1e-6
 # The settings copied from the operator to the new Empty (the preview flag goes last).
 PARAMETERS = tuple(parameter_annotations())
 
@@ -120,13 +123,24 @@ class CG_OT_quadric_to_mesh(bpy.types.Operator):
         for (obj, matrix, mesh), collections in zip(built, targets, strict=True):
             name = f"{obj.name} Mesh"
             result = bpy.data.objects.new(name, polygon_mesh(name, mesh, self.smooth))
-            result.matrix_world = matrix
+            result.matrix_world = _without_shear(result.data, matrix)
             for collection in collections:
                 collection.objects.link(result)
             result.select_set(True)
             context.view_layer.objects.active = result
         report(self, "INFO", "Made {count} mesh(es) from quadrics", count=len(built))
         return {"FINISHED"}
+
+
+def _without_shear(mesh, matrix: Matrix) -> Matrix:
+    """The location, rotation and scale of ``matrix``; any shear it has is applied to
+    ``mesh``'s vertices instead (an object's own transform cannot shear, so a quadric
+    rotated under a non-uniformly scaled parent would otherwise lose it)."""
+    placement = Matrix.LocRotScale(*matrix.decompose())
+    shear = placement.inverted() @ matrix
+    if np.abs(matrix_array(shear) - np.eye(4)).max() > SHEAR_TOLERANCE:
+        mesh.transform(shear)
+    return placement
 
 
 register, unregister = bpy.utils.register_classes_factory(
