@@ -21,34 +21,18 @@ shared). Ratios are target / best: above 1 means faster than the target.
 import argparse
 import importlib
 import math
-import pathlib
 import statistics
 import sys
-import tempfile
-import time
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tools"))
-
-import extension  # noqa: E402
-import headless  # noqa: E402
+from benchlib import (
+    EXTENSION_MODULE,
+    interleaved_times,
+    script_args,
+    start_blender_with_extension,
+)
 
 COLORS_TARGET = 1.0
 WEIGHTS_TARGET = 0.5
-
-
-def timed(*functions, repeats: int) -> list[list[float]]:
-    """Wall times in seconds of each of ``functions``, called in turn ``repeats`` times.
-
-    Interleaving keeps a baseline and the operator it is compared with under the same load.
-    """
-    times = [[] for _ in functions]
-    for _ in range(repeats):
-        for function, samples in zip(functions, times, strict=True):
-            start = time.perf_counter()
-            function()
-            samples.append(time.perf_counter() - start)
-    return times
 
 
 def grid_object(bpy, np, faces: int, name: str):
@@ -99,14 +83,16 @@ def bench_colors(bpy, np, faces: int, repeats: int) -> None:
         bpy.ops.object.mode_set(mode="EDIT")
 
     bpy.ops.cg_geometry.barycentric_colors()  # the attribute exists in both from here on
-    colors, baseline = timed(bpy.ops.cg_geometry.barycentric_colors, round_trip, repeats=repeats)
+    colors, baseline = interleaved_times(
+        bpy.ops.cg_geometry.barycentric_colors, round_trip, repeats=repeats
+    )
     line("operator (FLOAT_COLOR)", colors, COLORS_TARGET)
     line("  baseline: Blender's Edit Mode round trip alone", baseline)
     own = statistics.median(c - b for c, b in zip(colors, baseline, strict=True))
     print(
         f"  {'  the operator’s own work (median of operator - round trip)':<52s} {own * 1000:8.1f} ms"
     )
-    (byte,) = timed(
+    (byte,) = interleaved_times(
         lambda: bpy.ops.cg_geometry.barycentric_colors(data_type="BYTE_COLOR"), repeats=repeats
     )
     line("operator (BYTE_COLOR)", byte, COLORS_TARGET)
@@ -121,7 +107,7 @@ def bench_weights(bpy, np, geometry, faces: int, repeats: int, triangulate: bool
     obj.update_from_editmode()
     kind = "triangles" if triangulate else "quads"
     print(f"barycentric_weights of the cursor: {len(obj.data.polygons):,} selected {kind}")
-    faces_module = importlib.import_module(f"{headless.EXTENSION_MODULE}.addon.scene.faces")
+    faces_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.faces")
     selection = faces_module.read_selected_faces(obj)
     point = np.array(tuple(bpy.context.scene.cursor.location))
 
@@ -130,7 +116,7 @@ def bench_weights(bpy, np, geometry, faces: int, repeats: int, triangulate: bool
             point, selection.positions, selection.corner_vertices, selection.starts, selection.sizes
         )
 
-    weights, sync, numpy_only = timed(
+    weights, sync, numpy_only = interleaved_times(
         bpy.ops.cg_geometry.barycentric_weights, obj.update_from_editmode, core, repeats=repeats
     )
     line("operator", weights, WEIGHTS_TARGET)
@@ -143,12 +129,11 @@ def main() -> int:
     parser.add_argument("--color-faces", type=int, default=1_000_000)
     parser.add_argument("--weight-faces", type=int, default=100_000)
     parser.add_argument("--repeats", type=int, default=5)
-    args = parser.parse_args(headless.script_args())
-    zip_path = extension.build(pathlib.Path(tempfile.mkdtemp(prefix="cg_geometry_bench_")))
-    bpy = headless.start(zip_path)
+    args = parser.parse_args(script_args())
+    bpy = start_blender_with_extension()
     import numpy as np
 
-    geometry = importlib.import_module(f"{headless.EXTENSION_MODULE}.addon.geometry")
+    geometry = importlib.import_module(f"{EXTENSION_MODULE}.addon.geometry")
     bench_colors(bpy, np, args.color_faces, args.repeats)
     for triangulate in (False, True):
         bench_weights(bpy, np, geometry, args.weight_faces, args.repeats, triangulate)

@@ -12,29 +12,11 @@ selection) and the pure numpy fit, so the ratios show where the time goes.
 
 import argparse
 import importlib
-import pathlib
-import statistics
 import sys
-import tempfile
-import time
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tools"))
-
-import extension  # noqa: E402
-import headless  # noqa: E402
+from benchlib import EXTENSION_MODULE, median_time, script_args, start_blender_with_extension
 
 TARGET_SECONDS = 0.5
-
-
-def timed(function, repeats: int) -> float:
-    """The median wall time of ``function()`` over ``repeats`` runs, in seconds."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def build_scene(bpy, np, count: int):
@@ -72,20 +54,19 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--vertices", type=int, default=1_000_000)
     parser.add_argument("--repeats", type=int, default=5)
-    args = parser.parse_args(headless.script_args())
-    zip_path = extension.build(pathlib.Path(tempfile.mkdtemp(prefix="cg_geometry_bench_")))
-    bpy = headless.start(zip_path)
+    args = parser.parse_args(script_args())
+    bpy = start_blender_with_extension()
     import numpy as np
 
-    geometry = importlib.import_module(f"{headless.EXTENSION_MODULE}.addon.geometry")
+    geometry = importlib.import_module(f"{EXTENSION_MODULE}.addon.geometry")
 
     n, repeats = args.vertices, args.repeats
     obj = build_scene(bpy, np, n)
     print(f"line fit, {n:,} selected vertices in Edit Mode, median of {repeats} runs")
 
-    reads = timed(lambda: bulk_reads(np, obj, n), repeats)
+    reads = median_time(lambda: bulk_reads(np, obj, n), repeats)
     points = bulk_reads(np, obj, n).astype(np.float64)
-    core = timed(lambda: geometry.fit_line_3d(points), repeats)
+    core = median_time(lambda: geometry.fit_line_3d(points), repeats)
     rows = [
         ("baseline: sync + foreach_get co, select", reads),
         ("baseline: core fit_line_3d", core),
@@ -102,7 +83,9 @@ def main() -> int:
     for label, options in cases:
         result = bpy.ops.cg_geometry.fit_line(**options)
         assert result == {"FINISHED"}, result
-        rows.append((label, timed(lambda o=options: bpy.ops.cg_geometry.fit_line(**o), repeats)))
+        rows.append(
+            (label, median_time(lambda o=options: bpy.ops.cg_geometry.fit_line(**o), repeats))
+        )
 
     print(f"{'case':46s} {'seconds':>8s} {'target/time':>12s} {'time/baseline':>14s}")
     for label, seconds in rows:

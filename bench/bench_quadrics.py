@@ -16,35 +16,20 @@ and at most 3× the sphere kernel's time per ray/element pair.
 """
 
 import argparse
-import pathlib
-import statistics
 import sys
-import time
 
 import numpy as np
+from benchlib import median_time
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-from addon.geometry import (  # noqa: E402
+from addon.geometry import (
     canonical_quadric,
     intersect_rays_quadrics,
     intersect_rays_spheres,
 )
-from addon.geometry.quadrics import SHAPES  # noqa: E402
+from addon.geometry.quadrics import SHAPES
 
 TARGET_MEGAPIXEL_SECONDS = 1.0
 TARGET_RATIO_TO_SPHERES = 3.0
-
-
-def timed(function, repeats: int) -> float:
-    """The median wall time of ``function()`` over ``repeats`` runs, in seconds."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def placement(rng) -> np.ndarray:
@@ -76,11 +61,13 @@ def main() -> int:
     cone = canonical_quadric("CONE", (0.5, 0.5, 1.0), (-3.0, 3.0), placement(rng))
     hits = intersect_rays_quadrics(origins, directions, cone)
     inverse = cone.from_world
-    quadric_time = timed(lambda: intersect_rays_quadrics(origins, directions, cone), args.repeats)
-    sphere_time = timed(
+    quadric_time = median_time(
+        lambda: intersect_rays_quadrics(origins, directions, cone), args.repeats
+    )
+    sphere_time = median_time(
         lambda: intersect_rays_spheres(origins, directions, [0.0, 0.0, 0.0], 3.0), args.repeats
     )
-    floor_time = timed(
+    floor_time = median_time(
         lambda: (origins @ inverse[:3, :3].T + inverse[:3, 3], directions @ inverse[:3, :3].T),
         args.repeats,
     )
@@ -107,8 +94,10 @@ def main() -> int:
     ]
     centers = rng.normal(size=(16, 3)) * 3
     radii = rng.uniform(0.5, 2.0, 16)
-    mixed_time = timed(lambda: intersect_rays_quadrics(origins, directions, quadrics), args.repeats)
-    spheres_time = timed(
+    mixed_time = median_time(
+        lambda: intersect_rays_quadrics(origins, directions, quadrics), args.repeats
+    )
+    spheres_time = median_time(
         lambda: intersect_rays_spheres(origins, directions, centers, radii), args.repeats
     )
     pairs = count * 16

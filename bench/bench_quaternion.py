@@ -12,30 +12,12 @@ per-object Python loop ``obj.matrix_world = R @ obj.matrix_world``, Blender's ow
 """
 
 import argparse
-import pathlib
-import statistics
 import sys
-import tempfile
-import time
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tools"))
-
-import extension  # noqa: E402
-import headless  # noqa: E402
+from benchlib import ROOT, median_time, script_args, start_blender_with_extension
 
 TARGET_SECONDS = 0.5
 MODES = ("QUATERNION", "XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX", "AXIS_ANGLE")
-
-
-def timed(function, repeats: int) -> float:
-    """The median wall time of ``function()`` over ``repeats`` runs, in seconds."""
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def build_scene(bpy, np, count: int):
@@ -102,9 +84,8 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--objects", type=int, default=10_000)
     parser.add_argument("--repeats", type=int, default=5)
-    args = parser.parse_args(headless.script_args())
-    zip_path = extension.build(pathlib.Path(tempfile.mkdtemp(prefix="cg_geometry_bench_")))
-    bpy = headless.start(zip_path)
+    args = parser.parse_args(script_args())
+    bpy = start_blender_with_extension()
     import numpy as np
     from mathutils import Matrix
 
@@ -121,8 +102,8 @@ def main() -> int:
         result = bpy.ops.cg_geometry.rotate_quaternion(axis=(1, 2, 3), angle=0.01, **options)
         assert result == {"FINISHED"}, result
 
-    baseline = timed(lambda: bulk_round_trip(bpy, np, n), repeats)
-    evaluation = timed(
+    baseline = median_time(lambda: bulk_round_trip(bpy, np, n), repeats)
+    evaluation = median_time(
         lambda: ([o.update_tag(refresh={"OBJECT"}) for o in objects], update()), repeats
     )
     rows = [
@@ -139,14 +120,16 @@ def main() -> int:
     ]  # fmt: skip
     for label, options in cases:
         rotate(**options)
-        rows.append((f"rotate_quaternion: {label}", timed(lambda o=options: rotate(**o), repeats)))
+        rows.append(
+            (f"rotate_quaternion: {label}", median_time(lambda o=options: rotate(**o), repeats))
+        )
 
     matrix = Matrix.Rotation(0.01, 4, (1, 2, 3))
-    rows.append(("comparison: Python loop over matrix_world", timed(
+    rows.append(("comparison: Python loop over matrix_world", median_time(
         lambda: (python_loop(objects, matrix), update()), repeats)))  # fmt: skip
     bpy.context.scene.tool_settings.transform_pivot_point = "MEDIAN_POINT"
     with view3d_context():
-        rows.append(("comparison: Blender transform.rotate", timed(
+        rows.append(("comparison: Blender transform.rotate", median_time(
             lambda: bpy.ops.transform.rotate(value=0.01, orient_axis="Z"), repeats)))  # fmt: skip
 
     print(f"{'case':52s} {'seconds':>8s} {'target/time':>12s} {'time/baseline':>14s}")

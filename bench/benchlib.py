@@ -1,0 +1,52 @@
+"""Shared pieces of the benchmarks: paths, headless Blender with the built zip, timing.
+
+Benchmarks are plain scripts (``make bench`` runs every ``bench/bench_*.py``); they print
+measured times and ratios against targets and baselines from the same run, never assert.
+"""
+
+import pathlib
+import statistics
+import sys
+import tempfile
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path[:0] = [str(ROOT), str(ROOT / "tools")]
+
+import extension  # noqa: E402
+import headless  # noqa: E402
+from headless import EXTENSION_MODULE, script_args  # noqa: E402
+
+__all__ = [
+    "EXTENSION_MODULE",
+    "ROOT",
+    "interleaved_times",
+    "median_time",
+    "script_args",
+    "start_blender_with_extension",
+]
+
+
+def start_blender_with_extension():
+    """Build the extension zip into a temporary folder, install it headless; return ``bpy``."""
+    zip_path = extension.build(pathlib.Path(tempfile.mkdtemp(prefix="cg_geometry_bench_")))
+    return headless.start(zip_path)
+
+
+def interleaved_times(*functions, repeats: int) -> list[list[float]]:
+    """Wall times in seconds of each of ``functions``, called in turn ``repeats`` times.
+
+    Interleaving keeps a baseline and the operator it is compared with under the same load.
+    """
+    times = [[] for _ in functions]
+    for _ in range(repeats):
+        for function, samples in zip(functions, times, strict=True):
+            start = time.perf_counter()
+            function()
+            samples.append(time.perf_counter() - start)
+    return times
+
+
+def median_time(function, repeats: int) -> float:
+    """The median wall time of ``function()`` over ``repeats`` runs, in seconds."""
+    return statistics.median(interleaved_times(function, repeats=repeats)[0])
