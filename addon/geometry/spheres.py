@@ -172,19 +172,42 @@ def _nearest_hits_brute_force(origins, directions, centers, radii, t_min, t_max)
 
 
 def _hits_from_nearest(origins, directions, centers, radii, t, index) -> RayHits:
-    """The :class:`RayHits` of the chosen ``(t, index)`` per ray: points and unit normals."""
-    hits = RayHits.miss(len(origins))
-    rows = np.flatnonzero(index >= 0)
-    if rows.size:
-        chosen = index[rows]
-        step = t[rows, np.newaxis] * directions[rows]
-        high, low = _two_sum(origins[rows], -centers[chosen])
-        outward = (high + step) + low
-        hits.t[rows] = t[rows]
-        hits.index[rows] = chosen
-        hits.point[rows] = origins[rows] + step
-        hits.normal[rows] = outward / np.linalg.norm(outward, axis=1)[:, np.newaxis]
-    return hits
+    """The :class:`RayHits` of the chosen ``(t, index)`` per ray: points and unit normals.
+
+    ``t`` and ``index`` become the result's own arrays (``inf``/``-1`` on a miss, as the
+    search leaves them). Points and normals are computed for the rays that hit only, per
+    component, in blocks of :data:`PAIRS_PER_CHUNK` rays that stay in the CPU cache; the
+    normal is ``(f + t d) / |f + t d|`` with ``f = o - C`` carried exactly as
+    ``high + low`` (the same sums, so the same bits, as on whole ``(N, 3)`` arrays).
+    """
+    count = len(origins)
+    point, normal = np.empty((count, 3)), np.empty((count, 3))
+    for start in range(0, count, PAIRS_PER_CHUNK):
+        block = slice(start, min(start + PAIRS_PER_CHUNK, count))
+        block_point, block_normal = point[block], normal[block]
+        block_index = index[block]
+        rows = np.flatnonzero(block_index >= 0)
+        if rows.size < len(block_index):
+            block_point.fill(np.nan)
+            block_normal.fill(np.nan)
+        if not rows.size:
+            continue
+        hit_t = t[block][rows]
+        o = np.take(origins[block], rows, axis=0).T
+        d = np.take(directions[block], rows, axis=0).T
+        c = np.take(centers, block_index[rows], axis=0).T
+        point_axes, outward = np.empty((3, rows.size)), np.empty((3, rows.size))
+        for axis in range(3):
+            step = hit_t * d[axis]
+            high, low = _two_sum(o[axis], -c[axis])
+            np.add(o[axis], step, out=point_axes[axis])
+            np.add(high, step, out=outward[axis])
+            outward[axis] += low
+        length = np.sqrt(_dot(outward, outward))
+        outward /= length
+        block_point[rows] = point_axes.T
+        block_normal[rows] = outward.T
+    return RayHits(t=t, index=index, point=point, normal=normal)
 
 
 def prepare_spheres(centers, radii) -> tuple[np.ndarray, np.ndarray]:
