@@ -97,6 +97,16 @@ def edit_all(objects):
     bpy.ops.mesh.select_all(action="SELECT")
 
 
+def add_camera():
+    """A small scene camera looking at the standard scene (the analytic render needs one)."""
+    camera = link(bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera")))
+    camera.location = (0.0, -12.0, 0.0)
+    camera.rotation_euler = (math.pi / 2, 0.0, 0.0)
+    bpy.context.scene.camera = camera
+    bpy.context.scene.render.resolution_x, bpy.context.scene.render.resolution_y = 64, 48
+    return camera
+
+
 def standard_scene():
     """A mesh, a sphere Empty and a quadric Empty: the healthy scene the cases spoil."""
     return mesh_object(), sphere_empty(), quadric_empty()
@@ -355,6 +365,20 @@ def empty_geometry():
 def nan_point_cloud():
     cloud = point_cloud(points=((0, 0, 0), (NAN, 0, 0), (0, INF, 0)), radius=NAN)
     select([cloud, sphere_empty()])
+
+
+@case("the scene camera has a NaN location; healthy objects selected")
+def nan_camera():
+    objects = standard_scene()
+    add_camera().location = (0, NAN, 0)
+    select(list(objects))
+
+
+@case("the scene camera has a zero scale on one axis; healthy objects selected")
+def zero_scale_camera():
+    objects = standard_scene()
+    add_camera().scale = (1, 1, 0)
+    select(list(objects))
 
 
 @case("the scene has no camera (and no objects at all)")

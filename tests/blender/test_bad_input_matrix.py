@@ -153,11 +153,42 @@ CAST_RAY = {
     ],
 }
 
+# The render casts from the scene camera, which test_cell adds to every scene that has
+# none but "no_camera" (it is not the hostile part elsewhere); it works in any mode.
+RENDER_PASSES = ("LAMBERT", "DEPTH", "NORMAL", "INDEX")
+NO_RENDER_SURFACE = Error("No visible sphere Empty or quadric to cast against, nor a point cloud")
+RENDER = {
+    **{name: Done() for name in CASES},
+    **dict.fromkeys(
+        (
+            "wrong_types",
+            "nan_vertices",
+            "degenerate_faces",
+            "coincident_vertices",
+            "empty_mesh_edit",
+            "empty_geometry",
+            "disabled_collection",
+            "hidden_collection",
+            "excluded_collection",
+        ),
+        NO_RENDER_SURFACE,
+    ),
+    "no_camera": Error("The scene has no camera: add a camera and make it the active camera"),
+    "nan_camera": Error("camera matrix contains 1 non-finite value"),
+    "zero_scale_camera": Error("the camera has a zero scale"),
+    "zero_scale_axis": Error(r'Sphere Empty "Sphere" has a zero scale on some axis'),
+    "zero_scale_parent": Error(r'Sphere Empty "Sphere" has a zero scale on some axis'),
+    "inf_scale": Error(r'Sphere Empty "Sphere" has a zero scale on some axis'),
+    "nan_location": Error(r'Sphere Empty "Sphere" has a non-finite transform'),
+    "nan_rotation": Error(r'Sphere Empty "Sphere" has a non-finite transform'),
+    "nan_other_object": Error(r'Sphere Empty "Sphere" has a non-finite transform'),
+    "nan_quadric": Error(r'Quadric "Quadric": radius is not a finite number'),
+    "nan_point_cloud": Error(r'Point cloud "Points" has a non-finite position .* at point 1'),
+    "healthy_objects": [variant(Done(), render_pass=name) for name in RENDER_PASSES],
+}
+
 # Picking rays is modal: each click casts (bad input is then a warning in the header,
 # through the same cast as cast_ray); only the poll can be checked without events.
-# No hostile scene has a scene camera: the render stops there, before reading any surface.
-RENDER = dict.fromkeys(CASES, Error("The scene has no camera"))
-
 PICK_RAY = {**in_object_mode(Starts()), **in_edit_mode(OBJECT_MODE), "no_view3d": Poll("3D View")}
 
 FEW_OBJECTS = Error(r"Select at least 2 objects to fit a line through their origins")
@@ -392,6 +423,8 @@ MATRIX = {
     "interpolate_at_point": INTERPOLATE,
     "quadric_to_mesh": QUADRIC_TO_MESH,
 }
+# Operators that need a scene camera: every case but "no_camera" gets one.
+NEEDS_CAMERA = {"render_spheres"}
 # Operators called as the user interface calls them (their invoke reads scene settings).
 INVOKED = {"rotate_quaternion", "slerp_keyframes"}
 
@@ -453,6 +486,8 @@ def _reports(output: str, level: str) -> list[str]:
 def test_cell(operator, case, index, capfd):
     expect, options = _variants(MATRIX[operator][case])[index]
     CASES[case][1]()
+    if operator in NEEDS_CAMERA and case != "no_camera" and bpy.context.scene.camera is None:
+        hostile_scenes.add_camera()
     _sync_edit_meshes()
     before, orphans = snapshot(), _orphans()
     function = getattr(bpy.ops.cg_geometry, operator)

@@ -48,16 +48,6 @@ def _slerp_first():
     bpy.ops.cg_geometry.slerp_keyframes(**TO_QUATERNION)
 
 
-def _add_camera():
-    """A small scene camera looking at the healthy objects (render_spheres needs one)."""
-    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
-    camera.location = (0.0, -12.0, 0.0)
-    camera.rotation_euler = (1.5707963, 0.0, 0.0)
-    bpy.context.scene.collection.objects.link(camera)
-    bpy.context.scene.camera = camera
-    bpy.context.scene.render.resolution_x, bpy.context.scene.render.resolution_y = 64, 48
-
-
 STEPS = {
     "add_analytic_sphere": [Step("healthy_objects", {"radius": 2.0})],
     "add_quadric": [Step("healthy_objects", {"shape": "CONE"})],
@@ -87,7 +77,9 @@ STEPS = {
     "barycentric_colors": [Step("mesh_edit_mode")],
     "interpolate_at_point": [Step("mesh_edit_mode", {"attribute": "weight"})],
     "quadric_to_mesh": [Step("healthy_objects", {"segments": 12, "rings": 4})],
-    "render_spheres": [Step("healthy_objects", {"render_pass": "DEPTH"}, _add_camera)],
+    "render_spheres": [
+        Step("healthy_objects", {"render_pass": "DEPTH"}, hostile_scenes.add_camera)
+    ],
 }
 # Modal: its clicks need a window's event loop (not run in background Blender). It
 # pushes one undo step for all its casts; what a cast writes is cast_ray's, tested above.
