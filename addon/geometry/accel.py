@@ -37,6 +37,8 @@ spheres then share a few cells: correct, but slower); spheres that reach the pla
 shared ray origin go with every ray of that origin.
 """
 
+from functools import cached_property
+
 import numpy as np
 
 from . import spheres as sphere_kernel
@@ -73,13 +75,13 @@ class _Rays:
     """A block of validated rays as the stages need them.
 
     ``axes`` are contiguous ``(3, N)`` copies of origins and directions (gathers from them
-    are several times faster than from columns of ``(N, 3)`` arrays), ``a = d·d``, the
-    interval, and ``best_t``/``best_index``: views of the caller's result arrays.
+    are several times faster than from columns of ``(N, 3)`` arrays; the origins' copy is
+    made on first use, rays sharing an origin never need it), ``a = d·d``, the interval,
+    and ``best_t``/``best_index``: views of the caller's result arrays.
     """
 
     def __init__(self, origins, directions, t_min, t_max, best_t, best_index):
         self.origins, self.directions = origins, directions
-        self.origin_axes = np.ascontiguousarray(origins.T)
         self.direction_axes = np.ascontiguousarray(directions.T)
         self.t_min, self.t_max = t_min, t_max
         self.best_t, self.best_index = best_t, best_index
@@ -88,6 +90,10 @@ class _Rays:
 
     def __len__(self):
         return len(self.a)
+
+    @cached_property
+    def origin_axes(self):
+        return np.ascontiguousarray(self.origins.T)
 
 
 class _Spheres:
@@ -123,11 +129,12 @@ def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max):
     spheres = _Spheres(centers, radii)
     best_t = np.full(ray_count, np.inf)
     best_index = np.full(ray_count, -1, dtype=np.int64)
+    shared = _SharedOrigin(origins[0], spheres) if _shares_origin(origins, t_min) else None
     searches = []
     if sphere_count <= ALL_PAIRS_SPHERES:
-        searches.append(_search_all_pairs)
-    elif _shares_origin(origins, t_min):
-        searches.append(AngularGrid(origins[0], directions, spheres).search)
+        searches.append(lambda rays, spheres: _search_all_pairs(rays, spheres, shared))
+    elif shared is not None:
+        searches.append(AngularGrid(origins[0], directions, spheres, shared).search)
     grid = None
     for block in _blocks(ray_count, RAYS_PER_BLOCK):
         rays = _Rays(
@@ -154,13 +161,13 @@ def _shares_origin(origins, t_min) -> bool:
     return bool(np.all(origins == origins[0]) and np.all(t_min >= 0.0))
 
 
-def _search_all_pairs(rays: _Rays, spheres: _Spheres) -> bool:
+def _search_all_pairs(rays: _Rays, spheres: _Spheres, shared=None) -> bool:
     """Every ray of the block against every sphere (through the cull)."""
     count = len(spheres)
     for block in _blocks(len(rays), max(1, PAIRS_PER_BLOCK // count)):
         ray_ids = np.repeat(np.arange(block.start, block.stop), count)
         sphere_ids = np.tile(np.arange(count), block.stop - block.start)
-        _resolve_pairs(rays, spheres, ray_ids, sphere_ids)
+        _resolve_pairs(rays, spheres, ray_ids, sphere_ids, shared)
     return True
 
 
@@ -168,12 +175,18 @@ def _search_all_pairs(rays: _Rays, spheres: _Spheres) -> bool:
 
 
 class _SharedOrigin:
-    """Per-sphere offsets ``f = o - C`` and ``|f|²`` for rays that share the origin ``o``."""
+    """Per-sphere terms for rays that share the origin ``o``: the offsets ``f = o - C``
+    (rounded, ``(3, M)``), ``|f|²``, and the exact kernel's ``c = |o - C|² - r²``."""
 
     def __init__(self, origin, spheres: _Spheres):
         self.origin = origin
-        self.offset_axes = origin[:, np.newaxis] - spheres.center_axes
+        high, self.c = sphere_kernel._offset_and_c(origin, spheres.centers, spheres.radii)
+        self.offset_axes = np.array(high)
         self.offset_squares = np.sum(self.offset_axes * self.offset_axes, axis=0)
+
+    def offset(self, sphere_ids):
+        """The kernel's ``(f, c)`` of the spheres ``sphere_ids`` (see ``spheres._roots``)."""
+        return [np.take(axis, sphere_ids) for axis in self.offset_axes], np.take(self.c, sphere_ids)
 
 
 def _resolve_pairs(rays, spheres, ray_ids, sphere_ids, shared: _SharedOrigin | None = None):
@@ -275,6 +288,7 @@ def _merge_exact(rays, spheres, ray_ids, sphere_ids, shared):
         np.take(spheres.radii, sphere_ids),
         np.take(rays.t_min, ray_ids),
         np.take(rays.t_max, ray_ids),
+        None if shared is None else shared.offset(sphere_ids),
     )
     starts = _segment_starts(ray_ids)
     nearest_t = np.minimum.reduceat(t, starts)
@@ -484,12 +498,12 @@ class AngularGrid:
     spatial grid.
     """
 
-    def __init__(self, origin, directions, spheres: _Spheres):
+    def __init__(self, origin, directions, spheres: _Spheres, shared: _SharedOrigin | None = None):
         sample = directions[:: max(1, len(directions) // (1 << 16))]
         mean = np.sum(sample / np.linalg.norm(sample, axis=1)[:, np.newaxis], axis=0)
         self.w = mean / max(float(np.linalg.norm(mean)), 1e-300)
         self.e1, self.e2 = _frame(self.w)
-        self.shared = _SharedOrigin(origin, spheres)
+        self.shared = shared or _SharedOrigin(origin, spheres)
         depth = sample @ self.w
         usable = depth > 0.0
         u = (sample[usable] @ self.e1) / depth[usable]

@@ -114,16 +114,18 @@ def _offset_and_c(origins, centers, radii):
     return high, total + corrections
 
 
-def _roots(origins, directions, centers, radii):
+def _roots(origins, directions, centers, radii, offset=None):
     """``(Δ, t_near, t_far)`` of each ray/sphere pair; the inputs broadcast elementwise.
 
     ``origins``/``directions``/``centers`` end in an axis of 3, ``radii`` does not.
+    ``offset`` is ``_offset_and_c(origins, centers, radii)`` when the caller has it
+    already (rays sharing an origin need it once per sphere); it replaces the first two.
     ``t_near <= t_far`` are meaningful where ``Δ >= 0``; ``Δ`` has the sign of the
     textbook discriminant (it is that discriminant divided by ``4 a``). Written per
     component with fixed summation order, so a pair gives the same bits whatever the
     shape of the arrays it is evaluated in.
     """
-    f, c = _offset_and_c(origins, centers, radii)
+    f, c = _offset_and_c(origins, centers, radii) if offset is None else offset
     d = [directions[..., axis] for axis in range(3)]
     a = _dot(d, d)
     b = -_dot(f, d)
@@ -136,12 +138,13 @@ def _roots(origins, directions, centers, radii):
     return delta, np.minimum(t_q, t_c), np.maximum(t_q, t_c)
 
 
-def _pair_hit_t(origins, directions, centers, radii, t_min, t_max):
+def _pair_hit_t(origins, directions, centers, radii, t_min, t_max, offset=None):
     """The nearest ``t`` with ``t_min <= t <= t_max`` per ray/sphere pair, ``inf`` if none.
 
-    Elementwise over broadcast pairs; the single source of per-pair arithmetic.
+    Elementwise over broadcast pairs; the single source of per-pair arithmetic
+    (``offset`` as in :func:`_roots`).
     """
-    delta, t_near, t_far = _roots(origins, directions, centers, radii)
+    delta, t_near, t_far = _roots(origins, directions, centers, radii, offset)
     real = delta >= 0.0
     near_ok = real & (t_near >= t_min) & (t_near <= t_max)
     far_ok = real & (t_far >= t_min) & (t_far <= t_max)
