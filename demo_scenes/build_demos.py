@@ -3,12 +3,13 @@
     python demo_scenes/build_demos.py --zip dist/cg_geometry-0.1.0.zip
     blender --background --python demo_scenes/build_demos.py -- --zip dist/...zip
 
-Each feature contributes a module in ``demo_scenes/`` with ``build(out)`` that sets up
-its scene from the empty file, saves ``demo_scenes/<name>.blend`` and writes its
-pictures to ``docs/images/``. The files are reproducible from this script.
+Each demo is a module in ``demo_scenes/`` (listed in ``DEMO_MODULES``) with ``set_up()``,
+which builds its scene from the empty file, and ``build(blend_dir, image_dir)``, which
+sets it up, saves ``<name>.blend`` and then writes its pictures to ``docs/images/``
+(running the tool first, so the saved file is the one ready to try). The files are
+reproducible from this script; ``tests/blender/test_demo_scenes.py`` checks it.
 """
 
-import argparse
 import importlib
 import pathlib
 import sys
@@ -33,8 +34,7 @@ DEMO_MODULES = (
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--zip", type=pathlib.Path, help="extension zip to install first")
+    parser = headless.argument_parser(__doc__.splitlines()[0])
     parser.add_argument("--only", nargs="*", help="build only these demos")
     parser.add_argument("--images", type=pathlib.Path, default=ROOT / "docs" / "images")
     parser.add_argument("--blends", type=pathlib.Path, default=HERE, help="where to save")
