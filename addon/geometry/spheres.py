@@ -257,11 +257,17 @@ def intersect_rays_spheres(origins, directions, centers, radii, t_min=0.0, t_max
     origins, directions, single = prepare_rays(origins, directions)
     centers, radii = prepare_spheres(centers, radii)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
+    hits = _intersect_prepared(origins, directions, centers, radii, t_min, t_max)
+    return hits.single() if single else hits
+
+
+def _intersect_prepared(origins, directions, centers, radii, t_min, t_max) -> RayHits:
+    """:func:`intersect_rays_spheres` of inputs validated already (``(N, 3)`` rays,
+    ``(N,)`` bounds, spheres from :func:`prepare_spheres`)."""
     from .accel import nearest_sphere_hits  # builds on this module: brute force when small
 
     t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max)
-    hits = _hits_from_nearest(origins, directions, centers, radii, t, index)
-    return hits.single() if single else hits
+    return _hits_from_nearest(origins, directions, centers, radii, t, index)
 
 
 def sphere_roots(origin, direction, center, radius) -> SphereRoots:

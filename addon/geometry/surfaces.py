@@ -42,8 +42,8 @@ from .rays import RayHits, nearest_in_blocks, prepare_interval, prepare_rays
 from .spheres import (
     PAIRS_PER_CHUNK,
     SphereRoots,
+    _intersect_prepared,
     _pair_hit_t,
-    intersect_rays_spheres,
     prepare_spheres,
     sphere_roots,
 )
@@ -120,7 +120,7 @@ class SphereGroup:
         )
 
     def intersect(self, origins, directions, t_min, t_max) -> RayHits:
-        return intersect_rays_spheres(origins, directions, self.centers, self.radii, t_min, t_max)
+        return _intersect_prepared(origins, directions, self.centers, self.radii, t_min, t_max)
 
     def line_roots(self, index: int, origin, direction) -> SphereRoots:
         return sphere_roots(origin, direction, self.centers[index], self.radii[index])
@@ -305,9 +305,22 @@ def cast_scene(surfaces: SceneSurfaces, origins, directions, t_min=0.0, t_max=np
     """
     origins, directions, single = prepare_rays(origins, directions)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
-    best = SceneHits.miss(len(origins))
+    best = None
     for group_index, group in enumerate(surfaces.groups):
         if not len(group):
+            continue
+        if best is None:  # the first group's hits are the best so far, as they are
+            hits = group.intersect(origins, directions, t_min, t_max)
+            hit = hits.index >= 0
+            best = SceneHits(
+                t=hits.t,
+                index=hits.index,
+                point=hits.point,
+                normal=hits.normal,
+                group=np.where(hit, group_index, -1),
+                owner=np.append(group.owner, -1)[hits.index],
+                element=np.append(group.element, -1)[hits.index],
+            )
             continue
         hits = group.intersect(origins, directions, t_min, np.minimum(t_max, best.t))
         closer = np.flatnonzero(hits.t < best.t)
@@ -319,6 +332,8 @@ def cast_scene(surfaces: SceneSurfaces, origins, directions, t_min=0.0, t_max=np
         best.group[closer] = group_index
         best.owner[closer] = group.owner[chosen]
         best.element[closer] = group.element[chosen]
+    if best is None:
+        best = SceneHits.miss(len(origins))
     return best.single() if single else best
 
 
