@@ -196,8 +196,8 @@ def shade_pass(
     """A display image ``(height, width, 4)`` float32 of one pass of camera-ray hits.
 
     ``t`` ``(N,)`` (``inf`` where nothing is hit), unit ``normals`` and ``directions``
-    ``(N, 3)``, ``keys`` ``(N,)`` integers naming what was hit. Alpha is 1 on hits and 0
-    on the background (black). Passes:
+    ``(N, 3)``, ``keys`` ``(N,)`` integers naming what was hit (read by ``"INDEX"``
+    only). Alpha is 1 on hits and 0 on the background (black). Passes:
 
     - ``"DEPTH"``: ``1`` at the nearest hit falling linearly to ``0.1`` at the farthest;
     - ``"NORMAL"``: the world normal as colour, ``(n + 1) / 2``;
@@ -207,19 +207,22 @@ def shade_pass(
     if render_pass not in PASSES:
         raise ValueError(f"render_pass must be one of {PASSES}, not {render_pass!r}")
     image = np.zeros((len(t), 4), dtype=np.float32)
-    rows = np.flatnonzero(np.isfinite(t))
-    if rows.size:
+    hit = np.isfinite(t)
+    if render_pass == "INDEX":
+        rows = np.flatnonzero(hit)
+        image[rows, :3] = false_colors(keys[rows])
+    elif hit.any():
+        # Evaluated on every pixel (per pixel the same arithmetic as on the hit pixels
+        # alone; the background's inf and NaN stay in its own pixels), kept where a ray hit.
         if render_pass == "DEPTH":
-            hit_t = t[rows]
+            hit_t = t[hit]
             near, far = float(hit_t.min()), float(hit_t.max())
             span = far - near if far > near else 1.0
-            image[rows, :3] = (1.0 - 0.9 * (hit_t - near) / span)[:, np.newaxis]
+            color = (1.0 - 0.9 * (t - near) / span)[:, np.newaxis]
         elif render_pass == "NORMAL":
-            image[rows, :3] = 0.5 * (normals[rows] + 1.0)
-        elif render_pass == "INDEX":
-            image[rows, :3] = false_colors(keys[rows])
+            color = 0.5 * (normals + 1.0)
         else:
-            facing = -np.einsum("ij,ij->i", normals[rows], directions[rows])
-            image[rows, :3] = np.maximum(facing, 0.0)[:, np.newaxis]
-        image[rows, 3] = 1.0
+            color = np.maximum(-np.einsum("ij,ij->i", normals, directions), 0.0)[:, np.newaxis]
+        np.copyto(image[:, :3], color, casting="same_kind", where=hit[:, np.newaxis])
+    image[:, 3] = hit
     return image.reshape(height, width, 4)

@@ -76,10 +76,13 @@ class RenderJob:
         self.object_names = tuple(obj.name for obj in objects)
         count = len(self.rays.directions)
         self.rays_per_step = max(1, int(rays_per_step))
-        self.t = np.full(count, np.inf)
-        self.normal = np.full((count, 3), np.nan)
-        self.owner = np.full(count, -1, dtype=np.int64)
-        self.point = np.full(count, -1, dtype=np.int64)
+        # Filled by the steps (a single step hands over its arrays instead).
+        self.t = np.empty(count)
+        self.normal = np.empty((count, 3))
+        self.owner = np.empty(count, dtype=np.int64)
+        self.point = np.empty(count, dtype=np.int64)
+        groups = self.surfaces.groups
+        self._point_groups = np.array([group.kind == "point" for group in groups] + [False])
         self.done = 0
         self.started = time.perf_counter()
 
@@ -102,18 +105,22 @@ class RenderJob:
             self.rays.t_min[rays],
             self.rays.t_max[rays],
         )
-        self.t[rays] = hits.t
-        self.normal[rays] = hits.normal
-        self.owner[rays] = hits.owner
-        kinds = np.array([group.kind for group in self.surfaces.groups] + [""])
-        is_point = kinds[hits.group] == "point"
-        self.point[rays] = np.where(is_point, hits.element, -1)
+        point = np.where(self._point_groups[hits.group], hits.element, -1)
+        if rays == slice(0, len(self.t)):
+            self.t, self.normal, self.owner, self.point = hits.t, hits.normal, hits.owner, point
+        else:
+            self.t[rays] = hits.t
+            self.normal[rays] = hits.normal
+            self.owner[rays] = hits.owner
+            self.point[rays] = point
         self.done = rays.stop
 
     def result(self) -> RenderResult:
         """The finished render (every step done)."""
         width, height = self.rays.width, self.rays.height
-        keys = self.owner * KEY_STRIDE + np.maximum(self.point, 0)
+        keys = None
+        if self.render_pass == "INDEX":
+            keys = self.owner * KEY_STRIDE + np.maximum(self.point, 0)
         image = shade_pass(
             self.render_pass, self.t, self.normal, self.rays.directions, keys, width, height
         )
