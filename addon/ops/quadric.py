@@ -123,7 +123,7 @@ class CG_OT_quadric_to_mesh(bpy.types.Operator):
         for (obj, matrix, mesh), collections in zip(built, targets, strict=True):
             name = f"{obj.name} Mesh"
             result = bpy.data.objects.new(name, polygon_mesh(name, mesh, self.smooth))
-            result.matrix_world = _without_shear(result.data, matrix)
+            _place(result, matrix)
             for collection in collections:
                 collection.objects.link(result)
             result.select_set(True)
@@ -132,15 +132,17 @@ class CG_OT_quadric_to_mesh(bpy.types.Operator):
         return {"FINISHED"}
 
 
-def _without_shear(mesh, matrix: Matrix) -> Matrix:
-    """The location, rotation and scale of ``matrix``; any shear it has is applied to
-    ``mesh``'s vertices instead (an object's own transform cannot shear, so a quadric
-    rotated under a non-uniformly scaled parent would otherwise lose it)."""
-    placement = Matrix.LocRotScale(*matrix.decompose())
-    shear = placement.inverted() @ matrix
+def _place(obj, matrix: Matrix) -> None:
+    """Give the unparented ``obj`` the world matrix ``matrix``, shear included.
+
+    An object's own transform (location, rotation, scale) cannot shear, so setting a
+    sheared ``matrix_world`` (a quadric rotated under a non-uniformly scaled parent) keeps
+    only its nearest location, rotation and scale; the rest goes into the vertices.
+    """
+    obj.matrix_world = matrix
+    shear = obj.matrix_basis.inverted() @ matrix
     if np.abs(matrix_array(shear) - np.eye(4)).max() > SHEAR_TOLERANCE:
-        mesh.transform(shear)
-    return placement
+        obj.data.transform(shear)
 
 
 register, unregister = bpy.utils.register_classes_factory(
