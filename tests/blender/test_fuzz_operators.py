@@ -1,0 +1,555 @@
+"""Fuzzing: random scenes through the operators, checked against invariants.
+
+Hypothesis draws scenes (random transforms with parenting, negative and non-uniform
+scale, random meshes and selections, random rays and rotations) and each operator's
+result is checked against what must hold whatever the scene, computed independently
+here in float64 (or with ``mathutils``) and against the pure core:
+
+- ``cast_ray``: the reported hit is on the named surface, its normal is the surface's
+  outward normal there, ``t`` is the nearest non-negative root over all surfaces
+  (solved here per ellipsoid) and equals the core's ``cast_scene``; a miss has no root;
+- ``fit_line``: the line passes through the centroid of the selected world-space
+  vertices along their principal axis (SVD here); fewer than two distinct points fail;
+- ``rotate_quaternion``: every origin moves to ``p + R (o - p)`` (distances to the
+  pivot kept) and, without a skewing parent, the world matrix becomes ``R M``;
+- ``slerp_keyframes``: every key is ``mathutils`` slerp of the ends;
+- ``convert_rotation_mode``: the world matrices do not move;
+- ``barycentric_weights``/``interpolate_at_point``: the weights sum to 1 and reproduce
+  the projected query point (also as the interpolated ``position`` attribute);
+- ``quadric_to_mesh``: every vertex lies on the quadric, inside its height range.
+
+Budget: ``helpers.FUZZ_EXAMPLES`` examples per test (25 in ``make test``, 500 in ``make
+fuzz``, from ``CG_GEOMETRY_FUZZ_EXAMPLES``); the profile is derandomized (fixed seed).
+"""
+
+import math
+from importlib import import_module
+
+import bpy
+import numpy as np
+import pytest
+from hostile_scenes import (
+    add_camera,
+    edit_all,
+    link,
+    mesh_object,
+    point_cloud,
+    quadric_empty,
+    select,
+    sphere_empty,
+)
+from hypothesis import HealthCheck, assume, example, given, settings
+from hypothesis import strategies as st
+from mathutils import Quaternion, Vector
+
+from helpers import ADDON_MODULE, FUZZ_EXAMPLES, view3d_context
+
+pytestmark = pytest.mark.fuzz
+fuzz_settings = settings(
+    max_examples=FUZZ_EXAMPLES,
+    deadline=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
+)
+
+
+def core():
+    return import_module(f"{ADDON_MODULE}.addon.geometry")
+
+
+# --- strategies -----------------------------------------------------------------------------
+
+
+def real(low, high):
+    """Floats in [low, high] that a float property stores exactly (float32)."""
+    return st.floats(float(np.float32(low)), float(np.float32(high)), width=32)
+
+
+def coordinate(bound=4.0):
+    return real(-bound, bound)
+
+
+def vector(bound=4.0):
+    return st.tuples(coordinate(bound), coordinate(bound), coordinate(bound))
+
+
+def scale_factor():
+    """A scale in ±[0.3, 2.5]: negative (mirror) and non-uniform scales are allowed."""
+    magnitude = real(0.3, 2.5)
+    return st.builds(lambda m, sign: m * sign, magnitude, st.sampled_from((1.0, -1.0)))
+
+
+def transform():
+    return st.fixed_dictionaries(
+        {
+            "location": vector(),
+            "rotation_euler": vector(math.pi),
+            "scale": st.tuples(scale_factor(), scale_factor(), scale_factor()),
+        }
+    )
+
+
+def placement():
+    """An object's own transform and, maybe, a parent's."""
+    return st.tuples(transform(), st.none() | transform())
+
+
+def direction():
+    return vector(1.0).filter(lambda d: np.linalg.norm(d) > 0.2)
+
+
+def place(obj, placed) -> None:
+    own, parent = placed
+    for name, value in own.items():
+        setattr(obj, name, value)
+    if parent is not None:
+        frame = link(bpy.data.objects.new(f"{obj.name} Parent", None))
+        for name, value in parent.items():
+            setattr(frame, name, value)
+        obj.parent = frame
+
+
+def fresh_scene():
+    """Each example starts from an empty scene (the fixture empties it once per test)."""
+    if bpy.context.mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+    bpy.ops.wm.read_homefile(use_empty=True)
+
+
+def world(obj) -> np.ndarray:
+    return np.array(obj.matrix_world, dtype=np.float64)
+
+
+def f32(values) -> np.ndarray:
+    """What a float property stores: the value rounded to float32, as float64."""
+    return np.asarray(values, dtype=np.float32).astype(np.float64)
+
+
+# --- cast_ray -----------------------------------------------------------------------------------
+
+
+def ellipsoid_roots(matrix, origin, direction):
+    """Real roots ``t`` of ``|M⁻¹ (o + t d)| = 1`` and how clearly they are (not) there."""
+    inverse = np.linalg.inv(matrix)
+    o = inverse[:3, :3] @ origin + inverse[:3, 3]
+    d = inverse[:3, :3] @ direction
+    a, b, c = d @ d, o @ d, o @ o - 1.0
+    disc = b * b - a * c
+    margin = abs(disc) / (b * b + abs(a * c))
+    if disc < 0.0:
+        return (), margin
+    root = math.sqrt(disc)
+    return ((-b - root) / a, (-b + root) / a), margin
+
+
+@fuzz_settings
+@given(
+    spheres=st.lists(st.tuples(placement(), real(0.3, 2.0)), min_size=1, max_size=4),
+    origin=vector(6.0),
+    ray=direction(),
+)
+def test_cast_ray_hits_the_nearest_surface_point(spheres, origin, ray):
+    fresh_scene()
+    objects = []
+    for index, (placed, size) in enumerate(spheres):
+        obj = sphere_empty(f"Sphere {index}", size=size)
+        place(obj, placed)
+        objects.append(obj)
+    bpy.context.view_layer.update()
+    matrices = [world(obj) @ np.diag([obj.empty_display_size] * 3 + [1.0]) for obj in objects]
+    o, d = f32(origin), f32(ray)
+    nearest, nearest_object = math.inf, None
+    for obj, matrix in zip(objects, matrices, strict=True):
+        roots, margin = ellipsoid_roots(matrix, o, d)
+        assume(margin > 1e-6)  # not within rounding of tangent
+        for t in roots:
+            assume(abs(t) > 1e-4)  # the origin is not on the surface
+            if 0.0 <= t < nearest:
+                nearest, nearest_object = t, obj
+
+    with view3d_context():
+        assert bpy.ops.cg_geometry.cast_ray(origin=origin, direction=ray) == {"FINISHED"}
+    props = bpy.context.scene.cg_geometry.ray
+    expected = core().cast_scene(core().SceneSurfaces.from_sphere_matrices(matrices), o, d)
+    assert props.hit == (nearest_object is not None) == bool(np.isfinite(expected.t))
+    if not props.hit:
+        assert "Ray Hit" not in bpy.data.objects
+        return
+    assert props.t == pytest.approx(nearest, rel=1e-5)
+    assert props.t == pytest.approx(float(expected.t), rel=1e-6)
+    hit = bpy.data.objects[props.object_name]
+    matrix = matrices[objects.index(hit)]
+    point = np.array(props.point)
+    local = np.linalg.solve(matrix[:3, :3], point - matrix[:3, 3])
+    assert np.linalg.norm(local) == pytest.approx(1.0, abs=1e-4)  # on the surface
+    outward = np.linalg.solve(matrix[:3, :3].T, local)
+    np.testing.assert_allclose(props.normal, outward / np.linalg.norm(outward), atol=1e-4)
+    np.testing.assert_allclose(point, o + props.t * d, atol=1e-4 * (1 + props.t))
+    ray_object = bpy.data.objects["Ray"]
+    end = np.array(ray_object.matrix_world) @ np.append(ray_object.data.vertices[1].co, 1.0)
+    np.testing.assert_allclose(end[:3], point, atol=1e-4)
+
+
+# --- render_spheres -----------------------------------------------------------------------------
+
+
+def sphere_roots(centre, radius, origin, direction):
+    """Real roots ``t`` of ``|o + t d - c| = r`` and how clearly they (do not) exist."""
+    o = origin - centre
+    a, b, c = direction @ direction, o @ direction, o @ o - radius * radius
+    disc = b * b - a * c
+    margin = abs(disc) / (b * b + abs(a * c))
+    if disc < 0.0:
+        return (), margin
+    root = math.sqrt(disc)
+    return ((-b - root) / a, (-b + root) / a), margin
+
+
+@fuzz_settings
+@given(
+    spheres=st.lists(st.tuples(placement(), real(0.3, 2.0)), max_size=3),
+    points=st.lists(st.tuples(vector(3.0), real(0.1, 1.5)), max_size=4),
+    cloud_scale=scale_factor(),
+    view=direction(),
+)
+def test_render_pixels_hit_the_nearest_surface(spheres, points, cloud_scale, view):
+    assume(spheres or points)
+    fresh_scene()
+    surfaces = []  # (object name, point index or -1, unit-sphere matrix or (centre, radius))
+    for index, (placed, size) in enumerate(spheres):
+        obj = sphere_empty(f"Sphere {index}", size=size)
+        place(obj, placed)
+    if points:
+        cloud = point_cloud("Cloud", points=[p for p, _ in points])
+        radii = cloud.data.attributes["radius"].data
+        radii.foreach_set("value", [r for _, r in points])
+        cloud.scale = (cloud_scale,) * 3
+    camera = add_camera()
+    camera.location = 12.0 * f32(view) / np.linalg.norm(f32(view))
+    camera.rotation_euler = Vector(-camera.location).to_track_quat("-Z", "Y").to_euler()
+    bpy.context.scene.render.resolution_x, bpy.context.scene.render.resolution_y = 16, 12
+    bpy.context.view_layer.update()
+    for obj in bpy.data.objects:
+        if obj.type == "EMPTY" and obj.empty_display_type == "SPHERE":
+            matrix = world(obj) @ np.diag([obj.empty_display_size] * 3 + [1.0])
+            surfaces.append((obj.name, -1, matrix))
+    if points:
+        matrix = world(cloud)
+        radius_scale = abs(np.linalg.det(matrix[:3, :3])) ** (1 / 3)
+        for index, (position, radius) in enumerate(points):
+            centre = matrix[:3, :3] @ f32(position) + matrix[:3, 3]
+            surfaces.append(("Cloud", index, (centre, float(np.float32(radius)) * radius_scale)))
+
+    render = import_module(f"{ADDON_MODULE}.addon.ops.render")
+    result = render.render_surfaces(bpy.context, "DEPTH")
+    rays = core().camera_rays(
+        import_module(f"{ADDON_MODULE}.addon.scene.camera").camera_parameters(bpy.context)
+    )
+    depth, owner = result.depth.ravel(), result.object_index.ravel()
+    element = result.point_index.ravel()
+    for pixel in range(len(depth)):
+        origin, ray = rays.origins, rays.directions[pixel]
+        nearest, clear = (math.inf, None), True
+        for name, point, shape in surfaces:
+            if point < 0:
+                roots, margin = ellipsoid_roots(shape, origin, ray)
+            else:
+                roots, margin = sphere_roots(*shape, origin, ray)
+            clear &= margin > 1e-6
+            for t in roots:
+                if rays.t_min[pixel] <= t <= rays.t_max[pixel] and t < nearest[0]:
+                    nearest = (t, (name, point))
+        if not clear:
+            continue  # a grazing ray: hit or miss is within rounding
+        if nearest[1] is None:
+            assert owner[pixel] == -1 and depth[pixel] == math.inf
+            continue
+        assert depth[pixel] == pytest.approx(nearest[0], rel=1e-9)
+        hit = (result.objects[owner[pixel]], int(element[pixel]))
+        t_hit = depth[pixel]
+        shape = next(shape for name, point, shape in surfaces if (name, point) == hit)
+        roots, _ = (
+            ellipsoid_roots(shape, origin, ray) if hit[1] < 0 else sphere_roots(*shape, origin, ray)
+        )
+        assert min(abs(t - t_hit) for t in roots) < 1e-9 * (1 + t_hit)  # on that surface
+
+
+# --- fit_line -----------------------------------------------------------------------------------
+
+
+@fuzz_settings
+@given(
+    vertices=st.lists(vector(3.0), min_size=2, max_size=24),
+    selection=st.lists(st.booleans(), min_size=24, max_size=24),
+    placed=placement(),
+)
+def test_fit_line_passes_through_the_centroid_along_the_principal_axis(vertices, selection, placed):
+    fresh_scene()
+    obj = mesh_object("Points", vertices=vertices, faces=())
+    place(obj, placed)
+    bpy.context.view_layer.update()
+    chosen = np.array(selection[: len(vertices)])
+    local = f32(vertices)[chosen]
+    matrix = world(obj)
+    points = local @ matrix[:3, :3].T + matrix[:3, 3]
+    for vertex, flag in zip(obj.data.vertices, chosen, strict=True):
+        vertex.select = bool(flag)
+    select([obj])
+    bpy.ops.object.mode_set(mode="EDIT")
+
+    distinct = len(np.unique(f32(points).round(4), axis=0)) >= 2
+    if not distinct:
+        with pytest.raises(RuntimeError, match=r"Select at least 2 vertices|coincide"):
+            bpy.ops.cg_geometry.fit_line()
+        return
+    centred = points - points.mean(axis=0)
+    singular = np.linalg.svd(centred, compute_uv=False)
+    assume(singular[0] > 1e-3 and singular[1] < 0.9 * singular[0])  # a defined direction
+    assert bpy.ops.cg_geometry.fit_line() == {"FINISHED"}
+    props = bpy.context.scene.cg_geometry.line_fit
+    point, axis = np.array(props.point), np.array(props.direction)
+    assert np.linalg.norm(axis) == pytest.approx(1.0, abs=1e-6)
+    offset = points.mean(axis=0) - point
+    scale = 1.0 + np.abs(points).max()
+    assert np.linalg.norm(offset - (offset @ axis) * axis) < 1e-5 * scale  # through it
+    principal = np.linalg.svd(centred)[2][0]
+    assert abs(principal @ axis) == pytest.approx(1.0, abs=1e-5)
+    assert props.point_count == len(points)
+
+
+# --- rotate_quaternion ------------------------------------------------------------------------
+
+
+@fuzz_settings
+@given(
+    objects=st.lists(placement(), min_size=1, max_size=4),
+    axis=direction(),
+    angle=real(-2 * math.pi, 2 * math.pi),
+    pivot=st.sampled_from(("INDIVIDUAL_ORIGINS", "MEDIAN_POINT", "CURSOR", "ACTIVE_ELEMENT")),
+    cursor=vector(),
+    mode=st.sampled_from(("QUATERNION", "XYZ", "ZXY", "AXIS_ANGLE")),
+)
+def test_rotation_moves_origins_rigidly_about_the_pivot(objects, axis, angle, pivot, cursor, mode):
+    fresh_scene()
+    bpy.context.scene.cursor.location = cursor
+    made = []
+    for index, placed in enumerate(objects):
+        obj = link(bpy.data.objects.new(f"Object {index}", None))
+        obj.rotation_mode = mode
+        place(obj, placed)
+        made.append(obj)
+    bpy.context.view_layer.update()
+    select(made)
+    before = {obj.name: world(obj) for obj in made}
+    origins = np.array([m[:3, 3] for m in before.values()])
+    centre = {
+        "INDIVIDUAL_ORIGINS": None,
+        "MEDIAN_POINT": origins.mean(axis=0),
+        "CURSOR": f32(cursor),
+        "ACTIVE_ELEMENT": origins[0],
+    }[pivot]
+    rotation = np.array(Quaternion(f32(axis), float(np.float32(angle))).to_matrix())
+
+    with view3d_context():
+        bpy.ops.cg_geometry.rotate_quaternion(axis=axis, angle=angle, pivot=pivot)
+    bpy.context.view_layer.update()
+    for obj in made:
+        old, new = before[obj.name], world(obj)
+        scale = 1.0 + np.abs(old).max()
+        if centre is None:
+            np.testing.assert_allclose(new[:3, 3], old[:3, 3], atol=1e-5 * scale)
+        else:
+            expected = centre + rotation @ (old[:3, 3] - centre)
+            np.testing.assert_allclose(new[:3, 3], expected, atol=1e-4 * scale)
+            distance = np.linalg.norm(old[:3, 3] - centre)
+            assert np.linalg.norm(new[:3, 3] - centre) == pytest.approx(distance, abs=1e-4 * scale)
+        if obj.parent is None or _similarity(world(obj.parent)):
+            np.testing.assert_allclose(new[:3, :3], rotation @ old[:3, :3], atol=1e-4 * scale)
+
+
+def _similarity(matrix) -> bool:
+    singular = np.linalg.svd(matrix[:3, :3], compute_uv=False)
+    return singular[-1] >= singular[0] * (1.0 - 1e-5)
+
+
+# --- slerp_keyframes and convert_rotation_mode ----------------------------------------------------
+
+
+def unit_quaternion():
+    return st.tuples(*(real(-1, 1),) * 4).filter(lambda q: np.linalg.norm(q) > 0.3)
+
+
+@fuzz_settings
+@given(
+    start=unit_quaternion(),
+    end=unit_quaternion(),
+    frame_start=st.integers(-20, 20),
+    length=st.integers(1, 30),
+)
+def test_slerp_keys_follow_mathutils_slerp(start, end, frame_start, length):
+    # Ends 180° apart have two shortest arcs: either is right, so none is checked.
+    assume(abs(np.dot(start, end)) > 1e-3 * np.linalg.norm(start) * np.linalg.norm(end))
+    fresh_scene()
+    obj = link(bpy.data.objects.new("Animated", None))
+    obj.rotation_mode = "QUATERNION"
+    obj.rotation_quaternion = start
+    select([obj])
+    frame_end = frame_start + length
+    result = bpy.ops.cg_geometry.slerp_keyframes(
+        target="QUATERNION", target_quaternion=end, frame_start=frame_start, frame_end=frame_end
+    )
+    assert result == {"FINISHED"}
+    q0 = Quaternion(start).normalized()
+    q1 = Quaternion(end).normalized()
+    bag = obj.animation_data.action.layers[0].strips[0].channelbags[0]
+    curves = [bag.fcurves.find("rotation_quaternion", index=i) for i in range(4)]
+    for frame in range(frame_start, frame_end + 1):
+        expected = q0.slerp(q1, (frame - frame_start) / length)  # shortest path
+        keyed = Quaternion([curve.evaluate(frame) for curve in curves])
+        assert abs(keyed.normalized().dot(expected)) == pytest.approx(1.0, abs=1e-5)
+
+
+@fuzz_settings
+@given(
+    placed=placement(),
+    source=st.sampled_from(("QUATERNION", "XYZ", "YZX", "ZYX", "AXIS_ANGLE")),
+    target=st.sampled_from(("QUATERNION", "XYZ", "XZY", "YXZ", "ZXY", "AXIS_ANGLE")),
+    delta=vector(math.pi),
+)
+def test_convert_rotation_mode_keeps_every_world_matrix(placed, source, target, delta):
+    assume(source != target)
+    fresh_scene()
+    obj = link(bpy.data.objects.new("Converted", None))
+    place(obj, placed)
+    obj.rotation_mode = source  # the Euler values read in the new mode: another orientation
+    obj.delta_rotation_euler = delta
+    obj.delta_rotation_quaternion = Quaternion(delta, 0.5)
+    bpy.context.view_layer.update()
+    select([obj])
+    before = world(obj)
+    assert bpy.ops.cg_geometry.convert_rotation_mode(rotation_mode=target) == {"FINISHED"}
+    bpy.context.view_layer.update()
+    assert obj.rotation_mode == target
+    np.testing.assert_allclose(world(obj), before, atol=1e-5 * (1.0 + np.abs(before).max()))
+
+
+# --- barycentric ---------------------------------------------------------------------------------
+
+
+@fuzz_settings
+@given(
+    corners=st.tuples(vector(2.0), vector(2.0), vector(2.0)), placed=placement(), query=vector(3.0)
+)
+def test_barycentric_weights_reproduce_the_projected_point(corners, placed, query):
+    fresh_scene()
+    obj = mesh_object("Triangle", vertices=corners, faces=((0, 1, 2),))
+    place(obj, placed)
+    bpy.context.view_layer.update()
+    matrix = world(obj)
+    triangle = f32(corners) @ matrix[:3, :3].T + matrix[:3, 3]
+    normal = np.cross(triangle[1] - triangle[0], triangle[2] - triangle[0])
+    longest = max(np.linalg.norm(triangle[i] - triangle[i - 1]) for i in range(3))
+    assume(np.linalg.norm(normal) > 0.05 * longest**2)  # well away from zero area
+    edit_all([obj])
+    with view3d_context():
+        bpy.ops.cg_geometry.barycentric_weights(source="POINT", point=query)
+        bpy.ops.cg_geometry.interpolate_at_point(source="POINT", point=query, attribute="position")
+    props = bpy.context.scene.cg_geometry.barycentric
+    weights = np.array([corner.weight for corner in props.active.corners])
+    positions = np.array([corner.position for corner in props.active.corners])
+    scale = 1.0 + np.abs(triangle).max() + np.abs(weights).max()
+    assert weights.sum() == pytest.approx(1.0, abs=1e-5 * scale)
+    np.testing.assert_allclose(positions, triangle, atol=1e-5 * scale)
+    projected = np.array(props.active.projected)
+    np.testing.assert_allclose(weights @ triangle, projected, atol=1e-4 * scale)
+    unit = normal / np.linalg.norm(normal)
+    offset = f32(query) - projected
+    np.testing.assert_allclose(offset, (offset @ unit) * unit, atol=1e-4 * scale)  # a projection
+    interpolated = matrix[:3, :3] @ np.array(props.value[:3]) + matrix[:3, 3]
+    np.testing.assert_allclose(interpolated, projected, atol=1e-4 * scale)
+
+
+# --- quadric_to_mesh ----------------------------------------------------------------------------
+
+# Each shape's implicit equation f = 0 as the terms of f, in the quadric's local frame.
+TERMS = {
+    "SPHERE": lambda x, y, z, r, a, b, c: (x * x, y * y, z * z, -r * r + 0 * x),
+    "ELLIPSOID": lambda x, y, z, r, a, b, c: ((x / a) ** 2, (y / b) ** 2, (z / c) ** 2, -1 + 0 * x),
+    "CYLINDER": lambda x, y, z, r, a, b, c: (x * x, y * y, -r * r + 0 * x),
+    "CONE": lambda x, y, z, r, a, b, c: (x * x, y * y, -((r * z) ** 2)),
+    "PARABOLOID": lambda x, y, z, r, a, b, c: ((x / a) ** 2, (y / b) ** 2, -z),
+    "HYPERBOLOID_ONE_SHEET": lambda x, y, z, r, a, b, c: (
+        (x / a) ** 2,
+        (y / b) ** 2,
+        -((z / c) ** 2),
+        -1 + 0 * x,
+    ),
+    "HYPERBOLOID_TWO_SHEETS": lambda x, y, z, r, a, b, c: (
+        (z / c) ** 2,
+        -((x / a) ** 2),
+        -((y / b) ** 2),
+        -1 + 0 * x,
+    ),
+}
+
+
+@fuzz_settings
+@given(
+    shape=st.sampled_from(sorted(TERMS)),
+    radius=real(0.2, 3.0),
+    axes=st.tuples(*(real(0.2, 3.0),) * 3),
+    z_range=st.tuples(real(-3, 3), real(0.1, 4)),
+    placed=placement(),
+    segments=st.integers(3, 24),
+    rings=st.integers(1, 12),
+)
+# Regression: a quadric rotated under a non-uniformly scaled parent has a sheared world
+# matrix, which an object's transform cannot hold; the mesh lost the shear.
+@example(
+    shape="CONE",
+    radius=1.0,
+    axes=(1.0, 1.0, 1.0),
+    z_range=(0.0, 1.0),
+    placed=(
+        {"location": (0, 0, 0), "rotation_euler": (0, 0, 1), "scale": (1, 1, 1)},
+        {"location": (0, 0, 0), "rotation_euler": (0, 0, 0), "scale": (1, 2, 1)},
+    ),
+    segments=3,
+    rings=1,
+)
+def test_quadric_meshes_lie_on_their_surface(shape, radius, axes, z_range, placed, segments, rings):
+    fresh_scene()
+    obj = quadric_empty(shape=shape)
+    settings_ = obj.cg_geometry.quadric
+    settings_.radius, settings_.semi_axes = radius, axes
+    settings_.z_min, settings_.z_max = z_range[0], z_range[0] + z_range[1]
+    place(obj, placed)
+    bpy.context.view_layer.update()
+    select([obj])
+    try:
+        bpy.ops.cg_geometry.quadric_to_mesh(segments=segments, rings=rings)
+    except RuntimeError as error:  # e.g. a two-sheet hyperboloid out of the height range
+        assert str(error).startswith("Error: ") and "Internal error" not in str(error)
+        return
+    made = bpy.context.active_object
+    bpy.context.view_layer.update()
+    # Each vertex, through the mesh's world matrix, in the quadric's local frame.
+    vertices = np.array([(*v.co, 1.0) for v in made.data.vertices], dtype=np.float64)
+    local = (np.linalg.solve(world(obj), world(made) @ vertices.T).T)[:, :3]
+    z = local[:, 2]
+    size = 1.0 + np.abs(local).max()
+    r, (a, b, c) = f32(radius), f32(axes)
+
+    def implicit(points):
+        return np.sum(TERMS[shape](*points.T, r, a, b, c), axis=0)
+
+    # Distance to the surface ≈ |f| / |∇f| (central differences are exact on quadrics).
+    step = 1e-3
+    gradient = np.stack(
+        [(implicit(local + step * e) - implicit(local - step * e)) / (2 * step) for e in np.eye(3)]
+    )
+    distance = np.abs(implicit(local)) / np.maximum(np.linalg.norm(gradient, axis=0), 1e-12)
+    assert distance.max() < 2e-5 * size
+    closed = shape in {"SPHERE", "ELLIPSOID"}
+    if not closed:
+        low, high = f32(settings_.z_min), f32(settings_.z_max)
+        assert z.min() >= low - 2e-5 * size and z.max() <= high + 2e-5 * size
