@@ -123,6 +123,8 @@ def snapshot_values(group) -> dict:
 
 # --- real results of every operator ----------------------------------------------------------
 
+CAST = {"origin": (0, 0, 0), "direction": (0, 0, -1)}
+
 
 def results_scene():
     """Run every data-changing operator once, leaving its results in the scene."""
@@ -135,7 +137,7 @@ def results_scene():
     with view3d_context():
         bpy.ops.cg_geometry.add_analytic_sphere(radius=0.5, location=(3, 3, 0))
         bpy.ops.cg_geometry.add_quadric(shape="HYPERBOLOID_ONE_SHEET", location=(-4, 0, 0))
-        bpy.ops.cg_geometry.cast_ray(origin=(0, 0, 0), direction=(0, 0, -1))
+        bpy.ops.cg_geometry.cast_ray(**CAST)
         select([mesh, bpy.data.objects["Sphere"], bpy.data.objects["Quadric"]])
         bpy.ops.cg_geometry.fit_line(residual_edges=True)
         bpy.ops.cg_geometry.rotate_quaternion(pivot="CURSOR")
@@ -161,13 +163,13 @@ def results_scene():
 def test_results_of_every_operator_reopen_intact(tmp_path):
     results_scene()
     before = snapshot()
-    assert len(before["objects"]) >= 10 and before["actions"]
+    assert len(before["objects"]) >= 10 and before["actions"] and before["images"]
     reopen(tmp_path / "results.blend")
     assert not differences(before, snapshot())
-    # The reopened results still work as input: cast again, fit again.
+    # The reopened scene casts as before: the same ray gives the same stored result.
     with view3d_context():
-        assert bpy.ops.cg_geometry.cast_ray(origin=(0, 0, 0), direction=(0, 0, -1)) == {"FINISHED"}
-    assert bpy.context.scene.cg_geometry.ray.object_name == "Sphere"
+        assert bpy.ops.cg_geometry.cast_ray(**CAST) == {"FINISHED"}
+    assert snapshot()["scene_cg_geometry"]["ray"] == before["scene_cg_geometry"]["ray"]
 
 
 # --- opened with the add-on disabled -------------------------------------------------------------
