@@ -115,10 +115,7 @@ def main() -> int:
             print(f"barycentric_csv: {error}", file=sys.stderr)
             return 1
     text = as_csv(rows) if args.format == "csv" else json.dumps(rows, indent=2) + "\n"
-    if args.output:
-        args.output.write_text(text, encoding="utf-8")
-    else:
-        sys.stdout.write(text)
+    headless.write_output(text, args.output)
     return 0
 
 

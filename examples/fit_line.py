@@ -93,10 +93,7 @@ def main() -> int:
             bpy.ops.object.mode_set(mode="OBJECT")
             bpy.ops.wm.save_as_mainfile(filepath=str(args.save), copy=True)
     text = json.dumps(fit, indent=2) + "\n"
-    if args.output:
-        args.output.write_text(text, encoding="utf-8")
-    else:
-        sys.stdout.write(text)
+    headless.write_output(text, args.output)
     return 0
 
 

@@ -100,10 +100,7 @@ def main() -> int:
         if args.save:
             bpy.ops.wm.save_as_mainfile(filepath=str(args.save), copy=True)
     text = json.dumps(states, indent=2) + "\n"
-    if args.output:
-        args.output.write_text(text, encoding="utf-8")
-    else:
-        sys.stdout.write(text)
+    headless.write_output(text, args.output)
     return 0
 
 

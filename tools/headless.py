@@ -58,6 +58,14 @@ def log_to_stderr():
         os.close(saved)
 
 
+def write_output(text: str, path: pathlib.Path | None) -> None:
+    """Write a script's result to ``path``, or to stdout when no path is given."""
+    if path:
+        path.write_text(text, encoding="utf-8")
+    else:
+        sys.stdout.write(text)
+
+
 def start(zip_path: pathlib.Path | None = None):
     """Import ``bpy``, install ``zip_path`` if given, enable the extension; return ``bpy``."""
     if "bpy" not in sys.modules and zip_path is not None:
