@@ -406,22 +406,34 @@ class SphereGrid:
                 moving, (self.lower + (cell + forward) * self.cell_size - entry) / d, np.inf
             )
             t_step = np.where(moving, self.cell_size / np.abs(d), 1e300)
-        # Rows: start, length, next boundary parameter (3), its increment (3).
-        reals = np.vstack((start, length, t_next.T, t_step.T))
-        # Rows: ray, linear cell, cell steps (3), side entered through (3), last entered.
-        integers = np.vstack(
-            (
-                ray_ids,
-                cell @ self.strides + self.margin,
-                (np.where(forward, 1, -1) * self.strides).T,
-                (np.where(forward, 1, 2) << np.array([0, 2, 4])).T,
-                np.zeros(len(ray_ids), dtype=np.int64),
+        count = len(ray_ids)
+        zeros = np.zeros(count)
+        # Rows: start, length, next boundary parameter (3) and a spare, its increment (3)
+        # and a zero. The rows 2-5 and 6-9 are each one contiguous (4, n) block, so a
+        # ray's step is a gather at ``axis · n + column`` (axis 3, the spare and the
+        # zero, for rays that are done: they stand still).
+        reals = np.ascontiguousarray(np.vstack((start, length, t_next.T, zeros, t_step.T, zeros)))
+        zeros = np.zeros(count, dtype=np.int64)
+        # Rows: ray, linear cell, cell steps (3) and a zero, side entered through (3) and
+        # a zero, last entered.
+        integers = np.ascontiguousarray(
+            np.vstack(
+                (
+                    ray_ids,
+                    cell @ self.strides + self.margin,
+                    (np.where(forward, 1, -1) * self.strides).T,
+                    zeros,
+                    (np.where(forward, 1, 2) << np.array([0, 2, 4])).T,
+                    zeros,
+                    zeros,
+                )
             )
         )
-        live = np.ones(len(ray_ids), dtype=bool)
+        live = np.ones(count, dtype=bool)
+        columns = np.arange(count)
         while True:
-            start, length, tx, ty, tz, dtx, dty, dtz = reals
-            ray_ids, linear, sx, sy, sz, bx, by, bz, entered = integers
+            start, length, tx, ty, tz = reals[:5]
+            ray_ids, linear, entered = integers[0], integers[1], integers[10]
             occupied = np.flatnonzero((self.padded_counts[linear] > 0) & live)
             if occupied.size:
                 self._test_cells(
@@ -434,19 +446,20 @@ class SphereGrid:
                 if not alive:
                     return True
                 kept = np.flatnonzero(live)
-                reals, integers, live = reals[:, kept], integers[:, kept], live[kept]
-                start, length, tx, ty, tz, dtx, dty, dtz = reals
-                ray_ids, linear, sx, sy, sz, bx, by, bz, entered = integers
+                reals, integers = np.take(reals, kept, axis=1), np.take(integers, kept, axis=1)
+                live = live[kept]
+                start, length, tx, ty, tz = reals[:5]
+                ray_ids, linear, entered = integers[0], integers[1], integers[10]
                 exit_t = exit_t[kept]
-            # Rays that are done (until compacted) stand still.
-            along_x = (tx == exit_t) & live
-            along_y = (ty == exit_t) & live & ~along_x
-            along_z = live & ~(along_x | along_y)
-            linear += sx * along_x + sy * along_y + sz * along_z
-            entered[:] = bx * along_x + by * along_y + bz * along_z
-            tx += dtx * along_x
-            ty += dty * along_y
-            tz += dtz * along_z
+                columns = np.arange(alive)
+            # The axis whose boundary comes first (x before y before z on ties). The row
+            # blocks are views as long as the arrays are C-contiguous (np.take keeps them so).
+            axis = np.where(tx == exit_t, 0, np.where(ty == exit_t, 1, 2))
+            chosen = np.where(live, axis, 3) * len(live) + columns
+            linear += np.take(integers[2:6].reshape(-1), chosen)
+            np.take(integers[6:10].reshape(-1), chosen, out=entered)
+            boundaries = reals[2:6].reshape(-1)
+            np.put(boundaries, chosen, np.take(boundaries, chosen) + np.take(reals[6:10], chosen))
 
     def _test_cells(self, rays, spheres, ray_ids, linear, entered):
         """Test rays against their cells' spheres, except those of the cell they came from."""
