@@ -386,11 +386,10 @@ class SphereGrid:
 
         Amanatides and Woo's traversal for all rays at once. Per ray: parameters
         measured from the entry point (so their rounding is that of the grid), the next
-        boundary parameter per axis and its increment (``1e300`` rather than infinity on
-        an axis the ray does not move along, so a product with a false step flag stays
-        zero), and the linear cell index, offset into the padded counts, whose empty
-        margins absorb the up to three steps a ray can take past the box through
-        rounding. A ray is done once its nearest hit lies before its cell's exit, or
+        boundary parameter per axis (infinity on an axis the ray does not move along)
+        and its increment, and the linear cell index, offset into the padded counts,
+        whose empty margins absorb the up to three steps a ray can take past the box
+        through rounding. A ray is done once its nearest hit lies before its cell's exit, or
         its cell's exit is the end of its segment; done rays are compacted in batches.
         """
         ray_ids, start, length = self._entry(rays)
@@ -405,7 +404,7 @@ class SphereGrid:
             t_next = np.where(
                 moving, (self.lower + (cell + forward) * self.cell_size - entry) / d, np.inf
             )
-            t_step = np.where(moving, self.cell_size / np.abs(d), 1e300)
+            t_step = np.where(moving, self.cell_size / np.abs(d), np.inf)
         count = len(ray_ids)
         zeros = np.zeros(count)
         # Rows: start, length, next boundary parameter (3) and a spare, its increment (3)
