@@ -7,23 +7,22 @@
   data-blocks, app handlers, key maps and registered classes, keeps the scene's
   settings, and works afterwards.
 
-Sizes: 1,000 casts and 1,000 cycles in the default suite; ``make fuzz`` (which sets
-``CG_GEOMETRY_FUZZ_EXAMPLES``) runs 10,000 casts. The measured figures are printed
-(``pytest -s``) and quoted in the README; the asserted bound is 50 MB.
+Sizes: 10,000 casts (about 20 s on the shared 2-core test machine) and 1,000 cycles
+(about 5 s), in the default suite. The measured figures are printed (``pytest -s``) and
+quoted in the README; the asserted bound is 50 MB. (Measured: about 1.2 MB over 10,000
+casts, some 120 bytes each, while each cast also adds its INFO report to Blender's
+report log.)
 """
 
 import gc
-import os
 
 import addon_utils
 import bpy
-import pytest
 from hostile_scenes import healthy_objects
 
 from helpers import ADDON_MODULE
 
-LONG = "CG_GEOMETRY_FUZZ_EXAMPLES" in os.environ  # set by `make fuzz`
-CASTS = 10_000 if LONG else 1_000
+CASTS = 10_000
 CYCLES = 1_000
 WARM_UP = 50
 MEMORY_BOUND_MB = 50.0
@@ -60,7 +59,6 @@ def cast(index: int) -> None:
     bpy.ops.cg_geometry.cast_ray(origin=(0, 0, 0), direction=direction)
 
 
-@pytest.mark.fuzz
 def test_many_casts_leak_neither_data_nor_memory(capfd):
     healthy_objects()
     for index in range(WARM_UP):
