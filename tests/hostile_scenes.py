@@ -367,6 +367,13 @@ def nan_point_cloud():
     select([cloud, sphere_empty()])
 
 
+@case("a point cloud with finite positions but a NaN and an infinite radius, selected")
+def nan_radii():
+    cloud = point_cloud(points=((0, 0, -5), (1, 0, -5), (2, 0, -5)))
+    cloud.data.attributes["radius"].data.foreach_set("value", [0.1, NAN, INF])
+    select([cloud, sphere_empty()])
+
+
 @case("the scene camera has a NaN location; healthy objects selected")
 def nan_camera():
     objects = standard_scene()

@@ -140,6 +140,7 @@ CAST_RAY = {
     "nan_other_object": Error(r'Sphere Empty "Sphere" has a non-finite transform'),
     "nan_quadric": Error(r'Quadric "Quadric": radius is not a finite number'),
     "nan_point_cloud": Error(r'Point cloud "Points" has a non-finite position'),
+    "nan_radii": Error(r'Point cloud "Points" has a non-finite radius .* at point 1'),
     "zero_arguments": [
         variant(Error("direction has zero length"), direction=(0, 0, 0)),
         variant(Done(), origin=(0, 0, 0), direction=(0, 0, -1)),
@@ -184,6 +185,7 @@ RENDER = {
     "nan_other_object": Error(r'Sphere Empty "Sphere" has a non-finite transform'),
     "nan_quadric": Error(r'Quadric "Quadric": radius is not a finite number'),
     "nan_point_cloud": Error(r'Point cloud "Points" has a non-finite position .* at point 1'),
+    "nan_radii": Error(r'Point cloud "Points" has a non-finite radius .* at point 1'),
     "healthy_objects": [variant(Done(), render_pass=name) for name in RENDER_PASSES],
 }
 
@@ -392,6 +394,7 @@ QUADRIC_TO_MESH = {
             "nan_other_object",
             "empty_geometry",
             "nan_point_cloud",
+            "nan_radii",
             "no_camera",
             "disabled_collection",
             "hidden_collection",
