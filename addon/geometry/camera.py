@@ -161,18 +161,23 @@ def camera_rays(camera: CameraParameters) -> CameraRays:
     rigid = rigid_part(camera.matrix)
     rotation, location = rigid[:3, :3], rigid[:3, 3]
     count = width * height
-    plane_x = np.tile(x, height)
-    plane_y = np.repeat(y, width)
     start, end = camera.clip
     if camera.orthographic:
+        plane_x = np.tile(x, height)
+        plane_y = np.repeat(y, width)
         origins = location + np.outer(plane_x, rotation[:, 0]) + np.outer(plane_y, rotation[:, 1])
         directions = np.broadcast_to(-rotation[:, 2], (count, 3)).copy()
         return CameraRays(
             origins, directions, np.full(count, start), np.full(count, end), width, height
         )
-    local = np.stack((plane_x, plane_y, np.full(count, -1.0)), axis=1)
-    length = np.sqrt(plane_x * plane_x + plane_y * plane_y + 1.0)
-    directions = (local / length[:, np.newaxis]) @ rotation.T
+    # (x, y, -1) / |(x, y, -1)| per pixel, written per component into one (N, 3) array.
+    length = np.sqrt((x * x)[np.newaxis, :] + (y * y)[:, np.newaxis] + 1.0)
+    local = np.empty((height, width, 3))
+    np.divide(x, length, out=local[..., 0])
+    np.divide(y[:, np.newaxis], length, out=local[..., 1])
+    np.divide(-1.0, length, out=local[..., 2])
+    length = length.reshape(count)
+    directions = local.reshape(count, 3) @ rotation.T
     return CameraRays(location.copy(), directions, start * length, end * length, width, height)
 
 
