@@ -176,13 +176,15 @@ def _search_all_pairs(rays: _Rays, spheres: _Spheres, shared=None) -> bool:
 
 class _SharedOrigin:
     """Per-sphere terms for rays that share the origin ``o``: the offsets ``f = o - C``
-    (rounded, ``(3, M)``), ``|f|²``, and the exact kernel's ``c = |o - C|² - r²``."""
+    (rounded, ``(3, M)``), the cull's bounds (see :func:`_cull_bounds`) and the exact
+    kernel's ``c = |o - C|² - r²``."""
 
     def __init__(self, origin, spheres: _Spheres):
         self.origin = origin
         high, self.c = sphere_kernel._offset_and_c(origin, spheres.centers, spheres.radii)
         self.offset_axes = np.array(high)
-        self.offset_squares = np.sum(self.offset_axes * self.offset_axes, axis=0)
+        offset_squares = np.sum(self.offset_axes * self.offset_axes, axis=0)
+        self.cull_bounds = _cull_bounds(offset_squares, spheres.radii_squared)
 
     def offset(self, sphere_ids):
         """The kernel's ``(f, c)`` of the spheres ``sphere_ids`` (see ``spheres._roots``)."""
@@ -210,6 +212,12 @@ def _resolve_pairs(rays, spheres, ray_ids, sphere_ids, shared: _SharedOrigin | N
         _exact_in_rounds(rays, spheres, ray_ids, sphere_ids, lower, shared)
 
 
+def _cull_bounds(ff, rr):
+    """``|f|² - r² - CULL_MARGIN (|f|² + r²)``: the cull keeps a pair when ``b'² >= a`` times it
+    (the textbook discriminant ``b'² - a(|f|² - r²)`` is at least ``-CULL_MARGIN a(|f|² + r²)``)."""
+    return (ff - rr) - CULL_MARGIN * (ff + rr)
+
+
 def _cull(rays, spheres, ray_ids, sphere_ids, shared):
     """The pairs whose ray may hit the sphere within ``[t_min, min(t_max, best)]``, or None.
 
@@ -221,20 +229,21 @@ def _cull(rays, spheres, ray_ids, sphere_ids, shared):
     if shared is None:
         o, c = rays.origin_axes, spheres.center_axes
         fx, fy, fz = (np.take(o[k], ray_ids) - np.take(c[k], sphere_ids) for k in range(3))
-        ff = fx * fx + fy * fy + fz * fz
+        bound = _cull_bounds(
+            fx * fx + fy * fy + fz * fz, np.take(spheres.radii_squared, sphere_ids)
+        )
     else:
         fx, fy, fz = (np.take(shared.offset_axes[k], sphere_ids) for k in range(3))
-        ff = np.take(shared.offset_squares, sphere_ids)
+        bound = np.take(shared.cull_bounds, sphere_ids)
     dx, dy, dz = (np.take(rays.direction_axes[k], ray_ids) for k in range(3))
     b = fx * dx + fy * dy + fz * dz
     a = np.take(rays.a, ray_ids)
-    rr = np.take(spheres.radii_squared, sphere_ids)
-    kept = np.flatnonzero(b * b - a * (ff - rr) >= -CULL_MARGIN * a * (ff + rr))
+    kept = np.flatnonzero(b * b >= a * bound)
     if not kept.size:
         return None
     ray_ids, sphere_ids, a = ray_ids[kept], sphere_ids[kept], a[kept]
     centre_t = -b[kept] / a
-    half = np.sqrt(rr[kept] / a)
+    half = np.sqrt(np.take(spheres.radii_squared, sphere_ids) / a)
     slack = T_SLACK * (np.abs(centre_t) + half)
     lower = centre_t - half - slack
     limit = np.minimum(np.take(rays.t_max, ray_ids), np.take(rays.best_t, ray_ids))
