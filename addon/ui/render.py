@@ -1,4 +1,5 @@
-"""The "Analytic Render" sidebar panel: the pass, the Render button and the last render."""
+"""The "Analytic Render" sidebar panel (the pass, the Render button, the last render) and
+its entry in the Render menu."""
 
 import bpy
 
@@ -47,4 +48,16 @@ class VIEW3D_PT_cg_render(CGSidebarPanel, bpy.types.Panel):
             _value_row(box, "Time", f"{props.seconds:.3f} s")
 
 
-register, unregister = bpy.utils.register_classes_factory((VIEW3D_PT_cg_render,))
+def draw_render_menu(self, context):
+    self.layout.separator()
+    self.layout.operator(CG_OT_render_spheres.bl_idname, icon="RENDER_STILL")
+
+
+def register():
+    bpy.utils.register_class(VIEW3D_PT_cg_render)
+    bpy.types.TOPBAR_MT_render.append(draw_render_menu)
+
+
+def unregister():
+    bpy.types.TOPBAR_MT_render.remove(draw_render_menu)
+    bpy.utils.unregister_class(VIEW3D_PT_cg_render)

@@ -22,7 +22,13 @@ REGISTRABLE_BASES = (
     bpy.types.UIList,
     bpy.types.AddonPreferences,
 )
-MENUS_WE_EXTEND = ("VIEW3D_MT_add", "VIEW3D_MT_object", "VIEW3D_MT_edit_mesh", "TOPBAR_MT_help")
+MENUS_WE_EXTEND = (
+    "VIEW3D_MT_add",
+    "VIEW3D_MT_object",
+    "VIEW3D_MT_edit_mesh",
+    "TOPBAR_MT_render",
+    "TOPBAR_MT_help",
+)
 
 
 def our_classes() -> list[type]:
@@ -139,7 +145,9 @@ def test_enable_disable_cycles_leave_nothing_behind(installed_addon):
             addon_utils.enable(installed_addon, default_set=True)
 
 
-@pytest.mark.parametrize("menu", ["VIEW3D_MT_add"])
-def test_add_menu_has_cg_geometry_submenu(installed_addon, menu):
-    assert our_menu_entries()
-    assert hasattr(bpy.types, "CG_MT_add")
+@pytest.mark.parametrize(
+    "menu", ["VIEW3D_MT_add", "VIEW3D_MT_object", "VIEW3D_MT_edit_mesh", "TOPBAR_MT_render"]
+)
+def test_menus_have_our_entries(installed_addon, menu):
+    draw_funcs = getattr(bpy.types, menu).draw._draw_funcs
+    assert any(getattr(f, "__module__", "").startswith(ADDON_MODULE) for f in draw_funcs)
