@@ -371,6 +371,7 @@ class SphereGrid:
         # every axis land in them.
         self.margin = int(self.strides[2] + self.strides[1] + 1)
         self.padded_counts = np.pad(counts, self.margin)
+        self.padded_occupied = self.padded_counts > 0
         self.padded_starts = np.pad(np.cumsum(counts) - counts, self.margin)
 
     @staticmethod
@@ -442,7 +443,7 @@ class SphereGrid:
         while True:
             start, length, tx, ty, tz = reals[:5]
             ray_ids, linear, entered = integers[0], integers[1], integers[10]
-            occupied = np.flatnonzero((self.padded_counts[linear] > 0) & live)
+            occupied = np.flatnonzero(np.take(self.padded_occupied, linear) & live)
             if occupied.size:
                 self._test_cells(
                     rays, spheres, ray_ids[occupied], linear[occupied], entered[occupied]
@@ -471,13 +472,14 @@ class SphereGrid:
 
     def _test_cells(self, rays, spheres, ray_ids, linear, entered):
         """Test rays against their cells' spheres, except those of the cell they came from."""
-        counts = self.padded_counts[linear]
-        base = self.padded_starts[linear] - (np.cumsum(counts) - counts)
-        slots = np.repeat(base, counts) + np.arange(int(counts.sum()))
-        fresh = np.flatnonzero((self.neighbours[slots] & np.repeat(entered, counts)) == 0)
+        counts = np.take(self.padded_counts, linear)
+        base = np.take(self.padded_starts, linear) - (np.cumsum(counts) - counts)
+        owner = np.repeat(np.arange(len(counts)), counts)
+        slots = np.take(base, owner) + np.arange(len(owner))
+        fresh = np.flatnonzero((np.take(self.neighbours, slots) & np.take(entered, owner)) == 0)
         if fresh.size:
-            pair_rays = np.repeat(ray_ids, counts)[fresh]
-            _resolve_pairs(rays, spheres, pair_rays, self.members[slots[fresh]])
+            pair_rays = np.take(ray_ids, np.take(owner, fresh))
+            _resolve_pairs(rays, spheres, pair_rays, np.take(self.members, np.take(slots, fresh)))
 
 
 # --- stage 1b: rays sharing an origin, a grid in the angular domain ----------------------
