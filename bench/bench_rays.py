@@ -57,13 +57,7 @@ import time  # noqa: E402
 import tracemalloc  # noqa: E402
 
 import numpy as np  # noqa: E402
-
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-sys.path.insert(0, str(ROOT / "tools"))
-
-import extension  # noqa: E402
-import headless  # noqa: E402
+from benchlib import ROOT, start_blender_with_extension  # noqa: E402
 
 from addon.geometry import accel, camera, intersect_rays_spheres  # noqa: E402
 
@@ -417,7 +411,7 @@ def main(argv=None) -> int:
     parser.add_argument("--repeats", type=int, default=2)
     args = parser.parse_args(argv)
     work = pathlib.Path(tempfile.mkdtemp(prefix="cg_bench_rays_"))
-    bpy = headless.start(extension.build(work / "dist"))
+    bpy = start_blender_with_extension()
     shim, embree_reason = embree_library(work)
     rng = np.random.default_rng(20240607)
     all_scenes, all_rays = scenes(rng, args.quick), ray_sets(rng, args.quick)
