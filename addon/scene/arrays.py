@@ -9,8 +9,13 @@ def matrix_array(matrix) -> np.ndarray:
 
 
 def transform_points(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Apply a 4×4 affine ``matrix`` to points ``(N, 3)``; returns ``(N, 3)`` float64."""
-    return points @ matrix[:3, :3].T + matrix[:3, 3]
+    """Apply a 4×4 affine ``matrix`` to points ``(N, 3)``; returns ``(N, 3)`` float64.
+
+    Non-finite input gives non-finite output without a console warning: the callers
+    check the result and report the object by name.
+    """
+    with np.errstate(invalid="ignore", over="ignore"):
+        return points @ matrix[:3, :3].T + matrix[:3, 3]
 
 
 def mesh_vertex_positions(mesh) -> np.ndarray:
@@ -25,24 +30,6 @@ def mesh_vertex_selection(mesh) -> np.ndarray:
     flags = np.empty(len(mesh.vertices), dtype=bool)
     mesh.vertices.foreach_get("select", flags)
     return flags
-
-
-def mesh_face_selection(mesh) -> np.ndarray:
-    """Face selection flags of ``mesh`` as a ``(F,)`` bool array (one bulk read)."""
-    flags = np.empty(len(mesh.polygons), dtype=bool)
-    mesh.polygons.foreach_get("select", flags)
-    return flags
-
-
-def mesh_polygon_loops(mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Polygon topology: ``loop_start (F,)``, ``loop_total (F,)``, ``corner_vertex (L,)``."""
-    starts = np.empty(len(mesh.polygons), dtype=np.int32)
-    totals = np.empty(len(mesh.polygons), dtype=np.int32)
-    corners = np.empty(len(mesh.loops), dtype=np.int32)
-    mesh.polygons.foreach_get("loop_start", starts)
-    mesh.polygons.foreach_get("loop_total", totals)
-    mesh.loops.foreach_get("vertex_index", corners)
-    return starts, totals, corners
 
 
 def sync_edit_meshes(objects) -> None:

@@ -161,11 +161,6 @@ def remove_preview(obj) -> None:
         bpy.data.collections.remove(collection)
 
 
-def is_preview(id_block) -> bool:
-    """True for the collections, objects and meshes of quadric previews."""
-    return bool(id_block.get(PREVIEW_PROPERTY))
-
-
 # --- real meshes -----------------------------------------------------------------------
 
 
