@@ -13,6 +13,7 @@
   (:class:`RenderResult`) and optionally saving a PNG.
 """
 
+import os
 import time
 from dataclasses import dataclass
 
@@ -174,7 +175,8 @@ def render_surfaces(context, render_pass: str = "LAMBERT", filepath: str | None 
     """Render the analytic surfaces from the scene camera; for scripts.
 
     Writes the Image "CG Geometry Render" and, if ``filepath`` is given, saves it there
-    as PNG. Returns the :class:`RenderResult`. Raises
+    as PNG (``//`` is the .blend file's folder; a relative path, or ``//`` in an unsaved
+    file, is relative to the working directory). Returns the :class:`RenderResult`. Raises
     :class:`~..scene.errors.SceneInputError` without a camera or analytic surfaces.
     """
     job = RenderJob(context, render_pass, rays_per_step=1 << 62)
@@ -182,7 +184,7 @@ def render_surfaces(context, render_pass: str = "LAMBERT", filepath: str | None 
     result = job.result()
     image = write_image(result)
     if filepath:
-        image.save(filepath=bpy.path.abspath(filepath), save_copy=True)
+        image.save(filepath=os.path.abspath(bpy.path.abspath(filepath)), save_copy=True)
     return result
 
 

@@ -165,6 +165,16 @@ def test_render_saves_a_png(tmp_path):
     assert tuple(loaded.size) == (32, 24)
 
 
+@pytest.mark.parametrize("filepath", ["render.png", "//render.png"])
+def test_render_saves_a_relative_path_in_the_working_directory(tmp_path, monkeypatch, filepath):
+    # Blender's Image.save refuses a relative path; "//" of an unsaved file is relative too.
+    monkeypatch.chdir(tmp_path)
+    add_sphere("Ball")
+    add_camera(size=(32, 24))
+    render("LAMBERT", filepath)
+    assert (tmp_path / "render.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
 def test_nearest_of_overlapping_surfaces_and_ellipsoids():
     near = add_sphere("Near", location=(0.0, -1.0, 0.0), size=1.0)
     add_sphere("Far", location=(0.0, 2.0, 0.0), size=3.0)

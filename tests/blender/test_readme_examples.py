@@ -1,0 +1,80 @@
+"""Every ```python block of README.md runs as written, so the README's examples stay true.
+
+Each block runs in this process (``bpy`` imported, the add-on installed and enabled by
+the harness) from the empty scene of the autouse fixture, in a throwaway working
+directory. Pure-core lines import ``addon.geometry`` from the source tree (on
+``sys.path`` through pytest's ``pythonpath``). A block states its results as
+``assert``s, so a wrong value fails here too. Blocks that are not meant to run are
+fenced as ```text. Tracebacks point at README.md's own line numbers.
+"""
+
+import pathlib
+import re
+
+import pytest
+
+README = pathlib.Path(__file__).resolve().parents[2] / "README.md"
+# Languages a fenced block may declare; anything else (```py, ```python3) would escape
+# this test, so it is refused below.
+KNOWN_LANGUAGES = {"", "python", "text"}
+
+
+def fenced_blocks(text: str) -> list[dict]:
+    """Every fenced block: its language, first line number (1-based), source and the
+    nearest heading above it (headings inside fences do not count)."""
+    blocks, heading, lines = [], "(top)", text.splitlines()
+    index = 0
+    while index < len(lines):
+        line = lines[index]
+        if line.startswith("```"):
+            start = index + 1
+            end = start
+            while end < len(lines) and not lines[end].startswith("```"):
+                end += 1
+            assert end < len(lines), f"README.md:{index + 1}: unclosed code fence"
+            source = "\n".join(lines[start:end]) + "\n"
+            blocks.append(
+                {
+                    "language": line[3:].strip(),
+                    "line": start + 1,
+                    "source": source,
+                    "heading": heading,
+                }
+            )
+            index = end + 1
+            continue
+        if re.match(r"#{1,6} ", line):
+            heading = line.lstrip("#").strip()
+        index += 1
+    return blocks
+
+
+BLOCKS = fenced_blocks(README.read_text(encoding="utf-8"))
+PYTHON_BLOCKS = [block for block in BLOCKS if block["language"] == "python"]
+
+
+def block_id(position: int, block: dict) -> str:
+    slug = re.sub(r"[^a-z0-9]+", "-", block["heading"].lower()).strip("-")
+    return f"{position}-{slug}"
+
+
+def test_the_readme_has_python_examples_and_no_unknown_fences():
+    assert len(PYTHON_BLOCKS) >= 7, "the README's script examples were not found"
+    unknown = [
+        (block["line"], block["language"])
+        for block in BLOCKS
+        if block["language"] not in KNOWN_LANGUAGES
+    ]
+    assert not unknown, f"fences this test does not run or skip knowingly: {unknown}"
+
+
+@pytest.mark.parametrize(
+    "block",
+    PYTHON_BLOCKS,
+    ids=[block_id(position, block) for position, block in enumerate(PYTHON_BLOCKS)],
+)
+def test_readme_example_runs(block, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # files an example writes land here
+    # Padding keeps README.md's line numbers in tracebacks.
+    code = compile("\n" * (block["line"] - 1) + block["source"], str(README), "exec")
+    exec(code, {"__name__": "__readme__"})
