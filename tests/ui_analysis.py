@@ -357,6 +357,10 @@ class Analysis:
                     self._assign(item.optional_vars, value, frame, node)
             return self._block(node.body, frame)
         elif isinstance(node, ast.Try):
+            for handler in node.handlers:
+                self.eval(handler.type, frame)
+                if handler.name is not None:
+                    frame.names[handler.name] = UNKNOWN
             return self._block(
                 node.body
                 + node.orelse

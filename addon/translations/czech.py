@@ -322,7 +322,6 @@ RENDER = {
     "Pixels Hit": "Zasažené pixely",
     "Surfaces": "Plochy",
     "Time": "Čas",
-    "The scene has no camera": "Scéna nemá kameru",
     "The scene has no camera: add a camera and make it the active camera (Scene "
     "Properties › Camera)":
         "Scéna nemá kameru: přidejte kameru a nastavte ji jako aktivní (Vlastnosti scény "
@@ -515,6 +514,7 @@ QUATERNION = {
     "Switch to Quaternion": "Přepnout na kvaternion",
     "Set the rotated objects' rotation mode to Quaternion (otherwise each keeps its mode)":
         "Nastavit otáčeným objektům režim rotace Kvaternion (jinak si každý ponechá svůj)",
+    "The rotation is NaN or infinite": "Rotace je NaN nebo nekonečná",
     "Rotate Selected": "Otočit vybrané",
     "Rotate": "Otočit",
     # Slerp.

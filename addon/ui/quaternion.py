@@ -3,7 +3,7 @@
 import bpy
 import numpy as np
 
-from ..geometry import quat_to_axis_angle
+from ..geometry import NonFiniteInputError, quat_to_axis_angle
 from ..ops.quaternion import (
     CG_OT_convert_rotation_mode,
     CG_OT_rotate_quaternion,
@@ -21,6 +21,17 @@ def _value_row(layout, name: str, value: str) -> None:
     row = layout.row()
     row.label(text=name)
     row.label(text=value, translate=False)
+
+
+def rotation_readout(obj):
+    """``(quaternion, axis, angle)`` of ``obj``'s rotation channel in its rotation mode, or
+    None when the channel holds NaN or infinity (there is no rotation to show)."""
+    try:
+        q = channel_quaternions(TransformBlock([obj]))[0]
+        axis, angle = quat_to_axis_angle(q)
+    except NonFiniteInputError:
+        return None
+    return q, axis, angle
 
 
 def _copy_settings(operator, props, names) -> None:
@@ -55,9 +66,12 @@ class VIEW3D_PT_cg_quaternion(CGSidebarPanel, bpy.types.Panel):
     @staticmethod
     def _draw_rotation(box, obj) -> None:
         box.label(text=obj.name, icon="OBJECT_DATA", translate=False)
-        q = channel_quaternions(TransformBlock([obj]))[0]
-        axis, angle = quat_to_axis_angle(q)
         _value_row(box, "Mode", obj.rotation_mode)
+        readout = rotation_readout(obj)
+        if readout is None:
+            box.label(text="The rotation is NaN or infinite", icon="ERROR")
+            return
+        q, axis, angle = readout
         _value_row(box, "w, x, y, z", ", ".join(f"{c:.4f}" for c in q))
         _value_row(box, "Axis", ", ".join(f"{c:.4f}" for c in axis))
         _value_row(box, "Angle", f"{np.degrees(angle):.4f}°")

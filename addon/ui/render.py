@@ -2,8 +2,12 @@
 its entry in the Render menu."""
 
 import bpy
+from bpy.app.translations import pgettext_iface
 
+from ..geometry.camera import render_size
 from ..ops.render import CG_OT_render_spheres
+from ..scene.camera import scene_camera
+from ..scene.errors import SceneInputError
 from .common import CGSidebarPanel
 
 
@@ -12,6 +16,20 @@ def _value_row(layout, name: str, value: str) -> None:
     row = layout.row()
     row.label(text=name)
     row.label(text=value, translate=False)
+
+
+def camera_status(context) -> tuple[str, str]:
+    """Icon and text of the panel's camera line: the camera and the image size, or why
+    the scene camera cannot render (none, not a camera, panoramic), translated."""
+    try:
+        camera = scene_camera(context)
+    except SceneInputError as error:
+        return "ERROR", error.translated(pgettext_iface)
+    render = context.scene.render
+    width, height = render_size(
+        render.resolution_x, render.resolution_y, render.resolution_percentage
+    )
+    return "CAMERA_DATA", f"{camera.name}, {width} × {height}"
 
 
 class VIEW3D_PT_cg_render(CGSidebarPanel, bpy.types.Panel):
@@ -27,16 +45,8 @@ class VIEW3D_PT_cg_render(CGSidebarPanel, bpy.types.Panel):
         column = layout.column()
         column.use_property_split = True
         column.prop(props, "render_pass")
-        camera = context.scene.camera
-        if camera is None:
-            layout.label(text="The scene has no camera", icon="ERROR")
-        else:
-            render = context.scene.render
-            size = (
-                f"{render.resolution_x * render.resolution_percentage // 100} × "
-                f"{render.resolution_y * render.resolution_percentage // 100}"
-            )
-            layout.label(text=f"{camera.name}, {size}", icon="CAMERA_DATA", translate=False)
+        icon, text = camera_status(context)
+        layout.label(text=text, icon=icon, translate=False)
         operator = layout.operator(CG_OT_render_spheres.bl_idname, icon="RENDER_STILL")
         operator.render_pass = props.render_pass
         if props.has_result:
