@@ -7,7 +7,9 @@
   axis, or to the 3D cursor's when nothing is active; once cast they are filled in, so
   the Adjust Last Operation panel can move the ray.
 - ``cg_geometry.pick_ray``: modal; each click in the 3D View casts the view ray through
-  the mouse position. Esc or right-click ends it.
+  the mouse position. Esc or right-click ends it. Started from the sidebar panel's
+  button, its context region is the sidebar, so each click finds the main region under
+  the mouse itself (:func:`view_region_at`).
 
 Both casting operators write the same result: the ``scene.cg_geometry.ray`` properties
 (shown by the "Ray Casting" panel) and, unless turned off, the objects "Ray" (an edge
@@ -42,6 +44,10 @@ RAY_KEY, RAY_NAME = "ray", "Ray"
 HIT_KEY, HIT_NAME = "ray_hit", "Ray Hit"
 # The hit arrow's size as a fraction of the drawn ray's length.
 HIT_ARROW_FRACTION = 0.1
+# Regions of a 3D View drawn over its main region ("Region Overlap"): clicks there are theirs.
+OVERLAY_REGIONS = frozenset(
+    {"HEADER", "TOOL_HEADER", "TOOLS", "UI", "HUD", "ASSET_SHELF", "ASSET_SHELF_HEADER"}
+)
 SURFACE_NAMES = {
     "sphere": "SPHERE",
     "ellipsoid": "ELLIPSOID",
@@ -271,13 +277,17 @@ class CG_OT_pick_ray(bpy.types.Operator):
             context.window.cursor_modal_restore()
             context.area.header_text_set(None)
             return {"FINISHED"} if self._casts else {"CANCELLED"}
-        if event.type == "LEFTMOUSE" and event.value == "PRESS" and _inside(context.region, event):
-            self._cast(context, (event.mouse_region_x, event.mouse_region_y))
-            return {"RUNNING_MODAL"}
+        if event.type == "LEFTMOUSE" and event.value == "PRESS" and context.area is not None:
+            region = view_region_at(context.area, event.mouse_x, event.mouse_y)
+            if region is not None:
+                self._cast(context, region, (event.mouse_x - region.x, event.mouse_y - region.y))
+                return {"RUNNING_MODAL"}
         return {"PASS_THROUGH"}
 
-    def _cast(self, context, coord) -> None:
-        origin, direction = region_ray(context.region, context.region_data, coord)
+    def _cast(self, context, region, coord) -> None:
+        with context.temp_override(region=region):
+            region_3d = context.region_data
+        origin, direction = region_ray(region, region_3d, coord)
         try:
             result = cast_one(context, origin, direction, self.selected_only)
         except USER_ERRORS as error:
@@ -298,9 +308,20 @@ class CG_OT_pick_ray(bpy.types.Operator):
         context.area.header_text_set(text + "  |  " + pgettext_tip("Esc / right-click: finish"))
 
 
-def _inside(region, event) -> bool:
-    """Whether the mouse is over ``region`` (clicks elsewhere, e.g. on the sidebar, pass)."""
-    return 0 <= event.mouse_region_x < region.width and 0 <= event.mouse_region_y < region.height
+def view_region_at(area, x: int, y: int):
+    """The main region of the 3D View ``area`` (one of four in Quad View) at window
+    position ``(x, y)``, or None outside it or over a region drawn on top of it (sidebar,
+    toolbar, headers; hidden ones are 1 × 1 pixel and ignored): those clicks pass."""
+
+    def under(region) -> bool:
+        return region.x <= x < region.x + region.width and region.y <= y < region.y + region.height
+
+    if any(
+        r.type in OVERLAY_REGIONS and r.width > 1 and r.height > 1 and under(r)
+        for r in area.regions
+    ):
+        return None
+    return next((r for r in area.regions if r.type == "WINDOW" and under(r)), None)
 
 
 CLASSES = (CG_OT_add_analytic_sphere, CG_OT_cast_ray, CG_OT_pick_ray)
