@@ -135,8 +135,9 @@ def quad_flips(corners: np.ndarray) -> np.ndarray:
     def cross(u, v):
         return (u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0])
 
-    a, b = cross(d12, d13), cross(d14, d13)
-    return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2] > np.float32(0.0)
+    with np.errstate(invalid="ignore", over="ignore"):  # non-finite faces are reported later
+        a, b = cross(d12, d13), cross(d14, d13)
+        return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2] > np.float32(0.0)
 
 
 # Color indices of a quad's corners giving each of its triangles one corner of each color:
