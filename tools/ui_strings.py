@@ -16,7 +16,7 @@ Two sources, as Blender's own message extraction (``bl_i18n_utils``) has them:
   ``text=``/``heading=`` of layout calls (``label``, ``operator``, ``prop``, ``menu``,
   ...) unless ``translate=False``. A message may be a literal, a conditional between
   literals, a local variable assigned literals, or a parameter of a helper that draws
-  it (``_value_row(box, "Faces", ...)``): the helper's call sites are followed.
+  it (``value_row(box, "Faces", ...)``, in any module): its call sites are followed.
 
 A message argument that is none of these (an f-string, a computed value) is
 *unresolved*: :func:`source_messages` returns it with its place, so a test can insist
@@ -249,13 +249,17 @@ def _direct_calls(function):
         stack.extend(ast.iter_child_nodes(node))
 
 
-def _scan_module(tree, errors: set[str]):
-    """Messages of one module: ``(context, msgid, line)`` and unresolved expressions."""
-    functions = list(_functions(tree))
+def _drawing_helpers(trees, errors: set[str]) -> dict[str, int]:
+    """Functions (in any module) that draw one of their parameters, with its index.
+
+    Found to a fixed point, so helpers of helpers count; helpers shared between modules
+    (``ui.common.value_row``) are followed at every call site.
+    """
+    functions = [pair for tree in trees for pair in list(_functions(tree))[1:]]
     helpers: dict[str, int] = {}
-    while True:  # helpers drawing a parameter, to a fixed point (helpers of helpers)
+    while True:
         found = dict(helpers)
-        for node, scope in functions[1:]:
+        for node, scope in functions:
             for call in _direct_calls(node):
                 for _, argument in _sink_arguments(call, errors, helpers):
                     for param in _literals(argument, scope)[2]:
@@ -264,10 +268,14 @@ def _scan_module(tree, errors: set[str]):
                         is_method = node.args.args and node.args.args[0].arg in {"self", "cls"}
                         found[node.name] = index - 1 if is_method else index
         if found == helpers:
-            break
+            return helpers
         helpers = found
+
+
+def _scan_module(tree, errors: set[str], helpers: dict[str, int]):
+    """Messages of one module: ``(context, msgid, line)`` and unresolved expressions."""
     messages, unresolved = [], []
-    for node, scope in functions:
+    for node, scope in _functions(tree):
         for call in _direct_calls(node):
             for context, argument in _sink_arguments(call, errors, helpers):
                 strings, rest, _ = _literals(argument, scope)
@@ -281,11 +289,12 @@ def source_messages(root: pathlib.Path = ADDON):
     files = _python_files(root)
     trees = {path: ast.parse(path.read_text(encoding="utf-8"), str(path)) for path in files}
     errors = error_classes(trees.values())
+    helpers = _drawing_helpers(trees.values(), errors)
     messages: dict[tuple[str, str], list[Place]] = {}
     unresolved: list[Unresolved] = []
     for path, tree in trees.items():
         relative = path.relative_to(root.parent).as_posix()
-        found, rest = _scan_module(tree, errors)
+        found, rest = _scan_module(tree, errors, helpers)
         for context, text, line in found:
             messages.setdefault((context, text), []).append(Place(relative, line))
         for expression, line in rest:

@@ -94,6 +94,19 @@ def _conjugated(frame: np.ndarray, q: np.ndarray) -> np.ndarray:
     return quat_multiply(frame, quat_multiply(q, quat_conjugate(frame)))
 
 
+def draw_rotate_settings(layout, settings) -> None:
+    """The rotation inputs, from the operator itself or from the panel's stored settings."""
+    layout.prop(settings, "input_mode")
+    if settings.input_mode == "AXIS_ANGLE":
+        layout.prop(settings, "axis")
+        layout.prop(settings, "angle")
+    else:
+        layout.prop(settings, "quaternion")
+    layout.prop(settings, "orientation")
+    layout.prop(settings, "pivot")
+    layout.prop(settings, "use_quaternion_mode")
+
+
 class CG_OT_rotate_quaternion(bpy.types.Operator):
     """Rotate the selected objects by an exact quaternion (axis and angle, or w, x, y, z) about a pivot, whatever their rotation mode"""
 
@@ -114,17 +127,8 @@ class CG_OT_rotate_quaternion(bpy.types.Operator):
         return poll_object_mode(cls, context) and poll_selected_objects(cls, context)
 
     def draw(self, context):
-        layout = self.layout
-        layout.use_property_split = True
-        layout.prop(self, "input_mode")
-        if self.input_mode == "AXIS_ANGLE":
-            layout.prop(self, "axis")
-            layout.prop(self, "angle")
-        else:
-            layout.prop(self, "quaternion")
-        layout.prop(self, "orientation")
-        layout.prop(self, "pivot")
-        layout.prop(self, "use_quaternion_mode")
+        self.layout.use_property_split = True
+        draw_rotate_settings(self.layout, self)
 
     def invoke(self, context, event):
         """From a menu or F3: start from the scene's pivot point and orientation."""

@@ -10,7 +10,7 @@ and the drawing helpers are imported inside the draw callback. The handle lives 
 import bpy
 from bpy.app.translations import pgettext_iface
 
-from .common import CGSidebarPanel
+from .common import CGSidebarPanel, format_vector, value_row
 
 WEIGHTS_OPERATOR = "cg_geometry.barycentric_weights"
 COLORS_OPERATOR = "cg_geometry.barycentric_colors"
@@ -23,10 +23,6 @@ OTHER_COLOR = (0.85, 0.85, 0.85, 0.9)
 # Labels sit this fraction of the way from each corner towards the face's centre, so the
 # labels of faces sharing a corner do not overlap.
 LABEL_INSET = 0.2
-
-
-def _format_vector(values) -> str:
-    return "(" + ", ".join(f"{v:.4g}" for v in values) + ")"
 
 
 def _draw_overlay():
@@ -96,13 +92,6 @@ def _face_label(face) -> str:
     return f"{face.object_name} · {face.face}"
 
 
-def _value_row(layout, name: str, value: str, icon: str = "NONE") -> None:
-    """A row with a translatable ``name`` and a ``value`` (numbers: not translated)."""
-    row = layout.row()
-    row.label(text=name, icon=icon)
-    row.label(text=value, translate=False)
-
-
 class VIEW3D_PT_cg_barycentric(CGSidebarPanel, bpy.types.Panel):
     """Barycentric weights of a point on the selected faces."""
 
@@ -134,11 +123,11 @@ class VIEW3D_PT_cg_barycentric(CGSidebarPanel, bpy.types.Panel):
     @staticmethod
     def _draw_result(layout, props) -> None:
         box = layout.box()
-        _value_row(box, "Query Point", _format_vector(props.query_point))
-        _value_row(box, "Faces", str(props.face_count))
-        _value_row(box, "Containing the Point", str(props.inside_count))
+        value_row(box, "Query Point", format_vector(props.query_point))
+        value_row(box, "Faces", str(props.face_count))
+        value_row(box, "Containing the Point", str(props.inside_count))
         if props.degenerate_count:
-            _value_row(box, "Zero Area, Skipped", str(props.degenerate_count), icon="ERROR")
+            value_row(box, "Zero Area, Skipped", str(props.degenerate_count), icon="ERROR")
         face = props.active
         title = "Active Face" if props.active_is_mesh_active else "Nearest Face"
         box.label(text=title, icon="FACESEL")
@@ -148,8 +137,8 @@ class VIEW3D_PT_cg_barycentric(CGSidebarPanel, bpy.types.Panel):
             grid.label(text=f"v{corner.vertex}", translate=False)
             grid.label(text=f"{corner.weight:.6f}", translate=False)
         if face.corner_count > len(face.corners):
-            _value_row(box, "More Corners", str(face.corner_count - len(face.corners)))
-        _value_row(box, "Inside" if face.inside else "Outside", f"d = {face.distance:.6g}")
+            value_row(box, "More Corners", str(face.corner_count - len(face.corners)))
+        value_row(box, "Inside" if face.inside else "Outside", f"d = {face.distance:.6g}")
         if props.faces:
             box.label(text="Other Selected Faces")
             table = box.column(align=True)
@@ -164,7 +153,7 @@ class VIEW3D_PT_cg_barycentric(CGSidebarPanel, bpy.types.Panel):
                 )
             hidden = props.face_count - 1 - len(props.faces)
             if hidden > 0:
-                _value_row(box, "More Faces", str(hidden))
+                value_row(box, "More Faces", str(hidden))
 
     @staticmethod
     def _draw_colors(box, props) -> None:
@@ -192,7 +181,7 @@ class VIEW3D_PT_cg_barycentric(CGSidebarPanel, bpy.types.Panel):
                 f"{props.value_object}:{props.value_face})",
                 translate=False,
             )
-            box.label(text=_format_vector(props.value[:size]), translate=False)
+            box.label(text=format_vector(props.value[:size]), translate=False)
             if not props.value_inside and props.value_domain != "FACE":
                 box.label(text="Outside the face: extrapolated", icon="ERROR")
 

@@ -3,18 +3,7 @@
 import bpy
 
 from ..ops.line_fit import CG_OT_fit_line
-from .common import CGSidebarPanel
-
-
-def _value_row(layout, name: str, value: str, translate_value: bool = False) -> None:
-    """A row with a translatable ``name`` and a ``value`` (a number: not translated)."""
-    row = layout.row()
-    row.label(text=name)
-    row.label(text=value, translate=translate_value)
-
-
-def _vector(values) -> str:
-    return "(" + ", ".join(f"{v:.4g}" for v in values) + ")"
+from .common import CGSidebarPanel, format_vector, value_row
 
 
 class VIEW3D_PT_cg_line_fit(CGSidebarPanel, bpy.types.Panel):
@@ -50,21 +39,21 @@ class VIEW3D_PT_cg_line_fit(CGSidebarPanel, bpy.types.Panel):
         box.label(text="Last Fit", icon="INFO")
         box.label(text=props.equation, translate=False)
         source = "Vertices" if props.result_source == "VERTICES" else "Object Origins"
-        _value_row(box, source, str(props.point_count))
+        value_row(box, source, str(props.point_count))
         if props.result_method == "LEAST_SQUARES":
-            _value_row(box, "Plane", props.result_plane)
+            value_row(box, "Plane", props.result_plane)
             space = "Local" if props.result_space == "LOCAL" else "Global"
-            _value_row(box, "Space", space, translate_value=True)
-            _value_row(box, "a", f"{props.slope:.6g}")
-            _value_row(box, "b", f"{props.intercept:.6g}")
-            _value_row(box, "Angle", f"{props.angle:.4f}°")
-            _value_row(box, "R²", f"{props.r_squared:.6f}")
+            value_row(box, "Space", space, translate_value=True)
+            value_row(box, "a", f"{props.slope:.6g}")
+            value_row(box, "b", f"{props.intercept:.6g}")
+            value_row(box, "Angle", f"{props.angle:.4f}°")
+            value_row(box, "R²", f"{props.r_squared:.6f}")
         else:
-            _value_row(box, "λ₂/λ₁", f"{props.eigenvalue_ratio:.4g}")
-        _value_row(box, "Point", _vector(props.point))
-        _value_row(box, "Direction", _vector(props.direction))
-        _value_row(box, "RMS Residual", f"{props.rms_residual:.4g}")
-        _value_row(box, "Max Residual", f"{props.max_residual:.4g}")
+            value_row(box, "λ₂/λ₁", f"{props.eigenvalue_ratio:.4g}")
+        value_row(box, "Point", format_vector(props.point))
+        value_row(box, "Direction", format_vector(props.direction))
+        value_row(box, "RMS Residual", f"{props.rms_residual:.4g}")
+        value_row(box, "Max Residual", f"{props.max_residual:.4g}")
 
 
 def draw_menu_entry(self, context):

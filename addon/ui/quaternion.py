@@ -8,19 +8,13 @@ from ..ops.quaternion import (
     CG_OT_convert_rotation_mode,
     CG_OT_rotate_quaternion,
     CG_OT_slerp_keyframes,
+    draw_rotate_settings,
 )
 from ..scene.transforms import TransformBlock, channel_quaternions
-from .common import CGSidebarPanel
+from .common import CGSidebarPanel, value_row
 
 ROTATE_SETTINGS = ("input_mode", "axis", "angle", "quaternion", "orientation", "pivot")
 SLERP_SETTINGS = ("target", "target_quaternion", "frame_start", "frame_end", "keys")
-
-
-def _value_row(layout, name: str, value: str) -> None:
-    """A row with a translatable ``name`` and a number ``value`` (not translated)."""
-    row = layout.row()
-    row.label(text=name)
-    row.label(text=value, translate=False)
 
 
 def rotation_readout(obj):
@@ -66,30 +60,22 @@ class VIEW3D_PT_cg_quaternion(CGSidebarPanel, bpy.types.Panel):
     @staticmethod
     def _draw_rotation(box, obj) -> None:
         box.label(text=obj.name, icon="OBJECT_DATA", translate=False)
-        _value_row(box, "Mode", obj.rotation_mode)
+        value_row(box, "Mode", obj.rotation_mode)
         readout = rotation_readout(obj)
         if readout is None:
             box.label(text="The rotation is NaN or infinite", icon="ERROR")
             return
         q, axis, angle = readout
-        _value_row(box, "w, x, y, z", ", ".join(f"{c:.4f}" for c in q))
-        _value_row(box, "Axis", ", ".join(f"{c:.4f}" for c in axis))
-        _value_row(box, "Angle", f"{np.degrees(angle):.4f}°")
+        value_row(box, "w, x, y, z", ", ".join(f"{c:.4f}" for c in q))
+        value_row(box, "Axis", ", ".join(f"{c:.4f}" for c in axis))
+        value_row(box, "Angle", f"{np.degrees(angle):.4f}°")
 
     @staticmethod
     def _draw_rotate(box, props) -> None:
         box.label(text="Rotate Selected", icon="ORIENTATION_GIMBAL")
         column = box.column()
         column.use_property_split = True
-        column.prop(props, "input_mode")
-        if props.input_mode == "AXIS_ANGLE":
-            column.prop(props, "axis")
-            column.prop(props, "angle")
-        else:
-            column.prop(props, "quaternion")
-        column.prop(props, "orientation")
-        column.prop(props, "pivot")
-        column.prop(props, "use_quaternion_mode")
+        draw_rotate_settings(column, props)
         operator = box.operator(CG_OT_rotate_quaternion.bl_idname, text="Rotate")
         _copy_settings(operator, props, (*ROTATE_SETTINGS, "use_quaternion_mode"))
 
@@ -111,9 +97,9 @@ class VIEW3D_PT_cg_quaternion(CGSidebarPanel, bpy.types.Panel):
         _copy_settings(operator, props, SLERP_SETTINGS)
         operator.target_name = props.target_object.name if props.target_object else ""
         if props.has_slerp_result:
-            _value_row(box, "Last", props.slerp_object)
-            _value_row(box, "Max Deviation", f"{np.degrees(props.slerp_deviation):.4g}°")
-            _value_row(box, "At Frame", f"{props.slerp_deviation_frame:.4g}")
+            value_row(box, "Last", props.slerp_object)
+            value_row(box, "Max Deviation", f"{np.degrees(props.slerp_deviation):.4g}°")
+            value_row(box, "At Frame", f"{props.slerp_deviation_frame:.4g}")
 
 
 class CG_MT_object_quaternion(bpy.types.Menu):

@@ -4,20 +4,9 @@ import bpy
 from bpy.app.translations import pgettext_iface
 
 from ..ops.ray_cast import CG_OT_add_analytic_sphere, CG_OT_cast_ray, CG_OT_pick_ray
-from .common import CGSidebarPanel
+from .common import CGSidebarPanel, format_vector, value_row
 
 ROOT_LABELS = {"MISS": "No real roots", "TANGENT": "Root", "SECANT": "Roots"}
-
-
-def _value_row(layout, name: str, value: str) -> None:
-    """A row with a translatable ``name`` and a ``value`` (a number: not translated)."""
-    row = layout.row()
-    row.label(text=name)
-    row.label(text=value, translate=False)
-
-
-def _vector(values) -> str:
-    return "(" + ", ".join(f"{v:.4g}" for v in values) + ")"
 
 
 def _pass_settings(operator, props) -> None:
@@ -57,8 +46,8 @@ class VIEW3D_PT_cg_ray_casting(CGSidebarPanel, bpy.types.Panel):
     @staticmethod
     def _draw_result(box, props) -> None:
         box.label(text="Last Ray", icon="INFO")
-        _value_row(box, "Origin", _vector(props.origin))
-        _value_row(box, "Direction", _vector(props.direction))
+        value_row(box, "Origin", format_vector(props.origin))
+        value_row(box, "Direction", format_vector(props.direction))
         if not props.hit:
             box.label(text="Miss")
             return
@@ -69,15 +58,15 @@ class VIEW3D_PT_cg_ray_casting(CGSidebarPanel, bpy.types.Panel):
         row.label(text="Surface")
         row.prop(props, "surface", text="", emboss=False)
         if props.surface == "POINT":
-            _value_row(box, "Point Index", f"{props.point_index}")
-        _value_row(box, "t", f"{props.t:.6g}")
-        _value_row(box, "Point", _vector(props.point))
-        _value_row(box, "Normal", _vector(props.normal))
+            value_row(box, "Point Index", f"{props.point_index}")
+        value_row(box, "t", f"{props.t:.6g}")
+        value_row(box, "Point", format_vector(props.point))
+        value_row(box, "Normal", format_vector(props.normal))
         row = box.row()
         row.label(text="Line")
         row.prop(props, "kind", text="", emboss=False)
         roots = ", ".join(f"{t:.6g}" for t in props.roots[: props.root_count])
-        _value_row(box, ROOT_LABELS[props.kind], roots)
+        value_row(box, ROOT_LABELS[props.kind], roots)
 
 
 register, unregister = bpy.utils.register_classes_factory((VIEW3D_PT_cg_ray_casting,))

@@ -8,14 +8,7 @@ from ..geometry.camera import render_size
 from ..ops.render import CG_OT_render_spheres
 from ..scene.camera import scene_camera
 from ..scene.errors import SceneInputError
-from .common import CGSidebarPanel
-
-
-def _value_row(layout, name: str, value: str) -> None:
-    """A row with a translatable ``name`` and an untranslated ``value``."""
-    row = layout.row()
-    row.label(text=name)
-    row.label(text=value, translate=False)
+from .common import CGSidebarPanel, value_row
 
 
 def camera_status(context) -> tuple[str, str]:
@@ -52,10 +45,10 @@ class VIEW3D_PT_cg_render(CGSidebarPanel, bpy.types.Panel):
         if props.has_result:
             box = layout.box()
             box.label(text=props.image_name, icon="IMAGE_DATA", translate=False)
-            _value_row(box, "Size", f"{props.width} × {props.height}")
-            _value_row(box, "Pixels Hit", f"{props.hit_pixels}")
-            _value_row(box, "Surfaces", f"{props.surface_count}")
-            _value_row(box, "Time", f"{props.seconds:.3f} s")
+            value_row(box, "Size", f"{props.width} × {props.height}")
+            value_row(box, "Pixels Hit", f"{props.hit_pixels}")
+            value_row(box, "Surfaces", f"{props.surface_count}")
+            value_row(box, "Time", f"{props.seconds:.3f} s")
 
 
 def draw_render_menu(self, context):
