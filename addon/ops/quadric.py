@@ -8,12 +8,12 @@ Empty is, so it renders, exports and can be edited like any mesh.
 
 import bpy
 import numpy as np
-from bpy_extras.object_utils import AddObjectHelper, object_data_add
+from bpy_extras.object_utils import AddObjectHelper
 from mathutils import Matrix
 
 from ..props.quadric import draw_parameters, parameter_annotations
 from ..scene.arrays import matrix_array
-from ..scene.collections import editable_collections, editable_layer_collection
+from ..scene.collections import add_empty, editable_collections
 from ..scene.quadrics import (
     is_quadric,
     local_quadric,
@@ -61,9 +61,7 @@ class CG_OT_add_quadric(AddObjectHelper, bpy.types.Operator):
     def execute(self, context):
         require_finite_properties(self, *PARAMETERS, "location", "rotation")
         surface_mesh(self, 3, 1)  # raises on parameters without a surface: nothing added yet
-        layer = editable_layer_collection(context.view_layer, context.collection)
-        with context.temp_override(layer_collection=layer):
-            obj = object_data_add(context, None, operator=self, name="Quadric")
+        obj = add_empty(context, "Quadric", operator=self)
         obj.empty_display_type = "PLAIN_AXES"
         obj.empty_display_size = 0.25
         settings = obj.cg_geometry.quadric

@@ -27,7 +27,7 @@ from mathutils import Matrix, Vector
 from ..geometry.spheres import SphereRoots
 from ..geometry.surfaces import SceneHits, cast_scene, hit_line_roots
 from ..props.ray import miss_length_property, selected_only_property, show_results_property
-from ..scene.collections import editable_layer_collection
+from ..scene.collections import add_empty
 from ..scene.results import edge_mesh, remove_result, upsert_result
 from ..scene.surfaces import default_direction, default_origin, scene_surfaces
 from ..scene.view_rays import region_ray
@@ -193,16 +193,10 @@ class CG_OT_add_analytic_sphere(bpy.types.Operator):
         if not self.properties.is_property_set("location"):
             self.location = context.scene.cursor.location
         require_finite_properties(self, "radius", "location")
-        collection = editable_layer_collection(context.view_layer, context.collection).collection
-        obj = bpy.data.objects.new("Analytic Sphere", None)
+        obj = add_empty(context, "Analytic Sphere")
         obj.empty_display_type = "SPHERE"
         obj.empty_display_size = self.radius
         obj.location = self.location
-        collection.objects.link(obj)
-        for other in context.selected_objects:
-            other.select_set(False)
-        obj.select_set(True)
-        context.view_layer.objects.active = obj
         return {"FINISHED"}
 
 

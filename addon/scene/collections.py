@@ -44,3 +44,13 @@ def editable_collections(view_layer, collections) -> list:
     if editable or not collections:
         return editable
     return [editable_layer_collection(view_layer, collections[0]).collection]
+
+
+def add_empty(context, name: str, operator=None):
+    """A new Empty added as Blender's Add menu does (selected, active, at the 3D cursor or
+    the ``AddObjectHelper`` operator's placement), in the nearest editable collection."""
+    from bpy_extras.object_utils import object_data_add
+
+    layer = editable_layer_collection(context.view_layer, context.collection)
+    with context.temp_override(layer_collection=layer):
+        return object_data_add(context, None, operator=operator, name=name)
