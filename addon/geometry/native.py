@@ -4,8 +4,8 @@
 """The compiled ray casting backend (``native/`` in the repository), loaded with ctypes.
 
 The library holds C11 kernels with the same float64 arithmetic as :mod:`.kernel` and
-:mod:`.quadrics` (so the same bits): brute force and a 4-wide BVH for spheres, nearest
-and any hit, points and normals of sphere hits, brute force for quadrics. It is loaded
+:mod:`.quadrics` (so the same bits): brute force and a 4-wide BVH for spheres, nearest,
+any and every hit, points and normals of sphere hits, brute force for quadrics. It is loaded
 once, on first use, from the first of:
 
 1. the file named by the environment variable ``CG_GEOMETRY_NATIVE_LIB`` (when it is
@@ -70,6 +70,27 @@ _SIGNATURES = {
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
+    "cg_spheres_all_hits_count": (
+        _i32,
+        [ctypes.c_void_p, *_RAYS, _i64, _double_p, _double_p, _i64, _int64_p, _i32],
+    ),
+    "cg_spheres_all_hits_fill": (
+        _i32,
+        [
+            ctypes.c_void_p,
+            *_RAYS,
+            _i64,
+            _double_p,
+            _double_p,
+            _i64,
+            _int64_p,
+            _i64,
+            _double_p,
+            _int64_p,
+            _uint8_p,
+            _i32,
+        ],
+    ),
 }
 _ERRORS = {
     -1: "an array size is out of range",
@@ -225,6 +246,11 @@ class SphereBVH:
         return out.astype(bool)
 
 
+def _uses_bvh(ray_count: int, sphere_count: int) -> bool:
+    """Whether a BVH pays for itself over brute force on this many rays and spheres."""
+    return sphere_count > BRUTE_FORCE_SPHERES and ray_count * sphere_count > BRUTE_FORCE_PAIRS
+
+
 def _shares_origin(origins) -> bool:
     return bool(len(origins) > 1 and np.all(origins == origins[0]))
 
@@ -251,7 +277,7 @@ def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, threa
     count, rays = _rays(origins, directions, t_min, t_max)
     sphere_count, centers_p, radii_p = _spheres(centers, radii)
     threads = thread_count(threads)
-    if sphere_count <= BRUTE_FORCE_SPHERES or count * sphere_count <= BRUTE_FORCE_PAIRS:
+    if not _uses_bvh(count, sphere_count):
         t, index = np.empty(count), np.empty(count, dtype=np.int64)
         _check(
             library.cg_spheres_nearest_brute(
@@ -283,7 +309,7 @@ def occluded_rays_spheres(origins, directions, centers, radii, t_min, t_max, thr
     count, rays = _rays(origins, directions, t_min, t_max)
     sphere_count, centers_p, radii_p = _spheres(centers, radii)
     threads = thread_count(threads)
-    if sphere_count <= BRUTE_FORCE_SPHERES or count * sphere_count <= BRUTE_FORCE_PAIRS:
+    if not _uses_bvh(count, sphere_count):
         out = np.empty(count, dtype=np.uint8)
         _check(
             library.cg_spheres_occluded_brute(
@@ -296,6 +322,75 @@ def occluded_rays_spheres(origins, directions, centers, radii, t_min, t_max, thr
         return bvh.occluded(origins, directions, t_min, t_max, threads)
     finally:
         bvh.close()
+
+
+def all_hits_rays_spheres(
+    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None
+):
+    """Every hit of each ray, as :func:`.queries.all_hits_prepared` lists them, bit for bit.
+
+    Parameters
+    ----------
+    origins, directions, centers, radii, t_min, t_max, threads
+        As for :func:`nearest_sphere_hits` (validated arrays).
+    max_hits : int or None
+        Keep at most this many hits per ray (the nearest); None keeps all.
+
+    Returns
+    -------
+    offsets : (N + 1,) int64
+        Ray ``i``'s hits are ``offsets[i]:offsets[i + 1]`` of the flat arrays.
+    t : (H,) float64, sorted within each ray
+    index : (H,) int64, the sphere
+    entering : (H,) bool, True where the ray enters the sphere
+
+    Raises
+    ------
+    ValueError
+        ``max_hits`` not a whole number >= 0 (or None).
+    NativeError
+        When the library is not loaded or refuses the call.
+
+    Two native passes: one counts each ray's hits, the second fills arrays of exactly
+    the total size. Large scenes go through a BVH (as :func:`nearest_sphere_hits`).
+    """
+    library = _library()
+    if max_hits is not None and (
+        isinstance(max_hits, bool) or not isinstance(max_hits, (int, np.integer)) or max_hits < 0
+    ):
+        raise ValueError(f"max_hits must be a whole number >= 0 or None, not {max_hits!r}")
+    count, rays = _rays(origins, directions, t_min, t_max)
+    sphere_count, centers_p, radii_p = _spheres(centers, radii)
+    threads = thread_count(threads)
+    limit = -1 if max_hits is None else int(max_hits)
+    bvh = SphereBVH(centers, radii) if _uses_bvh(count, sphere_count) else None
+    try:
+        spheres = (bvh._handle if bvh else None, count, *rays, sphere_count, centers_p, radii_p)
+        counts = np.empty(count, dtype=np.int64)
+        _check(
+            library.cg_spheres_all_hits_count(*spheres, limit, _pointer(counts, _int64_p), threads)
+        )
+        offsets = np.zeros(count + 1, dtype=np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        total = int(offsets[-1])
+        t, index = np.empty(total), np.empty(total, dtype=np.int64)
+        entering = np.empty(total, dtype=np.uint8)
+        _check(
+            library.cg_spheres_all_hits_fill(
+                *spheres,
+                limit,
+                _pointer(offsets, _int64_p),
+                total,
+                _pointer(t, _double_p),
+                _pointer(index, _int64_p),
+                _pointer(entering, _uint8_p),
+                threads,
+            )
+        )
+    finally:
+        if bvh:
+            bvh.close()
+    return offsets, t, index, entering.view(bool)
 
 
 def sphere_hit_geometry(origins, directions, centers, t, index, threads=None):

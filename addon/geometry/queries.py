@@ -18,8 +18,9 @@ roots, bit for bit), so they agree with it exactly:
   fall in ``[t_min, t_max]``, sorted by ``t`` (ties: the lower sphere index first, and a
   sphere's entry before its exit), as a ragged result (:class:`AllHits`). A ray enters a
   sphere at its smaller root and leaves at the larger one (for a ray starting inside,
-  only the leaving root lies ahead). Every pair is evaluated: the cost grows with
-  rays × spheres.
+  only the leaving root lies ahead). The native backend counts each ray's hits, then
+  fills arrays of exactly that size, through a BVH for large scenes; numpy evaluates
+  every pair, so its cost grows with rays × spheres.
 
 :func:`scene_occluded` and :func:`scene_all_hits` do the same over every group of a
 :class:`.surfaces.SceneSurfaces` (spheres, ellipsoids, point clouds, quadrics).
@@ -153,7 +154,7 @@ def _check_max_hits(max_hits) -> int | None:
 
 
 def all_hits_rays_spheres(
-    origins, directions, centers, radii, t_min=0.0, t_max=np.inf, max_hits=None
+    origins, directions, centers, radii, t_min=0.0, t_max=np.inf, max_hits=None, threads=None
 ) -> AllHits:
     """Every root of every sphere along each ray within ``[t_min, t_max]``, sorted by ``t``.
 
@@ -166,6 +167,8 @@ def all_hits_rays_spheres(
         As in :func:`occluded_rays_spheres`.
     max_hits : int, optional
         Keep at most this many hits per ray (the nearest); None keeps all.
+    threads : int, optional
+        Threads of the native backend (default: every core); numpy runs on one.
 
     Returns
     -------
@@ -184,11 +187,29 @@ def all_hits_rays_spheres(
     origins, directions, centers, radii, t_min, t_max, _ = _prepared(
         origins, directions, centers, radii, t_min, t_max
     )
-    return all_hits_prepared(origins, directions, centers, radii, t_min, t_max, max_hits)
+    return all_hits_prepared(
+        origins, directions, centers, radii, t_min, t_max, max_hits, native.thread_count(threads)
+    )
 
 
-def all_hits_prepared(origins, directions, centers, radii, t_min, t_max, max_hits=None):
-    """:func:`all_hits_rays_spheres` of validated input (see :func:`occluded_prepared`)."""
+def all_hits_prepared(
+    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None
+):
+    """:func:`all_hits_rays_spheres` of validated input (see :func:`occluded_prepared`),
+    by the native all-hits kernels when that backend runs (the same bits), else in numpy
+    (:func:`all_hits_numpy`)."""
+    if backend() == "native":
+        return AllHits(
+            *native.all_hits_rays_spheres(
+                origins, directions, centers, radii, t_min, t_max, max_hits, threads
+            )
+        )
+    return all_hits_numpy(origins, directions, centers, radii, t_min, t_max, max_hits)
+
+
+def all_hits_numpy(origins, directions, centers, radii, t_min, t_max, max_hits=None):
+    """The numpy reference of :func:`all_hits_prepared`: every pair in blocks, then one
+    sort of all hits by ray, ``t``, index and entry first."""
     count, spheres = len(origins), len(radii)
     parts = []
     ray_block = max(1, PAIRS_PER_BLOCK // max(spheres, 1))

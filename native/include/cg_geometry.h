@@ -116,6 +116,33 @@ CG_API int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origi
                                const double *t_max, uint8_t *occluded_out,
                                int32_t threads);
 
+/* --- every hit along a ray ------------------------------------------------------------- */
+
+/* Every root of every sphere with t_min[i] <= t <= t_max[i], per ray sorted by t (ties:
+ * the lower index first, an entry before an exit), in two passes: the count pass writes
+ * counts_out[n], each ray's number of hits, at most max_hits (max_hits < 0: all); the
+ * caller makes offsets[n + 1] (offsets[0] = 0, offsets[i + 1] = offsets[i] + counts[i])
+ * and arrays of offsets[n] <= capacity entries, and the fill pass writes ray i's hits to
+ * t_out, index_out (the sphere) and entering_out (1 where the ray enters the sphere, 0
+ * where it leaves) at [offsets[i], offsets[i + 1]). A root counts when Delta >= 0 and
+ * it lies in the interval, with the pair arithmetic of the nearest-hit kernels.
+ * bvh: a BVH over the spheres (then m, centers and radii are not read), or NULL for
+ * every pair of m spheres centers[m*3], radii[m]. The fill pass returns CG_ERR_SIZE when
+ * offsets are malformed, exceed capacity, or differ from the count pass's counts. */
+CG_API int32_t cg_spheres_all_hits_count(const cg_bvh *bvh, int64_t n, const double *origins,
+                                         const double *directions, const double *t_min,
+                                         const double *t_max, int64_t m,
+                                         const double *centers, const double *radii,
+                                         int64_t max_hits, int64_t *counts_out,
+                                         int32_t threads);
+CG_API int32_t cg_spheres_all_hits_fill(const cg_bvh *bvh, int64_t n, const double *origins,
+                                        const double *directions, const double *t_min,
+                                        const double *t_max, int64_t m, const double *centers,
+                                        const double *radii, int64_t max_hits,
+                                        const int64_t *offsets, int64_t capacity,
+                                        double *t_out, int64_t *index_out,
+                                        uint8_t *entering_out, int32_t threads);
+
 /* --- quadrics ------------------------------------------------------------------- */
 
 /* Nearest hit of n rays among k quadrics, every ray against every quadric, with the

@@ -514,11 +514,12 @@ void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, d
     }
 }
 
-int cg_bvh_trace_any(const cg_bvh *bvh, const double *o, const double *d, double t_min,
-                     double t_max) {
+/* Every leaf whose box the ray meets within [t_min, t_max], until visit returns non-zero;
+ * returns that value (0 when every leaf was visited). Inlined with its callback. */
+static CG_INLINE int visit_leaves(const cg_bvh *bvh, const double *o, const double *d,
+                                  double t_min, double t_max, cg_leaf_fn visit, void *context) {
     slab_ray ray;
     slab_setup(o, d, &ray);
-    double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
     float t_low = round_down(t_min), t_high = round_up(t_max);
     uint32_t stack[CG_STACK_MAX];
     int64_t top = 0;
@@ -526,9 +527,8 @@ int cg_bvh_trace_any(const cg_bvh *bvh, const double *o, const double *d, double
     while (top > 0) {
         uint32_t child = stack[--top];
         if (child & CG_LEAF) {
-            int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
-            for (int64_t s = first; s < first + count; ++s)
-                if (leaf_t(bvh, s, o, d, a, t_min, t_max, NULL) < INFINITY) return 1;
+            int stop = visit(context, (child & ~CG_LEAF) >> 3, (child & 7) + 1);
+            if (stop) return stop;
             continue;
         }
         const cg_node *node = &bvh->nodes[child];
@@ -538,6 +538,31 @@ int cg_bvh_trace_any(const cg_bvh *bvh, const double *o, const double *d, double
             if (mask >> c & 1) stack[top++] = node->child[c];
     }
     return 0;
+}
+
+typedef struct {
+    const cg_bvh *bvh;
+    const double *o, *d;
+    double a, t_min, t_max;
+} any_ray;
+
+static CG_INLINE int leaf_any(void *context, int64_t first, int64_t count) {
+    const any_ray *ray = context;
+    for (int64_t s = first; s < first + count; ++s)
+        if (leaf_t(ray->bvh, s, ray->o, ray->d, ray->a, ray->t_min, ray->t_max, NULL) < INFINITY)
+            return 1;
+    return 0;
+}
+
+int cg_bvh_trace_any(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                     double t_max) {
+    any_ray ray = {bvh, o, d, (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2], t_min, t_max};
+    return visit_leaves(bvh, o, d, t_min, t_max, leaf_any, &ray);
+}
+
+void cg_bvh_visit(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                  double t_max, cg_leaf_fn visit, void *context) {
+    visit_leaves(bvh, o, d, t_min, t_max, visit, context);
 }
 
 /* --- entry points -------------------------------------------------------------------- */

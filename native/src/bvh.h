@@ -62,6 +62,14 @@ void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, d
 int cg_bvh_trace_any(const cg_bvh *bvh, const double *o, const double *d, double t_min,
                      double t_max);
 
+/* Called with the spheres [first, first + count) (BVH order) of a leaf; non-zero stops. */
+typedef int (*cg_leaf_fn)(void *context, int64_t first, int64_t count);
+
+/* Visit every leaf whose box the ray meets within [t_min, t_max] (any order): a superset
+ * of the leaves holding a sphere point o + t d with t in that interval. */
+void cg_bvh_visit(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                  double t_max, cg_leaf_fn visit, void *context);
+
 /* The shared-origin terms of origin o for every sphere (m entries), on `threads`. */
 void cg_bvh_offsets(const cg_bvh *bvh, const double *o, cg_offset *offsets, int32_t threads);
 

@@ -68,10 +68,10 @@ static inline double cg_offset_and_c(const double *o, const double *center, doub
     return total + corrections;
 }
 
-/* pair_hit_t with the offset given: f (o - C rounded) and c; d the direction, r the
- * radius. Returns the nearest t in [t_min, t_max] or +inf. */
-static inline double cg_pair_hit_t_offset(const double *f, double c, const double *d,
-                                          double r, double t_min, double t_max) {
+/* pair_roots with the offset given: f (o - C rounded) and c; d the direction, r the
+ * radius. Writes t_near <= t_far (meaningful where the returned delta is >= 0). */
+static inline double cg_pair_roots_offset(const double *f, double c, const double *d, double r,
+                                          double *t_near, double *t_far) {
     double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
     double b = -((f[0] * d[0] + f[1] * d[1]) + f[2] * d[2]);
     double ratio = b / a;
@@ -82,8 +82,17 @@ static inline double cg_pair_hit_t_offset(const double *f, double c, const doubl
     double q = b + copysign(sqrt(cg_np_maximum(a * delta, 0.0)), b);
     double t_q = q / a;
     double t_c = q != 0.0 ? c / q : t_q;
-    double t_near = cg_np_min2(t_q, t_c);
-    double t_far = cg_np_max2(t_q, t_c);
+    *t_near = cg_np_min2(t_q, t_c);
+    *t_far = cg_np_max2(t_q, t_c);
+    return delta;
+}
+
+/* pair_hit_t with the offset given (as cg_pair_roots_offset). Returns the nearest t in
+ * [t_min, t_max] or +inf. */
+static inline double cg_pair_hit_t_offset(const double *f, double c, const double *d,
+                                          double r, double t_min, double t_max) {
+    double t_near, t_far;
+    double delta = cg_pair_roots_offset(f, c, d, r, &t_near, &t_far);
     if (!(delta >= 0.0)) return INFINITY;
     if (t_near >= t_min && t_near <= t_max) return t_near;
     if (t_far >= t_min && t_far <= t_max) return t_far;

@@ -75,6 +75,32 @@ static int32_t bvh_occluded(const array *in, array *out) {
     return status;
 }
 
+/* Every hit: the count pass, offsets from its counts (the expected offsets' array is
+ * overwritten), then the fill pass. in[6] = {threads, max_hits, use a BVH}. */
+static int32_t spheres_all_hits(const array *in, array *out) {
+    int64_t n = in[2].count;
+    cg_bvh *bvh = NULL;
+    if (Q(6)[2]) {
+        bvh = cg_bvh_build(in[5].count, D(4), D(5));
+        if (bvh == NULL) return CG_ERR_MEMORY;
+    }
+    int64_t *counts = malloc(sizeof(int64_t) * (size_t)(n + 1));
+    int32_t status = counts ? CG_OK : CG_ERR_MEMORY;
+    if (status == CG_OK)
+        status = cg_spheres_all_hits_count(bvh, RAYS, in[5].count, D(4), D(5), Q(6)[1], counts,
+                                           THREADS(6));
+    if (status == CG_OK && out[0].count != n + 1) status = CG_ERR_SIZE;
+    if (status == CG_OK) {
+        OUT_Q(0)[0] = 0;
+        for (int64_t i = 0; i < n; i++) OUT_Q(0)[i + 1] = OUT_Q(0)[i] + counts[i];
+        status = cg_spheres_all_hits_fill(bvh, RAYS, in[5].count, D(4), D(5), Q(6)[1], OUT_Q(0),
+                                          out[1].count, OUT_D(1), OUT_Q(2), OUT_B(3), THREADS(6));
+    }
+    free(counts);
+    cg_bvh_free(bvh);
+    return status;
+}
+
 static int32_t quadrics_nearest(const array *in, array *out) {
     return cg_quadrics_nearest(RAYS, in[4].count / CG_QUADRIC_DOUBLES, D(4), OUT_D(0),
                                OUT_Q(1), THREADS(5));
@@ -94,6 +120,7 @@ static const entry_point ENTRY_POINTS[] = {
     {"bvh_nearest", "ddddddq", "dq", bvh_nearest},
     {"bvh_occluded", "ddddddq", "b", bvh_occluded},
     {"quadrics_nearest", "dddddq", "dq", quadrics_nearest},
+    {"spheres_all_hits", "ddddddq", "qdqb", spheres_all_hits},
 };
 
 static size_t kind_size(char kind) {

@@ -7,7 +7,8 @@ Each case names a library entry point, holds its inputs and the outputs the nump
 reference gives for them (format in the C file's header comment). The scenes cover
 what the bit-identity promise is about: random rays and spheres, rays starting inside
 spheres, grazing rays, huge and tiny spheres together, camera rays from one origin
-(the BVH's shared-origin path), finite ``t`` intervals, and every quadric shape,
+(the BVH's shared-origin path), finite ``t`` intervals (every hit too, with and
+without the BVH and ``max_hits``), and every quadric shape,
 clipped and transformed, on one and on several threads.
 """
 
@@ -16,7 +17,7 @@ import struct
 
 import numpy as np
 
-from addon.geometry import kernel, quadrics, set_backend
+from addon.geometry import kernel, quadrics, queries, set_backend
 
 MAGIC = b"CGREF001"
 KINDS = {np.dtype(np.float64): b"d", np.dtype(np.int64): b"q", np.dtype(np.uint8): b"b"}
@@ -116,6 +117,13 @@ def reference_cases(threads: int) -> list[tuple[str, tuple]]:
             ]
             for shared in (0, 1) if np.all(o == o[0]) else (0,):
                 cases.append(("bvh_nearest", (*rays, _params(count, shared), t, index)))
+            for max_hits, bvh in ((-1, 0), (-1, 1), (1, 1), (3, 0)):
+                every = queries.all_hits_numpy(
+                    o, d, centers, radii, *rays[2:4], None if max_hits < 0 else max_hits
+                )
+                entering = every.entering.astype(np.uint8)
+                params = _params(count, max_hits, bvh)
+                cases.append(("spheres_all_hits", (*rays, params, *every[:3], entering)))
     shapes = quadric_list()
     packed = quadrics._native_layout(quadrics._pack(shapes))
     o, d = rng.uniform(-5, 5, (128, 3)), _unit(rng, 128)

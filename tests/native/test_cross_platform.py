@@ -120,7 +120,10 @@ def test_the_reference_cases_hit_and_miss(cases):
         "bvh_nearest",
         "bvh_occluded",
         "quadrics_nearest",
+        "spheres_all_hits",
     }
+    every_hit = [arrays[-3] for name, arrays in cases if name == "spheres_all_hits"]
+    assert sum(len(t) for t in every_hit) > 1000 and all(len(t) > 0 for t in every_hit)
 
 
 def test_linux_x64_library_matches_numpy(tmp_path, libraries, reference_file, cases):
