@@ -204,6 +204,31 @@ def rigid_part(matrix) -> np.ndarray:
     return rigid
 
 
+@dataclass(frozen=True)
+class PixelGrid:
+    """What every camera ray is made of: the pixel centres ``x`` ``(width,)`` and ``y``
+    ``(height,)`` on the view plane, the rigid camera's ``rotation`` ``(3, 3)`` and
+    ``location`` ``(3,)``, whether it is ``orthographic``, and its ``clip`` distances."""
+
+    x: np.ndarray
+    y: np.ndarray
+    rotation: np.ndarray
+    location: np.ndarray
+    orthographic: bool
+    clip: tuple[float, float]
+
+
+def pixel_grid(camera: CameraParameters) -> PixelGrid:
+    """The :class:`PixelGrid` of ``camera``; raises as :func:`camera_rays`."""
+    x_min, x_max, y_min, y_max = view_plane(camera)
+    width, height = camera.resolution
+    x = x_min + (np.arange(width) + 0.5) * ((x_max - x_min) / width)
+    y = y_min + (np.arange(height) + 0.5) * ((y_max - y_min) / height)
+    rigid = rigid_part(camera.matrix)
+    clip = (float(camera.clip[0]), float(camera.clip[1]))
+    return PixelGrid(x, y, rigid[:3, :3].copy(), rigid[:3, 3].copy(), camera.orthographic, clip)
+
+
 def camera_rays(camera: CameraParameters) -> CameraRays:
     """One ray through each pixel centre (see the module docstring for the model).
 
@@ -225,31 +250,36 @@ def camera_rays(camera: CameraParameters) -> CameraRays:
         For settings without a view plane (see :func:`view_plane`) or a zero scale.
     NonFiniteInputError
         For NaN or infinity in the matrix or the settings.
+
+    Rotations are written out per component, ``(a_0 r_k0 + a_1 r_k1) + a_2 r_k2``, the
+    order the native render (``cg_render_spheres``) repeats.
     """
-    x_min, x_max, y_min, y_max = view_plane(camera)
-    width, height = camera.resolution
-    x = x_min + (np.arange(width) + 0.5) * ((x_max - x_min) / width)
-    y = y_min + (np.arange(height) + 0.5) * ((y_max - y_min) / height)
-    rigid = rigid_part(camera.matrix)
-    rotation, location = rigid[:3, :3], rigid[:3, 3]
+    grid = pixel_grid(camera)
+    x, y, rotation, location = grid.x, grid.y, grid.rotation, grid.location
+    width, height = len(x), len(y)
     count = width * height
-    start, end = camera.clip
-    if camera.orthographic:
+    start, end = grid.clip
+    if grid.orthographic:
         plane_x = np.tile(x, height)
         plane_y = np.repeat(y, width)
-        origins = location + np.outer(plane_x, rotation[:, 0]) + np.outer(plane_y, rotation[:, 1])
+        origins = np.empty((count, 3))
+        for k in range(3):
+            origins[:, k] = (location[k] + plane_x * rotation[k, 0]) + plane_y * rotation[k, 1]
         directions = np.broadcast_to(-rotation[:, 2], (count, 3)).copy()
         return CameraRays(
             origins, directions, np.full(count, start), np.full(count, end), width, height
         )
-    # (x, y, -1) / |(x, y, -1)| per pixel, written per component into one (N, 3) array.
+    # (x, y, -1) / |(x, y, -1)| per pixel, turned into the world per component.
     length = np.sqrt((x * x)[np.newaxis, :] + (y * y)[:, np.newaxis] + 1.0)
-    local = np.empty((height, width, 3))
-    np.divide(x, length, out=local[..., 0])
-    np.divide(y[:, np.newaxis], length, out=local[..., 1])
-    np.divide(-1.0, length, out=local[..., 2])
+    local_x = (x / length).reshape(count)
+    local_y = (y[:, np.newaxis] / length).reshape(count)
+    local_z = (-1.0 / length).reshape(count)
+    directions = np.empty((count, 3))
+    for k in range(3):
+        directions[:, k] = (local_x * rotation[k, 0] + local_y * rotation[k, 1]) + (
+            local_z * rotation[k, 2]
+        )
     length = length.reshape(count)
-    directions = local.reshape(count, 3) @ rotation.T
     return CameraRays(location.copy(), directions, start * length, end * length, width, height)
 
 
@@ -299,8 +329,10 @@ def shade_pass(
         One of ``PASSES``.
     t : numpy.ndarray, shape (N,)
         Hit distances, ``inf`` where nothing is hit.
-    normals, directions : numpy.ndarray, shape (N, 3)
-        Unit hit normals and unit ray directions.
+    normals : numpy.ndarray, shape (N, 3)
+        Unit hit normals.
+    directions : numpy.ndarray, shape (N, 3), or None
+        Unit ray directions; read by ``"LAMBERT"`` only.
     keys : numpy.ndarray of int, shape (N,), or None
         What was hit; read by ``"INDEX"`` only.
     width, height : int

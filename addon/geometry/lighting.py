@@ -32,6 +32,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .errors import DegenerateGeometryError
+from .kernel import dot3
 from .queries import scene_occluded
 from .surfaces import SceneSurfaces
 
@@ -57,6 +58,32 @@ def surface_t_min(points: np.ndarray) -> np.ndarray:
     return SURFACE_OFFSET * (1.0 + np.abs(points).max(axis=1))
 
 
+def _checked(lights) -> list:
+    if not lights:
+        raise DegenerateGeometryError("direct light needs at least one sun or point light")
+    for light in lights:
+        if light.kind not in LIGHT_KINDS:
+            raise ValueError(f"light kind must be one of {LIGHT_KINDS}, not {light.kind!r}")
+    return list(lights)
+
+
+def _sun_towards(light: Light) -> np.ndarray:
+    vector = np.asarray(light.vector, dtype=np.float64)
+    return vector / np.linalg.norm(vector)
+
+
+def packed_lights(lights) -> np.ndarray:
+    """``(L, 8)`` float64: the lights as the native render reads them (``cg_render_spheres``
+    in ``cg_geometry.h``): kind (0 sun, 1 point), the sun's unit vector towards it or the
+    point light's position, colour, strength. Raises as :func:`direct_light`."""
+    rows = []
+    for light in _checked(lights):
+        sun = light.kind == "SUN"
+        vector = _sun_towards(light) if sun else np.asarray(light.vector, dtype=np.float64)
+        rows.append([0.0 if sun else 1.0, *vector, *np.asarray(light.color), light.strength])
+    return np.array(rows, dtype=np.float64).reshape(-1, 8)
+
+
 def direct_light(surfaces: SceneSurfaces, points, normals, lights) -> np.ndarray:
     """Lambert shading with hard shadows of ``points`` ``(N, 3)`` with unit ``normals``.
 
@@ -79,26 +106,22 @@ def direct_light(surfaces: SceneSurfaces, points, normals, lights) -> np.ndarray
         No light, or a light of another kind.
     """
     points, normals = np.asarray(points, np.float64), np.asarray(normals, np.float64)
-    if not lights:
-        raise DegenerateGeometryError("direct light needs at least one sun or point light")
+    lights = _checked(lights)
     t_min = surface_t_min(points)
     color = np.zeros((len(points), 3))
     for light in lights:
-        if light.kind not in LIGHT_KINDS:
-            raise ValueError(f"light kind must be one of {LIGHT_KINDS}, not {light.kind!r}")
-        vector = np.asarray(light.vector, dtype=np.float64)
         if light.kind == "SUN":
-            towards = np.broadcast_to(vector / np.linalg.norm(vector), points.shape)
+            towards = np.broadcast_to(_sun_towards(light), points.shape)
             irradiance = np.full(len(points), float(light.strength))
             reach = np.full(len(points), np.inf)
         else:
-            offset = vector - points
-            distance = np.linalg.norm(offset, axis=1)
+            offset = np.asarray(light.vector, dtype=np.float64) - points
+            distance = np.sqrt(dot3(offset.T, offset.T))
             with np.errstate(divide="ignore", invalid="ignore"):
                 towards = offset / distance[:, np.newaxis]
-                irradiance = float(light.strength) / (4.0 * np.pi * distance**2)
+                irradiance = float(light.strength) / (4.0 * np.pi * (distance * distance))
             reach = distance
-        cosine = np.einsum("ij,ij->i", normals, towards)
+        cosine = dot3(normals.T, towards.T)
         lit = np.flatnonzero((cosine > 0.0) & (reach > t_min))
         if not lit.size:
             continue

@@ -91,7 +91,33 @@ _SIGNATURES = {
             _i32,
         ],
     ),
+    "cg_render_spheres": (
+        _i32,
+        [
+            ctypes.c_void_p,
+            _i64,
+            _double_p,
+            _i64,
+            _i64,
+            _double_p,
+            _double_p,
+            _double_p,
+            _i32,
+            ctypes.c_double,
+            ctypes.c_double,
+            _i64,
+            _i64,
+            _i64,
+            _double_p,
+            _double_p,
+            _int64_p,
+            _double_p,
+            _double_p,
+            _i32,
+        ],
+    ),
 }
+RENDER_LIGHT_DOUBLES = 8
 _ERRORS = {
     -1: "an array size is out of range",
     -2: "a required array is missing",
@@ -233,6 +259,61 @@ class SphereBVH:
             )
         )
         return t, index
+
+    def render(self, centers, grid, begin, end, lights=None, threads=None):
+        """Pixels ``begin:end`` of a render of the BVH's spheres (``cg_render_spheres``).
+
+        Parameters
+        ----------
+        centers : (M, 3) float64, the spheres the BVH was built over
+        grid : camera.PixelGrid, the camera's pixel centres and rigid frame
+        begin, end : int, pixels in image order (rows from the bottom)
+        lights : (L, 8) float64 or None, as ``lighting.packed_lights`` makes them
+        threads : int or None (every core)
+
+        Returns
+        -------
+        t : (P,) float64, index : (P,) int64, normal : (P, 3) float64 and light :
+        (P, 3) float64 or None, ``P = end - begin``, as ``camera_rays``, the nearest hits
+        and ``lighting.direct_light`` give them.
+        """
+        x = _array(grid.x, np.float64, (None,), "x")
+        y = _array(grid.y, np.float64, (None,), "y")
+        frame = np.ascontiguousarray(np.concatenate([grid.rotation.ravel(), grid.location]))
+        _array(frame, np.float64, (12,), "camera")
+        _array(centers, np.float64, (self.count, 3), "centers")
+        count = end - begin
+        if not 0 <= begin <= end <= len(x) * len(y):
+            raise ValueError(f"pixels {begin}:{end} are not within the image")
+        packed = np.zeros((0, RENDER_LIGHT_DOUBLES)) if lights is None else lights
+        _array(packed, np.float64, (None, RENDER_LIGHT_DOUBLES), "lights")
+        t, index, normal = np.empty(count), np.empty(count, np.int64), np.empty((count, 3))
+        light = np.empty((count, 3)) if len(packed) else None
+        _check(
+            _library().cg_render_spheres(
+                self._handle,
+                self.count,
+                _pointer(centers, _double_p),
+                len(x),
+                len(y),
+                _pointer(x, _double_p),
+                _pointer(y, _double_p),
+                _pointer(frame, _double_p),
+                int(bool(grid.orthographic)),
+                grid.clip[0],
+                grid.clip[1],
+                begin,
+                end,
+                len(packed),
+                _pointer(packed, _double_p),
+                _pointer(t, _double_p),
+                _pointer(index, _int64_p),
+                _pointer(normal, _double_p),
+                None if light is None else _pointer(light, _double_p),
+                thread_count(threads),
+            )
+        )
+        return t, index, normal, light
 
     def occluded(self, origins, directions, t_min, t_max, threads=None):
         """``(N,)`` bool: whether each ray hits any sphere with ``t_min <= t <= t_max``."""

@@ -65,7 +65,12 @@ def input_mode_property():
 
 def axis_property():
     return bpy.props.FloatVectorProperty(
-        name="Axis", translation_context=contexts.ADDON, size=3, subtype="XYZ", default=(0.0, 0.0, 1.0), description="Rotation axis"
+        name="Axis",
+        translation_context=contexts.ADDON,
+        size=3,
+        subtype="XYZ",
+        default=(0.0, 0.0, 1.0),
+        description="Rotation axis",
     )
 
 

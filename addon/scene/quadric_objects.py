@@ -67,9 +67,7 @@ def quadrics_to_meshes(
             local_quadric(settings).transformed(matrix_array(matrix))  # checks the transform
             built.append((obj, Matrix(matrix), surface_mesh(settings, segments, rings)))
     # A quadric from a library goes to the nearest collection that can take objects.
-    targets = [
-        editable_collections(context.view_layer, obj.users_collection) for obj, *_ in built
-    ]
+    targets = [editable_collections(context.view_layer, obj.users_collection) for obj, *_ in built]
 
     for obj in context.selected_objects:
         obj.select_set(False)

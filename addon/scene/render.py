@@ -21,9 +21,9 @@ import bpy
 import numpy as np
 
 from ..geometry.backend import backend_status
-from ..geometry.camera import LIGHT_PASSES, camera_rays, shade_pass
-from ..geometry.lighting import ambient_occlusion, direct_light
-from ..geometry.surfaces import cast_scene
+from ..geometry.camera import LIGHT_PASSES, shade_pass
+from ..geometry.lighting import ambient_occlusion
+from ..geometry.pixels import PixelCaster
 from .camera import camera_parameters
 from .lights import scene_lights
 from .surfaces import scene_surfaces
@@ -75,7 +75,9 @@ class RenderJob:
     """A render in steps: the scene is read up front, each step casts a run of pixels.
 
     Nothing is written to Blender data: :meth:`result` gives the finished render, and a
-    job that is dropped before it finishes leaves no trace.
+    job that is dropped before it finishes leaves no trace. The pixels and the Shadow
+    pass's light come from a :class:`~..geometry.pixels.PixelCaster` (one native call
+    per step for scenes of spheres on the native backend).
     """
 
     def __init__(
@@ -87,12 +89,14 @@ class RenderJob:
         ao_distance: float = 1.0,
     ):
         self.render_pass = render_pass
-        self.rays = camera_rays(camera_parameters(context))
+        camera = camera_parameters(context)
         self.surfaces, objects = scene_surfaces(context)
-        self.lights = scene_lights(context) if render_pass == "SHADOW" else ()
+        lights = scene_lights(context) if render_pass == "SHADOW" else None
+        ambient = render_pass == "AMBIENT_OCCLUSION"
+        self.caster = PixelCaster(camera, self.surfaces, lights, points=ambient)
         self.ao_samples, self.ao_distance = ao_samples, ao_distance
         self.object_names = tuple(obj.name for obj in objects)
-        count = len(self.rays.directions)
+        count = self.caster.count
         self.rays_per_step = max(1, int(rays_per_step))
         # Filled by the steps (a single step hands over its arrays instead).
         self.t = np.empty(count)
@@ -102,8 +106,6 @@ class RenderJob:
         self.light = None
         if render_pass in LIGHT_PASSES:
             self.light = np.zeros((count, 3) if render_pass == "SHADOW" else count)
-        groups = self.surfaces.groups
-        self._point_groups = np.array([group.kind == "point" for group in groups] + [False])
         self.done = 0
         self.started = time.perf_counter()
 
@@ -118,50 +120,48 @@ class RenderJob:
     def step(self) -> None:
         """Cast the next run of pixels."""
         rays = slice(self.done, min(self.done + self.rays_per_step, len(self.t)))
-        origins = self.rays.origins
-        hits = cast_scene(
-            self.surfaces,
-            origins if origins.ndim == 1 else origins[rays],
-            self.rays.directions[rays],
-            self.rays.t_min[rays],
-            self.rays.t_max[rays],
-        )
-        point = np.where(self._point_groups[hits.group], hits.element, -1)
+        hits = self.caster.cast(rays.start, rays.stop)
+        point = np.where(hits.point_group, hits.element, -1)
         if rays == slice(0, len(self.t)):
             self.t, self.normal, self.owner, self.point = hits.t, hits.normal, hits.owner, point
+            if hits.light is not None:
+                self.light = hits.light
         else:
             self.t[rays] = hits.t
             self.normal[rays] = hits.normal
             self.owner[rays] = hits.owner
             self.point[rays] = point
-        if self.light is not None:
-            self._shade(rays, hits)
+            if hits.light is not None:
+                self.light[rays] = hits.light
+        if self.render_pass == "AMBIENT_OCCLUSION":
+            self._ambient(rays, hits)
         self.done = rays.stop
 
-    def _shade(self, rays: slice, hits) -> None:
-        """The light passes' shading of the pixels ``rays`` hit, from occlusion rays."""
+    def _ambient(self, rays: slice, hits) -> None:
+        """The Ambient Occlusion pass's shading of the pixels ``rays`` hit."""
         rows = np.flatnonzero(hits.owner >= 0)
-        points, normals = hits.point[rows], hits.normal[rows]
-        if self.render_pass == "SHADOW":
-            shade = direct_light(self.surfaces, points, normals, self.lights)
-        else:
-            pixels = rays.start + rows
-            shade = ambient_occlusion(
-                self.surfaces, points, normals, self.ao_samples, self.ao_distance, AO_SEED, pixels
-            )
-        self.light[rays.start + rows] = shade
+        self.light[rays.start + rows] = ambient_occlusion(
+            self.surfaces,
+            hits.point[rows],
+            hits.normal[rows],
+            self.ao_samples,
+            self.ao_distance,
+            AO_SEED,
+            rays.start + rows,
+        )
 
     def result(self) -> RenderResult:
         """The finished render (every step done)."""
-        width, height = self.rays.width, self.rays.height
+        width, height = self.caster.width, self.caster.height
         keys = None
         if self.render_pass == "INDEX":
             keys = self.owner * KEY_STRIDE + np.maximum(self.point, 0)
+        directions = self.caster.rays.directions if self.render_pass == "LAMBERT" else None
         image = shade_pass(
             self.render_pass,
             self.t,
             self.normal,
-            self.rays.directions,
+            directions,
             keys,
             width,
             height,

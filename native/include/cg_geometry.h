@@ -143,6 +143,30 @@ CG_API int32_t cg_spheres_all_hits_fill(const cg_bvh *bvh, int64_t n, const doub
                                         double *t_out, int64_t *index_out,
                                         uint8_t *entering_out, int32_t threads);
 
+/* --- a render of spheres ------------------------------------------------------------- */
+
+/* Camera rays, nearest hits and, with lights, Lambert shading with hard shadows of the
+ * pixels [begin, end) of a width x height image (rows from the bottom), with the
+ * arithmetic of camera_rays and lighting.direct_light (addon/geometry/).
+ * bvh: built over the m spheres centers[m*3] (the same spheres, for the normals).
+ * x[width], y[height]: pixel centres on the view plane; camera[12]: the rigid camera's
+ * rotation (row-major 3x3) and location. Perspective rays start at the location through
+ * (x, y, -1) normalised; orthographic (orthographic != 0) ones at location + x R e_x +
+ * y R e_y along -R e_z; the clip distances bound t along the view axis.
+ * lights[light_count*8]: kind (0 sun, 1 point), the sun's unit vector towards it or the
+ * point light's position, linear colour (3), strength (a sun's irradiance, a point
+ * light's power in W).
+ * Writes t_out, index_out (end - begin; inf and -1 on a miss), normal_out ((end - begin)*3,
+ * NaN on a miss) and, with lights, light_out ((end - begin)*3, 0 on a miss): the sum over
+ * lights of colour * E * cos where the shadow ray towards the light is free. */
+CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers,
+                                 int64_t width, int64_t height, const double *x,
+                                 const double *y, const double *camera, int32_t orthographic,
+                                 double clip_start, double clip_end, int64_t begin,
+                                 int64_t end, int64_t light_count, const double *lights,
+                                 double *t_out, int64_t *index_out, double *normal_out,
+                                 double *light_out, int32_t threads);
+
 /* --- quadrics ------------------------------------------------------------------- */
 
 /* Nearest hit of n rays among k quadrics, every ray against every quadric, with the

@@ -146,9 +146,7 @@ def converted_curves(case: str) -> list[dict]:
                 "path": fcurve.data_path,
                 "index": fcurve.array_index,
                 "group": fcurve.group.name if fcurve.group else None,
-                "keys": [
-                    [*p.co, *p.handle_left, *p.handle_right, p.interpolation] for p in points
-                ],
+                "keys": [[*p.co, *p.handle_left, *p.handle_right, p.interpolation] for p in points],
             }
         )
     return curves
@@ -159,9 +157,7 @@ def _numbers(curve: dict) -> np.ndarray:
 
 
 def _labels(curves: list[dict]) -> list:
-    return [
-        (c["path"], c["index"], c["group"], [key[6] for key in c["keys"]]) for c in curves
-    ]
+    return [(c["path"], c["index"], c["group"], [key[6] for key in c["keys"]]) for c in curves]
 
 
 @pytest.fixture(scope="module")
@@ -180,7 +176,9 @@ def write_curves(recorded: dict) -> None:
 
 
 @pytest.mark.parametrize("case", CASES)
-def test_convert_rotation_mode_writes_the_committed_curves(case, committed_curves, compat, monkeypatch):
+def test_convert_rotation_mode_writes_the_committed_curves(
+    case, committed_curves, compat, monkeypatch
+):
     if committed_curves is None:  # CG_GEOMETRY_WRITE_CURVES: record this Blender's curves
         recorded = json.loads(CURVES_FILE.read_text()) if CURVES_FILE.exists() else {}
         recorded[case] = converted_curves(case)

@@ -1,0 +1,136 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""The nearest hits of a camera's pixels over a scene, and the Shadow pass's light there.
+
+:class:`PixelCaster` casts runs of pixels (in image order, rows from the bottom) in one
+of two ways that give the same bits:
+
+- the reference, for every scene and backend: :func:`.camera.camera_rays`, then
+  :func:`.surfaces.cast_scene`, then :func:`.lighting.direct_light` on the hits;
+- on the native backend, when every surface of the scene is a sphere (sphere Empties,
+  points of point clouds): one native call per run (``cg_render_spheres``) makes the
+  camera rays, finds their nearest hits through a BVH, casts the shadow rays towards
+  each light and sums the light, so no ray or hit array passes through numpy. The
+  groups are joined in casting order, so a tie between groups goes to the earlier one,
+  as in :func:`.surfaces.cast_scene`.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import native
+from .backend import backend
+from .camera import CameraParameters, camera_rays, pixel_grid
+from .lighting import direct_light, packed_lights
+from .surfaces import SceneSurfaces, SphereGroup, cast_scene
+
+
+@dataclass(frozen=True)
+class PixelHits:
+    """The hits of pixels ``P``: ``t`` ``(P,)`` (``inf`` on a miss), unit ``normal``
+    ``(P, 3)`` (NaN on a miss), ``owner`` and ``element`` ``(P,)`` (-1 on a miss),
+    ``point_group`` ``(P,)`` bool (the hit is a point of a point cloud), ``point`` the hit
+    points ``(P, 3)`` (None where the native render ran) and ``light`` ``(P, 3)``, the
+    Shadow pass's irradiance (0 on a miss; None without lights)."""
+
+    t: np.ndarray
+    normal: np.ndarray
+    owner: np.ndarray
+    element: np.ndarray
+    point_group: np.ndarray
+    point: np.ndarray | None
+    light: np.ndarray | None
+
+
+def sphere_scene(surfaces: SceneSurfaces) -> tuple[SphereGroup, np.ndarray] | None:
+    """Every surface of ``surfaces`` as one :class:`SphereGroup` in casting order, with
+    ``(K,)`` bool "is a point of a point cloud"; None when some surface is not a sphere."""
+    groups = [group for group in surfaces.groups if len(group)]
+    if not groups or not all(isinstance(group, SphereGroup) for group in groups):
+        return None
+    points = np.concatenate([np.full(len(g), g.kind == "point") for g in groups])
+    return SphereGroup.join(*groups), points
+
+
+class PixelCaster:
+    """Casts runs of a camera's pixels over ``surfaces`` (see the module).
+
+    Parameters
+    ----------
+    camera : CameraParameters
+    surfaces : SceneSurfaces
+    lights : sequence of lighting.Light, optional
+        Lights of the Shadow pass: :meth:`cast` then sums their light at the hits.
+    points : bool
+        Whether :meth:`cast` must give the hit points (the reference way then runs).
+    threads : int, optional
+        Threads of the native backend (default every core).
+    """
+
+    def __init__(
+        self,
+        camera: CameraParameters,
+        surfaces: SceneSurfaces,
+        lights=None,
+        points: bool = False,
+        threads=None,
+    ):
+        self.camera, self.surfaces, self.threads = camera, surfaces, threads
+        self.lights = None if lights is None else list(lights)
+        self.width, self.height = camera.resolution
+        self.count = self.width * self.height
+        spheres = sphere_scene(surfaces) if backend() == "native" and not points else None
+        self.native = spheres is not None
+        self._rays = None
+        if self.native:
+            self._grid = pixel_grid(camera)
+            self._spheres, self._point_group = spheres
+            self._packed = None if self.lights is None else packed_lights(self.lights)
+            self._bvh = native.SphereBVH(self._spheres.centers, self._spheres.radii)
+        else:
+            self._point_groups = np.array([g.kind == "point" for g in surfaces.groups] + [False])
+
+    @property
+    def rays(self):
+        """The :class:`.camera.CameraRays` of every pixel (made on first use)."""
+        if self._rays is None:
+            self._rays = camera_rays(self.camera)
+        return self._rays
+
+    def cast(self, begin: int, end: int) -> PixelHits:
+        """The :class:`PixelHits` of pixels ``begin:end``."""
+        if self.native:
+            return self._cast_native(begin, end)
+        rays, run = self.rays, slice(begin, end)
+        origins = rays.origins if rays.origins.ndim == 1 else rays.origins[run]
+        hits = cast_scene(
+            self.surfaces,
+            origins,
+            rays.directions[run],
+            rays.t_min[run],
+            rays.t_max[run],
+            self.threads,
+        )
+        light = None
+        if self.lights is not None:
+            light = np.zeros((end - begin, 3))
+            rows = np.flatnonzero(hits.owner >= 0)
+            light[rows] = direct_light(
+                self.surfaces, hits.point[rows], hits.normal[rows], self.lights
+            )
+        point_group = self._point_groups[hits.group]
+        return PixelHits(
+            hits.t, hits.normal, hits.owner, hits.element, point_group, hits.point, light
+        )
+
+    def _cast_native(self, begin: int, end: int) -> PixelHits:
+        spheres = self._spheres
+        t, index, normal, light = self._bvh.render(
+            spheres.centers, self._grid, begin, end, self._packed, self.threads
+        )
+        owner = np.append(spheres.owner, -1)[index]
+        element = np.append(spheres.element, -1)[index]
+        point_group = np.append(self._point_group, False)[index]
+        return PixelHits(t, normal, owner, element, point_group, None, light)

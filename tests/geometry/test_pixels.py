@@ -1,0 +1,155 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""geometry.pixels: the native render of sphere scenes against the reference pipeline
+(camera_rays, cast_scene, direct_light on numpy), bit for bit: t, normals, owners,
+elements and the Shadow pass's light, for perspective and orthographic cameras, suns and
+point lights, runs of pixels that split the image anywhere, clipping, point clouds
+joined after sphere Empties (ties to the earlier group), 100,000-sphere clouds; then the
+scenes the native render leaves to the reference way, and bad calls.
+"""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from addon.geometry import (
+    CameraParameters,
+    EllipsoidGroup,
+    SceneSurfaces,
+    SphereGroup,
+    native,
+    set_backend,
+)
+from addon.geometry.lighting import Light
+from addon.geometry.pixels import PixelCaster, sphere_scene
+from addon.scene.point_clouds import PointCloudSpheres
+
+LOOK_DOWN_Y = np.array([[1, 0, 0, 0.3], [0, 0, -1, -30], [0, 1, 0, 0.2], [0, 0, 0, 1.0]])
+SUN = Light("SUN", np.array([0.3, -0.5, 0.8]), np.array([1.0, 0.9, 0.8]), 3.0)
+LAMP = Light("POINT", np.array([2.0, -8.0, 6.0]), np.array([0.5, 0.7, 1.0]), 900.0)
+
+
+def bits(array):
+    array = np.asarray(array)
+    return array.view(np.int64) if array.dtype == np.float64 else array
+
+
+def cast(name, camera, surfaces, lights, begin, end):
+    previous = set_backend(name)
+    try:
+        caster = PixelCaster(camera, surfaces, lights, threads=2)
+        return caster.native, caster.cast(begin, end)
+    finally:
+        set_backend(previous)
+
+
+def assert_same_pixels(camera, surfaces, lights=None, runs=None):
+    """Native and numpy give the same bits on every run of pixels; returns numpy's hits."""
+    count = camera.resolution[0] * camera.resolution[1]
+    runs = runs or [(0, count)]
+    reference = []
+    for begin, end in runs:
+        used_native, got = cast("native", camera, surfaces, lights, begin, end)
+        assert used_native
+        _, expected = cast("numpy", camera, surfaces, lights, begin, end)
+        for field in ("t", "normal", "owner", "element", "point_group", "light"):
+            want, have = getattr(expected, field), getattr(got, field)
+            assert (want is None) == (have is None), field
+            if want is not None:
+                assert np.array_equal(bits(want), bits(have)), (field, begin, end)
+        reference.append(expected)
+    return reference
+
+
+def cloud(rng, count, spread=10.0, radius=(0.1, 0.6)):
+    return SphereGroup(rng.uniform(-spread, spread, (count, 3)), rng.uniform(*radius, count))
+
+
+@settings(deadline=None, max_examples=25)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    spheres=st.integers(1, 300),
+    orthographic=st.booleans(),
+    lights=st.sampled_from([None, [SUN], [LAMP], [SUN, LAMP]]),
+    size=st.tuples(st.integers(1, 40), st.integers(1, 40)),
+)
+def test_random_scenes_are_bit_identical(seed, spheres, orthographic, lights, size):
+    rng = np.random.default_rng(seed)
+    camera = CameraParameters(
+        LOOK_DOWN_Y, size, orthographic=orthographic, ortho_scale=25.0, lens=30.0, clip=(0.5, 60)
+    )
+    surfaces = SceneSurfaces(spheres=cloud(rng, spheres))
+    count = size[0] * size[1]
+    cut = int(rng.integers(0, count + 1))
+    assert_same_pixels(camera, surfaces, lights, [(0, count), (0, cut), (cut, count)])
+
+
+def test_a_full_render_with_shadows_and_a_point_cloud_joined_after_the_spheres():
+    rng = np.random.default_rng(4)
+    spheres = cloud(rng, 1000)
+    points = PointCloudSpheres(
+        rng.uniform(-8, 8, (5000, 3)),
+        rng.uniform(0.05, 0.2, 5000),
+        owner=np.full(5000, 1000),
+        element=np.arange(5000),
+    )
+    # one point exactly on a sphere Empty: the tie goes to the Empty (the earlier group)
+    twin = PointCloudSpheres(spheres.centers[:1], spheres.radii[:1], owner=[1001], element=[0])
+    surfaces = SceneSurfaces(spheres=spheres, extra=(points, twin))
+    camera = CameraParameters(LOOK_DOWN_Y, (400, 200), lens=28.0, clip=(0.1, 1000.0))
+    (hits,) = assert_same_pixels(camera, surfaces, [SUN, LAMP])
+    hit = hits.owner >= 0
+    assert 0.3 < hit.mean() < 0.99 and hits.point_group.any() and (~hits.point_group[hit]).any()
+    assert 1001 not in hits.owner
+    lit = hits.light[hit].sum(axis=1) > 0
+    assert 0.1 < lit.mean() < 0.95  # shadows and light
+    # runs of pixels split anywhere (the interactive render's steps, native chunks)
+    assert_same_pixels(camera, surfaces, [SUN], [(0, 1), (1, 65537), (65537, 80000)])
+
+
+def test_clouds_of_100k_spheres():
+    rng = np.random.default_rng(8)
+    surfaces = SceneSurfaces(spheres=cloud(rng, 100_000, radius=(0.01, 0.08)))
+    camera = CameraParameters(LOOK_DOWN_Y, (96, 80), lens=35.0, clip=(0.0, 1e9))
+    (hits,) = assert_same_pixels(camera, surfaces, [SUN])
+    assert (hits.owner >= 0).mean() > 0.5
+
+
+def test_scenes_with_other_surfaces_take_the_reference_way():
+    ellipsoid = EllipsoidGroup(np.diag([1.0, 2.0, 1.0, 1.0])[np.newaxis])
+    spheres = SphereGroup([[0.0, 0.0, 0.0]], [1.0])
+    assert sphere_scene(SceneSurfaces(spheres=spheres, ellipsoids=ellipsoid)) is None
+    assert sphere_scene(SceneSurfaces()) is None
+    joined, points = sphere_scene(SceneSurfaces(spheres=spheres))
+    assert len(joined) == 1 and points.tolist() == [False]
+    camera = CameraParameters(LOOK_DOWN_Y, (8, 8))
+    previous = set_backend("native")
+    try:
+        assert not PixelCaster(camera, SceneSurfaces(spheres=spheres, ellipsoids=ellipsoid)).native
+        assert not PixelCaster(camera, SceneSurfaces(spheres=spheres), points=True).native
+        caster = PixelCaster(camera, SceneSurfaces(spheres=spheres))
+        assert caster.native and caster.cast(0, 64).point is None
+    finally:
+        set_backend(previous)
+
+
+def test_bad_calls_are_refused():
+    previous = set_backend("native")
+    try:
+        camera = CameraParameters(LOOK_DOWN_Y, (8, 8))
+        caster = PixelCaster(camera, SceneSurfaces(spheres=SphereGroup([[0, 0, 0]], [1.0])))
+        with pytest.raises(ValueError, match="not within the image"):
+            caster.cast(0, 65)
+        with pytest.raises(ValueError, match="not within the image"):
+            caster.cast(5, 4)
+        with pytest.raises(TypeError, match="lights must be"):
+            caster._bvh.render(caster._spheres.centers, caster._grid, 0, 4, np.zeros((1, 7)))
+        with pytest.raises(TypeError, match="centers must be"):
+            caster._bvh.render(np.zeros((2, 3)), caster._grid, 0, 4)
+    finally:
+        set_backend(previous)
+    with pytest.raises(Exception, match="at least one sun or point light"):
+        PixelCaster(camera, SceneSurfaces(spheres=SphereGroup([[0, 0, 0]], [1.0])), [])
+    assert native.RENDER_LIGHT_DOUBLES == 8
