@@ -88,8 +88,9 @@ def _readable_mesh(obj):
         yield mesh
 
 
-def _element_arrays(mesh, domain: str, normals: bool):
-    """Local positions, normals (or None) and selection of ``mesh``'s ``domain``."""
+def _element_arrays(mesh, domain: str, normals: bool, selection: bool):
+    """Local positions, normals (or None) and selection (None unless asked for) of
+    ``mesh``'s ``domain``."""
     if domain == "POINT":
         count, elements = len(mesh.vertices), mesh.vertices
         field, normal_source = "co", mesh.vertex_normals
@@ -103,8 +104,10 @@ def _element_arrays(mesh, domain: str, normals: bool):
         normal = np.empty(count * 3, dtype=np.float32)
         normal_source.foreach_get("vector", normal)
         normal = normal.reshape(-1, 3)
-    selection = attribute_array(mesh, _SELECTION[domain])
-    selected = np.zeros(count, dtype=bool) if selection is None else selection[:, 0]
+    selected = None
+    if selection:
+        values = attribute_array(mesh, _SELECTION[domain])
+        selected = np.zeros(count, dtype=bool) if values is None else values[:, 0]
     return positions.reshape(-1, 3), normal, selected
 
 
@@ -132,15 +135,16 @@ NO_NORMAL = {
 }
 
 
-def _check_elements(obj, domain, positions, normals, chosen, selected_only, matrix) -> None:
+def _check_elements(obj, domain, count, positions, normals, chosen, selected_only, matrix):
     """Raise :class:`SceneInputError` naming ``obj`` and the element when the rays from
-    elements ``chosen`` cannot be cast."""
+    elements ``chosen`` of the ``count`` (the indices of ``positions`` and ``normals``
+    given, which hold the chosen elements only) cannot be cast."""
     if not chosen.size:
-        none_selected = selected_only and len(positions)
+        none_selected = selected_only and count
         message = NONE_SELECTED[domain] if none_selected else NO_ELEMENTS[domain]
         raise SceneInputError(message, name=obj.name)
-    bad = chosen[~np.isfinite(positions[chosen]).all(axis=1)]
-    if bad.size:
+    if not np.isfinite(positions).all():
+        bad = chosen[~np.isfinite(positions).all(axis=1)]
         raise SceneInputError(NON_FINITE[domain], name=obj.name, index=int(bad[0]))
     if not np.all(np.isfinite(matrix)):
         raise SceneInputError(
@@ -156,8 +160,9 @@ def _check_elements(obj, domain, positions, normals, chosen, selected_only, matr
             "world space; give every axis a non-zero scale, or cast along a fixed direction",
             name=obj.name,
         )
-    zero = chosen[~normals[chosen].any(axis=1)]
-    if zero.size:
+    has_normal = normals.any(axis=1)
+    if not has_normal.all():
+        zero = chosen[~has_normal]
         raise SceneInputError(
             NO_NORMAL[domain], count=int(zero.size), name=obj.name, index=int(zero[0])
         )
@@ -185,19 +190,20 @@ def cast_rays_from_mesh(
         raise ValueError(f"domain must be one of {DOMAINS}, not {domain!r}")
     require_mesh(obj)
     with _readable_mesh(obj) as mesh:
-        positions, normals, selected = _element_arrays(mesh, domain, along_normals)
-    chosen = np.flatnonzero(selected) if selected_only else np.arange(len(positions))
+        positions, normals, selected = _element_arrays(mesh, domain, along_normals, selected_only)
+    count = len(positions)
+    chosen = np.flatnonzero(selected) if selected_only else np.arange(count)
+    if chosen.size < count:  # the chosen elements only, from here on
+        positions = positions[chosen]
+        normals = None if normals is None else normals[chosen]
     matrix = matrix_array(obj.matrix_world)
-    _check_elements(obj, domain, positions, normals, chosen, selected_only, matrix)
+    _check_elements(obj, domain, count, positions, normals, chosen, selected_only, matrix)
     rays = element_rays(
-        matrix,
-        positions[chosen],
-        normals=None if normals is None else normals[chosen],
-        direction=None if along_normals else direction,
+        matrix, positions, normals=normals, direction=None if along_normals else direction
     )
     surfaces, objects = scene_surfaces(context)
     hits = cast_scene(surfaces, rays.origins, rays.directions)
-    values = hit_attribute_values(hits).expanded(len(positions), chosen)
+    values = hit_attribute_values(hits).expanded(count, chosen)
 
     # Everything is computed: from here on the mesh changes.
     editing = obj.mode == "EDIT"
