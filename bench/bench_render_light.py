@@ -8,20 +8,27 @@
 Installs the freshly built extension into a headless Blender, builds the render scene
 of ``bench_rays.py`` (M random sphere Empties, the same seed, a camera) with a sun, and
 times ``cg_geometry.render_surfaces`` end to end with the Shadow pass (target: under
-0.5 s on all cores), beside the Lambert pass (primary rays only) in the same run: their
-difference is the cost of the occlusion rays towards the sun. The Ambient Occlusion pass
-is timed at 4 samples too (no target).
+0.5 s on all cores). Measured in the same run, interleaved:
+
+- the baseline: the same operator with the pixels cast the reference way (camera_rays,
+  cast_scene and direct_light in numpy around the native kernels), what the Shadow
+  pass did before the one-call native render (``cg_render_spheres``);
+- where the time goes: the native render call alone (camera rays, nearest hits,
+  shadow rays) and the image written into Blender (8-bit PNG packed into the file);
+- the Lambert pass (primary rays only) and the Ambient Occlusion pass at 4 samples
+  (no target).
 
 Times are the best of the repeats, with the median beside it (the machine may be
 shared). Ratios are target / best: above 1 means faster than the target.
 """
 
 import argparse
+import importlib
 import statistics
 import sys
 
 from bench_rays import sphere_empties_scene
-from benchlib import interleaved_times, script_args, start_blender_with_extension
+from benchlib import EXTENSION_MODULE, interleaved_times, script_args, start_blender_with_extension
 
 TARGET = 0.5
 
@@ -52,21 +59,44 @@ def main(argv=None) -> int:
     bpy = start_blender_with_extension()
     import numpy as np
 
+    pixels = importlib.import_module(f"{EXTENSION_MODULE}.addon.geometry.pixels")
+    render_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.render")
     build_scene(bpy, np, args.spheres, args.size)
     print(f"render_surfaces: {args.size[0]} x {args.size[1]}, {args.spheres:,} spheres, a sun")
 
     def render(render_pass, **options):
         return lambda: bpy.ops.cg_geometry.render_surfaces(render_pass=render_pass, **options)
 
+    def reference_way():
+        sphere_scene = pixels.sphere_scene
+        pixels.sphere_scene = lambda surfaces: None  # every scene takes the reference way
+        try:
+            render("SHADOW")()
+        finally:
+            pixels.sphere_scene = sphere_scene
+
+    job = render_module.RenderJob(bpy.context, "SHADOW")
+    job.step()
+    result = job.result()
+
     times = interleaved_times(
         render("SHADOW"),
+        reference_way,
+        lambda: job.caster.cast(0, job.caster.count),
+        lambda: render_module.write_image(result),
         render("LAMBERT"),
         render("AMBIENT_OCCLUSION", ao_samples=4, ao_distance=2.0),
         repeats=args.repeats,
     )
+    print(f"  backend: {result.backend}, native render: {job.caster.native}")
     line("Shadow pass (sun), end to end", times[0], TARGET)
-    line("Lambert pass (primary rays only)", times[1])
-    line("Ambient Occlusion pass, 4 samples", times[2])
+    line("  baseline: the reference way, end to end", times[1])
+    line("  the native render call alone", times[2])
+    line("  writing the image into Blender", times[3])
+    line("Lambert pass (primary rays only)", times[4])
+    line("Ambient Occlusion pass, 4 samples", times[5])
+    best, baseline = min(times[0]), min(times[1])
+    print(f"  baseline / Shadow pass = {baseline / best:5.2f} (best of each)")
     return 0
 
 

@@ -113,6 +113,7 @@ _SIGNATURES = {
             _int64_p,
             _double_p,
             _double_p,
+            ctypes.POINTER(ctypes.c_float),
             _i32,
         ],
     ),
@@ -273,9 +274,10 @@ class SphereBVH:
 
         Returns
         -------
-        t : (P,) float64, index : (P,) int64, normal : (P, 3) float64 and light :
-        (P, 3) float64 or None, ``P = end - begin``, as ``camera_rays``, the nearest hits
-        and ``lighting.direct_light`` give them.
+        t : (P,) float64, index : (P,) int64, normal : (P, 3) float64, light : (P, 3)
+        float64 and image : (P, 4) float32 (both None without lights), ``P = end -
+        begin``, as ``camera_rays``, the nearest hits, ``lighting.direct_light`` and
+        ``camera.shade_pass("SHADOW", ...)`` give them.
         """
         x = _array(grid.x, np.float64, (None,), "x")
         y = _array(grid.y, np.float64, (None,), "y")
@@ -289,6 +291,7 @@ class SphereBVH:
         _array(packed, np.float64, (None, RENDER_LIGHT_DOUBLES), "lights")
         t, index, normal = np.empty(count), np.empty(count, np.int64), np.empty((count, 3))
         light = np.empty((count, 3)) if len(packed) else None
+        image = np.empty((count, 4), np.float32) if len(packed) else None
         _check(
             _library().cg_render_spheres(
                 self._handle,
@@ -310,10 +313,11 @@ class SphereBVH:
                 _pointer(index, _int64_p),
                 _pointer(normal, _double_p),
                 None if light is None else _pointer(light, _double_p),
+                None if image is None else _pointer(image, ctypes.POINTER(ctypes.c_float)),
                 thread_count(threads),
             )
         )
-        return t, index, normal, light
+        return t, index, normal, light, image
 
     def occluded(self, origins, directions, t_min, t_max, threads=None):
         """``(N,)`` bool: whether each ray hits any sphere with ``t_min <= t <= t_max``."""

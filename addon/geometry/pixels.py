@@ -32,8 +32,10 @@ class PixelHits:
     """The hits of pixels ``P``: ``t`` ``(P,)`` (``inf`` on a miss), unit ``normal``
     ``(P, 3)`` (NaN on a miss), ``owner`` and ``element`` ``(P,)`` (-1 on a miss),
     ``point_group`` ``(P,)`` bool (the hit is a point of a point cloud), ``point`` the hit
-    points ``(P, 3)`` (None where the native render ran) and ``light`` ``(P, 3)``, the
-    Shadow pass's irradiance (0 on a miss; None without lights)."""
+    points ``(P, 3)`` (None where the native render ran), ``light`` ``(P, 3)``, the
+    Shadow pass's irradiance (0 on a miss; None without lights), and ``image`` ``(P, 4)``
+    float32, the Shadow pass as :func:`.camera.shade_pass` shows it, where the native
+    render made it (else None)."""
 
     t: np.ndarray
     normal: np.ndarray
@@ -42,6 +44,7 @@ class PixelHits:
     point_group: np.ndarray
     point: np.ndarray | None
     light: np.ndarray | None
+    image: np.ndarray | None = None
 
 
 def sphere_scene(surfaces: SceneSurfaces) -> tuple[SphereGroup, np.ndarray] | None:
@@ -127,10 +130,10 @@ class PixelCaster:
 
     def _cast_native(self, begin: int, end: int) -> PixelHits:
         spheres = self._spheres
-        t, index, normal, light = self._bvh.render(
+        t, index, normal, light, image = self._bvh.render(
             spheres.centers, self._grid, begin, end, self._packed, self.threads
         )
         owner = np.append(spheres.owner, -1)[index]
         element = np.append(spheres.element, -1)[index]
         point_group = np.append(self._point_group, False)[index]
-        return PixelHits(t, normal, owner, element, point_group, None, light)
+        return PixelHits(t, normal, owner, element, point_group, None, light, image)

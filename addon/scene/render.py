@@ -26,6 +26,7 @@ from ..geometry.lighting import ambient_occlusion
 from ..geometry.pixels import PixelCaster
 from .camera import camera_parameters
 from .lights import scene_lights
+from .png import png_bytes
 from .surfaces import scene_surfaces
 
 IMAGE_NAME = "CG Geometry Render"
@@ -106,6 +107,7 @@ class RenderJob:
         self.light = None
         if render_pass in LIGHT_PASSES:
             self.light = np.zeros((count, 3) if render_pass == "SHADOW" else count)
+        self.image = None  # the pass as shown, where the native render made it
         self.done = 0
         self.started = time.perf_counter()
 
@@ -126,6 +128,7 @@ class RenderJob:
             self.t, self.normal, self.owner, self.point = hits.t, hits.normal, hits.owner, point
             if hits.light is not None:
                 self.light = hits.light
+            self.image = hits.image
         else:
             self.t[rays] = hits.t
             self.normal[rays] = hits.normal
@@ -133,6 +136,10 @@ class RenderJob:
             self.point[rays] = point
             if hits.light is not None:
                 self.light[rays] = hits.light
+            if hits.image is not None:
+                if self.image is None:
+                    self.image = np.empty((len(self.t), 4), dtype=np.float32)
+                self.image[rays] = hits.image
         if self.render_pass == "AMBIENT_OCCLUSION":
             self._ambient(rays, hits)
         self.done = rays.stop
@@ -156,17 +163,13 @@ class RenderJob:
         keys = None
         if self.render_pass == "INDEX":
             keys = self.owner * KEY_STRIDE + np.maximum(self.point, 0)
-        directions = self.caster.rays.directions if self.render_pass == "LAMBERT" else None
-        image = shade_pass(
-            self.render_pass,
-            self.t,
-            self.normal,
-            directions,
-            keys,
-            width,
-            height,
-            self.light,
-        )
+        if self.image is not None:
+            image = self.image.reshape(height, width, 4)
+        else:
+            directions = self.caster.rays.directions if self.render_pass == "LAMBERT" else None
+            image = shade_pass(
+                self.render_pass, self.t, self.normal, directions, keys, width, height, self.light
+            )
         return RenderResult(
             render_pass=self.render_pass,
             width=width,
@@ -188,10 +191,11 @@ class RenderJob:
 def write_image(result: RenderResult, show_in_editors=()) -> "bpy.types.Image":
     """Write ``result`` into the Image "CG Geometry Render" (created or resized).
 
-    An 8-bit image, packed as PNG into the file and kept by a fake user: it saves with
-    the .blend even when no editor shows it, and undo and redo restore its pixels (a
-    generated image's pixels are in no undo step otherwise). The exact values are in
-    the :class:`RenderResult`.
+    An 8-bit image, packed as PNG into the file (written by :func:`.png.png_bytes`, much
+    faster than Blender's own packing) and kept by a fake user: it saves with the .blend
+    even when no editor shows it, and undo and redo restore its pixels (a generated
+    image's pixels are in no undo step otherwise). The exact values are in the
+    :class:`RenderResult`.
     """
     image = bpy.data.images.get(IMAGE_NAME)
     if image is not None and tuple(image.size) != (result.width, result.height):
@@ -203,7 +207,9 @@ def write_image(result: RenderResult, show_in_editors=()) -> "bpy.types.Image":
     image.file_format = "PNG"
     image.pixels.foreach_set(result.image.ravel())
     image.update()
-    image.pack()
+    data = png_bytes(result.image)
+    image.pack(data=data, data_len=len(data))
+    image.source = "FILE"  # read from the packed file from now on, as image.pack() does
     for space in show_in_editors:
         space.image = image
     return image

@@ -158,14 +158,16 @@ CG_API int32_t cg_spheres_all_hits_fill(const cg_bvh *bvh, int64_t n, const doub
  * light's power in W).
  * Writes t_out, index_out (end - begin; inf and -1 on a miss), normal_out ((end - begin)*3,
  * NaN on a miss) and, with lights, light_out ((end - begin)*3, 0 on a miss): the sum over
- * lights of colour * E * cos where the shadow ray towards the light is free. */
+ * lights of colour * E * cos where the shadow ray towards the light is free, and
+ * image_out ((end - begin)*4 float32 RGBA, the Shadow pass as shown): clip(light / pi,
+ * 0, 1) and alpha 1 on hits, zero on misses. */
 CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers,
                                  int64_t width, int64_t height, const double *x,
                                  const double *y, const double *camera, int32_t orthographic,
                                  double clip_start, double clip_end, int64_t begin,
                                  int64_t end, int64_t light_count, const double *lights,
                                  double *t_out, int64_t *index_out, double *normal_out,
-                                 double *light_out, int32_t threads);
+                                 double *light_out, float *image_out, int32_t threads);
 
 /* --- quadrics ------------------------------------------------------------------- */
 

@@ -3,13 +3,14 @@
  *
  * shade.c: a render of spheres in one call: camera rays, their nearest hits, the hit
  * normals and, for the Shadow pass, Lambert shading by sun and point lights with hard
- * shadows from occlusion rays, with the arithmetic of addon/geometry/camera.py
- * (camera_rays), kernel.py (the hits) and lighting.py (direct_light), bit for bit.
+ * shadows from occlusion rays and its display image, with the arithmetic of
+ * addon/geometry/camera.py (camera_rays, shade_pass), kernel.py (the hits) and
+ * lighting.py (direct_light), bit for bit.
  *
  * The pixels are done in chunks; each stage of a chunk runs on every thread: the rays
  * (here), the nearest hits (cg_bvh_nearest), points and normals
  * (cg_spheres_hit_geometry), the shadow rays of each light (here), their occlusion
- * (cg_bvh_occluded), the sum of the lights (here). A pixel whose shadow ray need not be
+ * (cg_bvh_occluded), the sum of the lights and the image (here). A pixel whose shadow ray need not be
  * cast gets an empty interval (t_min 1 > t_max 0), which no traversal enters.
  */
 #include <float.h>
@@ -39,9 +40,10 @@ typedef struct {
     /* lights */
     const double *light;
     chunk_arrays a;
-    const double *normal;
+    const double *normal, *t;
     const int64_t *index;
     double *light_out;
+    float *image_out;
 } render_job;
 
 /* camera_rays: the ray of pixel first + i (rows from the bottom, left to right). */
@@ -126,6 +128,21 @@ static void add_light_block(void *context, int64_t begin, int64_t end) {
     }
 }
 
+/* shade_pass "SHADOW": RGB = clip(light / pi, 0, 1) as float32 on hits, alpha = hit. */
+static void image_block(void *context, int64_t begin, int64_t end) {
+    const render_job *job = context;
+    for (int64_t i = begin; i < end; ++i) {
+        float *pixel = job->image_out + 4 * i;
+        int hit = isfinite(job->t[i]);
+        for (int k = 0; k < 3; ++k) {
+            double value = job->light_out[3 * i + k] / CG_PI;
+            value = value < 0.0 ? 0.0 : value > 1.0 ? 1.0 : value;
+            pixel[k] = hit ? (float)value : 0.0f;
+        }
+        pixel[3] = hit ? 1.0f : 0.0f;
+    }
+}
+
 static void free_chunk(chunk_arrays *a) {
     double *arrays[] = {a->origins,           a->directions, a->t_min,      a->t_max,
                         a->point,             a->shadow_origins,         a->shadow_directions,
@@ -161,14 +178,16 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
                           const double *camera, int32_t orthographic, double clip_start,
                           double clip_end, int64_t begin, int64_t end, int64_t light_count,
                           const double *lights, double *t_out, int64_t *index_out,
-                          double *normal_out, double *light_out, int32_t threads) {
+                          double *normal_out, double *light_out, float *image_out,
+                          int32_t threads) {
     if (!bvh || !centers || !x || !y || !camera) return CG_ERR_NULL;
     if (m != cg_bvh_sphere_count(bvh) || width < 1 || height < 1 || width > INT64_MAX / height ||
         begin < 0 || begin > end || end > width * height || light_count < 0 ||
         light_count > INT64_MAX / 8)
         return CG_ERR_SIZE;
     if (end > begin && (!t_out || !index_out || !normal_out)) return CG_ERR_NULL;
-    if (light_count > 0 && (!lights || (end > begin && !light_out))) return CG_ERR_NULL;
+    if (light_count > 0 && (!lights || (end > begin && (!light_out || !image_out))))
+        return CG_ERR_NULL;
     chunk_arrays a = {0};
     if (!allocate_chunk(&a, light_count > 0)) {
         free_chunk(&a);
@@ -176,7 +195,7 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
     }
     int32_t status = CG_OK;
     render_job job = {width, 0, x, y, camera, orthographic, clip_start, clip_end, NULL, a,
-                      NULL, NULL, NULL};
+                      NULL, NULL, NULL, NULL, NULL};
     for (int64_t first = begin; first < end && status == CG_OK; first += CHUNK) {
         int64_t count = end - first < CHUNK ? end - first : CHUNK, at = first - begin;
         double *t = t_out + at, *normal = normal_out + 3 * at;
@@ -190,8 +209,10 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
                                              centers, a.point, normal, threads);
         if (light_count == 0 || status != CG_OK) continue;
         job.normal = normal;
+        job.t = t;
         job.index = index;
         job.light_out = light_out + 3 * at;
+        job.image_out = image_out + 4 * at;
         for (int64_t i = 0; i < 3 * count; ++i) job.light_out[i] = 0.0;
         for (int64_t l = 0; l < light_count && status == CG_OK; ++l) {
             job.light = lights + 8 * l;
@@ -201,6 +222,7 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
             if (status == CG_OK)
                 cg_parallel_for(count, CG_RAYS_PER_BLOCK, threads, add_light_block, &job);
         }
+        cg_parallel_for(count, CG_RAYS_PER_BLOCK, threads, image_block, &job);
     }
     free_chunk(&a);
     return status;

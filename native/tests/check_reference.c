@@ -101,6 +101,23 @@ static int32_t spheres_all_hits(const array *in, array *out) {
     return status;
 }
 
+/* A render: in[0..6] = centers, radii, x, y, camera (12), clip (2), lights (8 per light),
+ * in[7] = {threads, orthographic}; the image (derived from the light) is not compared. */
+static int32_t render_spheres(const array *in, array *out) {
+    int64_t pixels = in[2].count * in[3].count, lights = in[6].count / 8;
+    cg_bvh *bvh = cg_bvh_build(in[1].count, D(0), D(1));
+    float *image = malloc(sizeof(float) * 4 * (size_t)(pixels + 1));
+    int32_t status = bvh && image ? CG_OK : CG_ERR_MEMORY;
+    if (status == CG_OK)
+        status = cg_render_spheres(bvh, in[1].count, D(0), in[2].count, in[3].count, D(2), D(3),
+                                   D(4), (int32_t)Q(7)[1], D(5)[0], D(5)[1], 0, pixels, lights,
+                                   D(6), OUT_D(0), OUT_Q(1), OUT_D(2),
+                                   lights ? OUT_D(3) : NULL, lights ? image : NULL, THREADS(7));
+    free(image);
+    cg_bvh_free(bvh);
+    return status;
+}
+
 static int32_t quadrics_nearest(const array *in, array *out) {
     return cg_quadrics_nearest(RAYS, in[4].count / CG_QUADRIC_DOUBLES, D(4), OUT_D(0),
                                OUT_Q(1), THREADS(5));
@@ -121,6 +138,7 @@ static const entry_point ENTRY_POINTS[] = {
     {"bvh_occluded", "ddddddq", "b", bvh_occluded},
     {"quadrics_nearest", "dddddq", "dq", quadrics_nearest},
     {"spheres_all_hits", "ddddddq", "qdqb", spheres_all_hits},
+    {"render_spheres", "dddddddq", "dqdd", render_spheres},
 };
 
 static size_t kind_size(char kind) {

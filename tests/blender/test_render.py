@@ -286,3 +286,35 @@ def test_invoked_render_steps_through_the_modal_timer_to_the_same_image():
     expected = render("DEPTH").image
     np.testing.assert_allclose(pixels.reshape(600, 800, 4), expected, atol=0.5 / 255 + 1e-6)
     assert bpy.context.scene.cg_geometry.render.hit_pixels == int(np.sum(expected[..., 3]))
+
+
+def _decoded(image) -> np.ndarray:
+    values = np.empty(len(image.pixels), dtype=np.float32)
+    image.pixels.foreach_get(values)
+    return values
+
+
+def test_the_packed_png_holds_the_8_bit_values_blender_packs_itself():
+    png = render_module("scene.png")
+    rng = np.random.default_rng(6)
+    pixels = rng.uniform(-0.2, 1.2, (37, 53, 4)).astype(np.float32)
+    pixels[:5] = 0.0
+    images = []
+    for own in (True, False):
+        image = bpy.data.images.new(f"png {own}", 53, 37, alpha=True)
+        image.colorspace_settings.name = "Non-Color"
+        image.pixels.foreach_set(pixels.ravel())
+        if own:
+            data = png.png_bytes(pixels)
+            assert data[:8] == png.SIGNATURE
+            image.pack(data=data, data_len=len(data))
+            image.source = "FILE"
+        else:
+            image.pack()  # Blender's own PNG
+        image.reload()  # read back from the packed file
+        images.append(_decoded(image))
+    assert np.array_equal(images[0], images[1])
+    expected = np.floor(np.clip(pixels, 0.0, 1.0) * 255.0 + 0.5) / 255.0
+    np.testing.assert_allclose(images[0], expected.ravel(), atol=1e-7)
+    with pytest.raises(ValueError, match="must be"):
+        png.png_bytes(pixels[..., :3])

@@ -22,6 +22,7 @@ from addon.geometry import (
     native,
     set_backend,
 )
+from addon.geometry.camera import shade_pass
 from addon.geometry.lighting import Light
 from addon.geometry.pixels import PixelCaster, sphere_scene
 from addon.scene.point_clouds import PointCloudSpheres
@@ -59,6 +60,10 @@ def assert_same_pixels(camera, surfaces, lights=None, runs=None):
             assert (want is None) == (have is None), field
             if want is not None:
                 assert np.array_equal(bits(want), bits(have)), (field, begin, end)
+        assert expected.image is None and (got.image is None) == (lights is None)
+        if lights is not None:  # the Shadow pass as shade_pass shows it
+            shown = shade_pass("SHADOW", expected.t, None, None, None, end - begin, 1, got.light)
+            assert np.array_equal(shown.reshape(-1, 4).view(np.int32), got.image.view(np.int32))
         reference.append(expected)
     return reference
 

@@ -17,7 +17,18 @@ import struct
 
 import numpy as np
 
-from addon.geometry import kernel, quadrics, queries, set_backend
+from addon.geometry import (
+    CameraParameters,
+    SceneSurfaces,
+    SphereGroup,
+    kernel,
+    quadrics,
+    queries,
+    set_backend,
+)
+from addon.geometry.camera import pixel_grid
+from addon.geometry.lighting import Light, packed_lights
+from addon.geometry.pixels import PixelCaster
 
 MAGIC = b"CGREF001"
 KINDS = {np.dtype(np.float64): b"d", np.dtype(np.int64): b"q", np.dtype(np.uint8): b"b"}
@@ -124,6 +135,7 @@ def reference_cases(threads: int) -> list[tuple[str, tuple]]:
                 entering = every.entering.astype(np.uint8)
                 params = _params(count, max_hits, bvh)
                 cases.append(("spheres_all_hits", (*rays, params, *every[:3], entering)))
+    cases += render_cases(rng, threads)
     shapes = quadric_list()
     packed = quadrics._native_layout(quadrics._pack(shapes))
     o, d = rng.uniform(-5, 5, (128, 3)), _unit(rng, 128)
@@ -131,6 +143,34 @@ def reference_cases(threads: int) -> list[tuple[str, tuple]]:
     rays = (o, d, np.zeros(128), np.full(128, np.inf), packed)
     for count in (1, threads):
         cases.append(("quadrics_nearest", (*rays, _params(count), hits.t, hits.index)))
+    return cases
+
+
+def render_cases(rng, threads: int) -> list[tuple[str, tuple]]:
+    """``render_spheres`` cases: a perspective camera with a sun and a point light, an
+    orthographic one without lights, both computed by the reference pipeline."""
+    centers, radii = rng.uniform(-6, 6, (200, 3)), rng.uniform(0.2, 1.2, 200)
+    surfaces = SceneSurfaces(spheres=SphereGroup(centers, radii))
+    matrix = np.array([[1, 0, 0, 0.3], [0, 0, -1, -25], [0, 1, 0, 0.1], [0, 0, 0, 1.0]])
+    lights = [
+        Light("SUN", np.array([0.3, -0.6, 0.7]), np.array([1.0, 0.9, 0.8]), 3.0),
+        Light("POINT", np.array([1.0, -9.0, 5.0]), np.array([0.4, 0.6, 1.0]), 500.0),
+    ]
+    cases = []
+    for orthographic, shining in ((False, lights), (True, None)):
+        camera = CameraParameters(
+            matrix, (24, 16), orthographic=orthographic, ortho_scale=14.0, clip=(0.5, 80.0)
+        )
+        hits = PixelCaster(camera, surfaces, shining).cast(0, 24 * 16)
+        grid = pixel_grid(camera)
+        frame = np.concatenate([grid.rotation.ravel(), grid.location])
+        packed = packed_lights(shining) if shining else np.zeros((0, 8))
+        index = np.where(hits.owner >= 0, hits.owner, -1)
+        inputs = (centers, radii, grid.x, grid.y, frame, np.array(grid.clip), packed)
+        light = hits.light if shining else np.zeros(0)
+        for count in (1, threads):
+            params = _params(count, int(orthographic))
+            cases.append(("render_spheres", (*inputs, params, hits.t, index, hits.normal, light)))
     return cases
 
 

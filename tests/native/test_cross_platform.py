@@ -110,6 +110,8 @@ def test_the_reference_cases_hit_and_miss(cases):
     for name, arrays in cases:
         if name in ("spheres_nearest_brute", "quadrics_nearest"):
             indices.setdefault(name, []).append(arrays[-1])
+        if name == "render_spheres":
+            indices.setdefault(name, []).append(arrays[-3])
     for name, found in indices.items():
         index = np.concatenate(found)
         assert 0.2 < np.mean(index >= 0) < 0.9, name
@@ -121,6 +123,7 @@ def test_the_reference_cases_hit_and_miss(cases):
         "bvh_occluded",
         "quadrics_nearest",
         "spheres_all_hits",
+        "render_spheres",
     }
     every_hit = [arrays[-3] for name, arrays in cases if name == "spheres_all_hits"]
     assert sum(len(t) for t in every_hit) > 1000 and all(len(t) > 0 for t in every_hit)
