@@ -8,9 +8,10 @@
 Pure core, no Blender: N incoherent rays (random origins and directions in the box of
 M random spheres, the scene of ``bench_rays.py``) through ``occluded_rays_spheres`` and
 ``intersect_rays_spheres`` on the numpy and the native backend (all cores), and
-``all_hits_rays_spheres`` (numpy, every pair) on a 64th of the rays. Occlusion stops at
-the first hit found, so it should beat nearest hit: the ratio nearest / occluded is
-printed per backend (above 1: occlusion is faster).
+``all_hits_rays_spheres`` on a 64th of the rays: numpy (every pair, the baseline) and
+native (count then fill, through the BVH), then natively on every ray. Occlusion stops
+at the first hit found, so it should beat nearest hit: the ratio nearest / occluded is
+printed per backend (above 1: occlusion is faster); for all hits, numpy / native.
 """
 
 import argparse
@@ -66,10 +67,29 @@ def main(argv=None) -> int:
             f"   nearest/occluded = {nearest[0] / occluded[0]:5.2f}"
         )
     few = slice(0, max(1, args.rays // 64))
-    seconds = best(
-        lambda: all_hits_rays_spheres(origins[few], directions[few], centers, radii), args.repeats
-    )
-    print(f"  numpy   all hits of {len(origins[few]):,} rays {seconds[0] * 1000:9.1f} ms")
+    every = {}
+    for name, rays in [(name, few) for name in backends] + [("native", slice(None))] * (
+        "native" in backends
+    ):
+        previous = set_backend(name)
+        try:
+            seconds = best(
+                lambda rays=rays: all_hits_rays_spheres(
+                    origins[rays], directions[rays], centers, radii
+                ),
+                args.repeats,
+            )
+        finally:
+            set_backend(previous)
+        count = len(origins[rays])
+        every.setdefault(count, {})[name] = seconds[0]
+        ratio = ""
+        if name == "native" and "numpy" in every[count]:
+            ratio = f"   numpy/native = {every[count]['numpy'] / seconds[0]:6.1f}"
+        print(
+            f"  {name:<7s} all hits of {count:,} rays {seconds[0] * 1000:9.1f} ms"
+            f" (median {seconds[1] * 1000:9.1f}){ratio}"
+        )
     return 0
 
 

@@ -31,6 +31,7 @@ import numpy as np
 
 from ._arrays import require_finite
 from .errors import DegenerateGeometryError
+from .kernel import dot3
 
 SENSOR_FITS = ("AUTO", "HORIZONTAL", "VERTICAL")
 PASSES = ("DEPTH", "NORMAL", "INDEX", "LAMBERT", "SHADOW", "AMBIENT_OCCLUSION")
@@ -372,7 +373,8 @@ def shade_pass(
         elif render_pass == "AMBIENT_OCCLUSION":
             color = np.asarray(light)[:, np.newaxis]
         else:
-            color = np.maximum(-np.einsum("ij,ij->i", normals, directions), 0.0)[:, np.newaxis]
+            # per component, the order the native render repeats
+            color = np.maximum(-dot3(normals.T, directions.T), 0.0)[:, np.newaxis]
         np.copyto(image[:, :3], color, casting="same_kind", where=hit[:, np.newaxis])
     image[:, 3] = hit
     return image.reshape(height, width, 4)

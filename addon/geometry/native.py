@@ -261,7 +261,7 @@ class SphereBVH:
         )
         return t, index
 
-    def render(self, centers, grid, begin, end, lights=None, threads=None):
+    def render(self, centers, grid, begin, end, lights=None, image=False, threads=None):
         """Pixels ``begin:end`` of a render of the BVH's spheres (``cg_render_spheres``).
 
         Parameters
@@ -270,14 +270,15 @@ class SphereBVH:
         grid : camera.PixelGrid, the camera's pixel centres and rigid frame
         begin, end : int, pixels in image order (rows from the bottom)
         lights : (L, 8) float64 or None, as ``lighting.packed_lights`` makes them
+        image : bool, whether to make the pass's image too (Shadow with lights, else Lambert)
         threads : int or None (every core)
 
         Returns
         -------
         t : (P,) float64, index : (P,) int64, normal : (P, 3) float64, light : (P, 3)
-        float64 and image : (P, 4) float32 (both None without lights), ``P = end -
-        begin``, as ``camera_rays``, the nearest hits, ``lighting.direct_light`` and
-        ``camera.shade_pass("SHADOW", ...)`` give them.
+        float64 (None without lights) and image : (P, 4) float32 (None unless asked
+        for), ``P = end - begin``, as ``camera_rays``, the nearest hits,
+        ``lighting.direct_light`` and ``camera.shade_pass`` give them.
         """
         x = _array(grid.x, np.float64, (None,), "x")
         y = _array(grid.y, np.float64, (None,), "y")
@@ -291,7 +292,7 @@ class SphereBVH:
         _array(packed, np.float64, (None, RENDER_LIGHT_DOUBLES), "lights")
         t, index, normal = np.empty(count), np.empty(count, np.int64), np.empty((count, 3))
         light = np.empty((count, 3)) if len(packed) else None
-        image = np.empty((count, 4), np.float32) if len(packed) else None
+        image = np.empty((count, 4), np.float32) if image else None
         _check(
             _library().cg_render_spheres(
                 self._handle,

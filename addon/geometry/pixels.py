@@ -34,8 +34,8 @@ class PixelHits:
     ``point_group`` ``(P,)`` bool (the hit is a point of a point cloud), ``point`` the hit
     points ``(P, 3)`` (None where the native render ran), ``light`` ``(P, 3)``, the
     Shadow pass's irradiance (0 on a miss; None without lights), and ``image`` ``(P, 4)``
-    float32, the Shadow pass as :func:`.camera.shade_pass` shows it, where the native
-    render made it (else None)."""
+    float32, the pass as :func:`.camera.shade_pass` shows it (Shadow with lights, else
+    Lambert), where the native render made it (else None)."""
 
     t: np.ndarray
     normal: np.ndarray
@@ -68,6 +68,9 @@ class PixelCaster:
         Lights of the Shadow pass: :meth:`cast` then sums their light at the hits.
     points : bool
         Whether :meth:`cast` must give the hit points (the reference way then runs).
+    image : bool
+        Whether the native render should make the pass's image too (the Shadow pass
+        with lights, else the Lambert pass).
     threads : int, optional
         Threads of the native backend (default every core).
     """
@@ -78,9 +81,11 @@ class PixelCaster:
         surfaces: SceneSurfaces,
         lights=None,
         points: bool = False,
+        image: bool = False,
         threads=None,
     ):
         self.camera, self.surfaces, self.threads = camera, surfaces, threads
+        self.image = image
         self.lights = None if lights is None else list(lights)
         self.width, self.height = camera.resolution
         self.count = self.width * self.height
@@ -131,7 +136,7 @@ class PixelCaster:
     def _cast_native(self, begin: int, end: int) -> PixelHits:
         spheres = self._spheres
         t, index, normal, light, image = self._bvh.render(
-            spheres.centers, self._grid, begin, end, self._packed, self.threads
+            spheres.centers, self._grid, begin, end, self._packed, self.image, self.threads
         )
         owner = np.append(spheres.owner, -1)[index]
         element = np.append(spheres.element, -1)[index]

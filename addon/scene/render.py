@@ -94,7 +94,8 @@ class RenderJob:
         self.surfaces, objects = scene_surfaces(context)
         lights = scene_lights(context) if render_pass == "SHADOW" else None
         ambient = render_pass == "AMBIENT_OCCLUSION"
-        self.caster = PixelCaster(camera, self.surfaces, lights, points=ambient)
+        shown = render_pass in ("LAMBERT", "SHADOW")  # passes the native render shows
+        self.caster = PixelCaster(camera, self.surfaces, lights, points=ambient, image=shown)
         self.ao_samples, self.ao_distance = ao_samples, ao_distance
         self.object_names = tuple(obj.name for obj in objects)
         count = self.caster.count

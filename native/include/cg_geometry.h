@@ -158,9 +158,10 @@ CG_API int32_t cg_spheres_all_hits_fill(const cg_bvh *bvh, int64_t n, const doub
  * light's power in W).
  * Writes t_out, index_out (end - begin; inf and -1 on a miss), normal_out ((end - begin)*3,
  * NaN on a miss) and, with lights, light_out ((end - begin)*3, 0 on a miss): the sum over
- * lights of colour * E * cos where the shadow ray towards the light is free, and
- * image_out ((end - begin)*4 float32 RGBA, the Shadow pass as shown): clip(light / pi,
- * 0, 1) and alpha 1 on hits, zero on misses. */
+ * lights of colour * E * cos where the shadow ray towards the light is free, and, unless
+ * image_out is NULL, image_out ((end - begin)*4 float32 RGBA, the pass as shown, alpha 1
+ * on hits, zero on misses): with lights the Shadow pass, clip(light / pi, 0, 1), without
+ * the Lambert pass, max(-n.d, 0). */
 CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers,
                                  int64_t width, int64_t height, const double *x,
                                  const double *y, const double *camera, int32_t orthographic,

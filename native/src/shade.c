@@ -20,6 +20,7 @@
 
 #include "cg_geometry.h"
 #include "parallel.h"
+#include "sphere_pair.h"
 
 #define CHUNK (1 << 16)
 #define CG_PI 3.141592653589793 /* numpy.pi */
@@ -128,15 +129,21 @@ static void add_light_block(void *context, int64_t begin, int64_t end) {
     }
 }
 
-/* shade_pass "SHADOW": RGB = clip(light / pi, 0, 1) as float32 on hits, alpha = hit. */
+/* shade_pass as float32 RGBA, alpha = hit, RGB zero on misses: "SHADOW" (with lights)
+ * clip(light / pi, 0, 1); "LAMBERT" (without) max(-n.d, 0) in every channel. */
 static void image_block(void *context, int64_t begin, int64_t end) {
     const render_job *job = context;
     for (int64_t i = begin; i < end; ++i) {
         float *pixel = job->image_out + 4 * i;
         int hit = isfinite(job->t[i]);
+        const double *n = job->normal + 3 * i, *d = job->a.directions + 3 * i;
+        double lambert = cg_np_maximum(-((n[0] * d[0] + n[1] * d[1]) + n[2] * d[2]), 0.0);
         for (int k = 0; k < 3; ++k) {
-            double value = job->light_out[3 * i + k] / CG_PI;
-            value = value < 0.0 ? 0.0 : value > 1.0 ? 1.0 : value;
+            double value = lambert;
+            if (job->light_out) {
+                value = job->light_out[3 * i + k] / CG_PI;
+                value = value < 0.0 ? 0.0 : value > 1.0 ? 1.0 : value;
+            }
             pixel[k] = hit ? (float)value : 0.0f;
         }
         pixel[3] = hit ? 1.0f : 0.0f;
@@ -186,8 +193,7 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
         light_count > INT64_MAX / 8)
         return CG_ERR_SIZE;
     if (end > begin && (!t_out || !index_out || !normal_out)) return CG_ERR_NULL;
-    if (light_count > 0 && (!lights || (end > begin && (!light_out || !image_out))))
-        return CG_ERR_NULL;
+    if (light_count > 0 && (!lights || (end > begin && !light_out))) return CG_ERR_NULL;
     chunk_arrays a = {0};
     if (!allocate_chunk(&a, light_count > 0)) {
         free_chunk(&a);
@@ -207,13 +213,14 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
         if (status == CG_OK)
             status = cg_spheres_hit_geometry(count, a.origins, a.directions, t, index, m,
                                              centers, a.point, normal, threads);
-        if (light_count == 0 || status != CG_OK) continue;
+        if (status != CG_OK) break;
         job.normal = normal;
         job.t = t;
         job.index = index;
-        job.light_out = light_out + 3 * at;
-        job.image_out = image_out + 4 * at;
-        for (int64_t i = 0; i < 3 * count; ++i) job.light_out[i] = 0.0;
+        job.light_out = light_count > 0 ? light_out + 3 * at : NULL;
+        job.image_out = image_out ? image_out + 4 * at : NULL;
+        if (job.light_out)
+            for (int64_t i = 0; i < 3 * count; ++i) job.light_out[i] = 0.0;
         for (int64_t l = 0; l < light_count && status == CG_OK; ++l) {
             job.light = lights + 8 * l;
             cg_parallel_for(count, CG_RAYS_PER_BLOCK, threads, shadow_rays_block, &job);
@@ -222,7 +229,8 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
             if (status == CG_OK)
                 cg_parallel_for(count, CG_RAYS_PER_BLOCK, threads, add_light_block, &job);
         }
-        cg_parallel_for(count, CG_RAYS_PER_BLOCK, threads, image_block, &job);
+        if (job.image_out && status == CG_OK)
+            cg_parallel_for(count, CG_RAYS_PER_BLOCK, threads, image_block, &job);
     }
     free_chunk(&a);
     return status;

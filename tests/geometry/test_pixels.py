@@ -22,7 +22,7 @@ from addon.geometry import (
     native,
     set_backend,
 )
-from addon.geometry.camera import shade_pass
+from addon.geometry.camera import camera_rays, shade_pass
 from addon.geometry.lighting import Light
 from addon.geometry.pixels import PixelCaster, sphere_scene
 from addon.scene.point_clouds import PointCloudSpheres
@@ -40,7 +40,7 @@ def bits(array):
 def cast(name, camera, surfaces, lights, begin, end):
     previous = set_backend(name)
     try:
-        caster = PixelCaster(camera, surfaces, lights, threads=2)
+        caster = PixelCaster(camera, surfaces, lights, image=True, threads=2)
         return caster.native, caster.cast(begin, end)
     finally:
         set_backend(previous)
@@ -60,10 +60,14 @@ def assert_same_pixels(camera, surfaces, lights=None, runs=None):
             assert (want is None) == (have is None), field
             if want is not None:
                 assert np.array_equal(bits(want), bits(have)), (field, begin, end)
-        assert expected.image is None and (got.image is None) == (lights is None)
-        if lights is not None:  # the Shadow pass as shade_pass shows it
-            shown = shade_pass("SHADOW", expected.t, None, None, None, end - begin, 1, got.light)
-            assert np.array_equal(shown.reshape(-1, 4).view(np.int32), got.image.view(np.int32))
+        assert expected.image is None and got.image is not None
+        # the pass as shade_pass shows it: Shadow with lights, Lambert without
+        render_pass, light = ("LAMBERT", None) if lights is None else ("SHADOW", expected.light)
+        directions = camera_rays(camera).directions[begin:end]
+        shown = shade_pass(
+            render_pass, expected.t, expected.normal, directions, None, end - begin, 1, light
+        )
+        assert np.array_equal(shown.reshape(-1, 4).view(np.int32), got.image.view(np.int32))
         reference.append(expected)
     return reference
 
