@@ -14,7 +14,9 @@ times ``cg_geometry.render_surfaces`` end to end with the Shadow pass (target: u
   cast_scene and direct_light in numpy around the native kernels), what the Shadow
   pass did before the one-call native render (``cg_render_spheres``);
 - where the time goes: the native render call alone (camera rays, nearest hits,
-  shadow rays) and the image written into Blender (8-bit PNG packed into the file);
+  shadow rays, the image) and the image written into Blender (8-bit PNG packed into
+  the file), beside Blender's own ``image.pack()`` of the same pixels (what it did
+  before);
 - the Lambert pass (primary rays only) and the Ambient Occlusion pass at 4 samples
   (no target).
 
@@ -79,11 +81,17 @@ def main(argv=None) -> int:
     job.step()
     result = job.result()
 
+    def blender_pack():
+        image = render_module.write_image(result)
+        image.pixels.foreach_set(result.image.ravel())
+        image.pack()
+
     times = interleaved_times(
         render("SHADOW"),
         reference_way,
         lambda: job.caster.cast(0, job.caster.count),
         lambda: render_module.write_image(result),
+        blender_pack,
         render("LAMBERT"),
         render("AMBIENT_OCCLUSION", ao_samples=4, ao_distance=2.0),
         repeats=args.repeats,
@@ -93,8 +101,9 @@ def main(argv=None) -> int:
     line("  baseline: the reference way, end to end", times[1])
     line("  the native render call alone", times[2])
     line("  writing the image into Blender", times[3])
-    line("Lambert pass (primary rays only)", times[4])
-    line("Ambient Occlusion pass, 4 samples", times[5])
+    line("    Blender's own image.pack() after it", times[4])
+    line("Lambert pass (primary rays only)", times[5])
+    line("Ambient Occlusion pass, 4 samples", times[6])
     best, baseline = min(times[0]), min(times[1])
     print(f"  baseline / Shadow pass = {baseline / best:5.2f} (best of each)")
     return 0
