@@ -191,6 +191,15 @@ def render_analytic(path: pathlib.Path, render_pass="LAMBERT", supersample=2, **
     return path
 
 
+def new_node_material(name: str) -> "bpy.types.Material":
+    """A new material with its shader node tree. Blender 5.0 and later give every
+    material one (and deprecate ``use_nodes``); 4.5 makes it when ``use_nodes`` is set."""
+    material = bpy.data.materials.new(name)
+    if material.node_tree is None:
+        material.use_nodes = True
+    return material
+
+
 def tube_curve(name: str, polylines, radius: float, color, collection=None):
     """A curve object of poly splines with a round bevel: edges and paths that render.
 

@@ -21,6 +21,7 @@ from common import (
     add_mesh,
     add_sun,
     make_active,
+    new_node_material,
     render_analytic,
     save_blend,
     set_up_screen,
@@ -74,8 +75,7 @@ def add_sphere_cloud(name="Sphere Cloud"):
 
 def distance_material() -> "bpy.types.Material":
     """Emission coloured by ``cg_hit_distance``: near yellow, far blue, misses (-1) black."""
-    material = bpy.data.materials.new("Hit Distance")
-    material.use_nodes = True
+    material = new_node_material("Hit Distance")
     nodes, links = material.node_tree.nodes, material.node_tree.links
     for node in list(nodes):
         if node.type != "OUTPUT_MATERIAL":

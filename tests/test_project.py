@@ -80,8 +80,14 @@ def test_the_zip_is_named_from_the_manifest():
         sys.path.remove(str(ROOT / "tools"))
     stem = f"{MANIFEST['id']}-{MANIFEST['version']}"
     assert extension.zip_name("windows-arm64") == f"{stem}-windows_arm64.zip"
+    # RUN is this interpreter: inside a Debian root (tools/testenv.sh) the Makefile's own
+    # environment of the oldest Blender cannot be made, and the recipe is what is checked.
     make = subprocess.run(
-        ["make", "-s", "-n", "demo"], cwd=ROOT, capture_output=True, text=True, check=True
+        ["make", "-s", "-n", "demo", f"RUN={sys.executable}"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=True,
     ).stdout
     this_platform = extension.native_build.this_platform().replace("-", "_")
     assert f"dist/{stem}-{this_platform}.zip" in make

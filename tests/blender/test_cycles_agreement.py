@@ -159,8 +159,7 @@ def cycles_direct_light(directory: pathlib.Path) -> np.ndarray:
     """``(H, W, 3)`` Cycles' linear radiance of white diffuse points lit by the scene's
     lights directly (no bounces, sharp suns), 1 sample at each pixel centre."""
     scene = bpy.context.scene
-    material = bpy.data.materials.new("White Diffuse")
-    material.use_nodes = True
+    material = demo("common").new_node_material("White Diffuse")
     nodes = material.node_tree.nodes
     for node in list(nodes):
         if node.type != "OUTPUT_MATERIAL":

@@ -104,6 +104,37 @@ def _scene_of_file(path: pathlib.Path) -> dict:
     return state
 
 
+TRANSFORM_KEYS = ("matrix_world", "matrix_basis", "rotation")
+# How far a stored float32 transform may move between two builds: a few float32 units in
+# the last place. The builders aim cameras and emitters with trigonometry, and each
+# platform's libm (glibc 2.36 and 2.41 alike) may round those last bits differently.
+TRANSFORM_ULPS = 8
+
+
+def _pop_transforms(state: dict) -> dict:
+    """Take each object's matrices and rotations out of ``state``, as flat float arrays."""
+    return {
+        (name, key): np.hstack([np.ravel(part) for part in obj.pop(key)])
+        for name, obj in state["objects"].items()
+        for key in TRANSFORM_KEYS
+    }
+
+
+def _transform_differences(committed: dict, rebuilt: dict) -> list[str]:
+    """The transforms further apart than TRANSFORM_ULPS float32 steps of their size."""
+    lines = []
+    for key in sorted(set(committed) | set(rebuilt)):
+        a, b = committed.get(key), rebuilt.get(key)
+        if a is None or b is None or a.shape != b.shape:
+            lines.append(f"{key}: {a} != {b}")
+            continue
+        scale = max(1.0, float(np.max(np.abs(a))))
+        tolerance = TRANSFORM_ULPS * float(np.finfo(np.float32).eps) * scale
+        if np.max(np.abs(a - b)) > tolerance:
+            lines.append(f"{key}: {a} != {b} (tolerance {tolerance:.2g})")
+    return lines
+
+
 @pytest.mark.parametrize("name", DEMO_MODULES)
 def test_demo_file_is_reproducible_from_its_script(name, tmp_path):
     """The builder's file today has the committed file's objects, data and settings.
@@ -111,14 +142,17 @@ def test_demo_file_is_reproducible_from_its_script(name, tmp_path):
     Both are compared as saved and opened again: saving normalises some mesh data (the
     face order of a fresh UV sphere, for one), so a file is compared with a file. The
     committed files are made by the oldest supported Blender; a newer one reads them
-    and rebuilds the scene its own way, and the two must still agree.
+    and rebuilds the scene its own way, and the two must still agree: exactly, but for
+    the last float32 bits of the transforms.
     """
     committed = _scene_of_file(DEMO_DIR / demo(name).BLEND)
     bpy.ops.wm.read_homefile(use_empty=True)
     demo(name).set_up()
     rebuilt = tmp_path / demo(name).BLEND
     demo("common").save_blend(rebuilt)
-    assert not differences(committed, _scene_of_file(rebuilt))
+    rebuilt_state = _scene_of_file(rebuilt)
+    assert not _transform_differences(_pop_transforms(committed), _pop_transforms(rebuilt_state))
+    assert not differences(committed, rebuilt_state)
 
 
 def test_ray_spheres_cast_hits_the_large_sphere():
