@@ -98,7 +98,7 @@ def pivot_property():
 
 def use_quaternion_mode_property():
     return bpy.props.BoolProperty(
-        name="Switch to Quaternion",
+        name="Quaternion Mode",
         default=False,
         description="Set the rotated objects' rotation mode to Quaternion "
         "(otherwise each keeps its mode)",

@@ -443,7 +443,7 @@ BARYCENTRIC = {
     "Faces with weights": "Stěny s vahami",
     "Containing": "Obsahující",
     "Faces containing it": "Stěny, které bod obsahují",
-    "Containing the Point": "Obsahující bod",
+    "Contain Point": "Obsahují bod",
     "Zero Area": "Nulový obsah",
     "Zero Area, Skipped": "Nulový obsah, vynecháno",
     "Selected faces skipped for having zero area": "Vybrané stěny vynechané kvůli nulovému obsahu",
@@ -546,7 +546,7 @@ QUATERNION = {
     "About the 3D cursor": "Kolem 3D kurzoru",
     "Active Object": "Aktivní objekt",
     "About the active object's origin": "Kolem počátku aktivního objektu",
-    "Switch to Quaternion": "Přepnout na kvaternion",
+    "Quaternion Mode": "Režim kvaternionu",
     "Set the rotated objects' rotation mode to Quaternion (otherwise each keeps its mode)":
         "Nastavit otáčeným objektům režim rotace Kvaternion (jinak si každý ponechá svůj)",
     "The rotation is NaN or infinite": "Rotace je NaN nebo nekonečná",

@@ -130,7 +130,7 @@ class VIEW3D_PT_cg_barycentric(CGSidebarPanel, bpy.types.Panel):
         box = layout.box()
         vector_row(box, "Query Point", props.query_point)
         value_row(box, "Faces", str(props.face_count))
-        value_row(box, "Containing the Point", str(props.inside_count))
+        value_row(box, "Contain Point", str(props.inside_count))
         if props.degenerate_count:
             value_row(box, "Zero Area, Skipped", str(props.degenerate_count), icon="ERROR")
         face = props.active
