@@ -122,7 +122,8 @@ def pair_roots(origins, directions, centers, radii, offset=None):
     delta = radii * radii - dot3(perpendicular, perpendicular)
     q = b + np.copysign(np.sqrt(np.maximum(a * delta, 0.0)), b)
     t_q = q / a
-    t_c = np.divide(c, q, out=np.array(t_q, copy=True), where=q != 0.0)
+    with np.errstate(over="ignore"):  # a root beyond the float64 range is inf: no hit
+        t_c = np.divide(c, q, out=np.array(t_q, copy=True), where=q != 0.0)
     return delta, np.minimum(t_q, t_c), np.maximum(t_q, t_c)
 
 
