@@ -4,8 +4,8 @@
 """The compiled ray casting backend (``native/`` in the repository), loaded with ctypes.
 
 The library holds C11 kernels with the same float64 arithmetic as :mod:`.kernel` and
-:mod:`.quadrics` (so the same bits): brute force and a 4-wide BVH for spheres, nearest
-and any hit, points and normals of sphere hits, brute force for quadrics. It is loaded
+:mod:`.quadrics` (so the same bits): brute force and a 4-wide BVH for spheres, nearest,
+any and every hit, points and normals of sphere hits, brute force for quadrics. It is loaded
 once, on first use, from the first of:
 
 1. the file named by the environment variable ``CG_GEOMETRY_NATIVE_LIB`` (when it is
@@ -70,7 +70,55 @@ _SIGNATURES = {
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
+    "cg_spheres_all_hits_count": (
+        _i32,
+        [ctypes.c_void_p, *_RAYS, _i64, _double_p, _double_p, _i64, _int64_p, _i32],
+    ),
+    "cg_spheres_all_hits_fill": (
+        _i32,
+        [
+            ctypes.c_void_p,
+            *_RAYS,
+            _i64,
+            _double_p,
+            _double_p,
+            _i64,
+            _int64_p,
+            _i64,
+            _double_p,
+            _int64_p,
+            _uint8_p,
+            _i32,
+        ],
+    ),
+    "cg_render_spheres": (
+        _i32,
+        [
+            ctypes.c_void_p,
+            _i64,
+            _double_p,
+            _i64,
+            _i64,
+            _double_p,
+            _double_p,
+            _double_p,
+            _i32,
+            ctypes.c_double,
+            ctypes.c_double,
+            _i64,
+            _i64,
+            _i64,
+            _double_p,
+            _double_p,
+            _int64_p,
+            _double_p,
+            _double_p,
+            ctypes.POINTER(ctypes.c_float),
+            _i32,
+        ],
+    ),
 }
+RENDER_LIGHT_DOUBLES = 8
 _ERRORS = {
     -1: "an array size is out of range",
     -2: "a required array is missing",
@@ -213,6 +261,64 @@ class SphereBVH:
         )
         return t, index
 
+    def render(self, centers, grid, begin, end, lights=None, threads=None):
+        """Pixels ``begin:end`` of a render of the BVH's spheres (``cg_render_spheres``).
+
+        Parameters
+        ----------
+        centers : (M, 3) float64, the spheres the BVH was built over
+        grid : camera.PixelGrid, the camera's pixel centres and rigid frame
+        begin, end : int, pixels in image order (rows from the bottom)
+        lights : (L, 8) float64 or None, as ``lighting.packed_lights`` makes them
+        threads : int or None (every core)
+
+        Returns
+        -------
+        t : (P,) float64, index : (P,) int64, normal : (P, 3) float64, light : (P, 3)
+        float64 and image : (P, 4) float32 (both None without lights), ``P = end -
+        begin``, as ``camera_rays``, the nearest hits, ``lighting.direct_light`` and
+        ``camera.shade_pass("SHADOW", ...)`` give them.
+        """
+        x = _array(grid.x, np.float64, (None,), "x")
+        y = _array(grid.y, np.float64, (None,), "y")
+        frame = np.ascontiguousarray(np.concatenate([grid.rotation.ravel(), grid.location]))
+        _array(frame, np.float64, (12,), "camera")
+        _array(centers, np.float64, (self.count, 3), "centers")
+        count = end - begin
+        if not 0 <= begin <= end <= len(x) * len(y):
+            raise ValueError(f"pixels {begin}:{end} are not within the image")
+        packed = np.zeros((0, RENDER_LIGHT_DOUBLES)) if lights is None else lights
+        _array(packed, np.float64, (None, RENDER_LIGHT_DOUBLES), "lights")
+        t, index, normal = np.empty(count), np.empty(count, np.int64), np.empty((count, 3))
+        light = np.empty((count, 3)) if len(packed) else None
+        image = np.empty((count, 4), np.float32) if len(packed) else None
+        _check(
+            _library().cg_render_spheres(
+                self._handle,
+                self.count,
+                _pointer(centers, _double_p),
+                len(x),
+                len(y),
+                _pointer(x, _double_p),
+                _pointer(y, _double_p),
+                _pointer(frame, _double_p),
+                int(bool(grid.orthographic)),
+                grid.clip[0],
+                grid.clip[1],
+                begin,
+                end,
+                len(packed),
+                _pointer(packed, _double_p),
+                _pointer(t, _double_p),
+                _pointer(index, _int64_p),
+                _pointer(normal, _double_p),
+                None if light is None else _pointer(light, _double_p),
+                None if image is None else _pointer(image, ctypes.POINTER(ctypes.c_float)),
+                thread_count(threads),
+            )
+        )
+        return t, index, normal, light, image
+
     def occluded(self, origins, directions, t_min, t_max, threads=None):
         """``(N,)`` bool: whether each ray hits any sphere with ``t_min <= t <= t_max``."""
         count, rays = _rays(origins, directions, t_min, t_max)
@@ -223,6 +329,11 @@ class SphereBVH:
             )
         )
         return out.astype(bool)
+
+
+def _uses_bvh(ray_count: int, sphere_count: int) -> bool:
+    """Whether a BVH pays for itself over brute force on this many rays and spheres."""
+    return sphere_count > BRUTE_FORCE_SPHERES and ray_count * sphere_count > BRUTE_FORCE_PAIRS
 
 
 def _shares_origin(origins) -> bool:
@@ -251,7 +362,7 @@ def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, threa
     count, rays = _rays(origins, directions, t_min, t_max)
     sphere_count, centers_p, radii_p = _spheres(centers, radii)
     threads = thread_count(threads)
-    if sphere_count <= BRUTE_FORCE_SPHERES or count * sphere_count <= BRUTE_FORCE_PAIRS:
+    if not _uses_bvh(count, sphere_count):
         t, index = np.empty(count), np.empty(count, dtype=np.int64)
         _check(
             library.cg_spheres_nearest_brute(
@@ -283,7 +394,7 @@ def occluded_rays_spheres(origins, directions, centers, radii, t_min, t_max, thr
     count, rays = _rays(origins, directions, t_min, t_max)
     sphere_count, centers_p, radii_p = _spheres(centers, radii)
     threads = thread_count(threads)
-    if sphere_count <= BRUTE_FORCE_SPHERES or count * sphere_count <= BRUTE_FORCE_PAIRS:
+    if not _uses_bvh(count, sphere_count):
         out = np.empty(count, dtype=np.uint8)
         _check(
             library.cg_spheres_occluded_brute(
@@ -296,6 +407,75 @@ def occluded_rays_spheres(origins, directions, centers, radii, t_min, t_max, thr
         return bvh.occluded(origins, directions, t_min, t_max, threads)
     finally:
         bvh.close()
+
+
+def all_hits_rays_spheres(
+    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None
+):
+    """Every hit of each ray, as :func:`.queries.all_hits_prepared` lists them, bit for bit.
+
+    Parameters
+    ----------
+    origins, directions, centers, radii, t_min, t_max, threads
+        As for :func:`nearest_sphere_hits` (validated arrays).
+    max_hits : int or None
+        Keep at most this many hits per ray (the nearest); None keeps all.
+
+    Returns
+    -------
+    offsets : (N + 1,) int64
+        Ray ``i``'s hits are ``offsets[i]:offsets[i + 1]`` of the flat arrays.
+    t : (H,) float64, sorted within each ray
+    index : (H,) int64, the sphere
+    entering : (H,) bool, True where the ray enters the sphere
+
+    Raises
+    ------
+    ValueError
+        ``max_hits`` not a whole number >= 0 (or None).
+    NativeError
+        When the library is not loaded or refuses the call.
+
+    Two native passes: one counts each ray's hits, the second fills arrays of exactly
+    the total size. Large scenes go through a BVH (as :func:`nearest_sphere_hits`).
+    """
+    library = _library()
+    if max_hits is not None and (
+        isinstance(max_hits, bool) or not isinstance(max_hits, (int, np.integer)) or max_hits < 0
+    ):
+        raise ValueError(f"max_hits must be a whole number >= 0 or None, not {max_hits!r}")
+    count, rays = _rays(origins, directions, t_min, t_max)
+    sphere_count, centers_p, radii_p = _spheres(centers, radii)
+    threads = thread_count(threads)
+    limit = -1 if max_hits is None else int(max_hits)
+    bvh = SphereBVH(centers, radii) if _uses_bvh(count, sphere_count) else None
+    try:
+        spheres = (bvh._handle if bvh else None, count, *rays, sphere_count, centers_p, radii_p)
+        counts = np.empty(count, dtype=np.int64)
+        _check(
+            library.cg_spheres_all_hits_count(*spheres, limit, _pointer(counts, _int64_p), threads)
+        )
+        offsets = np.zeros(count + 1, dtype=np.int64)
+        np.cumsum(counts, out=offsets[1:])
+        total = int(offsets[-1])
+        t, index = np.empty(total), np.empty(total, dtype=np.int64)
+        entering = np.empty(total, dtype=np.uint8)
+        _check(
+            library.cg_spheres_all_hits_fill(
+                *spheres,
+                limit,
+                _pointer(offsets, _int64_p),
+                total,
+                _pointer(t, _double_p),
+                _pointer(index, _int64_p),
+                _pointer(entering, _uint8_p),
+                threads,
+            )
+        )
+    finally:
+        if bvh:
+            bvh.close()
+    return offsets, t, index, entering.view(bool)
 
 
 def sphere_hit_geometry(origins, directions, centers, t, index, threads=None):

@@ -116,6 +116,59 @@ CG_API int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origi
                                const double *t_max, uint8_t *occluded_out,
                                int32_t threads);
 
+/* --- every hit along a ray ------------------------------------------------------------- */
+
+/* Every root of every sphere with t_min[i] <= t <= t_max[i], per ray sorted by t (ties:
+ * the lower index first, an entry before an exit), in two passes: the count pass writes
+ * counts_out[n], each ray's number of hits, at most max_hits (max_hits < 0: all); the
+ * caller makes offsets[n + 1] (offsets[0] = 0, offsets[i + 1] = offsets[i] + counts[i])
+ * and arrays of offsets[n] <= capacity entries, and the fill pass writes ray i's hits to
+ * t_out, index_out (the sphere) and entering_out (1 where the ray enters the sphere, 0
+ * where it leaves) at [offsets[i], offsets[i + 1]). A root counts when Delta >= 0 and
+ * it lies in the interval, with the pair arithmetic of the nearest-hit kernels.
+ * bvh: a BVH over the spheres (then m, centers and radii are not read), or NULL for
+ * every pair of m spheres centers[m*3], radii[m]. The fill pass returns CG_ERR_SIZE when
+ * offsets are malformed, exceed capacity, or differ from the count pass's counts. */
+CG_API int32_t cg_spheres_all_hits_count(const cg_bvh *bvh, int64_t n, const double *origins,
+                                         const double *directions, const double *t_min,
+                                         const double *t_max, int64_t m,
+                                         const double *centers, const double *radii,
+                                         int64_t max_hits, int64_t *counts_out,
+                                         int32_t threads);
+CG_API int32_t cg_spheres_all_hits_fill(const cg_bvh *bvh, int64_t n, const double *origins,
+                                        const double *directions, const double *t_min,
+                                        const double *t_max, int64_t m, const double *centers,
+                                        const double *radii, int64_t max_hits,
+                                        const int64_t *offsets, int64_t capacity,
+                                        double *t_out, int64_t *index_out,
+                                        uint8_t *entering_out, int32_t threads);
+
+/* --- a render of spheres ------------------------------------------------------------- */
+
+/* Camera rays, nearest hits and, with lights, Lambert shading with hard shadows of the
+ * pixels [begin, end) of a width x height image (rows from the bottom), with the
+ * arithmetic of camera_rays and lighting.direct_light (addon/geometry/).
+ * bvh: built over the m spheres centers[m*3] (the same spheres, for the normals).
+ * x[width], y[height]: pixel centres on the view plane; camera[12]: the rigid camera's
+ * rotation (row-major 3x3) and location. Perspective rays start at the location through
+ * (x, y, -1) normalised; orthographic (orthographic != 0) ones at location + x R e_x +
+ * y R e_y along -R e_z; the clip distances bound t along the view axis.
+ * lights[light_count*8]: kind (0 sun, 1 point), the sun's unit vector towards it or the
+ * point light's position, linear colour (3), strength (a sun's irradiance, a point
+ * light's power in W).
+ * Writes t_out, index_out (end - begin; inf and -1 on a miss), normal_out ((end - begin)*3,
+ * NaN on a miss) and, with lights, light_out ((end - begin)*3, 0 on a miss): the sum over
+ * lights of colour * E * cos where the shadow ray towards the light is free, and
+ * image_out ((end - begin)*4 float32 RGBA, the Shadow pass as shown): clip(light / pi,
+ * 0, 1) and alpha 1 on hits, zero on misses. */
+CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers,
+                                 int64_t width, int64_t height, const double *x,
+                                 const double *y, const double *camera, int32_t orthographic,
+                                 double clip_start, double clip_end, int64_t begin,
+                                 int64_t end, int64_t light_count, const double *lights,
+                                 double *t_out, int64_t *index_out, double *normal_out,
+                                 double *light_out, float *image_out, int32_t threads);
+
 /* --- quadrics ------------------------------------------------------------------- */
 
 /* Nearest hit of n rays among k quadrics, every ray against every quadric, with the
