@@ -111,7 +111,7 @@ def main() -> int:
                 )
                 print(f"{'fit_line (reference)':28s} {line:8.3f} {0.5 / line:12.2f}")
     print("targets 0.5 s per fit, 2 s robust; target/time > 1 meets it.")
-    print("reads: sync + foreach_get co, select; core: the numpy fit of the same points.")
+    print("reads: sync + bulk reads of position and selection; core: the numpy fit of the same points.")
     return 0
 
 

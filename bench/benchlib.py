@@ -56,11 +56,17 @@ def median_time(function, repeats: int) -> float:
 
 
 def bulk_reads(np, obj):
-    """What any bulk reader must do: sync the edit mesh, read positions and selection."""
+    """What any bulk reader must do: sync the edit mesh, read positions and selection.
+
+    Read as the add-on reads them: from the attributes of a ``to_mesh`` copy, one bulk
+    copy each (the per-vertex ``co`` and ``select`` of ``mesh.vertices`` are ~50× slower).
+    """
     obj.update_from_editmode()
-    count = len(obj.data.vertices)
+    mesh = obj.to_mesh()
+    count = len(mesh.vertices)
     positions = np.empty(count * 3, dtype=np.float32)
     selection = np.empty(count, dtype=bool)
-    obj.data.vertices.foreach_get("co", positions)
-    obj.data.vertices.foreach_get("select", selection)
+    mesh.attributes["position"].data.foreach_get("vector", positions)
+    mesh.attributes[".select_vert"].data.foreach_get("value", selection)
+    obj.to_mesh_clear()
     return positions.reshape(-1, 3)[selection]

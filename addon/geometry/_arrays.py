@@ -64,11 +64,14 @@ def centred(coordinates: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     Centred in two steps: first subtract the first point (exact for data far from the
     origin with a small spread, by Sterbenz's lemma), then the mean of those differences.
     So coordinates like 1e8 plus a spread of a few units keep all their digits.
+    The centred coordinates are a new C-contiguous array even for a transposed view
+    (``points.T``), written in place: one copy of the data.
     """
     origin = coordinates[:, :1]
-    shifted = coordinates - origin
+    shifted = np.subtract(coordinates, origin, out=np.empty(coordinates.shape))
     offset = shifted.mean(axis=1, keepdims=True)
-    return (origin + offset)[:, 0], shifted - offset
+    shifted -= offset
+    return (origin + offset)[:, 0], shifted
 
 
 def canonical_sign(vector: np.ndarray) -> np.ndarray:

@@ -132,7 +132,7 @@ class CircleFit:
     def distances(self, points) -> np.ndarray:
         """``(N,)``: 3D distances of ``points (N, 3)`` to the circle (a curve in space)."""
         points, _ = as_float_array(points, "points")
-        return _circle_distances(self._params()[np.newaxis], points - self.centre)[0]
+        return _circle_distances(self._params()[np.newaxis], (points - self.centre).T)[0]
 
     def _params(self) -> np.ndarray:
         return np.concatenate((np.zeros(3), self.normal, [self.radius]))
@@ -284,10 +284,10 @@ def _points(points, minimum: int, shape: str) -> np.ndarray:
 
 class _Frame:
     """Centroid, power-of-two scale and principal axes of a point set (rows of ``axes``,
-    largest spread first), with the scaled centred coordinates ``local (N, 3)``."""
+    largest spread first), with its centred coordinates ``deviations (3, N)``."""
 
     def __init__(self, points: np.ndarray, shape: str):
-        self.centroid, deviations = centred(np.ascontiguousarray(points.T))
+        self.centroid, deviations = centred(points.T)
         with np.errstate(over="ignore", invalid="ignore"):
             scatter = deviations @ deviations.T
         require_finite_sums(scatter)
@@ -304,12 +304,16 @@ class _Frame:
         self.count = len(points)
         spread = np.sqrt(self.eigenvalues[0] / self.count)
         self.scale = float(np.ldexp(1.0, int(np.round(np.log2(spread)))))
-        deviations /= self.scale
-        self.local = deviations.T
+        self.deviations = deviations
         normal = canonical_sign(eigenvectors[:, 0])
         first = eigenvectors[:, 2]
         self.axes = np.stack((first, np.cross(normal, first), normal))
         self.shape = shape
+
+    def coordinates(self) -> np.ndarray:
+        """``(3, N)``: the scaled centred coordinates along the principal axes (the power
+        of two scales the axes, so the product rounds as the unscaled one)."""
+        return (self.axes / self.scale) @ self.deviations
 
     def require_spread(self, axis: int, kind: str) -> None:
         """Raise :class:`DegenerateGeometryError` when the points are flat along ``axis``."""
@@ -320,9 +324,9 @@ class _Frame:
 def _plane(points: np.ndarray) -> PlaneFit:
     frame = _Frame(points, "plane")
     frame.require_spread(1, "collinear")
-    coordinates = frame.local @ frame.axes.T
-    distances = coordinates[:, 2]
-    extent = np.stack((coordinates[:, :2].min(axis=0), coordinates[:, :2].max(axis=0)), 1)
+    coordinates = frame.coordinates()
+    distances = coordinates[2]
+    extent = np.stack((coordinates[:2].min(axis=1), coordinates[:2].max(axis=1)), 1)
     return PlaneFit(
         point=frame.centroid,
         normal=frame.axes[2],
@@ -338,17 +342,18 @@ def _plane(points: np.ndarray) -> PlaneFit:
 def _circle(points: np.ndarray) -> CircleFit:
     frame = _Frame(points, "circle")
     frame.require_spread(1, "collinear")
-    coordinates = frame.local @ frame.axes.T
-    centre, radius, iterations, radial = _hypersphere(coordinates[:, :2], "circle")
+    coordinates = frame.coordinates()
+    heights = coordinates[2]
+    centre, radius, iterations, rms, largest = _hypersphere(coordinates[:2], "circle")
     centre_3d = frame.centroid + frame.scale * (centre @ frame.axes[:2])
     return CircleFit(
         centre=centre_3d,
         normal=frame.axes[2],
         radius=float(radius * frame.scale),
         axes=frame.axes[:2],
-        rms_residual=float(np.sqrt(np.mean(radial**2)) * frame.scale),
-        max_residual=float(np.max(np.abs(radial)) * frame.scale),
-        rms_plane_distance=float(np.sqrt(np.mean(coordinates[:, 2] ** 2)) * frame.scale),
+        rms_residual=rms * frame.scale,
+        max_residual=largest * frame.scale,
+        rms_plane_distance=float(np.sqrt(heights @ heights / len(points)) * frame.scale),
         iterations=iterations,
         count=len(points),
     )
@@ -358,96 +363,157 @@ def _sphere(points: np.ndarray) -> SphereFit:
     frame = _Frame(points, "sphere")
     frame.require_spread(1, "collinear")
     frame.require_spread(2, "coplanar")
-    centre, radius, iterations, residuals = _hypersphere(frame.local, "sphere")
+    centre, radius, iterations, rms, largest = _hypersphere(frame.coordinates(), "sphere")
     return SphereFit(
-        centre=frame.centroid + frame.scale * centre,
+        centre=frame.centroid + frame.scale * (centre @ frame.axes),
         radius=float(radius * frame.scale),
-        rms_residual=float(np.sqrt(np.mean(residuals**2)) * frame.scale),
-        max_residual=float(np.max(np.abs(residuals)) * frame.scale),
+        rms_residual=rms * frame.scale,
+        max_residual=largest * frame.scale,
         iterations=iterations,
         count=len(points),
     )
 
 
-def _hypersphere(coordinates: np.ndarray, shape: str):
-    """Centre ``(d,)``, radius, iteration count and residuals ``(N,)`` of the geometric fit
-    to ``(N, d)`` centred coordinates of spread about 1: Kåsa's algebraic start, then
-    Levenberg-Marquardt."""
-    coordinates = np.ascontiguousarray(coordinates)
-    centre, radius = _kasa(coordinates)
-    centre, radius, iterations, residuals = _levenberg_marquardt(coordinates, centre, radius)
+def _hypersphere(rows: np.ndarray, shape: str):
+    """Centre ``(d,)``, radius, iteration count, RMS and largest absolute residual of the
+    geometric fit to centred coordinates ``rows (d, N)`` of spread about 1: Kåsa's
+    algebraic start, then Newton's method (Levenberg-Marquardt where it fails)."""
+    centre, radius = _kasa(rows)
+    centre, radius, iterations, sums = _refine(rows, centre, radius)
     if not (np.all(np.isfinite(centre)) and radius > 0.0 and np.isfinite(radius)):
         raise DegenerateGeometryError(MESSAGES[shape, "none"])
-    return centre, radius, iterations, residuals
+    count = rows.shape[1]
+    return centre, radius, iterations, float(np.sqrt(sums.cost / count)), sums.largest
 
 
-def _kasa(coordinates: np.ndarray) -> tuple[np.ndarray, float]:
+def _kasa(rows: np.ndarray) -> tuple[np.ndarray, float]:
     """Kåsa's algebraic fit: least squares for ``|x|² = 2 c·x + (r² - |c|²)``, solved from
-    the sums of its normal equations (the design ``[x, 1]``, never formed)."""
-    count, dimension = coordinates.shape
-    squares = np.einsum("ij,ij->i", coordinates, coordinates)
+    the moments of its normal equations (the design ``[x, 1]``, never formed)."""
+    dimension, count = rows.shape
+    squares = np.einsum("ij,ij->j", rows, rows)
     normal = np.empty((dimension + 1, dimension + 1))
-    normal[:dimension, :dimension] = coordinates.T @ coordinates
-    normal[:dimension, dimension] = normal[dimension, :dimension] = coordinates.sum(axis=0)
+    normal[:dimension, :dimension] = rows @ rows.T
+    normal[:dimension, dimension] = normal[dimension, :dimension] = rows.sum(axis=1)
     normal[dimension, dimension] = count
     try:
-        solution = np.linalg.solve(normal, np.append(coordinates.T @ squares, squares.sum()))
+        solution = np.linalg.solve(normal, np.append(rows @ squares, squares.sum()))
     except np.linalg.LinAlgError:
         solution = np.full(dimension + 1, np.nan)
     centre = 0.5 * solution[:dimension]
     return centre, float(np.sqrt(max(solution[dimension] + centre @ centre, 0.0)))
 
 
-def _levenberg_marquardt(coordinates, centre, radius):
-    """Minimise ``Σ (|xᵢ - c| - r)²`` from ``(c, r)``; the Jacobian is ``[-uᵢ, -1]`` with
-    ``uᵢ`` the unit vector from the centre, so ``JᵀJ`` is formed without ``J``.
+@dataclass(frozen=True)
+class _Sums:
+    """The sums over the points that a Newton step of the geometric fit needs, at one
+    centre and radius: the Gram matrix ``gram (d+2, d+2)`` of the rows ``[uᵢ, 1, rᵢ]``
+    (``uᵢ`` the unit vector from the centre, ``rᵢ`` the residual ``|xᵢ - c| - r``) and the
+    curvature terms ``Σ (rᵢ/dᵢ) uᵢuᵢᵀ`` ``(d, d)`` and ``Σ rᵢ/dᵢ`` of the residuals."""
 
-    Stops when a step is below ``STEP_TOLERANCE`` of the size of ``(c, r)`` (the step is
-    taken: convergence is quadratic for points on the shape, so that step leaves rounding
-    only), or when no damping makes a step decrease the cost (beyond its rounding).
-    Returns the centre, the radius, the iterations and the residuals there."""
-    count, dimension = coordinates.shape
-    residuals, units = _radial(coordinates, centre, radius)
-    cost = residuals @ residuals
-    damping = _INITIAL_DAMPING
-    normal = np.empty((dimension + 1, dimension + 1))
+    gram: np.ndarray
+    bending: np.ndarray
+    bending_trace: float
+    largest: float
+
+    @property
+    def cost(self) -> float:
+        """``Σ rᵢ²``."""
+        return float(self.gram[-1, -1])
+
+
+# Points per block of the passes over the data: the block's few rows stay in the cache.
+_BLOCK = 32768
+
+
+def _sums(rows: np.ndarray, centre: np.ndarray, radius: float) -> _Sums:
+    """:class:`_Sums` of ``rows (d, N)`` at ``centre (d,)`` and ``radius``: one pass over the
+    data in blocks, the unit vectors and residuals never stored for all points (a point at
+    the centre has the unit vector 0)."""
+    dimension, count = rows.shape
+    width = min(_BLOCK, count)
+    block = np.empty((dimension + 2, width))
+    block[dimension] = 1.0
+    lengths, weights = np.empty(width), np.empty((dimension, width))
+    gram = np.zeros((dimension + 2, dimension + 2))
+    bending = np.zeros((dimension, dimension))
+    bending_trace = largest = 0.0
+    column = centre[:, np.newaxis]
+    for start in range(0, count, width):
+        size = min(width, count - start)
+        part, units, residuals = block[:, :size], block[:dimension, :size], block[-1, :size]
+        length, weight = lengths[:size], weights[:, :size]
+        np.subtract(rows[:, start : start + size], column, out=units)
+        np.einsum("ij,ij->j", units, units, out=length)
+        np.sqrt(length, out=length)
+        np.subtract(length, radius, out=residuals)
+        if length.min() == 0.0:
+            length[length == 0.0] = np.inf
+        np.divide(1.0, length, out=length)
+        units *= length
+        gram += part @ part.T
+        length *= residuals  # rᵢ / dᵢ
+        bending_trace += length.sum()
+        np.multiply(units, length, out=weight)
+        bending += weight @ units.T
+        largest = max(largest, residuals.max(), -residuals.min())
+    return _Sums(gram, bending, float(bending_trace), float(largest))
+
+
+def _refine(rows, centre, radius):
+    """Minimise ``Σ (|xᵢ - c| - r)²`` from ``(c, r)``.
+
+    Newton's method with the exact Hessian ``JᵀJ + Σ rᵢ ∇²rᵢ`` (``J = [-uᵢ, -1]``,
+    ``∇²rᵢ = (I - uᵢuᵢᵀ)/dᵢ`` in the centre): quadratic convergence also for noisy points,
+    so from the algebraic start two or three passes over the data reach rounding. Where the
+    Hessian is not positive definite or a step does not decrease the cost (beyond its
+    rounding), Levenberg-Marquardt (Gauss-Newton with damping) takes over.
+
+    Stops when a step is below ``STEP_TOLERANCE`` of the size of ``(c, r)``; that step is
+    taken (it changes the residuals below their rounding). Returns the centre, the radius,
+    the passes over the data and the :class:`_Sums` there."""
+    dimension = len(centre)
+    sums = _sums(rows, centre, radius)
+    damping = 0.0  # 0: Newton; otherwise the Levenberg-Marquardt damping
     for iteration in range(1, MAX_ITERATIONS + 1):
-        normal[:dimension, :dimension] = units.T @ units
-        normal[:dimension, dimension] = normal[dimension, :dimension] = units.sum(axis=0)
-        normal[dimension, dimension] = count
-        gradient = np.append(units.T @ residuals, residuals.sum())
-        while True:
+        gram = sums.gram
+        normal = gram[: dimension + 1, : dimension + 1].copy()
+        gradient = gram[: dimension + 1, dimension + 1]
+        if damping == 0.0:
+            normal[:dimension, :dimension] += sums.bending_trace * np.eye(dimension) - sums.bending
+            step = _newton_step(normal, gradient)
+            if step is None:
+                damping = _INITIAL_DAMPING
+        if damping > 0.0:
             step = np.linalg.solve(normal + damping * np.diag(np.diag(normal)), gradient)
-            new_centre, new_radius = centre + step[:dimension], radius + step[dimension]
-            new_residuals, new_units = _radial(coordinates, new_centre, new_radius)
-            new_cost = new_residuals @ new_residuals
-            size = np.linalg.norm(centre) + radius
-            small = np.linalg.norm(step) <= STEP_TOLERANCE * size
-            # Near the minimum the cost changes below its rounding (each residual is off
-            # by about eps × size): a step not worse than that is taken.
-            better = new_cost <= cost + _COST_ROUNDING * size * np.sqrt(cost * count)
-            if better or small or damping >= _MAX_DAMPING:
-                break
+        size = np.linalg.norm(centre) + radius
+        if np.linalg.norm(step) <= STEP_TOLERANCE * size:
+            return centre + step[:dimension], radius + step[dimension], iteration, sums
+        trial = _sums(rows, centre + step[:dimension], radius + step[dimension])
+        count = gram[dimension, dimension]
+        # Near the minimum the cost changes below its rounding (each residual is off by
+        # about eps × size): a step not worse than that is taken.
+        if trial.cost <= sums.cost + _COST_ROUNDING * size * np.sqrt(sums.cost * count):
+            centre, radius, sums = centre + step[:dimension], radius + step[dimension], trial
+            if sums.cost == 0.0:
+                return centre, radius, iteration, sums
+            if damping > 0.0:
+                damping = max(damping / 10.0, _MIN_DAMPING)
+        elif damping == 0.0:
+            damping = _INITIAL_DAMPING
+        elif damping < _MAX_DAMPING:
             damping *= 10.0
-        if not better:
-            return centre, radius, iteration, residuals
-        centre, radius, residuals, units, cost = (
-            new_centre, new_radius, new_residuals, new_units, new_cost
-        )  # fmt: skip
-        if small or cost == 0.0:
-            return centre, radius, iteration, residuals
-        damping = max(damping / 10.0, _MIN_DAMPING)
-    return centre, radius, MAX_ITERATIONS, residuals
+        else:
+            return centre, radius, iteration, sums
+    return centre, radius, MAX_ITERATIONS, sums
 
 
-def _radial(coordinates, centre, radius) -> tuple[np.ndarray, np.ndarray]:
-    """Residuals ``|x - c| - r`` ``(N,)`` and the unit vectors from the centre ``(N, d)``
-    (zero for a point at the centre)."""
-    units = coordinates - centre
-    lengths = np.sqrt(np.einsum("ij,ij->i", units, units))
-    units /= np.where(lengths > 0.0, lengths, np.inf)[:, np.newaxis]
-    lengths -= radius
-    return lengths, units
+def _newton_step(hessian: np.ndarray, gradient: np.ndarray) -> np.ndarray | None:
+    """The Newton step ``H⁻¹ g``, or None where ``H`` is not positive definite."""
+    try:
+        factor = np.linalg.cholesky(hessian)
+    except np.linalg.LinAlgError:
+        return None
+    return np.linalg.solve(factor.T, np.linalg.solve(factor, gradient))
 
 
 # -- RANSAC -----------------------------------------------------------------------------
@@ -460,8 +526,8 @@ def _plane_candidates(samples: np.ndarray) -> np.ndarray:
     return np.column_stack((normals, -np.einsum("ij,ij->i", normals, samples[:, 0])))
 
 
-def _plane_distances(params: np.ndarray, points: np.ndarray) -> np.ndarray:
-    return np.abs(params[:, :3] @ points.T + params[:, 3:])
+def _plane_distances(params: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    return np.abs(params[:, :3] @ rows + params[:, 3:])
 
 
 def _circle_candidates(samples: np.ndarray) -> np.ndarray:
@@ -483,12 +549,20 @@ def _circle_candidates(samples: np.ndarray) -> np.ndarray:
     return np.column_stack((start + offset, normal / np.sqrt(norm2)[:, np.newaxis], radius))
 
 
-def _circle_distances(params: np.ndarray, points: np.ndarray) -> np.ndarray:
-    offsets = points[np.newaxis] - params[:, np.newaxis, :3]  # (T, S, 3)
-    heights = np.einsum("tsj,tj->ts", offsets, params[:, 3:6])
-    across = offsets - heights[..., np.newaxis] * params[:, np.newaxis, 3:6]
-    radial = np.linalg.norm(across, axis=2) - params[:, 6:7]
-    return np.hypot(heights, radial)
+def _circle_distances(params: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """``(T, S)``: 3D distances of the points ``rows (3, S)`` to the circles ``params (T, 7)``,
+    from the height ``h`` along the normal and the squared distance ``|o|²`` to the centre:
+    ``sqrt(h² + (sqrt(|o|² - h²) - r)²)`` (no in-plane offsets formed)."""
+    offsets = rows[np.newaxis] - params[:, :3, np.newaxis]  # (T, 3, S)
+    heights = (params[:, np.newaxis, 3:6] @ offsets)[:, 0]
+    heights *= heights
+    squares = np.einsum("tjs,tjs->ts", offsets, offsets)
+    squares -= heights
+    radial = np.sqrt(np.maximum(squares, 0.0, out=squares), out=squares)
+    radial -= params[:, 6:7]
+    radial *= radial
+    radial += heights
+    return np.sqrt(radial, out=radial)
 
 
 def _sphere_candidates(samples: np.ndarray) -> np.ndarray:
@@ -503,9 +577,11 @@ def _sphere_candidates(samples: np.ndarray) -> np.ndarray:
     return np.column_stack((start + offset, np.linalg.norm(offset, axis=1)))
 
 
-def _sphere_distances(params: np.ndarray, points: np.ndarray) -> np.ndarray:
-    offsets = points[np.newaxis] - params[:, np.newaxis, :3]
-    return np.abs(np.linalg.norm(offsets, axis=2) - params[:, 3:4])
+def _sphere_distances(params: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    offsets = rows[np.newaxis] - params[:, :3, np.newaxis]  # (T, 3, S)
+    lengths = np.sqrt(np.einsum("tjs,tjs->ts", offsets, offsets))
+    lengths -= params[:, 3:4]
+    return np.abs(lengths, out=lengths)
 
 
 @dataclass(frozen=True)
@@ -543,15 +619,14 @@ _SPHERE = _Model(
 
 def _ransac(points: np.ndarray, model: _Model, threshold: float | None):
     """RANSAC with a fixed seed, then least-squares refits of the inliers (module notes)."""
-    frame_origin, deviations = centred(np.ascontiguousarray(points.T))
-    local = np.ascontiguousarray(deviations.T)
-    spread = float(np.sqrt(np.mean(np.einsum("ij,ij->i", local, local))))
+    frame_origin, local = centred(points.T)  # (3, N)
+    spread = float(np.sqrt(np.einsum("ij,ij->", local, local) / len(points)))
     require_finite_sums(spread)
     rng = np.random.default_rng(RANSAC_SEED)
     samples = rng.integers(0, len(points), (RANSAC_TRIALS, model.size))
-    subset = local[rng.integers(0, len(points), min(RANSAC_SUBSET, len(points)))]
+    subset = local[:, rng.integers(0, len(points), min(RANSAC_SUBSET, len(points)))]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        candidates = model.candidates(local[samples])
+        candidates = model.candidates(local[:, samples].transpose(1, 2, 0))
         distances = model.distances(candidates, subset)
     usable = np.all(np.isfinite(candidates), axis=1)
     if not np.any(usable):

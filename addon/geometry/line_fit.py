@@ -260,7 +260,7 @@ def fit_line_3d(points) -> LineFit3D:
     """
     points, _ = as_float_array(points, "points")
     _require_count(len(points))
-    centroid, deviations = centred(np.ascontiguousarray(points.T))
+    centroid, deviations = centred(points.T)
     with np.errstate(over="ignore", invalid="ignore"):
         scatter = deviations @ deviations.T
     require_finite_sums(scatter)

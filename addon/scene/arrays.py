@@ -21,13 +21,6 @@ def transform_points(matrix: np.ndarray, points: np.ndarray) -> np.ndarray:
         return points @ matrix[:3, :3].T + matrix[:3, 3]
 
 
-def mesh_vertex_positions(mesh) -> np.ndarray:
-    """Local vertex positions of ``mesh`` as ``(N, 3)`` float64 (one bulk read)."""
-    buffer = np.empty(len(mesh.vertices) * 3, dtype=np.float32)
-    mesh.vertices.foreach_get("co", buffer)
-    return buffer.reshape(-1, 3).astype(np.float64)
-
-
 def mesh_vertex_selection(mesh) -> np.ndarray:
     """Vertex selection flags of ``mesh`` as a ``(N,)`` bool array (one bulk read)."""
     flags = np.empty(len(mesh.vertices), dtype=bool)
