@@ -22,6 +22,7 @@ first, then Y, then Z (``R = Rz Ry Rx``), and the angles are about fixed (global
 
 import numpy as np
 
+from ._angles import Angle, atan2_turns, stack, two_sum
 from ._arrays import as_float_array, as_float_vector, require_finite, require_nonzero_rows
 from .errors import DegenerateGeometryError, InsufficientInputError
 
@@ -45,7 +46,8 @@ def _quats(values, name: str) -> tuple[np.ndarray, bool]:
     return as_float_array(values, name, width=4)
 
 
-def _unit_quats(values, name: str) -> tuple[np.ndarray, bool]:
+def _nonzero_quats(values, name: str) -> tuple[np.ndarray, np.ndarray, bool]:
+    """The quaternions ``(N, 4)``, their norms ``(N,)`` and whether one was given."""
     quats, single = _quats(values, name)
     norms = np.linalg.norm(quats, axis=1)
     if np.any(norms == 0.0):
@@ -53,6 +55,11 @@ def _unit_quats(values, name: str) -> tuple[np.ndarray, bool]:
             "{name} is a zero quaternion, which is no rotation; give a non-zero (w, x, y, z)",
             name=name,
         )
+    return quats, norms, single
+
+
+def _unit_quats(values, name: str) -> tuple[np.ndarray, bool]:
+    quats, norms, single = _nonzero_quats(values, name)
     return quats / norms[:, np.newaxis], single
 
 
@@ -480,8 +487,9 @@ def quat_from_euler(euler, order: str = "XYZ") -> np.ndarray:
     return _out(quats, single)
 
 
-def _euler_solutions(q: np.ndarray, order: str) -> tuple[np.ndarray, np.ndarray]:
-    """Both Euler triples ``(N, 3)`` of unit ``q`` in ``order`` (the second is the flip).
+def _euler_solutions(q: np.ndarray, order: str) -> tuple[Angle, Angle]:
+    """Both Euler triples ``(N, 3)`` of ``q`` (any length) in ``order``, wrapped into
+    ``[-π, π]``, as :class:`~._angles.Angle` (the second is the flip).
 
     Read directly from the quaternion (Bernardes and Viollet, "Quaternion to Euler angles
     conversion: A direct, general and computationally efficient method", PLoS ONE 17(11),
@@ -493,42 +501,49 @@ def _euler_solutions(q: np.ndarray, order: str) -> tuple[np.ndarray, np.ndarray]
     lock (``b → ±π/2``) the one pair is small, its angle ill-determined, and its error is
     scaled by that small pair again when the rotation is rebuilt.
 
+    Every angle is rounded once (:mod:`._angles`): the pairs are error-free sums (their
+    roundings go into the corrections of ``θ±``), ``θ±`` are quarter turns plus an
+    ``atan2`` within ±π/4, ``b = 2 atan2(|γδ| - |αβ|, |γδ| + |αβ|)`` (the same angle
+    turned by π/4, so ``- π/2`` is not rounded), and sums, flips and wraps move quarter
+    turns. The quaternion is scaled by a power of two, never normalised (the angles do
+    not depend on its length, and normalising would round it).
+
     Exactly at the lock (the small pair below ``_GIMBAL_PAIR`` of the quaternion, where
     its angle is rounding noise) the third angle is 0 as in Blender, and both solutions
     coincide; this moves the rotation by less than the pair itself. The second solution
-    is ``(a + π, π - b, c + π)``, all angles in ``[-π, π]``.
+    is ``(a + π, π - b, c + π)``.
     """
     i, j, k, odd = _order_indices(order)
     s = -1.0 if odd else 1.0
+    q = np.ldexp(q, -np.frexp(np.abs(q).max(axis=1, keepdims=True))[1])
     w, vector = q[:, 0], q[:, 1:]
-    alpha, beta = w - vector[:, j], vector[:, i] + s * vector[:, k]
-    gamma, delta = vector[:, j] + w, s * vector[:, k] - vector[:, i]
+    alpha, alpha_error = two_sum(w, -vector[:, j])
+    beta, beta_error = two_sum(vector[:, i], s * vector[:, k])
+    gamma, gamma_error = two_sum(vector[:, j], w)
+    delta, delta_error = two_sum(s * vector[:, k], -vector[:, i])
+    plus = atan2_turns(beta, alpha, beta_error, alpha_error)  # θ₊
+    minus = atan2_turns(delta, gamma, delta_error, gamma_error)  # θ₋
     outer, inner = np.hypot(alpha, beta), np.hypot(gamma, delta)
-    half_sum, half_difference = np.arctan2(beta, alpha), np.arctan2(delta, gamma)
-    first_angle = half_sum - half_difference
-    third_angle = half_sum + half_difference
     size = np.hypot(outer, inner)
     at_minus = inner <= _GIMBAL_PAIR * size  # middle angle -π/2
     at_plus = ~at_minus & (outer <= _GIMBAL_PAIR * size)  # middle angle +π/2
-    first_angle = np.where(at_minus, 2.0 * half_sum, first_angle)
-    first_angle = np.where(at_plus, -2.0 * half_difference, first_angle)
     locked = at_minus | at_plus
-    third_angle = np.where(locked, 0.0, s * third_angle)
-    first = np.empty((len(q), 3))
-    first[:, i] = _wrap(first_angle)
-    first[:, j] = 2.0 * np.arctan2(inner, outer) - 0.5 * np.pi
-    first[:, k] = _wrap(third_angle)
-    second = np.empty_like(first)
-    second[:, i] = _wrap(first[:, i] + np.pi)
-    second[:, j] = _wrap(np.pi - first[:, j])
-    second[:, k] = _wrap(first[:, k] + np.pi)
-    second[locked] = first[locked]
+    zero = np.zeros(len(q))
+    first_angle = plus.plus(minus.scaled(-1.0))
+    first_angle = plus.scaled(2.0).where(at_minus, first_angle)
+    first_angle = minus.scaled(-2.0).where(at_plus, first_angle)
+    third_angle = Angle(zero, zero, zero).where(locked, plus.plus(minus).scaled(s))
+    middle = Angle(zero, 2.0 * np.arctan2(inner - outer, inner + outer), zero)
+    columns = [None, None, None]
+    columns[i], columns[j], columns[k] = first_angle, middle, third_angle
+    first = stack(columns).wrapped()
+    columns[i], columns[j], columns[k] = (
+        first_angle.turned(2.0),
+        middle.scaled(-1.0).turned(2.0),
+        third_angle.turned(2.0),
+    )
+    second = first.where(locked[:, np.newaxis], stack(columns).wrapped())
     return first, second
-
-
-def _wrap(angles: np.ndarray) -> np.ndarray:
-    """``angles`` moved by whole turns into ``[-π, π]`` (those inside are left unrounded)."""
-    return np.where(np.abs(angles) > np.pi, angles - _TWO_PI * np.round(angles / _TWO_PI), angles)
 
 
 def quat_to_euler(q, order: str = "XYZ", compatible=None) -> np.ndarray:
@@ -541,19 +556,25 @@ def quat_to_euler(q, order: str = "XYZ", compatible=None) -> np.ndarray:
     to it (sum of absolute differences) is returned, as Blender's
     ``mat3_normalized_to_compatible_eulO`` / ``Euler.make_compatible`` do, so animation
     curves stay continuous.
+
+    Each angle is rounded once (see ``_euler_solutions``), so the rotation of the result
+    is within about 2.5 eps (radians) of ``q``'s: the rounding of three float angles.
     """
-    q, single = _unit_quats(q, "q")
+    q, _, single = _nonzero_quats(q, "q")
     first, second = _euler_solutions(q, order)
     if compatible is None:
-        take_second = np.abs(first).sum(axis=1) > np.abs(second).sum(axis=1)
+        take_second = np.abs(first.approx()).sum(axis=1) > np.abs(second.approx()).sum(axis=1)
     else:
         reference, _ = as_float_array(compatible, "compatible")
-        first, second, reference = _broadcast(first, second, reference)
-        first = first + _TWO_PI * np.round((reference - first) / _TWO_PI)
-        second = second + _TWO_PI * np.round((reference - second) / _TWO_PI)
-        take_second = np.abs(first - reference).sum(axis=1) > np.abs(second - reference).sum(axis=1)
+        shape = np.broadcast_shapes(first.turns.shape, reference.shape)
+        reference = np.broadcast_to(reference, shape)
+        first = first.broadcast_to(shape).near(reference)
+        second = second.broadcast_to(shape).near(reference)
+        take_second = np.abs(first.approx() - reference).sum(axis=1) > np.abs(
+            second.approx() - reference
+        ).sum(axis=1)
         single = single and np.ndim(compatible) == 1
-    return _out(np.where(take_second[:, np.newaxis], second, first), single)
+    return _out(second.where(take_second[:, np.newaxis], first).value(), single)
 
 
 def euler_filter(quats, order: str = "XYZ", start=None) -> np.ndarray:
@@ -565,8 +586,8 @@ def euler_filter(quats, order: str = "XYZ", start=None) -> np.ndarray:
     made compatible with ``start`` (Euler angles) if given, else takes Blender's choice.
     The loop is over the sequence (each step depends on the previous), vectorised within.
     """
-    quats, _ = _unit_quats(quats, "quats")
-    first, second = _euler_solutions(quats, order)
+    quats, _, _ = _nonzero_quats(quats, "quats")
+    first, second = (solution.value() for solution in _euler_solutions(quats, order))
     result = np.empty_like(first)
     if start is None:
         previous = quat_to_euler(quats[0], order)

@@ -200,6 +200,27 @@ def test_core_euler_matches_mathutils_exactly(core, order):
 
 
 @pytest.mark.parametrize("order", EULER_ORDERS)
+def test_core_euler_near_gimbal_lock_matches_mathutils(core, order):
+    """mathutils reads the angles from float32 matrix entries: near the lock it is exact
+    only to ~2.4e-7 / cos(middle), and within 16 float32 eps of it (cos(middle) ≈ 2e-6)
+    it sets the third angle to zero. Where it is exact enough, the core gives the same
+    angles; at the lock both set the third to zero and agree on the first."""
+    middle = "XYZ".index(order[1])
+    rng = np.random.default_rng(20 + EULER_ORDERS.index(order))
+    for distance in (0.0, 1e-3, 1e-2, 0.1):
+        euler = rng.uniform(-3, 3, (60, 3))
+        euler[:, middle] = np.where(np.arange(60) % 2, 1, -1) * (math.pi / 2 - distance)
+        q = core.quat_from_euler(euler, order)
+        ours = core.quat_to_euler(q, order)
+        theirs = np.array([Quaternion(x).to_euler(order) for x in q])
+        tolerance = 1e-5 if distance == 0.0 else 1e-6 / distance
+        assert np.allclose(ours, theirs, atol=tolerance), (distance, np.abs(ours - theirs).max())
+        if distance == 0.0:
+            assert np.all(ours[:, "XYZ".index(order[2])] == 0.0)
+            assert np.all(theirs[:, "XYZ".index(order[2])] == 0.0)
+
+
+@pytest.mark.parametrize("order", EULER_ORDERS)
 def test_core_euler_filter_matches_chained_make_compatible(core, order):
     q = core.quat_slerp(random_quats(1, 13)[0], random_quats(1, 14)[0], np.linspace(-2, 2, 60))
     ours = core.euler_filter(q, order)

@@ -214,42 +214,117 @@ def exact_quaternion(euler, order):
     return q
 
 
-DISTANCES = [0.0, 1e-16, 1e-15, 1e-12, 1e-9, 1e-6, 1e-3, 0.1, 1.0]
+# Distances from the lock, down to the smallest: the middle angle is π/2 - d (inside
+# Blender's range) or π/2 + d (beyond it: the other solution is the canonical one).
+DISTANCES = [0.0, 1e-300, 1e-20, 1e-17, 1e-16, 3e-16, 1e-15, 1e-14, 1e-12, 1e-10, 1e-9,
+             1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3, 1e-2, 0.1, 0.3, 1.0, math.pi / 2]  # fmt: skip
+# The round trip's bound, in radians of rotation (see round_trip_errors): representing
+# the three float angles costs up to eps (first and third near π) + eps/2 (middle).
+ROUND_TRIP = 4 * EPS
+
+
+def round_trip_errors(euler, order):
+    """The errors of ``quat_to_euler`` on the quaternions of ``euler (N, 3)``, as rotation
+    angles in radians (sign-blind: q and -q are one rotation, so no component-wise
+    comparison): ``exact`` between ``q`` and the rotation of the returned float angles
+    composed in 40-digit mpmath (the conversion alone), ``through_floats`` between ``q``
+    and ``quat_from_euler`` of them by ``quat_angle``, as a script would check it."""
+    q = quat_from_euler(euler, order)
+    back = quat_to_euler(q, order)
+    with mpmath.workdps(40):
+        exact = [mp_angle(mp(a), exact_quaternion(b, order)) for a, b in zip(q, back, strict=True)]
+    return np.array(exact), quat_angle(q, quat_from_euler(back, order))
+
+
+def lock_eulers(order, distance, count, seed):
+    """``count`` random Euler triples of ``order`` with the middle angle ±(π/2 ∓ distance)."""
+    rng = np.random.default_rng(seed)
+    euler = rng.uniform(-math.pi, math.pi, (count, 3))
+    signs = np.where(np.arange(count) % 2, 1.0, -1.0)
+    beyond = np.where(np.arange(count) % 4 >= 2, 1.0, -1.0)
+    euler[:, AXES[order[1]]] = signs * (math.pi / 2 + beyond * distance)
+    return euler
 
 
 @pytest.mark.parametrize("order", EULER_ORDERS)
 @pytest.mark.parametrize("distance", DISTANCES)
-def test_round_trip_is_at_rounding_level_at_every_distance_from_the_lock(order, distance):
-    rng = np.random.default_rng(int(distance * 1e6) + EULER_ORDERS.index(order))
-    euler = rng.uniform(-3, 3, (24, 3))
-    euler[:, AXES[order[1]]] = np.where(np.arange(24) % 2, 1, -1) * (math.pi / 2 - distance)
+def test_round_trip_is_within_4_eps_at_every_distance_from_the_lock(order, distance):
+    euler = lock_eulers(
+        order, distance, 32, int(-math.log2(distance + 1e-300)) + 7 * EULER_ORDERS.index(order)
+    )
+    exact, through_floats = round_trip_errors(euler, order)
+    # A matrix-based extraction loses eps / cos(middle) instead (1e7 eps at 1e-9 from
+    # the lock); each angle computed directly but rounded several times, up to 6.4 eps.
+    assert exact.max() <= ROUND_TRIP
+    assert np.median(exact) <= 2 * EPS
+    assert through_floats.max() <= ROUND_TRIP
+
+
+@pytest.mark.parametrize("order", EULER_ORDERS)
+def test_dense_sweep_across_the_lock_stays_within_4_eps(order):
+    """Middle angles on a dense grid through ±π/2, including the float nearest π/2 and
+    its neighbours, where the small pair of the quaternion is exactly zero or a few ulps."""
+    half_pi = math.pi / 2
+    steps = np.concatenate(
+        (np.arange(-40, 41), np.geomspace(1, 2**40, 60), -np.geomspace(1, 2**40, 60))
+    )
+    middles = half_pi + steps * np.spacing(half_pi)
+    rng = np.random.default_rng(EULER_ORDERS.index(order))
+    euler = rng.uniform(-math.pi, math.pi, (2 * len(middles), 3))
+    euler[:, AXES[order[1]]] = np.concatenate((middles, -middles))
+    exact, through_floats = round_trip_errors(euler, order)
+    assert exact.max() <= ROUND_TRIP
+    assert through_floats.max() <= ROUND_TRIP
+
+
+@given(
+    st.floats(-math.pi, math.pi),
+    st.floats(-math.pi, math.pi),
+    st.one_of(st.just(0.0), st.floats(1e-300, 1.0).map(lambda d: d**4), st.floats(0.0, 1.0)),
+    st.sampled_from([1.0, -1.0]),
+    st.sampled_from(EULER_ORDERS),
+)
+def test_round_trip_near_the_lock_is_within_4_eps(first, third, distance, sign, order):
+    euler = np.zeros((1, 3))
+    euler[0, AXES[order[0]]], euler[0, AXES[order[2]]] = first, third
+    euler[0, AXES[order[1]]] = sign * (math.pi / 2 - distance)
+    exact, through_floats = round_trip_errors(euler, order)
+    assert exact[0] <= ROUND_TRIP
+    assert through_floats[0] <= ROUND_TRIP
+
+
+@pytest.mark.parametrize("order", EULER_ORDERS)
+def test_compatible_angles_round_once_too(order):
+    """Shifted by whole turns towards a reference far away, each angle is still rounded
+    once: the error grows only with the ulps of the larger angles."""
+    euler = lock_eulers(order, 1e-9, 24, 3 + EULER_ORDERS.index(order))
     q = quat_from_euler(euler, order)
-    back = quat_to_euler(q, order)
+    reference = euler + np.random.default_rng(4).integers(-30, 30, euler.shape) * 2 * math.pi
+    back = quat_to_euler(q, order, compatible=reference)
+    assert np.all(np.abs(back - reference) <= math.pi + 1e-9)
     with mpmath.workdps(40):
-        errors = [mp_angle(mp(a), exact_quaternion(b, order)) for a, b in zip(q, back, strict=True)]
-    # The angles are float64 numbers up to π: representing each costs up to eps/2 ×
-    # |angle|, and the rotation adds the three; a matrix-based extraction loses
-    # eps / cos(middle) instead (1e7 eps at 1e-9 from the lock).
-    assert max(errors) <= 7 * EPS
-    assert np.median(errors) <= 2 * EPS
-    # And through the float quat_from_euler, as a script would do it.
-    assert np.max(quat_angle(q, quat_from_euler(back, order))) <= 9 * EPS
+        for a, b in zip(q, back, strict=True):
+            error = mp_angle(mp(a), exact_quaternion(b, order))
+            assert error <= ROUND_TRIP + 1.5 * np.spacing(np.abs(b)).sum()
 
 
 @pytest.mark.parametrize("order", EULER_ORDERS)
 def test_exactly_at_the_lock_the_third_angle_is_zero_as_in_blender(order):
     for sign in (1, -1):
-        euler = np.zeros(3)
-        euler[AXES[order[0]]], euler[AXES[order[1]]], euler[AXES[order[2]]] = (
-            0.7,
-            sign * math.pi / 2,
-            -0.2,
-        )
-        back = quat_to_euler(quat_from_euler(euler, order), order)
-        assert back[AXES[order[2]]] == 0.0
-        assert back[AXES[order[1]]] == pytest.approx(sign * math.pi / 2, abs=4 * EPS)
-        # The first angle carries their sum (middle +π/2) or difference (-π/2), by parity.
-        assert quat_angle(quat_from_euler(back, order), quat_from_euler(euler, order)) <= 8 * EPS
+        for first, third in [(0.7, -0.2), (3.0, 2.9), (-3.1, 3.1), (0.0, 0.0)]:
+            euler = np.zeros(3)
+            euler[AXES[order[0]]], euler[AXES[order[1]]], euler[AXES[order[2]]] = (
+                first,
+                sign * math.pi / 2,
+                third,
+            )
+            back = quat_to_euler(quat_from_euler(euler, order), order)
+            assert back[AXES[order[2]]] == 0.0
+            assert back[AXES[order[1]]] == pytest.approx(sign * math.pi / 2, abs=EPS)
+            # The first angle carries their sum (middle +π/2) or difference (-π/2), by
+            # parity; the rotation is kept to the round trip's bound.
+            exact, through_floats = round_trip_errors(euler[np.newaxis], order)
+            assert exact[0] <= ROUND_TRIP and through_floats[0] <= ROUND_TRIP
 
 
 @given(
