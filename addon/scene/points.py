@@ -16,7 +16,6 @@ from .arrays import (
     matrix_array,
     mesh_vertex_selection,
     sync_edit_meshes,
-    transform_points,
 )
 from .errors import SceneInputError
 from .results import RESULT_KEY_PROPERTY
@@ -37,8 +36,22 @@ def selected_vertices_world(objects) -> np.ndarray:
     for obj in objects:
         local = selected_positions(obj)
         if len(local):
-            chunks.append(transform_points(matrix_array(obj.matrix_world), local))
+            chunks.append(_to_world(matrix_array(obj.matrix_world), local))
     return chunks[0] if len(chunks) == 1 else np.concatenate([np.empty((0, 3)), *chunks])
+
+
+def _to_world(matrix: np.ndarray, local: np.ndarray) -> np.ndarray:
+    """World positions ``(N, 3)`` float64 of ``local (N, 3)`` under the 4×4 ``matrix``.
+
+    Computed as rows ``(3, N)``, one matrix product of contiguous rows (a product with
+    the float32 ``(N, 3)`` is several times slower); the result is that array's transpose,
+    the layout in which the fits centre the points. Non-finite input gives non-finite
+    output without a warning, as :func:`.arrays.transform_points`.
+    """
+    with np.errstate(invalid="ignore", over="ignore"):
+        world = matrix[:3, :3] @ local.T.astype(np.float64, order="C")
+        world += matrix[:3, 3:]
+    return world.T
 
 
 def selected_positions(obj) -> np.ndarray:
