@@ -12,10 +12,14 @@ Circle and sphere: the geometric fit, minimising ``Σ (|pᵢ - c| - r)²`` over 
 ``c`` and the radius ``r`` (the squared distances of the points to the curve or surface).
 A circle is fitted in the best-fit plane, as a circle of the plane's 2D coordinates; a
 sphere in 3D: one code for both dimensions. The start is the algebraic fit of Kåsa
-(1976), linear least squares for ``|p|² = 2 c·p + (r² - |c|²)``; then Levenberg-Marquardt
-on the geometric residuals (Chernov, *Circular and Linear Regression*, 2010, ch. 4-5),
-which converges quadratically for points on the circle or sphere, so there the result
-is exact to rounding.
+(1976), linear least squares for ``|p|² = 2 c·p + (r² - |c|²)``; then Newton's method on
+the geometric residuals with the exact Hessian (Chernov, *Circular and Linear
+Regression*, 2010, ch. 4-5, gives the Gauss-Newton/Levenberg-Marquardt form, which is
+only linear for noisy points: its rate is about (noise / radius)²). Newton converges
+quadratically for noisy points too, so from Kåsa's start (off by about noise² / radius)
+three passes over the data reach rounding; points on the shape are exact to rounding.
+Each pass runs over blocks of the points that stay in the cache and reduces them to one
+small Gram matrix. Levenberg-Marquardt takes over where Newton's step fails.
 
 Every fit first centres the points in two steps (first point, then mean; see
 ``_arrays.centred``) and scales them by a power of two, so data far from the origin
@@ -52,11 +56,12 @@ RANSAC_TRIALS = 256  # minimal samples drawn: 30 % outliers leave ~1e-40 odds of
 RANSAC_SUBSET = 2048  # points each candidate is scored on
 RANSAC_SEED = 0
 REFIT_ROUNDS = 1
-# Levenberg-Marquardt: iteration limit, initial and limiting damping, convergence.
+# Newton and Levenberg-Marquardt: pass limit, convergence, the damping where Newton fails,
+# below which Newton takes over again, and at which the search stops.
 MAX_ITERATIONS = 100
 STEP_TOLERANCE = 1e-13
 _INITIAL_DAMPING = 1e-3
-_MIN_DAMPING = 1e-12
+_NEWTON_AGAIN = 1e-6
 _MAX_DAMPING = 1e16
 _COST_ROUNDING = 8.0 * np.finfo(np.float64).eps
 # 1.4826 × median |d| estimates the standard deviation of Gaussian distances.
@@ -497,7 +502,9 @@ def _refine(rows, centre, radius):
             if sums.cost == 0.0:
                 return centre, radius, iteration, sums
             if damping > 0.0:
-                damping = max(damping / 10.0, _MIN_DAMPING)
+                # Levenberg-Marquardt has reached the region where Gauss-Newton works:
+                # there Newton's method works too, and converges faster.
+                damping = 0.0 if damping <= _NEWTON_AGAIN else damping / 10.0
         elif damping == 0.0:
             damping = _INITIAL_DAMPING
         elif damping < _MAX_DAMPING:

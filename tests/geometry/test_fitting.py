@@ -22,6 +22,7 @@ from addon.geometry import (
     fit_circle,
     fit_plane,
     fit_sphere,
+    fitting,
 )
 
 EPS = np.finfo(np.float64).eps
@@ -241,6 +242,49 @@ def test_noisy_circle_satisfies_the_optimality_conditions_in_mpmath(seed):
         assert _cost(points[:, :2], fit.centre[:2] + delta[:2], fit.radius + delta[2]) > _cost(
             points[:, :2], fit.centre[:2], fit.radius
         )
+
+
+def test_noisy_fits_converge_in_three_passes_over_the_data():
+    """Newton's method converges quadratically for noisy points too: from Kåsa's start
+    (off by about noise²/radius) the second step is below 1e-8 and the third at rounding
+    (Gauss-Newton, linear at a rate of (noise/radius)², needs four or five)."""
+    rng = np.random.default_rng(5)
+    angles = rng.uniform(0, 2 * np.pi, 20000)
+    ring = unit_circle_points([1e3, -2e3, 5e2], [1, 2, 3], 3.0, angles)
+    assert fit_circle(ring + 0.03 * rng.normal(size=ring.shape)).iterations == 3
+    ball = sphere_points([1e3, -2e3, 5e2], 3.0, 20000, seed=6)
+    assert fit_sphere(ball + 0.03 * rng.normal(size=ball.shape)).iterations == 3
+
+
+@pytest.mark.parametrize(("count", "noise", "seed"), [(14, 0.3, 1), (13, 0.1, 6), (25, 1.0, 3)])
+def test_noisy_short_arcs_reach_the_minimum_where_newton_needs_help(count, noise, seed):
+    """Points scattered across a short arc (0.1 to 1 rad, noise up to the radius): at
+    Kåsa's start the Hessian is not positive definite or Newton's step raises the cost,
+    so Levenberg-Marquardt takes over until Newton works; the result still meets the
+    first-order conditions in mpmath."""
+    rng = np.random.default_rng(seed)
+    angles = rng.uniform(0, 0.1 if noise < 1 else 1.0, count)
+    points = unit_circle_points([0, 0, 0], [0, 0, 1], 1.0, angles)
+    points[:, :2] += noise * rng.normal(size=(count, 2))
+    fit = fit_circle(points)
+    gradient, rms = geometric_gradient_mpmath(points[:, :2], fit.centre[:2], fit.radius)
+    scale = fit.radius + np.linalg.norm(fit.centre)
+    assert np.max(np.abs(gradient)) <= 1e-12 * count * scale
+    assert fit.rms_residual == pytest.approx(rms, rel=1e-12)
+
+
+def test_levenberg_marquardt_alone_reaches_the_same_minimum(monkeypatch):
+    """With Newton's step refused everywhere, the damped Gauss-Newton steps find the
+    same circle (the fallback is a complete method on its own)."""
+    rng = np.random.default_rng(2)
+    points = unit_circle_points([1, 2, 3], [0, 0, 1], 2.0, rng.uniform(0, 4.0, 40))
+    points[:, :2] += 0.05 * rng.normal(size=(40, 2))
+    newton = fit_circle(points)
+    monkeypatch.setattr(fitting, "_newton_step", lambda hessian, gradient: None)
+    damped = fit_circle(points)
+    assert damped.iterations > newton.iterations
+    np.testing.assert_allclose(damped.centre, newton.centre, atol=1e-12)
+    assert damped.radius == pytest.approx(newton.radius, rel=1e-12)
 
 
 def _cost(points, centre, radius):
