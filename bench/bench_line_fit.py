@@ -9,8 +9,8 @@ Installs the freshly built extension into a headless Blender, builds a mesh of N
 vertices scattered around a line, selects them all in Edit Mode and times the operator
 (bulk reads, fit, result object). Target: under 0.5 s for 1,000,000 vertices with the
 residual edges off. Printed beside it, measured in the same run: the bare bulk reads
-the operator cannot avoid (sync of the edit mesh, ``foreach_get`` of positions and
-selection) and the pure numpy fit, so the ratios show where the time goes.
+the operator cannot avoid (sync of the edit mesh, bulk reads of the position and
+selection attributes) and the pure numpy fit, so the ratios show where the time goes.
 """
 
 import argparse
@@ -67,7 +67,7 @@ def main() -> int:
     points = bulk_reads(np, obj).astype(np.float64)
     core = median_time(lambda: geometry.fit_line_3d(points), repeats)
     rows = [
-        ("baseline: sync + foreach_get co, select", reads),
+        ("baseline: sync + bulk reads", reads),
         ("baseline: core fit_line_3d", core),
     ]
     cases = [
