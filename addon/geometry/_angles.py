@@ -116,7 +116,7 @@ def atan2_turns(y, x, dy, dx) -> Angle:
     """``atan2(y + dy, x + dx)`` for small errors ``dy``, ``dx`` of ``y``, ``x``.
 
     ``(x, y)`` is turned by whole quarter turns (exactly: swaps and signs) into the
-    quarter ``|y| ≤ x``, where ``atan2`` lies within ±π/4 and rounds to eps/4; the first
+    quarter ``|y| ≤ x``, where ``atan2`` lies within ±π/4 (its ulp there is eps/2); the first
     order effect of the errors, ``(x dy - y dx) / (x² + y²)``, is the correction.
     """
     horizontal = np.abs(y) <= np.abs(x)

@@ -9,7 +9,7 @@ from fractions import Fraction
 
 import mpmath
 import numpy as np
-from hypothesis import given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from addon.geometry._angles import HALF_PI_PARTS, Angle, atan2_turns, two_sum
@@ -46,17 +46,23 @@ def test_value_is_rounded_once(turns, residual, correction):
     angle = Angle(np.array([float(turns)]), np.array([residual]), np.array([correction]))
     exact = turns * PI / 2 + Fraction(residual) + Fraction(correction)
     value = float(angle.value()[0])
-    # Within half an ulp of the exact value, plus far less than an ulp of slack.
-    assert abs(Fraction(value) - exact) <= Fraction(np.spacing(abs(value))) * Fraction(51, 100)
+    # Within half an ulp of the exact value, plus the roundings of the small terms (below
+    # 1e-30: they matter only where turns and residual cancel to a tiny angle).
+    bound = Fraction(np.spacing(abs(value))) * Fraction(51, 100) + Fraction(1, 2**100)
+    assert abs(Fraction(value) - exact) <= bound
 
 
+@settings(max_examples=2000)
 @given(st.floats(-10, 10), st.floats(-10, 10))
 def test_atan2_in_quarter_turns_is_atan2(y, x):
+    assume(x != 0.0 or y != 0.0)  # the angle of (±0, ±0) is IEEE's convention, not mpmath's
     angle = atan2_turns(np.array([y]), np.array([x]), np.zeros(1), np.zeros(1))
-    assert abs(angle.residual[0]) <= np.pi / 4 + 1e-15 or x == y == 0.0
+    assert abs(angle.residual[0]) <= np.pi / 4 + 1e-15
     with mpmath.workdps(40):
         exact = mpmath.atan2(mpmath.mpf(y), mpmath.mpf(x))
-        assert abs(float(angle.wrapped().value()[0]) - exact) <= 0.51 * np.spacing(np.pi)
+        value = float(angle.wrapped().value()[0])
+        # The final rounding, plus atan2's own error within ±π/4 (below its ulp there).
+        assert abs(value - exact) <= 0.5 * np.spacing(abs(value)) + np.spacing(np.pi / 4)
 
 
 def test_atan2_correction_is_the_first_order_error():
