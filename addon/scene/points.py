@@ -12,11 +12,10 @@ seen. Object Mode: the world-space origins of the selected objects. Result objec
 import numpy as np
 
 from .arrays import (
+    attribute_array,
     matrix_array,
-    mesh_vertex_positions,
     mesh_vertex_selection,
     sync_edit_meshes,
-    transform_points,
 )
 from .errors import SceneInputError
 from .results import RESULT_KEY_PROPERTY
@@ -33,13 +32,44 @@ def selected_vertices_world(objects) -> np.ndarray:
     Meshes in Edit Mode are synced first, so the reads see the edit mesh.
     """
     sync_edit_meshes(objects)
-    chunks = [np.empty((0, 3))]
+    chunks = []
     for obj in objects:
-        selected = mesh_vertex_selection(obj.data)
-        if selected.any():
-            local = mesh_vertex_positions(obj.data)[selected]
-            chunks.append(transform_points(matrix_array(obj.matrix_world), local))
-    return np.concatenate(chunks)
+        local = selected_positions(obj)
+        if len(local):
+            chunks.append(_to_world(matrix_array(obj.matrix_world), local))
+    return chunks[0] if len(chunks) == 1 else np.concatenate([np.empty((0, 3)), *chunks])
+
+
+def _to_world(matrix: np.ndarray, local: np.ndarray) -> np.ndarray:
+    """World positions ``(N, 3)`` float64 of ``local (N, 3)`` under the 4×4 ``matrix``.
+
+    Computed as rows ``(3, N)``, one matrix product of contiguous rows (a product with
+    the float32 ``(N, 3)`` is several times slower); the result is that array's transpose,
+    the layout in which the fits centre the points. Non-finite input gives non-finite
+    output without a warning, as :func:`.arrays.transform_points`.
+    """
+    with np.errstate(invalid="ignore", over="ignore"):
+        world = matrix[:3, :3] @ local.T.astype(np.float64, order="C")
+        world += matrix[:3, 3:]
+    return world.T
+
+
+def selected_positions(obj) -> np.ndarray:
+    """Local positions ``(N, 3)`` float32 of the selected vertices of the mesh object ``obj``.
+
+    Read from a temporary copy of its mesh (``to_mesh``, without modifiers; it shares the
+    arrays, so it costs nothing): a mesh in Edit Mode offers the edit mesh's layers as its
+    attributes, while the copy's ``position`` and ``.select_vert`` attributes are read in
+    one bulk copy each, fifty times faster than the per-vertex ``co`` and ``select``.
+    """
+    mesh = obj.to_mesh()
+    try:
+        positions = attribute_array(mesh, "position")
+        selection = attribute_array(mesh, ".select_vert")
+        selection = mesh_vertex_selection(mesh) if selection is None else selection[:, 0]
+    finally:
+        obj.to_mesh_clear()
+    return positions if selection.all() else positions[selection]
 
 
 def object_origins(objects) -> np.ndarray:
