@@ -9,6 +9,8 @@ joined after sphere Empties (ties to the earlier group), 100,000-sphere clouds; 
 scenes the native render leaves to the reference way, and bad calls.
 """
 
+import ctypes
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -162,3 +164,34 @@ def test_bad_calls_are_refused():
     with pytest.raises(Exception, match="at least one sun or point light"):
         PixelCaster(camera, SceneSurfaces(spheres=SphereGroup([[0, 0, 0]], [1.0])), [])
     assert native.RENDER_LIGHT_DOUBLES == 8
+
+
+def test_the_c_render_checks_sizes_and_pointers():
+    library = native.load()
+    bvh = native.SphereBVH(np.zeros((1, 3)), np.ones(1))
+    double = ctypes.POINTER(ctypes.c_double)
+    p = lambda a: a.ctypes.data_as(double)  # noqa: E731
+    x, y, centers = np.zeros(4), np.zeros(2), np.zeros((1, 3))
+    frame = np.concatenate([np.eye(3).ravel(), np.zeros(3)])  # at the origin, looking down -z
+    t, normal, light = np.empty(8), np.empty((8, 3)), np.empty((8, 3))
+    index = np.empty(8, dtype=np.int64)
+    lights = np.array([[0.0, 0, 0, 1, 1, 1, 1, 1.0]])
+    outputs = (p(t), index.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), p(normal))
+
+    def call(m=1, width=4, height=2, begin=0, end=8, light_count=0, light_out=None, **null):
+        arrays = {"centers": p(centers), "x": p(x), "y": p(y), "camera": p(frame)}
+        arrays.update({name: double() for name in null})
+        return library.cg_render_spheres(
+            bvh._handle, m, arrays["centers"], width, height, arrays["x"], arrays["y"],
+            arrays["camera"], 0, 0.1, 100.0, begin, end, light_count, p(lights),
+            *outputs, light_out, None, 1,
+        )  # fmt: skip
+
+    assert call() == 0 and (index == 0).all() and np.allclose(t, 1.0)  # inside the sphere
+    assert call(m=2) == -1  # not the BVH's sphere count
+    assert call(end=9) == -1 and call(begin=5, end=4) == -1 and call(begin=-1) == -1
+    assert call(width=0) == -1 and call(light_count=-1) == -1
+    assert call(centers=True) == -2 and call(camera=True) == -2
+    assert call(light_count=1) == -2  # lights without light_out
+    assert call(light_count=1, light_out=p(light)) == 0
+    bvh.close()
