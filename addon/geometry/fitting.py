@@ -120,6 +120,7 @@ class CircleFit:
     ``rms_residual``/``max_residual`` are the radial residuals ``|qᵢ - c| - r`` in the
     plane (``qᵢ`` the points projected onto it); ``rms_plane_distance`` the RMS distance
     of the points to the plane. ``axes (2, 3)`` are the plane's in-plane axes.
+    ``iterations`` counts the passes over the points of the geometric refinement.
     """
 
     centre: np.ndarray
@@ -145,7 +146,10 @@ class CircleFit:
 
 @dataclass(frozen=True)
 class SphereFit:
-    """The sphere of ``centre`` and ``radius``; residuals are ``|pᵢ - c| - r``."""
+    """The sphere of ``centre`` and ``radius``; residuals are ``|pᵢ - c| - r``.
+
+    ``iterations`` counts the passes over the points of the geometric refinement.
+    """
 
     centre: np.ndarray
     radius: float
