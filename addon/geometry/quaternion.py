@@ -587,16 +587,19 @@ def euler_filter(quats, order: str = "XYZ", start=None) -> np.ndarray:
     The loop is over the sequence (each step depends on the previous), vectorised within.
     """
     quats, _, _ = _nonzero_quats(quats, "quats")
-    first, second = (solution.value() for solution in _euler_solutions(quats, order))
-    result = np.empty_like(first)
+    first, second = _euler_solutions(quats, order)
     if start is None:
         previous = quat_to_euler(quats[0], order)
     else:
         previous, _ = as_float_array(start, "start")
         previous = previous[0]
-    candidates = np.stack((first, second), axis=1)  # (K, 2, 3)
+    # The loop decides on the angles rounded several times; the result rounds once.
+    candidates = np.stack((first.approx(), second.approx()), axis=1)  # (K, 2, 3)
+    picks = np.empty(len(quats), dtype=int)
+    turns = np.empty((len(quats), 3))
     for index, options in enumerate(candidates):
-        options = options + _TWO_PI * np.round((previous - options) / _TWO_PI)
-        previous = options[np.argmin(np.abs(options - previous).sum(axis=1))]
-        result[index] = previous
-    return result
+        shifts = np.round((previous - options) / _TWO_PI)
+        options = options + _TWO_PI * shifts
+        picks[index] = np.argmin(np.abs(options - previous).sum(axis=1))
+        previous, turns[index] = options[picks[index]], shifts[picks[index]]
+    return second.where(picks[:, np.newaxis] == 1, first).turned(4.0 * turns).value()

@@ -18,6 +18,7 @@ from hypothesis import strategies as st
 from addon.geometry import (
     EULER_ORDERS,
     InsufficientInputError,
+    euler_filter,
     quat_angle,
     quat_from_axis_angle,
     quat_from_euler,
@@ -306,6 +307,27 @@ def test_compatible_angles_round_once_too(order):
         for a, b in zip(q, back, strict=True):
             error = mp_angle(mp(a), exact_quaternion(b, order))
             assert error <= ROUND_TRIP + 1.5 * np.spacing(np.abs(b)).sum()
+
+
+@pytest.mark.parametrize("order", EULER_ORDERS)
+def test_euler_filter_rounds_once_over_many_turns(order):
+    """A spin of 40 turns about the first axis, tilted to 1e-9 from the lock: the
+    filtered angles unwrap to about ±250 rad, each rounded once: within half an ulp of
+    each angle of the exact rotation (adding the float 2π once per turn, off by 1.1 eps
+    each time, would add up to a third of an ulp more)."""
+    steps = np.linspace(0.0, 80 * math.pi, 401)
+    euler = np.zeros((len(steps), 3))
+    euler[:, AXES[order[0]]] = steps
+    euler[:, AXES[order[1]]] = math.pi / 2 - 1e-9
+    euler[:, AXES[order[2]]] = 0.3
+    q = quat_from_euler(euler, order)
+    filtered = euler_filter(q, order)
+    assert np.all(np.abs(np.diff(filtered, axis=0)) < 1.0)  # continuous: no wraps, no flips
+    assert np.max(np.abs(filtered)) > 200.0
+    with mpmath.workdps(40):
+        for a, b in zip(q, filtered, strict=True):
+            error = mp_angle(mp(a), exact_quaternion(b, order))
+            assert error <= ROUND_TRIP + 0.5 * np.spacing(np.abs(b)).sum()
 
 
 @pytest.mark.parametrize("order", EULER_ORDERS)
