@@ -20,6 +20,7 @@
 #include <string.h>
 
 #include "parallel.h"
+#include "ray_order.h"
 #include "sphere_pair.h"
 
 #define CG_INLINE inline __attribute__((always_inline))
@@ -258,8 +259,10 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth)
     }
     int64_t index = new_node(b);
     if (index < 0) return -1;
+    b->nodes[index].used = 0;
     for (int slot = 0; slot < CG_BVH_WIDTH; ++slot) {
         b->nodes[index].child[slot] = CG_EMPTY;
+        if (slot) b->nodes[index].unused[slot - 1] = 0;
         for (int k = 0; k < 3; ++k) {
             b->nodes[index].box[k][slot] = INFINITY;
             b->nodes[index].box[k + 3][slot] = -INFINITY;
@@ -279,6 +282,7 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth)
         }
         set_child_box(&b->nodes[index], slot, &box);
         b->nodes[index].child[slot] = child;
+        b->nodes[index].used |= 1u << slot;
     }
     return index;
 }
@@ -307,8 +311,16 @@ cg_bvh *cg_bvh_build(int64_t m, const double *centers, const double *radii) {
         bvh->index[i] = (int32_t)b.prims[i].id;
     }
     free(b.prims);
-    cg_node *shrunk = realloc(b.nodes, sizeof(cg_node) * (size_t)b.node_count);
-    bvh->nodes = shrunk ? shrunk : b.nodes;
+    b.prims = NULL;
+    /* the nodes on cache-line boundaries (a node is two lines), in one block of memory
+     * allocated with room to align (malloc aligns to 16 bytes only) */
+    bvh->node_memory = malloc(sizeof(cg_node) * (size_t)b.node_count + CG_NODE_ALIGN);
+    if (!bvh->node_memory) goto fail;
+    uintptr_t address = (uintptr_t)bvh->node_memory;
+    bvh->nodes = (cg_node *)(address + (CG_NODE_ALIGN - address % CG_NODE_ALIGN) % CG_NODE_ALIGN);
+    memcpy(bvh->nodes, b.nodes, sizeof(cg_node) * (size_t)b.node_count);
+    free(b.nodes);
+    b.nodes = NULL;
     bvh->node_count = b.node_count;
     bvh->sphere_count = m;
     bvh->depth = b.depth;
@@ -317,6 +329,7 @@ fail:
     free(b.prims);
     free(b.nodes);
     if (bvh) {
+        free(bvh->node_memory);
         free(bvh->spheres);
         free(bvh->index);
         free(bvh);
@@ -326,7 +339,7 @@ fail:
 
 void cg_bvh_free(cg_bvh *bvh) {
     if (!bvh) return;
-    free(bvh->nodes);
+    free(bvh->node_memory);
     free(bvh->spheres);
     free(bvh->index);
     free(bvh);
@@ -334,7 +347,7 @@ void cg_bvh_free(cg_bvh *bvh) {
 
 int64_t cg_bvh_bytes(const cg_bvh *bvh) {
     if (!bvh) return 0;
-    return (int64_t)sizeof(cg_bvh) + bvh->node_count * (int64_t)sizeof(cg_node) +
+    return (int64_t)sizeof(cg_bvh) + bvh->node_count * (int64_t)sizeof(cg_node) + CG_NODE_ALIGN +
            bvh->sphere_count * (int64_t)(sizeof(cg_sphere) + sizeof(int32_t));
 }
 
@@ -355,6 +368,52 @@ CG_API void cg_profile_counts(int64_t *nodes, int64_t *pairs) {
 #define PROFILE(counter, amount) ((void)0)
 #endif
 
+/* Four floats (one per child of a node) as one vector: GCC/Clang vector extensions,
+ * which every target's compiler lowers to its own SIMD registers (SSE2, NEON). */
+typedef float v4f __attribute__((vector_size(16)));
+typedef int32_t v4i __attribute__((vector_size(16)));
+
+static CG_INLINE v4f v4f_load(const float *p) {
+    v4f v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static CG_INLINE v4f v4f_splat(float x) { return (v4f){x, x, x, x}; }
+
+/* Lanes of x where `take` is set, else lanes of y. */
+static CG_INLINE v4f v4f_select(v4i take, v4f x, v4f y) {
+    return (v4f)((take & (v4i)x) | (~take & (v4i)y));
+}
+
+/* max(x, y) lane by lane, keeping y where x is NaN (a NaN slab never culls): x > y ? x : y,
+ * which is exactly SSE's maxps (and minps for min); elsewhere a compare and a select. */
+static CG_INLINE v4f v4f_max_keep(v4f x, v4f y) {
+#if defined(__SSE__)
+    return __builtin_ia32_maxps(x, y);
+#else
+    return v4f_select(x > y, x, y);
+#endif
+}
+/* min(x, y) lane by lane, keeping y where x is NaN. */
+static CG_INLINE v4f v4f_min_keep(v4f x, v4f y) {
+#if defined(__SSE__)
+    return __builtin_ia32_minps(x, y);
+#else
+    return v4f_select(x < y, x, y);
+#endif
+}
+
+/* Bit c set where lane c of a comparison is true. */
+static CG_INLINE unsigned lane_mask(v4i lanes) {
+#if defined(__SSE__)
+    return (unsigned)__builtin_ia32_movmskps((v4f)lanes);
+#else
+    return (unsigned)(lanes[0] & 1) | (unsigned)(lanes[1] & 2) | (unsigned)(lanes[2] & 4) |
+           (unsigned)(lanes[3] & 8);
+#endif
+}
+
 /* The ray's slab set-up, in float32: per axis the near and far plane rows of a node's
  * boxes, the origin coordinate to subtract from each (widened by the pad toward each
  * plane, then rounded to float away from the box), and 1/d rounded to float. */
@@ -364,106 +423,118 @@ typedef struct {
 } slab_ray;
 
 /* A slab parameter computed in float32 is (plane - origin) * (1/d) with three roundings
- * (the subtraction, 1/d, the product): within a factor (1 +- 2^-24)^3 of the exact one.
- * Entries are scaled down and exits up by SLAB_WIDEN (> 3 * 2^-24 relative), and moved
- * by SLAB_ABSOLUTE for results that underflow. */
+ * (the subtraction, 1/d, the product; 1/d rounded twice, to double then to float, costs
+ * 2^-53 more): within a factor (1 +- 2^-24)^3 of the exact one. A child's entry is the
+ * largest of its three computed entries, e_j say; it is moved down by SLAB_WIDEN |e_j|
+ * (2^-21 = 8 * 2^-24, more than those three roundings and the two of the widening
+ * itself) and by SLAB_ABSOLUTE (results that underflow), so it stays at or below the
+ * exact entry E_j of that axis, hence below max_k E_k, the box's exact entry. Exits
+ * alike, upward. An axis whose parameter is NaN (0 * inf: a ray on a slab's plane) is
+ * left out, which only widens the interval. */
 #define SLAB_WIDEN 4.76837158203125e-07f /* 2^-21 */
 #define SLAB_ABSOLUTE 1e-30f
+
+/* x rounded to a float at or above x (x finite): x moved up by 2^-23 |x| and 1e-38 in
+ * double before the conversion, which rounds to nearest, so by at most 2^-24 of the
+ * result; without branches (the direction of the rounding is random for ray data). */
+static CG_INLINE float float_at_or_above(double x) {
+    return (float)fmax(x + fabs(x) * 1.1920928955078125e-07 + 1e-38, -FLT_MAX);
+}
+
+static CG_INLINE float float_at_or_below(double x) {
+    return (float)fmin(x - fabs(x) * 1.1920928955078125e-07 - 1e-38, FLT_MAX);
+}
+
+/* 1/x as a float (infinite beyond the float range); its rounding is covered by
+ * SLAB_WIDEN. */
+static CG_INLINE float float_inverse(double x) {
+    double inverse = 1.0 / x;
+    return (float)(fabs(inverse) > FLT_MAX ? copysign(INFINITY, inverse) : inverse);
+}
 
 static CG_INLINE void slab_setup(const double *o, const double *d, slab_ray *ray) {
     double size = fmax(fmax(fabs(o[0]), fabs(o[1])), fabs(o[2]));
     double pad = CG_BOX_PAD * size;
     for (int k = 0; k < 3; ++k) {
         double inverse = 1.0 / d[k];
-        /* the float 1/d carries its own rounding, covered by SLAB_WIDEN */
-        ray->inverse[k] = (float)(fabs(inverse) > FLT_MAX ? copysign(INFINITY, inverse) : inverse);
-        if (!signbit(inverse)) {
-            /* near plane lo: t = (lo - o) / d is smallest for the largest o */
-            ray->near_plane[k] = k;
-            ray->far_plane[k] = k + 3;
-            ray->near_origin[k] = round_up(o[k] + pad);
-            ray->far_origin[k] = round_down(o[k] - pad);
-        } else {
-            ray->near_plane[k] = k + 3;
-            ray->far_plane[k] = k;
-            ray->near_origin[k] = round_down(o[k] - pad);
-            ray->far_origin[k] = round_up(o[k] + pad);
-        }
+        ray->inverse[k] = float_inverse(d[k]);
+        /* d >= 0: the near plane is lo, and t = (lo - o) / d is smallest for the largest
+         * o, so the near plane takes o + pad rounded up; d < 0 the other way round */
+        int negative = signbit(inverse) != 0;
+        float above = float_at_or_above(o[k] + pad), below = float_at_or_below(o[k] - pad);
+        ray->near_plane[k] = k + 3 * negative;
+        ray->far_plane[k] = k + 3 - 3 * negative;
+        ray->near_origin[k] = negative ? below : above;
+        ray->far_origin[k] = negative ? above : below;
     }
 }
 
-/* Slab test of a node's four boxes: the entry t of each child in t_near[] and a bit
- * mask of the children whose interval meets [t_min, t_limit] (float bounds rounded
- * outward). NaN (0 * inf, a ray on a slab's plane) never culls. */
+/* Moves computed entries down and exits up by SLAB_WIDEN of their size and by
+ * SLAB_ABSOLUTE (see above), then clips them to [t_min, t_limit]. |x| is capped at
+ * FLT_MAX, so an infinite parameter stays infinite (inf - inf would be NaN). */
+static CG_INLINE void slab_widen(v4f *entry, v4f *exit, v4f t_min, v4f t_limit) {
+    v4i magnitude = ~(v4i)v4f_splat(-0.0f);
+    v4f largest = v4f_splat(FLT_MAX);
+    v4f entry_size = v4f_min_keep((v4f)((v4i)*entry & magnitude), largest);
+    v4f exit_size = v4f_min_keep((v4f)((v4i)*exit & magnitude), largest);
+    *entry = v4f_max_keep((*entry - entry_size * SLAB_WIDEN) - SLAB_ABSOLUTE, t_min);
+    *exit = v4f_min_keep((*exit + exit_size * SLAB_WIDEN) + SLAB_ABSOLUTE, t_limit);
+}
+
+/* Slab test of a node's four boxes, four lanes at once: the entry t of each child in
+ * t_near[] and a bit mask of the children whose interval meets [t_min, t_limit] (float
+ * bounds rounded outward). */
 static CG_INLINE unsigned slab_test(const cg_node *node, const slab_ray *ray, float t_min,
-                                 float t_limit, float *t_near) {
-    float near[CG_BVH_WIDTH], far[CG_BVH_WIDTH];
-    for (int c = 0; c < CG_BVH_WIDTH; ++c) {
-        near[c] = t_min;
-        far[c] = t_limit;
-    }
+                                    float t_limit, float *t_near) {
+    v4f entry = v4f_splat(-INFINITY), exit = v4f_splat(INFINITY);
     for (int k = 0; k < 3; ++k) {
-        const float *near_plane = node->box[ray->near_plane[k]];
-        const float *far_plane = node->box[ray->far_plane[k]];
-        float inverse = ray->inverse[k], near_origin = ray->near_origin[k],
-              far_origin = ray->far_origin[k];
-        for (int c = 0; c < CG_BVH_WIDTH; ++c) {
-            float entry = (near_plane[c] - near_origin) * inverse;
-            float exit = (far_plane[c] - far_origin) * inverse;
-            entry = entry * (entry > 0.0f ? 1.0f - SLAB_WIDEN : 1.0f + SLAB_WIDEN) - SLAB_ABSOLUTE;
-            exit = exit * (exit > 0.0f ? 1.0f + SLAB_WIDEN : 1.0f - SLAB_WIDEN) + SLAB_ABSOLUTE;
-            near[c] = entry > near[c] ? entry : near[c];
-            far[c] = exit < far[c] ? exit : far[c];
-        }
+        v4f inverse = v4f_splat(ray->inverse[k]);
+        v4f near = (v4f_load(node->box[ray->near_plane[k]]) - ray->near_origin[k]) * inverse;
+        v4f far = (v4f_load(node->box[ray->far_plane[k]]) - ray->far_origin[k]) * inverse;
+        entry = v4f_max_keep(near, entry);
+        exit = v4f_min_keep(far, exit);
     }
-    unsigned mask = 0;
-    for (int c = 0; c < CG_BVH_WIDTH; ++c) {
-        t_near[c] = near[c];
-        mask |= (unsigned)(near[c] <= far[c]) << c;
-    }
-    return mask;
-}
-
-/* The textbook discriminant b'^2 - a (|f|^2 - r^2) of a pair, compared with a margin of
- * 1e-10 a (|f|^2 + r^2) (a million times the rounding of either it or the exact
- * kernel's Delta): false means the exact kernel cannot report a hit. Non-finite terms
- * never cull. */
-static CG_INLINE int may_hit(const double *f, const double *d, double a, double r) {
-    double b = (f[0] * d[0] + f[1] * d[1]) + f[2] * d[2];
-    double ff = (f[0] * f[0] + f[1] * f[1]) + f[2] * f[2];
-    double rr = r * r;
-    double bound = (ff - rr) - 1e-10 * (ff + rr);
-    return !(b * b < a * bound) || !isfinite(bound);
+    slab_widen(&entry, &exit, v4f_splat(t_min), v4f_splat(t_limit));
+    memcpy(t_near, &entry, sizeof entry);
+    /* slots not in use never count, whatever their (empty) boxes give */
+    return lane_mask(entry <= exit) & node->used;
 }
 
 static CG_INLINE double leaf_t(const cg_bvh *bvh, int64_t s, const double *o, const double *d,
                             double a, double t_min, double t_max, const cg_offset *offsets) {
     const cg_sphere *sphere = &bvh->spheres[s];
     if (offsets) {
-        if (!may_hit(offsets[s].f, d, a, sphere->radius)) return INFINITY;
-        return cg_pair_hit_t_offset(offsets[s].f, offsets[s].c, d, sphere->radius, t_min, t_max);
+        const cg_offset *offset = &offsets[s];
+        if (!cg_may_hit_bound(offset->f, d, a, offset->bound)) return INFINITY;
+        return cg_pair_hit_t_offset(offset->f, offset->c, d, offset->radius, t_min, t_max);
     }
     double f[3] = {o[0] - sphere->center[0], o[1] - sphere->center[1], o[2] - sphere->center[2]};
-    if (!may_hit(f, d, a, sphere->radius)) return INFINITY;
+    if (!cg_may_hit(f, d, a, sphere->radius)) return INFINITY;
     return cg_pair_hit_t(o, d, sphere->center, sphere->radius, t_min, t_max);
 }
 
-/* The children of a tested node that the ray enters, nearest first: count and order.
- * (Branch-free sorting networks were measured: 10 % faster on incoherent rays, 50 %
- * slower on camera rays, whose branches predict well.) */
-static CG_INLINE int sort_hits(unsigned mask, const float *t_near, int *order) {
-    int hits = 0;
-    for (int c = 0; c < CG_BVH_WIDTH; ++c) {
-        if (!(mask >> c & 1)) continue;
-        int at = hits++;
-        while (at > 0 && t_near[order[at - 1]] > t_near[c]) {
-            order[at] = order[at - 1];
-            --at;
-        }
-        order[at] = c;
-    }
-    return hits;
+/* Stack entries and child orders as 64-bit keys: a float t in the high half, mapped to
+ * an unsigned integer of the same order (sign bit set for t >= 0, every bit flipped for
+ * t < 0), and a child slot value in the low half; so a key compares as its t (then its
+ * child), and min/max order children without branches. */
+static CG_INLINE uint32_t float_order(float t) {
+    uint32_t bits;
+    memcpy(&bits, &t, sizeof bits);
+    return bits ^ ((uint32_t)((int32_t)bits >> 31) | 0x80000000u);
 }
+
+static CG_INLINE uint64_t child_key(float t, uint32_t child) {
+    return (uint64_t)float_order(t) << 32 | child;
+}
+
+static CG_INLINE void order_pair(uint64_t *a, uint64_t *b) {
+    uint64_t low = *a < *b ? *a : *b, high = *a < *b ? *b : *a;
+    *a = low;
+    *b = high;
+}
+
+/* The lowest set bit of a non-zero mask. */
+static CG_INLINE int lowest_bit(unsigned mask) { return __builtin_ctz(mask); }
 
 void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, double t_min,
                           double t_max, const cg_offset *offsets, double *best_t,
@@ -472,24 +543,25 @@ void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, d
     slab_setup(o, d, &ray);
     double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
     float t_low = round_down(t_min);
-    struct {
-        uint32_t node;
-        float t;
-    } stack[CG_STACK_MAX];
+    /* waiting children, nearest on top; an entry whose t exceeds the limit is dropped */
+    uint64_t stack[CG_STACK_MAX];
     int64_t top = 0;
     uint32_t node = 0;
     double limit = *best_t < t_max ? *best_t : t_max;
     float limit_up = round_up(limit);
+    uint32_t limit_order = float_order(limit_up);
     for (;;) {
         if (node & CG_LEAF) {
             int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
             PROFILE(profile_pairs, count);
-            for (int64_t s = first; s < first + count; ++s)
-                cg_merge_hit(leaf_t(bvh, s, o, d, a, t_min, t_max, offsets), bvh->index[s], best_t,
-                             best_index);
+            for (int64_t s = first; s < first + count; ++s) {
+                double t = leaf_t(bvh, s, o, d, a, t_min, t_max, offsets);
+                if (t < INFINITY) cg_merge_hit(t, bvh->index[s], best_t, best_index);
+            }
             if (*best_t < limit) {
                 limit = *best_t;
                 limit_up = round_up(limit);
+                limit_order = float_order(limit_up);
             }
         } else {
             const cg_node *inner = &bvh->nodes[node];
@@ -497,20 +569,187 @@ void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, d
             PROFILE(profile_nodes, 1);
             unsigned mask = slab_test(inner, &ray, t_low, limit_up, t_near);
             if (mask) {
-                int order[CG_BVH_WIDTH];
-                int hits = sort_hits(mask, t_near, order);
-                for (int h = hits - 1; h > 0; --h) {
-                    stack[top].node = inner->child[order[h]];
-                    stack[top++].t = t_near[order[h]];
+                int first = lowest_bit(mask);
+                mask &= mask - 1;
+                if (!mask) { /* one child: no ordering, no stack */
+                    node = inner->child[first];
+                    continue;
                 }
-                node = inner->child[order[0]];
+                int second = lowest_bit(mask);
+                mask &= mask - 1;
+                uint64_t k0 = child_key(t_near[first], inner->child[first]);
+                uint64_t k1 = child_key(t_near[second], inner->child[second]);
+                if (!mask) {
+                    order_pair(&k0, &k1);
+                    stack[top++] = k1;
+                    node = (uint32_t)k0;
+                    continue;
+                }
+                /* three or four: a sorting network; a missing fourth is the largest key,
+                 * which the limit test below always drops */
+                int third = lowest_bit(mask);
+                mask &= mask - 1;
+                uint64_t k2 = child_key(t_near[third], inner->child[third]);
+                uint64_t k3 = mask ? child_key(t_near[3], inner->child[3]) : UINT64_MAX;
+                order_pair(&k0, &k1);
+                order_pair(&k2, &k3);
+                order_pair(&k0, &k2);
+                order_pair(&k1, &k3);
+                order_pair(&k1, &k2);
+                stack[top] = k3;
+                stack[top + 1] = k2;
+                stack[top + 2] = k1;
+                top += 3;
+                node = (uint32_t)k0;
                 continue;
             }
         }
         /* the nearest waiting node that can still hold a hit at t <= limit */
-        while (top > 0 && stack[top - 1].t > limit) --top;
+        while (top > 0 && (uint32_t)(stack[top - 1] >> 32) > limit_order) --top;
         if (top == 0) return;
-        node = stack[--top].node;
+        node = (uint32_t)stack[--top];
+    }
+}
+
+/* --- packets of four rays from one origin ----------------------------------------- */
+
+/* Camera rays next to each other in the image share the origin and nearly the direction:
+ * four of them go down the tree together. With the origin and the direction signs
+ * shared, each slab parameter is (plane - origin) * (1/d) with the same first factor
+ * for the four rays, and the smaller (larger) of that factor times the least and the
+ * greatest of their float 1/d is at or below (above) each ray's own product, rounding
+ * being monotone; widened as in slab_test, this interval arithmetic gives an entry at
+ * or below and an exit at or above every ray's exact one, so one test of a node's four
+ * boxes serves the packet. A leaf is then tested for each ray on its own (one lane per
+ * ray), and a ray runs the pair tests of a leaf only when its own test meets the box
+ * within its own limit. So every ray visits at least the leaves cg_bvh_trace_nearest
+ * visits for it, and gets the same hits bit for bit (the nearest hit and the tie rule
+ * do not depend on the order of the work). */
+#define PACKET 4
+
+typedef struct {
+    v4f t; /* each ray's entry t of the node (+inf: not for this ray) */
+    uint32_t node;
+} packet_entry;
+
+/* The signs of a direction's components as three bits (the near plane of each axis). */
+static CG_INLINE unsigned direction_signs(const double *d) {
+    return (unsigned)(signbit(d[0]) != 0) | (unsigned)(signbit(d[1]) != 0) << 1 |
+           (unsigned)(signbit(d[2]) != 0) << 2;
+}
+
+static CG_INLINE float lane_min(v4f x) {
+    float low = x[0] < x[1] ? x[0] : x[1], high = x[2] < x[3] ? x[2] : x[3];
+    return low < high ? low : high;
+}
+
+static CG_INLINE float lane_max(v4f x) {
+    float low = x[0] > x[1] ? x[0] : x[1], high = x[2] > x[3] ? x[2] : x[3];
+    return low > high ? low : high;
+}
+
+/* Nearest hits of four rays from the origin o with the same direction_signs, d[12];
+ * offsets: the origin's per-sphere terms; best_t/best_index as cg_bvh_trace_nearest,
+ * four each. */
+static void trace_packet(const cg_bvh *bvh, const double *o, const double *d,
+                         const double *t_min, const double *t_max, const cg_offset *offsets,
+                         double *best_t, int64_t *best_index) {
+    slab_ray ray; /* planes and origin offsets of the first ray, shared by all four */
+    slab_setup(o, d, &ray);
+    v4f inverse[3], inverse_low, inverse_high;
+    double a[PACKET], limit[PACKET];
+    v4f t_low, limit_up;
+    for (int r = 0; r < PACKET; ++r) {
+        const double *dr = d + 3 * r;
+        for (int k = 0; k < 3; ++k) inverse[k][r] = float_inverse(dr[k]);
+        a[r] = (dr[0] * dr[0] + dr[1] * dr[1]) + dr[2] * dr[2];
+        limit[r] = best_t[r] < t_max[r] ? best_t[r] : t_max[r];
+        t_low[r] = round_down(t_min[r]);
+        limit_up[r] = round_up(limit[r]);
+    }
+    for (int k = 0; k < 3; ++k) {
+        inverse_low[k] = lane_min(inverse[k]);
+        inverse_high[k] = lane_max(inverse[k]);
+    }
+    v4f packet_low = v4f_splat(lane_min(t_low));
+    packet_entry stack[CG_STACK_MAX];
+    int64_t top = 0;
+    uint32_t node = 0;
+    v4f node_t = t_low;
+    for (;;) {
+        if (node & CG_LEAF) {
+            int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
+            for (int r = 0; r < PACKET; ++r) {
+                if (!(node_t[r] <= limit_up[r])) continue;
+                PROFILE(profile_pairs, count);
+                for (int64_t s = first; s < first + count; ++s) {
+                    double t = leaf_t(bvh, s, o, d + 3 * r, a[r], t_min[r], t_max[r], offsets);
+                    if (t < INFINITY) cg_merge_hit(t, bvh->index[s], &best_t[r], &best_index[r]);
+                }
+                if (best_t[r] < limit[r]) {
+                    limit[r] = best_t[r];
+                    limit_up[r] = round_up(limit[r]);
+                }
+            }
+        } else {
+            const cg_node *inner = &bvh->nodes[node];
+            PROFILE(profile_nodes, 1);
+            /* the packet's interval test of the four boxes (lanes: children) */
+            v4f near[3], far[3];
+            v4f entry = v4f_splat(-INFINITY), exit = v4f_splat(INFINITY);
+            for (int k = 0; k < 3; ++k) {
+                near[k] = v4f_load(inner->box[ray.near_plane[k]]) - ray.near_origin[k];
+                far[k] = v4f_load(inner->box[ray.far_plane[k]]) - ray.far_origin[k];
+                v4f low = v4f_splat(inverse_low[k]), high = v4f_splat(inverse_high[k]);
+                entry = v4f_max_keep(v4f_min_keep(near[k] * low, near[k] * high), entry);
+                exit = v4f_min_keep(v4f_max_keep(far[k] * low, far[k] * high), exit);
+            }
+            slab_widen(&entry, &exit, packet_low, v4f_splat(lane_max(limit_up)));
+            unsigned mask = lane_mask(entry <= exit) & inner->used;
+            v4f child_t[CG_BVH_WIDTH];
+            uint64_t keys[CG_BVH_WIDTH] = {UINT64_MAX, UINT64_MAX, UINT64_MAX, UINT64_MAX};
+            int hits = 0;
+            for (; mask; mask &= mask - 1) {
+                int c = lowest_bit(mask);
+                if (inner->child[c] & CG_LEAF) {
+                    /* a leaf: each ray's own test (lanes: rays) */
+                    v4f ray_entry = v4f_splat(-INFINITY), ray_exit = v4f_splat(INFINITY);
+                    for (int k = 0; k < 3; ++k) {
+                        ray_entry = v4f_max_keep(v4f_splat(near[k][c]) * inverse[k], ray_entry);
+                        ray_exit = v4f_min_keep(v4f_splat(far[k][c]) * inverse[k], ray_exit);
+                    }
+                    slab_widen(&ray_entry, &ray_exit, t_low, limit_up);
+                    v4i meets = ray_entry <= ray_exit;
+                    if (!lane_mask(meets)) continue;
+                    child_t[c] = v4f_select(meets, ray_entry, v4f_splat(INFINITY));
+                } else {
+                    child_t[c] = v4f_splat(entry[c]);
+                }
+                keys[hits++] = child_key(lane_min(child_t[c]), (uint32_t)c);
+            }
+            if (hits) {
+                order_pair(&keys[0], &keys[1]);
+                order_pair(&keys[2], &keys[3]);
+                order_pair(&keys[0], &keys[2]);
+                order_pair(&keys[1], &keys[3]);
+                order_pair(&keys[1], &keys[2]);
+                for (int h = hits - 1; h > 0; --h) {
+                    uint32_t c = (uint32_t)keys[h];
+                    stack[top].t = child_t[c];
+                    stack[top++].node = inner->child[c];
+                }
+                uint32_t c = (uint32_t)keys[0];
+                node = inner->child[c];
+                node_t = child_t[c];
+                continue;
+            }
+        }
+        /* the nearest waiting node that some ray can still find a hit in */
+        while (top > 0 && !lane_mask(stack[top - 1].t <= limit_up)) --top;
+        if (top == 0) return;
+        --top;
+        node = stack[top].node;
+        node_t = stack[top].t;
     }
 }
 
@@ -546,28 +785,81 @@ typedef struct {
     const cg_bvh *bvh;
     const double *origins, *directions, *t_min, *t_max;
     const cg_offset *offsets;
+    const int32_t *order; /* the order to trace the rays in (cg_ray_order), or NULL */
     double *t_out;
     int64_t *index_out;
     uint8_t *occluded_out;
 } trace_job;
 
-static void nearest_block(void *context, int64_t begin, int64_t end) {
-    const trace_job *job = context;
-    for (int64_t i = begin; i < end; ++i) {
+/* Rays a block gathers at once when it traces in cg_ray_order's order: copied into
+ * contiguous local arrays (independent loads, fast), traced, the results scattered. */
+#define GATHERED_RAYS 128
+
+static void nearest_rays(const trace_job *job, int64_t count, const double *origins,
+                         const double *directions, const double *t_min, const double *t_max,
+                         double *t_out, int64_t *index_out) {
+    for (int64_t i = 0; i < count; ++i) {
+        if (job->offsets && i + PACKET <= count) {
+            /* rays from one origin: four together when their directions share signs */
+            const double *d = directions + 3 * i;
+            unsigned signs = direction_signs(d);
+            if (direction_signs(d + 3) == signs && direction_signs(d + 6) == signs &&
+                direction_signs(d + 9) == signs) {
+                for (int r = 0; r < PACKET; ++r) {
+                    t_out[i + r] = INFINITY;
+                    index_out[i + r] = -1;
+                }
+                trace_packet(job->bvh, origins + 3 * i, d, t_min + i, t_max + i, job->offsets,
+                             t_out + i, index_out + i);
+                i += PACKET - 1;
+                continue;
+            }
+        }
         double best_t = INFINITY;
         int64_t best_index = -1;
-        cg_bvh_trace_nearest(job->bvh, job->origins + 3 * i, job->directions + 3 * i,
-                             job->t_min[i], job->t_max[i], job->offsets, &best_t, &best_index);
-        job->t_out[i] = best_t;
-        job->index_out[i] = best_index;
+        cg_bvh_trace_nearest(job->bvh, origins + 3 * i, directions + 3 * i, t_min[i], t_max[i],
+                             job->offsets, &best_t, &best_index);
+        t_out[i] = best_t;
+        index_out[i] = best_index;
+    }
+}
+
+static void nearest_block(void *context, int64_t begin, int64_t end) {
+    const trace_job *job = context;
+    if (!job->order) {
+        nearest_rays(job, end - begin, job->origins + 3 * begin, job->directions + 3 * begin,
+                     job->t_min + begin, job->t_max + begin, job->t_out + begin,
+                     job->index_out + begin);
+        return;
+    }
+    double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS], high[GATHERED_RAYS];
+    double t[GATHERED_RAYS];
+    int64_t index[GATHERED_RAYS];
+    for (int64_t start = begin; start < end; start += GATHERED_RAYS) {
+        int64_t count = end - start < GATHERED_RAYS ? end - start : GATHERED_RAYS;
+        const int32_t *rays = job->order + start;
+        for (int64_t i = 0; i < count; ++i) {
+            int64_t ray = rays[i];
+            memcpy(o + 3 * i, job->origins + 3 * ray, sizeof(double) * 3);
+            memcpy(d + 3 * i, job->directions + 3 * ray, sizeof(double) * 3);
+            low[i] = job->t_min[ray];
+            high[i] = job->t_max[ray];
+        }
+        nearest_rays(job, count, o, d, low, high, t, index);
+        for (int64_t i = 0; i < count; ++i) {
+            job->t_out[rays[i]] = t[i];
+            job->index_out[rays[i]] = index[i];
+        }
     }
 }
 
 static void occluded_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
-    for (int64_t i = begin; i < end; ++i)
+    for (int64_t at = begin; at < end; ++at) {
+        int64_t i = job->order ? job->order[at] : at;
         job->occluded_out[i] = (uint8_t)cg_bvh_trace_any(
             job->bvh, job->origins + 3 * i, job->directions + 3 * i, job->t_min[i], job->t_max[i]);
+    }
 }
 
 typedef struct {
@@ -580,8 +872,10 @@ static void offset_block(void *context, int64_t begin, int64_t end) {
     const offset_job *job = context;
     for (int64_t s = begin; s < end; ++s) {
         const cg_sphere *sphere = &job->bvh->spheres[s];
-        job->offsets[s].c = cg_offset_and_c(job->origin, sphere->center, sphere->radius,
-                                            job->offsets[s].f);
+        cg_offset *offset = &job->offsets[s];
+        offset->c = cg_offset_and_c(job->origin, sphere->center, sphere->radius, offset->f);
+        offset->bound = cg_cull_bound(offset->f, sphere->radius);
+        offset->radius = sphere->radius;
     }
 }
 
@@ -612,8 +906,13 @@ int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
         if (!offsets) return CG_ERR_MEMORY;
         cg_bvh_offsets(bvh, origins, offsets, threads);
     }
-    trace_job job = {bvh, origins, directions, t_min, t_max, offsets, t_out, index_out, NULL};
+    int32_t *order = bvh->sphere_count >= CG_ORDER_MIN_SPHERES
+                         ? cg_ray_order(n, origins, directions, shared_origin)
+                         : NULL;
+    trace_job job = {bvh, origins, directions, t_min, t_max, offsets, order, t_out, index_out,
+                     NULL};
     cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, nearest_block, &job);
+    free(order);
     free(offsets);
     return CG_OK;
 }
@@ -624,7 +923,12 @@ int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
     int32_t status = check_trace(bvh, n, origins, directions, t_min, t_max, occluded_out,
                                  occluded_out);
     if (status != CG_OK || n == 0) return status;
-    trace_job job = {bvh, origins, directions, t_min, t_max, NULL, NULL, NULL, occluded_out};
+    int32_t *order = bvh->sphere_count >= CG_ORDER_MIN_SPHERES
+                         ? cg_ray_order(n, origins, directions, 0)
+                         : NULL;
+    trace_job job = {bvh, origins, directions, t_min, t_max, NULL, order, NULL, NULL,
+                     occluded_out};
     cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, occluded_block, &job);
+    free(order);
     return CG_OK;
 }

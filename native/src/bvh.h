@@ -27,10 +27,15 @@
 #define CG_DEPTH_MAX 80
 #define CG_STACK_MAX (3 * CG_DEPTH_MAX + 4)
 
+/* A node: boxes, children and the mask of the slots in use, padded to 128 bytes so that
+ * aligned nodes take exactly two cache lines. */
+#define CG_NODE_ALIGN 64
 typedef struct {
     /* box[plane][child]: planes lo x, lo y, lo z, hi x, hi y, hi z */
     float box[6][CG_BVH_WIDTH];
     uint32_t child[CG_BVH_WIDTH];
+    uint32_t used; /* bit c set when child[c] is not CG_EMPTY */
+    uint32_t unused[CG_BVH_WIDTH - 1];
 } cg_node;
 
 /* A sphere in BVH order. */
@@ -39,7 +44,8 @@ typedef struct {
 } cg_sphere;
 
 struct cg_bvh {
-    cg_node *nodes;
+    cg_node *nodes; /* aligned to CG_NODE_ALIGN within node_memory */
+    void *node_memory;
     cg_sphere *spheres;
     int32_t *index; /* original index of each sphere in BVH order */
     int64_t node_count, sphere_count;
@@ -47,9 +53,10 @@ struct cg_bvh {
 };
 
 /* Per-sphere terms of the pair arithmetic for rays sharing one origin o, in BVH order:
- * f = o - C rounded and c = |o - C|^2 - r^2 (offset_and_c), 4 doubles per sphere. */
+ * f = o - C rounded and c = |o - C|^2 - r^2 (offset_and_c), the cull's bound
+ * (cg_cull_bound) and the radius, 6 doubles per sphere. */
 typedef struct {
-    double f[3], c;
+    double f[3], c, bound, radius;
 } cg_offset;
 
 /* Nearest hit of one ray; best_t/best_index hold the current best on entry (inf/-1 for

@@ -98,6 +98,27 @@ static inline double cg_pair_hit_t(const double *o, const double *d, const doubl
     return cg_pair_hit_t_offset(f, c, d, r, t_min, t_max);
 }
 
+/* The textbook discriminant b'^2 - a (|f|^2 - r^2) of a pair (f = o - C, a = |d|^2),
+ * compared with a margin of 1e-10 a (|f|^2 + r^2) (a million times the rounding of
+ * either it or the exact kernel's Delta): false means the exact kernel cannot report a
+ * hit. Non-finite terms never cull. The bound (|f|^2 - r^2) - 1e-10 (|f|^2 + r^2)
+ * depends on the sphere and the origin only (cg_cull_bound), the test on d
+ * (cg_may_hit_bound). */
+static inline double cg_cull_bound(const double *f, double r) {
+    double ff = (f[0] * f[0] + f[1] * f[1]) + f[2] * f[2];
+    double rr = r * r;
+    return (ff - rr) - 1e-10 * (ff + rr);
+}
+
+static inline int cg_may_hit_bound(const double *f, const double *d, double a, double bound) {
+    double b = (f[0] * d[0] + f[1] * d[1]) + f[2] * d[2];
+    return !(b * b < a * bound) || !isfinite(bound);
+}
+
+static inline int cg_may_hit(const double *f, const double *d, double a, double r) {
+    return cg_may_hit_bound(f, d, a, cg_cull_bound(f, r));
+}
+
 /* Merge a pair's t into a ray's best (t, index): nearer wins, the lower index on a tie. */
 static inline void cg_merge_hit(double t, int64_t index, double *best_t, int64_t *best_index) {
     if (t < *best_t || (t == *best_t && t < INFINITY && index < *best_index)) {

@@ -24,18 +24,44 @@ typedef struct {
     uint8_t *occluded_out;
 } brute_job;
 
+/* Spheres whose per-sphere terms (f = o - C, the exact c) a block keeps for rays that
+ * share their origin with the ray before (camera rays): the terms are then computed
+ * once per origin instead of once per pair. */
+#define CACHED_SPHERES 8
+
 static void nearest_block(void *context, int64_t begin, int64_t end) {
     const brute_job *job = context;
+    double f[CACHED_SPHERES][3], c[CACHED_SPHERES];
+    const double *cached_origin = NULL;
     for (int64_t i = begin; i < end; ++i) {
         const double *o = job->origins + 3 * i, *d = job->directions + 3 * i;
         double best_t = INFINITY;
         int64_t best_index = -1;
-        for (int64_t j = 0; j < job->m; ++j) {
-            double t = cg_pair_hit_t(o, d, job->centers + 3 * j, job->radii[j], job->t_min[i],
-                                     job->t_max[i]);
-            if (t < best_t) { /* ascending j: the first of equal t is the lowest index */
-                best_t = t;
-                best_index = j;
+        if (job->m <= CACHED_SPHERES) {
+            if (!cached_origin || o[0] != cached_origin[0] || o[1] != cached_origin[1] ||
+                o[2] != cached_origin[2]) {
+                for (int64_t j = 0; j < job->m; ++j)
+                    c[j] = cg_offset_and_c(o, job->centers + 3 * j, job->radii[j], f[j]);
+                cached_origin = o;
+            }
+            double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+            for (int64_t j = 0; j < job->m; ++j) {
+                if (!cg_may_hit(f[j], d, a, job->radii[j])) continue;
+                double t = cg_pair_hit_t_offset(f[j], c[j], d, job->radii[j], job->t_min[i],
+                                                job->t_max[i]);
+                if (t < best_t) {
+                    best_t = t;
+                    best_index = j;
+                }
+            }
+        } else {
+            for (int64_t j = 0; j < job->m; ++j) {
+                double t = cg_pair_hit_t(o, d, job->centers + 3 * j, job->radii[j],
+                                         job->t_min[i], job->t_max[i]);
+                if (t < best_t) { /* ascending j: the first of equal t is the lowest index */
+                    best_t = t;
+                    best_index = j;
+                }
             }
         }
         job->t_out[i] = best_t;

@@ -151,6 +151,32 @@ def test_shared_origin_camera_rays_on_a_cloud():
     assert_same_bits(intersect_rays_spheres, o, d, centers, radii)
 
 
+def test_ray_packets_and_sorted_batches_keep_every_hit():
+    """Camera rays go down the BVH four at a time, and batches on large BVHs are traced in
+    a sorted order: neither may change a bit, with per-ray intervals, directions with
+    zero components and packets whose rays differ in sign."""
+    rng = np.random.default_rng(17)
+    centers = rng.uniform(-10, 10, (20_000, 3))
+    radii = rng.uniform(0.02, 0.12, 20_000)
+    origin = np.array([0.3, -30.0, -0.2])
+    u, v = np.meshgrid(np.linspace(-0.4, 0.4, 101), np.linspace(-0.4, 0.4, 81))
+    d = np.column_stack((u.ravel(), np.ones(u.size), v.ravel()))
+    d[::7, 0] = 0.0  # exactly axis-parallel in x, amid rays of either sign
+    t_min = rng.uniform(0.0, 25.0, len(d)) * (rng.random(len(d)) < 0.3)
+    t_max = np.where(rng.random(len(d)) < 0.3, rng.uniform(20.0, 40.0, len(d)), np.inf)
+    hits = assert_same_bits(intersect_rays_spheres, origin, d, centers, radii, t_min, t_max)
+    assert 0.2 < hits.hit.mean() < 0.95
+    o, d = random_rays(rng, 12000, 10.0)
+    t_max = rng.uniform(0.0, 6.0, 12000)
+    nearest = cast(intersect_rays_spheres, o, d, centers, radii, 0.0, t_max, name="numpy")
+    for threads in (1, 2):
+        occluded = native.occluded_rays_spheres(
+            o, d, centers, radii, np.zeros(12000), t_max, threads
+        )
+        np.testing.assert_array_equal(occluded, nearest.hit)
+    assert 100 < nearest.hit.sum() < 11900
+
+
 def test_duplicate_spheres_tie_to_the_lowest_index():
     centers = np.tile([[0.0, 0.0, 5.0], [0.0, 0.0, 9.0]], (40, 1))
     radii = np.ones(80)
