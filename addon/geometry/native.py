@@ -197,7 +197,10 @@ class SphereBVH:
         self.close()
 
     def nearest(self, origins, directions, t_min, t_max, shared_origin=False, threads=None):
-        """``(t, index)`` of each ray's nearest sphere, as :func:`.kernel.nearest_hits_brute_force`."""
+        """``(t, index)`` of each ray's nearest sphere, as :func:`.kernel.nearest_hits_brute_force`.
+
+        ``shared_origin`` promises that every ray starts at ``origins[0]``; without it the
+        library checks (a scan that stops at the first other origin)."""
         count, rays = _rays(origins, directions, t_min, t_max)
         t, index = np.empty(count), np.empty(count, dtype=np.int64)
         _check(
@@ -223,10 +226,6 @@ class SphereBVH:
             )
         )
         return out.astype(bool)
-
-
-def _shares_origin(origins) -> bool:
-    return bool(len(origins) > 1 and np.all(origins == origins[0]))
 
 
 def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, threads=None):
@@ -268,7 +267,7 @@ def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, threa
         return t, index
     bvh = SphereBVH(centers, radii)
     try:
-        return bvh.nearest(origins, directions, t_min, t_max, _shares_origin(origins), threads)
+        return bvh.nearest(origins, directions, t_min, t_max, threads=threads)
     finally:
         bvh.close()
 

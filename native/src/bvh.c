@@ -894,6 +894,14 @@ static int32_t check_trace(const cg_bvh *bvh, int64_t n, const double *origins,
     return CG_OK;
 }
 
+/* Whether every ray starts at origins[0..2], bit for bit (-0.0 and 0.0 differ: the pair
+ * arithmetic can tell them apart). Stops at the first ray that does not. */
+static int same_origins(int64_t n, const double *origins) {
+    for (int64_t i = 1; i < n; ++i)
+        if (memcmp(origins + 3 * i, origins, sizeof(double) * 3) != 0) return 0;
+    return 1;
+}
+
 int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                        const double *directions, const double *t_min, const double *t_max,
                        int32_t shared_origin, double *t_out, int64_t *index_out,
@@ -901,6 +909,7 @@ int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
     int32_t status = check_trace(bvh, n, origins, directions, t_min, t_max, t_out, index_out);
     if (status != CG_OK || n == 0) return status;
     cg_offset *offsets = NULL;
+    if (!shared_origin) shared_origin = same_origins(n, origins);
     if (shared_origin) {
         offsets = malloc(sizeof(cg_offset) * (size_t)bvh->sphere_count);
         if (!offsets) return CG_ERR_MEMORY;
