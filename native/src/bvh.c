@@ -373,6 +373,11 @@ CG_API void cg_profile_counts(int64_t *nodes, int64_t *pairs) {
 typedef float v4f __attribute__((vector_size(16)));
 typedef int32_t v4i __attribute__((vector_size(16)));
 
+/* Four doubles (one per ray of a packet); two SSE2 registers, or NEON's. Used within
+ * functions only (as arguments they would need AVX's calling convention). */
+typedef double v4d __attribute__((vector_size(32)));
+typedef int64_t v4l __attribute__((vector_size(32)));
+
 static CG_INLINE v4f v4f_load(const float *p) {
     v4f v;
     memcpy(&v, p, sizeof v);
@@ -536,6 +541,19 @@ static CG_INLINE void order_pair(uint64_t *a, uint64_t *b) {
 /* The lowest set bit of a non-zero mask. */
 static CG_INLINE int lowest_bit(unsigned mask) { return __builtin_ctz(mask); }
 
+/* Starts loading what a child will need (its node, or its leaf's first shared-origin
+ * terms): the children of a node are found together and visited soon after. */
+static CG_INLINE void prefetch_child(const cg_bvh *bvh, uint32_t child, const cg_offset *offsets) {
+    if (child & CG_LEAF) {
+        int64_t first = (child & ~CG_LEAF) >> 3;
+        if (offsets) __builtin_prefetch(&offsets[first]);
+        else __builtin_prefetch(&bvh->spheres[first]);
+    } else {
+        __builtin_prefetch(&bvh->nodes[child]);
+        __builtin_prefetch((const char *)&bvh->nodes[child] + 64);
+    }
+}
+
 void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, double t_min,
                           double t_max, const cg_offset *offsets, double *best_t,
                           int64_t *best_index) {
@@ -579,6 +597,8 @@ void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, d
                 mask &= mask - 1;
                 uint64_t k0 = child_key(t_near[first], inner->child[first]);
                 uint64_t k1 = child_key(t_near[second], inner->child[second]);
+                prefetch_child(bvh, inner->child[first], offsets);
+                prefetch_child(bvh, inner->child[second], offsets);
                 if (!mask) {
                     order_pair(&k0, &k1);
                     stack[top++] = k1;
@@ -590,6 +610,7 @@ void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, d
                 int third = lowest_bit(mask);
                 mask &= mask - 1;
                 uint64_t k2 = child_key(t_near[third], inner->child[third]);
+                prefetch_child(bvh, inner->child[third], offsets);
                 uint64_t k3 = mask ? child_key(t_near[3], inner->child[3]) : UINT64_MAX;
                 order_pair(&k0, &k1);
                 order_pair(&k2, &k3);
@@ -667,6 +688,13 @@ static void trace_packet(const cg_bvh *bvh, const double *o, const double *d,
         t_low[r] = round_down(t_min[r]);
         limit_up[r] = round_up(limit[r]);
     }
+    v4d dx, dy, dz, a_lanes; /* the directions and |d|^2, one lane per ray */
+    for (int r = 0; r < PACKET; ++r) {
+        dx[r] = d[3 * r];
+        dy[r] = d[3 * r + 1];
+        dz[r] = d[3 * r + 2];
+        a_lanes[r] = a[r];
+    }
     for (int k = 0; k < 3; ++k) {
         inverse_low[k] = lane_min(inverse[k]);
         inverse_high[k] = lane_max(inverse[k]);
@@ -679,18 +707,30 @@ static void trace_packet(const cg_bvh *bvh, const double *o, const double *d,
     for (;;) {
         if (node & CG_LEAF) {
             int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
-            for (int r = 0; r < PACKET; ++r) {
-                if (!(node_t[r] <= limit_up[r])) continue;
-                PROFILE(profile_pairs, count);
-                for (int64_t s = first; s < first + count; ++s) {
-                    double t = leaf_t(bvh, s, o, d + 3 * r, a[r], t_min[r], t_max[r], offsets);
+            /* the rays that enter the leaf within their limit; each sphere's cull
+             * (cg_may_hit_bound, its non-finite bound stored as -inf) for the four rays
+             * at once, then the exact pair arithmetic for each ray it leaves */
+            unsigned active = lane_mask((v4i)(node_t <= limit_up));
+            PROFILE(profile_pairs, count * __builtin_popcount(active));
+            for (int64_t s = first; s < first + count && active; ++s) {
+                const cg_offset *offset = &offsets[s];
+                v4d b = (offset->f[0] * dx + offset->f[1] * dy) + offset->f[2] * dz;
+                v4l culled = b * b < a_lanes * offset->bound;
+                unsigned left = ~((unsigned)(culled[0] & 1) | (unsigned)(culled[1] & 2) |
+                                  (unsigned)(culled[2] & 4) | (unsigned)(culled[3] & 8)) &
+                                active;
+                for (; left; left &= left - 1) {
+                    int r = lowest_bit(left);
+                    double t = cg_pair_hit_t_offset(offset->f, offset->c, d + 3 * r,
+                                                    offset->radius, t_min[r], t_max[r]);
                     if (t < INFINITY) cg_merge_hit(t, bvh->index[s], &best_t[r], &best_index[r]);
                 }
+            }
+            for (int r = 0; r < PACKET; ++r)
                 if (best_t[r] < limit[r]) {
                     limit[r] = best_t[r];
                     limit_up[r] = round_up(limit[r]);
                 }
-            }
         } else {
             const cg_node *inner = &bvh->nodes[node];
             PROFILE(profile_nodes, 1);
@@ -726,13 +766,18 @@ static void trace_packet(const cg_bvh *bvh, const double *o, const double *d,
                     child_t[c] = v4f_splat(entry[c]);
                 }
                 keys[hits++] = child_key(lane_min(child_t[c]), (uint32_t)c);
+                prefetch_child(bvh, inner->child[c], offsets);
             }
             if (hits) {
-                order_pair(&keys[0], &keys[1]);
-                order_pair(&keys[2], &keys[3]);
-                order_pair(&keys[0], &keys[2]);
-                order_pair(&keys[1], &keys[3]);
-                order_pair(&keys[1], &keys[2]);
+                if (hits > 2) { /* a sorting network; missing keys are the largest */
+                    order_pair(&keys[0], &keys[1]);
+                    order_pair(&keys[2], &keys[3]);
+                    order_pair(&keys[0], &keys[2]);
+                    order_pair(&keys[1], &keys[3]);
+                    order_pair(&keys[1], &keys[2]);
+                } else {
+                    order_pair(&keys[0], &keys[1]);
+                }
                 for (int h = hits - 1; h > 0; --h) {
                     uint32_t c = (uint32_t)keys[h];
                     stack[top].t = child_t[c];
@@ -874,7 +919,9 @@ static void offset_block(void *context, int64_t begin, int64_t end) {
         const cg_sphere *sphere = &job->bvh->spheres[s];
         cg_offset *offset = &job->offsets[s];
         offset->c = cg_offset_and_c(job->origin, sphere->center, sphere->radius, offset->f);
-        offset->bound = cg_cull_bound(offset->f, sphere->radius);
+        /* a bound that is not finite never culls: stored as -inf, which culls nothing */
+        double bound = cg_cull_bound(offset->f, sphere->radius);
+        offset->bound = isfinite(bound) ? bound : -INFINITY;
         offset->radius = sphere->radius;
     }
 }
