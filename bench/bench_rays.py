@@ -3,7 +3,7 @@
 
 """Benchmark: rays against analytic spheres at scale, against Embree and Blender.
 
-    python bench/bench_rays.py [--quick] [--no-render] [--repeats R]
+    python bench/bench_rays.py [--quick] [--no-render] [--repeats R] [--cpu-time]
 
 Scenes: 1 sphere (centre 0, radius 8: it covers 45 % of the camera's pixels); 1,000
 spheres (centres uniform in [-10, 10]³, radii uniform in [0.1, 0.6]); 100,000
@@ -38,8 +38,10 @@ Then ``cg_geometry.render_surfaces`` at 1920 × 1080 on 1,000 sphere Empties, en
 (read the scene, cast, write the image), in a headless Blender with the extension
 installed from a freshly built zip and the native library of ``native/build``.
 
-Times are the best of the repeats (wall time). Nothing is asserted: the script prints a
-table and the targets of issue 13 beside the measured values.
+Times are the best of the repeats (wall time; with ``--cpu-time`` the one-thread rows,
+ours and Embree's, which run in the calling thread, are timed by that thread's CPU time,
+which other jobs on a shared machine disturb much less). Nothing is asserted: the
+script prints a table and the targets of issue 13 beside the measured values.
 """
 
 import os
@@ -192,13 +194,21 @@ def exactness(t, reference):
 # --- implementations -------------------------------------------------------------------
 
 
-def best_time(function, repeats: int):
-    """``(seconds, result)``: the best wall time of ``repeats`` calls and the last result."""
+# The clock of the one-thread traversals (ours and Embree's run in the calling thread):
+# wall time, or with --cpu-time that thread's CPU time, which other jobs on a shared
+# machine disturb much less.
+ONE_THREAD_CLOCK = {"clock": time.perf_counter}
+
+
+def best_time(function, repeats: int, threads=None):
+    """``(seconds, result)``: the best time of ``repeats`` calls and the last result; wall
+    time, or the one-thread clock when ``threads`` is 1."""
+    clock = ONE_THREAD_CLOCK["clock"] if threads == 1 else time.perf_counter
     best, result = np.inf, None
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = clock()
         result = function()
-        best = min(best, time.perf_counter() - start)
+        best = min(best, clock() - start)
     return best, result
 
 
@@ -207,6 +217,7 @@ def cg_geometry(origins, directions, centers, radii, repeats: int, backend: str,
     seconds, hits = best_time(
         lambda: intersect_rays_spheres(origins, directions, centers, radii, threads=threads),
         repeats,
+        threads,
     )
     return {"seconds": seconds, "t": hits.t}
 
@@ -221,11 +232,14 @@ def native_kernel(origins, directions, centers, radii, repeats: int, threads=1):
         seconds, (t, _) = best_time(
             lambda: native.nearest_sphere_hits(o, d, centers, radii, t_min, t_max, threads),
             repeats,
+            threads,
         )
         return {"seconds": seconds, "t": t}
     build, bvh = best_time(lambda: native.SphereBVH(centers, radii), repeats)
     shared = origins.ndim == 1
-    seconds, (t, _) = best_time(lambda: bvh.nearest(o, d, t_min, t_max, shared, threads), repeats)
+    seconds, (t, _) = best_time(
+        lambda: bvh.nearest(o, d, t_min, t_max, shared, threads), repeats, threads
+    )
     bvh.close()
     return {"seconds": seconds, "build": build, "t": t}
 
@@ -315,6 +329,7 @@ def embree_native(shim, origins, directions, centers, radii, repeats: int, threa
             packet,
         ),
         repeats,
+        threads,
     )
     shim.shim_release(scene)
     return {"seconds": seconds, "build": min(builds), "t": t.astype(np.float64)}
@@ -480,7 +495,14 @@ def main(argv=None) -> int:
     parser.add_argument("--quick", action="store_true", help="small sizes, for a smoke run")
     parser.add_argument("--no-render", action="store_true", help="skip render_surfaces")
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument(
+        "--cpu-time",
+        action="store_true",
+        help="time the one-thread rows by the calling thread's CPU time (shared machines)",
+    )
     args = parser.parse_args(argv)
+    if args.cpu_time:
+        ONE_THREAD_CLOCK["clock"] = time.thread_time
     if native.load() is None:
         print(f"The native library is not built ({native.load_error()}): run make native")
         return 1
