@@ -65,7 +65,12 @@ def input_mode_property():
 
 def axis_property():
     return bpy.props.FloatVectorProperty(
-        name="Axis", translation_context=contexts.ADDON, size=3, subtype="XYZ", default=(0.0, 0.0, 1.0), description="Rotation axis"
+        name="Axis",
+        translation_context=contexts.ADDON,
+        size=3,
+        subtype="XYZ",
+        default=(0.0, 0.0, 1.0),
+        description="Rotation axis",
     )
 
 
@@ -98,7 +103,7 @@ def pivot_property():
 
 def use_quaternion_mode_property():
     return bpy.props.BoolProperty(
-        name="Switch to Quaternion",
+        name="Quaternion Mode",
         default=False,
         description="Set the rotated objects' rotation mode to Quaternion "
         "(otherwise each keeps its mode)",
