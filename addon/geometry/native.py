@@ -245,7 +245,10 @@ class SphereBVH:
         self.close()
 
     def nearest(self, origins, directions, t_min, t_max, shared_origin=False, threads=None):
-        """``(t, index)`` of each ray's nearest sphere, as :func:`.kernel.nearest_hits_brute_force`."""
+        """``(t, index)`` of each ray's nearest sphere, as :func:`.kernel.nearest_hits_brute_force`.
+
+        ``shared_origin`` promises that every ray starts at ``origins[0]``; without it the
+        library checks (a scan that stops at the first other origin)."""
         count, rays = _rays(origins, directions, t_min, t_max)
         t, index = np.empty(count), np.empty(count, dtype=np.int64)
         _check(
@@ -261,7 +264,7 @@ class SphereBVH:
         )
         return t, index
 
-    def render(self, centers, grid, begin, end, lights=None, threads=None):
+    def render(self, centers, grid, begin, end, lights=None, image=False, threads=None):
         """Pixels ``begin:end`` of a render of the BVH's spheres (``cg_render_spheres``).
 
         Parameters
@@ -270,14 +273,15 @@ class SphereBVH:
         grid : camera.PixelGrid, the camera's pixel centres and rigid frame
         begin, end : int, pixels in image order (rows from the bottom)
         lights : (L, 8) float64 or None, as ``lighting.packed_lights`` makes them
+        image : bool, whether to make the pass's image too (Shadow with lights, else Lambert)
         threads : int or None (every core)
 
         Returns
         -------
         t : (P,) float64, index : (P,) int64, normal : (P, 3) float64, light : (P, 3)
-        float64 and image : (P, 4) float32 (both None without lights), ``P = end -
-        begin``, as ``camera_rays``, the nearest hits, ``lighting.direct_light`` and
-        ``camera.shade_pass("SHADOW", ...)`` give them.
+        float64 (None without lights) and image : (P, 4) float32 (None unless asked
+        for), ``P = end - begin``, as ``camera_rays``, the nearest hits,
+        ``lighting.direct_light`` and ``camera.shade_pass`` give them.
         """
         x = _array(grid.x, np.float64, (None,), "x")
         y = _array(grid.y, np.float64, (None,), "y")
@@ -291,7 +295,7 @@ class SphereBVH:
         _array(packed, np.float64, (None, RENDER_LIGHT_DOUBLES), "lights")
         t, index, normal = np.empty(count), np.empty(count, np.int64), np.empty((count, 3))
         light = np.empty((count, 3)) if len(packed) else None
-        image = np.empty((count, 4), np.float32) if len(packed) else None
+        image = np.empty((count, 4), np.float32) if image else None
         _check(
             _library().cg_render_spheres(
                 self._handle,
@@ -336,10 +340,6 @@ def _uses_bvh(ray_count: int, sphere_count: int) -> bool:
     return sphere_count > BRUTE_FORCE_SPHERES and ray_count * sphere_count > BRUTE_FORCE_PAIRS
 
 
-def _shares_origin(origins) -> bool:
-    return bool(len(origins) > 1 and np.all(origins == origins[0]))
-
-
 def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, threads=None):
     """Each ray's nearest sphere ``(t, index)``, bit-identical to the numpy kernel.
 
@@ -379,7 +379,7 @@ def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, threa
         return t, index
     bvh = SphereBVH(centers, radii)
     try:
-        return bvh.nearest(origins, directions, t_min, t_max, _shares_origin(origins), threads)
+        return bvh.nearest(origins, directions, t_min, t_max, threads=threads)
     finally:
         bvh.close()
 
