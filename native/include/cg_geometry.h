@@ -105,7 +105,7 @@ CG_API int64_t cg_bvh_sphere_count(const cg_bvh *bvh);
  * cg_spheres_nearest_brute over the spheres the BVH was built from.
  * shared_origin != 0 promises that every ray starts at origins[0..2] (camera rays);
  * with 0 the function checks that itself. Rays from one origin take the per-sphere
- * terms of the pair arithmetic once per sphere and go down the tree four at a time. */
+ * terms of the pair arithmetic once per sphere and go down the tree in packets. */
 CG_API int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                               const double *directions, const double *t_min,
                               const double *t_max, int32_t shared_origin, double *t_out,
