@@ -626,6 +626,9 @@ def print_targets(measured, structures, render, all_scenes):
     sizes = ", ".join(f"{name}: {size:.0f}" for name, (_, size) in structures.items())
     print(f"  memory: ≤ {MEMORY_TARGET:.0f} bytes per sphere  measured {sizes}")
     for scene_name in ("1,000 spheres", "100,000 spheres", "1,000,000 points"):
+        if ONE_THREAD_CLOCK["clock"] is not time.perf_counter:
+            print(f"  {CORES} threads / 1 thread: not measured with --cpu-time (two clocks)")
+            break
         scaling = ratio(measured, scene_name, "incoherent", KERNEL_N, KERNEL_1)
         print(
             f"  {CORES} threads / 1 thread, {scene_name}, incoherent: ≥ {SCALING_TARGET}×  "
