@@ -48,6 +48,7 @@ C_FLAGS = (
     "-pthread",
     "-Wall",
     "-Wextra",
+    "-Werror",  # a warning fails the build, on every platform
     f"-I{NATIVE / 'include'}",
 )
 # Only the functions the public header marks CG_API are exported; no debug symbols.

@@ -153,8 +153,10 @@ int32_t cg_spheres_all_hits_count(const cg_bvh *bvh, int64_t n, const double *or
     int32_t status = check_input(bvh, n, origins, directions, t_min, t_max, m, centers, radii);
     if (status != CG_OK) return status;
     if (n > 0 && !counts_out) return CG_ERR_NULL;
-    all_hits_job job = {bvh,  origins, directions, t_min, t_max,      centers, radii, m,
-                        max_hits, NULL, counts_out, NULL, NULL, NULL};
+    all_hits_job job = {.bvh = bvh, .origins = origins, .directions = directions,
+                        .t_min = t_min, .t_max = t_max, .centers = centers, .radii = radii,
+                        .m = m, .max_hits = max_hits, .counts_out = counts_out,
+                        .status = CG_OK};
     return run(&job, n, threads);
 }
 
@@ -172,7 +174,10 @@ int32_t cg_spheres_all_hits_fill(const cg_bvh *bvh, int64_t n, const double *ori
         if (offsets[i + 1] < offsets[i]) return CG_ERR_SIZE;
     if (offsets[n] > capacity) return CG_ERR_SIZE;
     if (offsets[n] > 0 && (!t_out || !index_out || !entering_out)) return CG_ERR_NULL;
-    all_hits_job job = {bvh,      origins, directions, t_min,  t_max,     centers,      radii, m,
-                        max_hits, offsets, NULL,       t_out,  index_out, entering_out};
+    all_hits_job job = {.bvh = bvh, .origins = origins, .directions = directions,
+                        .t_min = t_min, .t_max = t_max, .centers = centers, .radii = radii,
+                        .m = m, .max_hits = max_hits, .offsets = offsets, .t_out = t_out,
+                        .index_out = index_out, .entering_out = entering_out,
+                        .status = CG_OK};
     return run(&job, n, threads);
 }
