@@ -24,6 +24,7 @@ from benchlib import (
     bulk_reads,
     interleaved_times,
     script_args,
+    selected_cloud,
     start_blender_with_extension,
 )
 
@@ -43,27 +44,6 @@ def shape_points(np, shape: str, count: int):
         directions = rng.normal(size=(count, 3))
         points = 3.0 * directions / np.linalg.norm(directions, axis=1)[:, np.newaxis]
     return points + 0.03 * rng.normal(size=(count, 3))
-
-
-def build_scene(bpy, np, points):
-    """A mesh of loose vertices at ``points``, all selected, in Edit Mode."""
-    if bpy.context.mode != "OBJECT":
-        bpy.ops.object.mode_set(mode="OBJECT")
-    bpy.ops.wm.read_homefile(use_empty=True)
-    mesh = bpy.data.meshes.new("Cloud")
-    mesh.vertices.add(len(points))
-    mesh.vertices.foreach_set("co", points.astype(np.float32).ravel())
-    mesh.vertices.foreach_set("select", np.ones(len(points), dtype=bool))
-    mesh.update()
-    obj = bpy.data.objects.new("Cloud", mesh)
-    obj.location = (1e3, -2e3, 5e2)
-    obj.rotation_euler = (0.3, -0.4, 0.5)
-    bpy.context.scene.collection.objects.link(obj)
-    bpy.context.view_layer.update()
-    obj.select_set(True)
-    bpy.context.view_layer.objects.active = obj
-    bpy.ops.object.mode_set(mode="EDIT")
-    return obj
 
 
 def main() -> int:
@@ -91,7 +71,7 @@ def main() -> int:
                 count = int(OUTLIERS * n)
                 low, high = points.min(axis=0), points.max(axis=0)
                 points[:count] = rng.uniform(low - 1, high + 1, (count, 3))
-            obj = build_scene(bpy, np, points)
+            obj = selected_cloud(bpy, np, points, rotation=(0.3, -0.4, 0.5))
             operator = getattr(bpy.ops.cg_geometry, f"fit_{shape.lower()}")
             assert operator(robust=robust) == {"FINISHED"}
             world = bulk_reads(np, obj).astype(np.float64)
@@ -111,7 +91,9 @@ def main() -> int:
                 )
                 print(f"{'fit_line (reference)':28s} {line:8.3f} {0.5 / line:12.2f}")
     print("targets 0.5 s per fit, 2 s robust; target/time > 1 meets it.")
-    print("reads: sync + bulk reads of position and selection; core: the numpy fit of the same points.")
+    print(
+        "reads: sync + bulk reads of position and selection; core: the numpy fit of the same points."
+    )
     return 0
 
 

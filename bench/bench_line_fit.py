@@ -22,31 +22,18 @@ from benchlib import (
     bulk_reads,
     median_time,
     script_args,
+    selected_cloud,
     start_blender_with_extension,
 )
 
 TARGET_SECONDS = 0.5
 
 
-def build_scene(bpy, np, count: int):
-    """A mesh of ``count`` loose vertices near a line, all selected, in Edit Mode."""
-    bpy.ops.wm.read_homefile(use_empty=True)
+def line_points(np, count: int):
+    """``count`` points near a line through the origin."""
     rng = np.random.default_rng(0)
     t = rng.uniform(-10, 10, (count, 1))
-    points = t * np.array([0.6, 0.64, 0.48]) + 0.05 * rng.normal(size=(count, 3))
-    mesh = bpy.data.meshes.new("Cloud")
-    mesh.vertices.add(count)
-    mesh.vertices.foreach_set("co", points.astype(np.float32).ravel())
-    mesh.vertices.foreach_set("select", np.ones(count, dtype=bool))
-    mesh.update()
-    obj = bpy.data.objects.new("Cloud", mesh)
-    obj.location = (1e3, -2e3, 5e2)
-    bpy.context.scene.collection.objects.link(obj)
-    bpy.context.view_layer.update()
-    obj.select_set(True)
-    bpy.context.view_layer.objects.active = obj
-    bpy.ops.object.mode_set(mode="EDIT")
-    return obj
+    return t * np.array([0.6, 0.64, 0.48]) + 0.05 * rng.normal(size=(count, 3))
 
 
 def main() -> int:
@@ -60,7 +47,7 @@ def main() -> int:
     geometry = importlib.import_module(f"{EXTENSION_MODULE}.addon.geometry")
 
     n, repeats = args.vertices, args.repeats
-    obj = build_scene(bpy, np, n)
+    obj = selected_cloud(bpy, np, line_points(np, n))
     print(f"line fit, {n:,} selected vertices in Edit Mode, median of {repeats} runs")
 
     reads = median_time(lambda: bulk_reads(np, obj), repeats)

@@ -70,3 +70,25 @@ def bulk_reads(np, obj):
     mesh.attributes[".select_vert"].data.foreach_get("value", selection)
     obj.to_mesh_clear()
     return positions.reshape(-1, 3)[selection]
+
+
+def selected_cloud(bpy, np, points, rotation=(0.0, 0.0, 0.0)):
+    """A fresh file with one mesh of loose vertices at ``points`` ``(N, 3)``, all selected,
+    placed at (1000, -2000, 500) with Euler ``rotation``, active and in Edit Mode."""
+    if bpy.context.mode != "OBJECT":
+        bpy.ops.object.mode_set(mode="OBJECT")
+    bpy.ops.wm.read_homefile(use_empty=True)
+    mesh = bpy.data.meshes.new("Cloud")
+    mesh.vertices.add(len(points))
+    mesh.vertices.foreach_set("co", points.astype(np.float32).ravel())
+    mesh.vertices.foreach_set("select", np.ones(len(points), dtype=bool))
+    mesh.update()
+    obj = bpy.data.objects.new("Cloud", mesh)
+    obj.location = (1e3, -2e3, 5e2)
+    obj.rotation_euler = rotation
+    bpy.context.scene.collection.objects.link(obj)
+    bpy.context.view_layer.update()
+    obj.select_set(True)
+    bpy.context.view_layer.objects.active = obj
+    bpy.ops.object.mode_set(mode="EDIT")
+    return obj
