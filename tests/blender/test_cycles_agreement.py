@@ -63,9 +63,16 @@ def cycles_mask(directory: pathlib.Path) -> np.ndarray:
 
     Only point clouds render: every other object is hidden from the render first.
     """
+    return render_with_cycles(directory / "cycles.png", {"POINTCLOUD"})[..., 3] > 0.5
+
+
+def render_with_cycles(path: pathlib.Path, rendered_types: set) -> np.ndarray:
+    """Render the scene with Cycles to ``path`` (PNG or OpenEXR, by its suffix): 1 sample
+    at each pixel centre (0.01-pixel filter), transparent film, only the objects of
+    ``rendered_types``; returns the ``(H, W, 4)`` float32 pixels read back."""
     scene = bpy.context.scene
     for obj in scene.objects:
-        obj.hide_render = obj.type != "POINTCLOUD"
+        obj.hide_render = obj.type not in rendered_types
     scene.render.engine = "CYCLES"
     scene.cycles.device = "CPU"
     scene.cycles.samples = 1
@@ -73,16 +80,18 @@ def cycles_mask(directory: pathlib.Path) -> np.ndarray:
     scene.cycles.use_denoising = False
     scene.cycles.filter_width = 0.01
     scene.render.film_transparent = True
-    scene.render.image_settings.file_format = "PNG"
-    scene.render.image_settings.color_mode = "RGBA"
-    scene.render.filepath = str(directory / "cycles.png")
+    settings = scene.render.image_settings
+    settings.file_format = "PNG" if path.suffix == ".png" else "OPEN_EXR"
+    if path.suffix == ".png":
+        settings.color_mode = "RGBA"
+    scene.render.filepath = str(path)
     bpy.ops.render.render(write_still=True)
     image = bpy.data.images.load(scene.render.filepath)
     width, height = image.size
     pixels = np.empty(width * height * 4, dtype=np.float32)
     image.pixels.foreach_get(pixels)
     bpy.data.images.remove(image)
-    return pixels.reshape(height, width, 4)[..., 3] > 0.5
+    return pixels.reshape(height, width, 4)
 
 
 def silhouette(mask: np.ndarray) -> np.ndarray:
@@ -174,24 +183,7 @@ def cycles_direct_light(directory: pathlib.Path) -> np.ndarray:
             obj.data.angle = 0.0
     scene.world = None
     scene.cycles.max_bounces = 0
-    for obj in scene.objects:
-        obj.hide_render = obj.type not in {"POINTCLOUD", "LIGHT"}
-    scene.render.engine = "CYCLES"
-    scene.cycles.device = "CPU"
-    scene.cycles.samples = 1
-    scene.cycles.use_adaptive_sampling = False
-    scene.cycles.use_denoising = False
-    scene.cycles.filter_width = 0.01
-    scene.render.film_transparent = True
-    scene.render.image_settings.file_format = "OPEN_EXR"
-    scene.render.filepath = str(directory / "cycles.exr")
-    bpy.ops.render.render(write_still=True)
-    image = bpy.data.images.load(scene.render.filepath)
-    width, height = image.size
-    pixels = np.empty(width * height * 4, dtype=np.float32)
-    image.pixels.foreach_get(pixels)
-    bpy.data.images.remove(image)
-    return pixels.reshape(height, width, 4)[..., :3]
+    return render_with_cycles(directory / "cycles.exr", {"POINTCLOUD", "LIGHT"})[..., :3]
 
 
 def test_the_shadow_pass_matches_cycles_direct_light(tmp_path):
