@@ -13,6 +13,7 @@ leaves no trace. :func:`finish_render` writes the finished job into the Image
 render at once for scripts and returns the :class:`RenderResult` arrays.
 """
 
+import concurrent.futures
 import os
 import time
 from dataclasses import dataclass
@@ -206,9 +207,12 @@ def write_image(result: RenderResult, show_in_editors=()) -> "bpy.types.Image":
         image.use_fake_user = True
     image.colorspace_settings.name = "Non-Color"
     image.file_format = "PNG"
-    image.pixels.foreach_set(result.image.ravel())
-    image.update()
-    data = png_bytes(result.image)
+    # the PNG is encoded on other threads while Blender takes the float pixels
+    with concurrent.futures.ThreadPoolExecutor(1) as pool:
+        encoded = pool.submit(png_bytes, result.image)
+        image.pixels.foreach_set(result.image.ravel())
+        image.update()
+        data = encoded.result()
     image.pack(data=data, data_len=len(data))
     image.source = "FILE"  # read from the packed file from now on, as image.pack() does
     for space in show_in_editors:

@@ -9,6 +9,8 @@ sensor fit, shift and the render aspect), and depths against the layout's geomet
 """
 
 import math
+import struct
+import zlib
 
 import bpy
 import numpy as np
@@ -294,18 +296,19 @@ def _decoded(image) -> np.ndarray:
     return values
 
 
-def test_the_packed_png_holds_the_8_bit_values_blender_packs_itself():
+@pytest.mark.parametrize("bands", [1, 2, 5, 37])
+def test_the_packed_png_holds_the_8_bit_values_blender_packs_itself(bands):
     png = render_module("scene.png")
     rng = np.random.default_rng(6)
     pixels = rng.uniform(-0.2, 1.2, (37, 53, 4)).astype(np.float32)
     pixels[:5] = 0.0
     images = []
     for own in (True, False):
-        image = bpy.data.images.new(f"png {own}", 53, 37, alpha=True)
+        image = bpy.data.images.new(f"png {own} {bands}", 53, 37, alpha=True)
         image.colorspace_settings.name = "Non-Color"
         image.pixels.foreach_set(pixels.ravel())
         if own:
-            data = png.png_bytes(pixels)
+            data = png.png_bytes(pixels, bands=bands)
             assert data[:8] == png.SIGNATURE
             image.pack(data=data, data_len=len(data))
             image.source = "FILE"
@@ -318,3 +321,29 @@ def test_the_packed_png_holds_the_8_bit_values_blender_packs_itself():
     np.testing.assert_allclose(images[0], expected.ravel(), atol=1e-7)
     with pytest.raises(ValueError, match="must be"):
         png.png_bytes(pixels[..., :3])
+
+
+def test_adler32_of_joined_bands_is_combined_from_theirs():
+    png = render_module("scene.png")
+    rng = np.random.default_rng(9)
+    for length in (0, 1, 5, 5552, 70_000):
+        data = rng.integers(0, 256, length, dtype=np.uint8).tobytes()
+        for cut in sorted({0, length // 3, length}):
+            first, second = data[:cut], data[cut:]
+            combined = png.adler32_combine(zlib.adler32(first), zlib.adler32(second), len(second))
+            assert combined == zlib.adler32(data)
+
+
+def test_a_large_render_image_is_encoded_in_bands_as_one_zlib_stream():
+    png = render_module("scene.png")
+    pixels = np.zeros((600, 1000, 4), dtype=np.float32)
+    pixels[100:500, 200:800] = np.linspace(0.0, 1.0, 600, dtype=np.float32)[:, np.newaxis]
+    data = png.png_bytes(pixels, bands=3)
+    assert data == png.png_bytes(pixels, bands=3)
+    length = struct.unpack(">I", data[33:37])[0]
+    assert data[37:41] == b"IDAT"
+    rows = np.frombuffer(zlib.decompress(data[41 : 41 + length]), dtype=np.uint8)
+    rows = rows.reshape(600, 1 + 4000)
+    assert not rows[:, 0].any()
+    expected = np.floor(np.clip(pixels[::-1], 0.0, 1.0) * 255.0 + 0.5)
+    assert np.array_equal(rows[:, 1:], expected.reshape(600, 4000))
