@@ -28,6 +28,8 @@ import numpy as np
 SIGNATURE = b"\x89PNG\r\n\x1a\n"
 # A band is at least this many pixels: smaller images are encoded on one thread.
 PIXELS_PER_BAND = 1 << 18
+# Float pixels quantised at a time within a band (a slice of rows about this size).
+BYTES_PER_SLICE = 1 << 20
 ADLER_BASE = 65521
 ZLIB_HEADER = b"\x78\x01"  # deflate, 32 KiB window, fastest level (FCHECK makes it % 31 == 0)
 
@@ -45,18 +47,25 @@ def adler32_combine(first: int, second: int, second_length: int) -> int:
 
 def _band(pixels: np.ndarray, level: int, last: bool) -> tuple[bytes, int, int]:
     """Rows ``pixels`` ``(rows, width, 4)`` (top row first) as 8-bit filter-0 PNG rows,
-    deflated raw: ``(deflate bytes, Adler-32 of the rows, their length)``."""
+    deflated raw: ``(deflate bytes, Adler-32 of the rows, their length)``. The rows go
+    through in slices of about ``BYTES_PER_SLICE``, so the temporaries stay in cache."""
     height, width, _ = pixels.shape
-    rows = np.zeros((height, 1 + 4 * width), dtype=np.uint8)  # a filter byte 0 per row
-    scaled = np.clip(pixels, 0.0, 1.0)
-    scaled *= 255.0
-    scaled += 0.5
-    rows[:, 1:] = scaled.reshape(height, 4 * width)  # truncation after + 0.5 rounds
+    step = max(1, BYTES_PER_SLICE // (16 * width))
+    rows = np.zeros((min(step, height), 1 + 4 * width), dtype=np.uint8)  # filter bytes 0
+    scaled = np.empty((min(step, height), width, 4), dtype=np.float32)
     compressor = zlib.compressobj(level, zlib.DEFLATED, -zlib.MAX_WBITS)
-    data = memoryview(rows).cast("B")
-    end = zlib.Z_FINISH if last else zlib.Z_SYNC_FLUSH
-    body = compressor.compress(data) + compressor.flush(end)
-    return body, zlib.adler32(data), len(data)
+    body, checksum = [], 1
+    for top in range(0, height, step):
+        count = min(step, height - top)
+        np.clip(pixels[top : top + count], 0.0, 1.0, out=scaled[:count])
+        scaled[:count] *= 255.0
+        scaled[:count] += 0.5
+        rows[:count, 1:] = scaled[:count].reshape(count, 4 * width)  # truncation rounds
+        data = memoryview(rows[:count]).cast("B")
+        checksum = zlib.adler32(data, checksum)
+        body.append(compressor.compress(data))
+    body.append(compressor.flush(zlib.Z_FINISH if last else zlib.Z_SYNC_FLUSH))
+    return b"".join(body), checksum, height * (1 + 4 * width)
 
 
 def png_bytes(pixels: np.ndarray, level: int = 1, bands: int | None = None) -> bytes:

@@ -14,6 +14,7 @@ render at once for scripts and returns the :class:`RenderResult` arrays.
 """
 
 import concurrent.futures
+import functools
 import os
 import time
 from dataclasses import dataclass
@@ -68,7 +69,7 @@ class RenderResult:
     backend: str
     light: np.ndarray | None = None
 
-    @property
+    @functools.cached_property
     def hit_pixels(self) -> int:
         return int(np.count_nonzero(self.object_index >= 0))
 
@@ -205,8 +206,12 @@ def write_image(result: RenderResult, show_in_editors=()) -> "bpy.types.Image":
     if image is None:
         image = bpy.data.images.new(IMAGE_NAME, result.width, result.height, alpha=True)
         image.use_fake_user = True
-    image.colorspace_settings.name = "Non-Color"
-    image.file_format = "PNG"
+    # set only when different: assigning the colour space, even the same one, frees the
+    # image's buffer, and the pixels below would first decode the packed PNG again
+    if image.colorspace_settings.name != "Non-Color":
+        image.colorspace_settings.name = "Non-Color"
+    if image.file_format != "PNG":
+        image.file_format = "PNG"
     # the PNG is encoded on other threads while Blender takes the float pixels
     with concurrent.futures.ThreadPoolExecutor(1) as pool:
         encoded = pool.submit(png_bytes, result.image)
