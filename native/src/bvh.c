@@ -421,10 +421,11 @@ static CG_INLINE unsigned lane_mask(v4i lanes) {
 
 /* The ray's slab set-up, in float32: per axis the near and far plane rows of a node's
  * boxes, the origin coordinate to subtract from each (widened by the pad toward each
- * plane, then rounded to float away from the box), and 1/d rounded to float. */
+ * plane, then rounded to float away from the box), and 1/d rounded to float; the
+ * numbers in every lane, so a node's test needs no broadcasts. */
 typedef struct {
     int near_plane[3], far_plane[3];
-    float near_origin[3], far_origin[3], inverse[3];
+    v4f near_origin[3], far_origin[3], inverse[3];
 } slab_ray;
 
 /* A slab parameter computed in float32 is (plane - origin) * (1/d) with three roundings
@@ -462,15 +463,16 @@ static CG_INLINE void slab_setup(const double *o, const double *d, slab_ray *ray
     double pad = CG_BOX_PAD * size;
     for (int k = 0; k < 3; ++k) {
         double inverse = 1.0 / d[k];
-        ray->inverse[k] = float_inverse(d[k]);
+        ray->inverse[k] = v4f_splat(float_inverse(d[k]));
         /* d >= 0: the near plane is lo, and t = (lo - o) / d is smallest for the largest
-         * o, so the near plane takes o + pad rounded up; d < 0 the other way round */
+         * o, so the near plane takes o + pad rounded up; d < 0 the other way round (an
+         * index, not a branch: the signs of ray directions are unpredictable) */
         int negative = signbit(inverse) != 0;
-        float above = float_at_or_above(o[k] + pad), below = float_at_or_below(o[k] - pad);
+        float origin[2] = {float_at_or_above(o[k] + pad), float_at_or_below(o[k] - pad)};
         ray->near_plane[k] = k + 3 * negative;
         ray->far_plane[k] = k + 3 - 3 * negative;
-        ray->near_origin[k] = negative ? below : above;
-        ray->far_origin[k] = negative ? above : below;
+        ray->near_origin[k] = v4f_splat(origin[negative]);
+        ray->far_origin[k] = v4f_splat(origin[1 - negative]);
     }
 }
 
@@ -493,9 +495,8 @@ static CG_INLINE unsigned slab_test(const cg_node *node, const slab_ray *ray, fl
                                     float t_limit, float *t_near) {
     v4f entry = v4f_splat(-INFINITY), exit = v4f_splat(INFINITY);
     for (int k = 0; k < 3; ++k) {
-        v4f inverse = v4f_splat(ray->inverse[k]);
-        v4f near = (v4f_load(node->box[ray->near_plane[k]]) - ray->near_origin[k]) * inverse;
-        v4f far = (v4f_load(node->box[ray->far_plane[k]]) - ray->far_origin[k]) * inverse;
+        v4f near = (v4f_load(node->box[ray->near_plane[k]]) - ray->near_origin[k]) * ray->inverse[k];
+        v4f far = (v4f_load(node->box[ray->far_plane[k]]) - ray->far_origin[k]) * ray->inverse[k];
         entry = v4f_max_keep(near, entry);
         exit = v4f_min_keep(far, exit);
     }
