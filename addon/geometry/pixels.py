@@ -94,7 +94,11 @@ class PixelCaster:
         self._rays = None
         if self.native:
             self._grid = pixel_grid(camera)
-            self._spheres, self._point_group = spheres
+            self._spheres, point_group = spheres
+            # per sphere index, with -1 (a miss) reading the last entry
+            self._owner_of = np.append(self._spheres.owner, -1)
+            self._element_of = np.append(self._spheres.element, -1)
+            self._point_group_of = np.append(point_group, False)
             self._packed = None if self.lights is None else packed_lights(self.lights)
             self._bvh = native.SphereBVH(self._spheres.centers, self._spheres.radii)
         else:
@@ -138,7 +142,7 @@ class PixelCaster:
         t, index, normal, light, image = self._bvh.render(
             spheres.centers, self._grid, begin, end, self._packed, self.image, self.threads
         )
-        owner = np.append(spheres.owner, -1)[index]
-        element = np.append(spheres.element, -1)[index]
-        point_group = np.append(self._point_group, False)[index]
+        owner = self._owner_of.take(index)
+        element = self._element_of.take(index)
+        point_group = self._point_group_of.take(index)
         return PixelHits(t, normal, owner, element, point_group, None, light, image)
