@@ -908,11 +908,11 @@ typedef struct {
  * contiguous local arrays (independent loads, fast), traced, the results scattered. */
 #define GATHERED_RAYS 128
 
-static void nearest_rays(const trace_job *job, int64_t count, const double *origins,
-                         const double *directions, const double *t_min, const double *t_max,
-                         double *t_out, int64_t *index_out) {
+void cg_bvh_nearest_run(const cg_bvh *bvh, const cg_offset *offsets, int64_t count,
+                        const double *origins, const double *directions, const double *t_min,
+                        const double *t_max, double *t_out, int64_t *index_out) {
     for (int64_t i = 0; i < count; ++i) {
-        if (job->offsets && i + PACKET <= count) {
+        if (offsets && i + PACKET <= count) {
             /* rays from one origin: PACKET together when their directions are close */
             const double *d = directions + 3 * i;
             if (packet_is_coherent(d)) {
@@ -920,7 +920,7 @@ static void nearest_rays(const trace_job *job, int64_t count, const double *orig
                     t_out[i + r] = INFINITY;
                     index_out[i + r] = -1;
                 }
-                trace_packet(job->bvh, origins + 3 * i, d, t_min + i, t_max + i, job->offsets,
+                trace_packet(bvh, origins + 3 * i, d, t_min + i, t_max + i, offsets,
                              t_out + i, index_out + i);
                 i += PACKET - 1;
                 continue;
@@ -928,8 +928,8 @@ static void nearest_rays(const trace_job *job, int64_t count, const double *orig
         }
         double best_t = INFINITY;
         int64_t best_index = -1;
-        cg_bvh_trace_nearest(job->bvh, origins + 3 * i, directions + 3 * i, t_min[i], t_max[i],
-                             job->offsets, &best_t, &best_index);
+        cg_bvh_trace_nearest(bvh, origins + 3 * i, directions + 3 * i, t_min[i], t_max[i],
+                             offsets, &best_t, &best_index);
         t_out[i] = best_t;
         index_out[i] = best_index;
     }
@@ -938,9 +938,9 @@ static void nearest_rays(const trace_job *job, int64_t count, const double *orig
 static void nearest_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
     if (!job->order) {
-        nearest_rays(job, end - begin, job->origins + 3 * begin, job->directions + 3 * begin,
-                     job->t_min + begin, job->t_max + begin, job->t_out + begin,
-                     job->index_out + begin);
+        cg_bvh_nearest_run(job->bvh, job->offsets, end - begin, job->origins + 3 * begin,
+                           job->directions + 3 * begin, job->t_min + begin, job->t_max + begin,
+                           job->t_out + begin, job->index_out + begin);
         return;
     }
     double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS], high[GATHERED_RAYS];
@@ -956,7 +956,7 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
             low[i] = job->t_min[ray];
             high[i] = job->t_max[ray];
         }
-        nearest_rays(job, count, o, d, low, high, t, index);
+        cg_bvh_nearest_run(job->bvh, job->offsets, count, o, d, low, high, t, index);
         for (int64_t i = 0; i < count; ++i) {
             job->t_out[rays[i]] = t[i];
             job->index_out[rays[i]] = index[i];

@@ -65,6 +65,13 @@ void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, d
                           double t_max, const cg_offset *offsets, double *best_t,
                           int64_t *best_index);
 
+/* Nearest hits of `count` rays in the order given (camera rays from one origin go in
+ * packets where their directions are close), as cg_bvh_nearest without its checks, ray
+ * order or threads; offsets: NULL, or the terms of the origin every ray shares. */
+void cg_bvh_nearest_run(const cg_bvh *bvh, const cg_offset *offsets, int64_t count,
+                        const double *origins, const double *directions, const double *t_min,
+                        const double *t_max, double *t_out, int64_t *index_out);
+
 /* Whether one ray hits any sphere with t_min <= t <= t_max. */
 int cg_bvh_trace_any(const cg_bvh *bvh, const double *o, const double *d, double t_min,
                      double t_max);

@@ -136,4 +136,26 @@ static inline void cg_merge_hit(double t, int64_t index, double *best_t, int64_t
     }
 }
 
+/* hits_from_nearest for one ray: point o + t d and normal ((high + t d) + low) / |.| with
+ * high + low = o - C exactly (C = centers[3 * index]); NaN for a miss (index < 0). */
+static inline void cg_hit_geometry(const double *o, const double *d, double t, int64_t index,
+                                   const double *centers, double *point, double *normal) {
+    if (index < 0) {
+        for (int axis = 0; axis < 3; ++axis) point[axis] = normal[axis] = NAN;
+        return;
+    }
+    const double *c = centers + 3 * index;
+    double outward[3];
+    for (int axis = 0; axis < 3; ++axis) {
+        double step = t * d[axis];
+        double low;
+        double high = cg_two_sum(o[axis], -c[axis], &low);
+        point[axis] = o[axis] + step;
+        outward[axis] = (high + step) + low;
+    }
+    double length = sqrt((outward[0] * outward[0] + outward[1] * outward[1]) +
+                         outward[2] * outward[2]);
+    for (int axis = 0; axis < 3; ++axis) normal[axis] = outward[axis] / length;
+}
+
 #endif

@@ -128,31 +128,12 @@ typedef struct {
     double *point_out, *normal_out;
 } geometry_job;
 
-/* hits_from_nearest: point o + t d; normal ((high + t d) + low) / |.| with
- * high + low = o - C exactly. */
 static void geometry_block(void *context, int64_t begin, int64_t end) {
     const geometry_job *job = context;
-    for (int64_t i = begin; i < end; ++i) {
-        double *point = job->point_out + 3 * i, *normal = job->normal_out + 3 * i;
-        int64_t j = job->index[i];
-        if (j < 0) {
-            for (int axis = 0; axis < 3; ++axis) point[axis] = normal[axis] = NAN;
-            continue;
-        }
-        const double *o = job->origins + 3 * i, *d = job->directions + 3 * i;
-        const double *c = job->centers + 3 * j;
-        double t = job->t[i], outward[3];
-        for (int axis = 0; axis < 3; ++axis) {
-            double step = t * d[axis];
-            double low;
-            double high = cg_two_sum(o[axis], -c[axis], &low);
-            point[axis] = o[axis] + step;
-            outward[axis] = (high + step) + low;
-        }
-        double length = sqrt((outward[0] * outward[0] + outward[1] * outward[1]) +
-                             outward[2] * outward[2]);
-        for (int axis = 0; axis < 3; ++axis) normal[axis] = outward[axis] / length;
-    }
+    for (int64_t i = begin; i < end; ++i)
+        cg_hit_geometry(job->origins + 3 * i, job->directions + 3 * i, job->t[i],
+                        job->index[i], job->centers, job->point_out + 3 * i,
+                        job->normal_out + 3 * i);
 }
 
 int32_t cg_spheres_hit_geometry(int64_t n, const double *origins, const double *directions,
