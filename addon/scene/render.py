@@ -13,7 +13,6 @@ leaves no trace. :func:`finish_render` writes the finished job into the Image
 render at once for scripts and returns the :class:`RenderResult` arrays.
 """
 
-import concurrent.futures
 import functools
 import os
 import time
@@ -212,12 +211,9 @@ def write_image(result: RenderResult, show_in_editors=()) -> "bpy.types.Image":
         image.colorspace_settings.name = "Non-Color"
     if image.file_format != "PNG":
         image.file_format = "PNG"
-    # the PNG is encoded on other threads while Blender takes the float pixels
-    with concurrent.futures.ThreadPoolExecutor(1) as pool:
-        encoded = pool.submit(png_bytes, result.image)
-        image.pixels.foreach_set(result.image.ravel())
-        image.update()
-        data = encoded.result()
+    image.pixels.foreach_set(result.image.ravel())
+    image.update()
+    data = png_bytes(result.image)
     image.pack(data=data, data_len=len(data))
     image.source = "FILE"  # read from the packed file from now on, as image.pack() does
     for space in show_in_editors:

@@ -495,8 +495,10 @@ static CG_INLINE unsigned slab_test(const cg_node *node, const slab_ray *ray, fl
                                     float t_limit, float *t_near) {
     v4f entry = v4f_splat(-INFINITY), exit = v4f_splat(INFINITY);
     for (int k = 0; k < 3; ++k) {
-        v4f near = (v4f_load(node->box[ray->near_plane[k]]) - ray->near_origin[k]) * ray->inverse[k];
-        v4f far = (v4f_load(node->box[ray->far_plane[k]]) - ray->far_origin[k]) * ray->inverse[k];
+        v4f near = v4f_load(node->box[ray->near_plane[k]]) - ray->near_origin[k];
+        v4f far = v4f_load(node->box[ray->far_plane[k]]) - ray->far_origin[k];
+        near *= ray->inverse[k];
+        far *= ray->inverse[k];
         entry = v4f_max_keep(near, entry);
         exit = v4f_min_keep(far, exit);
     }

@@ -170,10 +170,24 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
         if (!offsets) return CG_ERR_MEMORY;
         cg_bvh_offsets(bvh, camera + 9, offsets, threads);
     }
-    render_job job = {bvh,        offsets,     centers,   width,    begin,
-                      x,          y,           camera,    orthographic, clip_start,
-                      clip_end,   light_count, lights,    t_out,    normal_out,
-                      light_count > 0 ? light_out : NULL, index_out, image_out};
+    render_job job = {.bvh = bvh,
+                      .offsets = offsets,
+                      .centers = centers,
+                      .width = width,
+                      .begin = begin,
+                      .x = x,
+                      .y = y,
+                      .camera = camera,
+                      .orthographic = orthographic,
+                      .clip_start = clip_start,
+                      .clip_end = clip_end,
+                      .light_count = light_count,
+                      .lights = lights,
+                      .t_out = t_out,
+                      .normal_out = normal_out,
+                      .light_out = light_count > 0 ? light_out : NULL,
+                      .index_out = index_out,
+                      .image_out = image_out};
     cg_parallel_for(end - begin, BLOCK, threads, render_block, &job);
     free(offsets);
     return CG_OK;
