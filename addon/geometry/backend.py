@@ -96,11 +96,15 @@ def _initial_or_none():
 
 
 def backend_status() -> str:
-    """One line for reports: which backend runs, with the platform when native, and the
-    reason when numpy runs because the native library did not load."""
+    """One line for reports: which backend runs, with the platform and the instruction
+    set when native (``"native (linux-x64, avx2)"``), and the reason when numpy runs
+    because the native library did not load."""
     name = backend()
     if name == "native":
-        return f"native ({native.platform_tag()})"
+        return f"native ({native.platform_tag()}, {native.isa_note()})"
     if not native_available():
+        reason = native.load_error()
+        if reason.startswith(native.ISA_ENV):
+            return f"numpy ({reason})"
         return f"numpy (no native library for {native.platform_tag()})"
     return "numpy"

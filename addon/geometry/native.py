@@ -123,6 +123,34 @@ _ERRORS = {
     -1: "an array size is out of range",
     -2: "a required array is missing",
     -3: "out of memory",
+    -4: "the CPU lacks the instruction set",
+}
+# The instruction-set variants (``CG_ISA_*`` of cg_geometry.h, in that order), the CPU
+# features each needs (``CG_CPU_*`` bits), and the variable that forces one.
+ISAS = ("baseline", "avx2", "avx512")
+ISA_ENV = "CG_GEOMETRY_ISA"
+_CPU_FEATURES = {
+    "AVX (with the system's YMM state)": 1 << 1,
+    "AVX2": 1 << 2,
+    "BMI2": 1 << 3,
+    "AVX-512F (with the system's ZMM state)": 1 << 4,
+    "AVX-512VL": 1 << 5,
+    "AVX-512BW": 1 << 6,
+    "AVX-512DQ": 1 << 7,
+    "POPCNT": 1 << 8,
+}
+_ISA_NEEDS = {
+    "baseline": (),
+    "avx2": ("AVX (with the system's YMM state)", "AVX2", "BMI2", "POPCNT"),
+}
+_ISA_NEEDS["avx512"] = (*_ISA_NEEDS["avx2"], *list(_CPU_FEATURES)[3:7])
+# Optional entry points: a library built before the ISA variants lacks them (it runs its
+# baseline kernels, and says so).
+_ISA_SIGNATURES = {
+    "cg_cpu_features": (_i32, []),
+    "cg_isa_supported": (_i32, [_i32]),
+    "cg_isa_select": (_i32, [_i32]),
+    "cg_isa_active": (_i32, []),
 }
 
 
@@ -150,8 +178,48 @@ def _loaded():
         if version != ABI_VERSION:
             reasons.append(f"{path}: ABI version {version}, this add-on needs {ABI_VERSION}")
             continue
+        _bind_isa(library)
+        requested = os.environ.get(ISA_ENV, "").strip().lower()
+        if requested:
+            try:
+                _select_isa(library, requested)
+            except (ValueError, NativeError) as error:
+                return None, f"{ISA_ENV}={requested}: {error}"
         return library, None
     return None, f"no native library for {platform_tag()} ({'; '.join(reasons)})"
+
+
+def _bind_isa(library) -> None:
+    for name, (result, arguments) in _ISA_SIGNATURES.items():
+        function = getattr(library, name, None)
+        if function is None:
+            return
+        function.restype, function.argtypes = result, arguments
+    library.has_isa_variants = True
+
+
+def _has_variants(library) -> bool:
+    return getattr(library, "has_isa_variants", False)
+
+
+def _missing_features(library, name: str) -> list[str]:
+    features = library.cg_cpu_features() if _has_variants(library) else 0
+    return [feature for feature in _ISA_NEEDS[name] if not features & _CPU_FEATURES[feature]]
+
+
+def _select_isa(library, name: str) -> None:
+    if name not in ISAS:
+        raise ValueError(f"the instruction set must be one of {', '.join(ISAS)}, not {name!r}")
+    if not _has_variants(library):
+        if name != "baseline":
+            raise NativeError(f"this native library ({platform_tag()}) has no {name} variant")
+        return
+    status = library.cg_isa_select(ISAS.index(name))
+    if status != 0:
+        missing = _missing_features(library, name)
+        if missing:
+            raise NativeError(f"this CPU cannot run {name}: it lacks {', '.join(missing)}")
+        raise NativeError(f"this native library ({platform_tag()}) has no {name} variant")
 
 
 def load():
@@ -162,6 +230,54 @@ def load():
 def load_error() -> str | None:
     """Why the library did not load (it names the platform), or ``None`` if it did."""
     return _loaded()[1]
+
+
+def isa() -> str:
+    """The instruction set the native kernels run on (``"baseline"``, ``"avx2"`` or
+    ``"avx512"``; a library built without the variants runs ``"baseline"``).
+
+    Raises
+    ------
+    NativeError
+        When the library is not loaded.
+    """
+    library = _library()
+    return ISAS[library.cg_isa_active()] if _has_variants(library) else "baseline"
+
+
+def isa_note() -> str:
+    """``isa()`` with, for a library without the variants, a word on why."""
+    name = isa()
+    return name if _has_variants(_library()) else f"{name}: this library has no ISA variants"
+
+
+def supported_isas() -> tuple[str, ...]:
+    """The instruction sets this CPU and library can run (``"baseline"`` always)."""
+    library = _library()
+    if not _has_variants(library):
+        return ("baseline",)
+    return tuple(name for code, name in enumerate(ISAS) if library.cg_isa_supported(code))
+
+
+def set_isa(name: str) -> str:
+    """Run the native kernels on ``name`` from now on (the whole process; every
+    instruction set gives the same bits); returns the previous one.
+
+    The start-up choice is the best one the CPU has, or the environment variable
+    ``CG_GEOMETRY_ISA``. Not to be called while other threads cast rays.
+
+    Raises
+    ------
+    ValueError
+        For a name not in :data:`ISAS`.
+    NativeError
+        When the library is not loaded, lacks the variant, or the CPU lacks a feature
+        the variant needs (the message names it).
+    """
+    library = _library()
+    previous = isa()
+    _select_isa(library, name)
+    return previous
 
 
 def _library():

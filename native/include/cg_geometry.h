@@ -48,12 +48,47 @@ extern "C" {
 #define CG_ERR_SIZE (-1)    /* a negative count, or a count beyond what the arrays can hold */
 #define CG_ERR_NULL (-2)    /* a required pointer is NULL */
 #define CG_ERR_MEMORY (-3)  /* allocation failed */
+#define CG_ERR_ISA (-4)     /* the CPU (or this library) lacks the instruction set asked for */
 
 /* The ABI version the library was built with (CG_ABI_VERSION). */
 CG_API int32_t cg_abi_version(void);
 
 /* Processors available to the process (at least 1). */
 CG_API int32_t cg_processor_count(void);
+
+/* --- instruction sets ------------------------------------------------------------- */
+
+/* The kernels' instruction-set variants, all in one library: the baseline (x86-64 SSE2,
+ * arm64 NEON) everywhere; on x86-64 also AVX2 (8-wide BVH traversal) and AVX-512. The
+ * best one the CPU has is chosen on first use, from CPUID and the operating system's
+ * saved register state (XGETBV); every variant gives the same bits. */
+#define CG_ISA_BASELINE 0
+#define CG_ISA_AVX2 1
+#define CG_ISA_AVX512 2
+
+/* CPU features as CPUID and XGETBV report them (x86-64; 0 elsewhere): bits CG_CPU_*. */
+#define CG_CPU_SSE2 (1 << 0)
+#define CG_CPU_AVX (1 << 1)        /* AVX, with YMM state enabled by the system */
+#define CG_CPU_AVX2 (1 << 2)
+#define CG_CPU_BMI2 (1 << 3)
+#define CG_CPU_AVX512F (1 << 4)    /* with ZMM and opmask state enabled by the system */
+#define CG_CPU_AVX512VL (1 << 5)
+#define CG_CPU_AVX512BW (1 << 6)
+#define CG_CPU_AVX512DQ (1 << 7)
+#define CG_CPU_POPCNT (1 << 8)
+CG_API int32_t cg_cpu_features(void);
+
+/* Whether `isa` can run here (1) or not (0): the library holds it and the CPU has
+ * every feature it needs (CG_ISA_BASELINE always can). */
+CG_API int32_t cg_isa_supported(int32_t isa);
+
+/* Run every later call on `isa` (for the whole process): CG_OK, CG_ERR_ISA when it
+ * cannot run here (nothing changes), CG_ERR_SIZE for an unknown value. Not to be
+ * called while other threads are inside the library. */
+CG_API int32_t cg_isa_select(int32_t isa);
+
+/* The ISA in use (CG_ISA_*). */
+CG_API int32_t cg_isa_active(void);
 
 /* --- spheres -------------------------------------------------------------------- */
 

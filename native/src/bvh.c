@@ -19,6 +19,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bvh8.h"
+#include "slab.h"
+#include "isa.h"
 #include "parallel.h"
 #include "ray_order.h"
 #include "sphere_pair.h"
@@ -32,37 +35,6 @@
 /* Below this depth of the build, SAH splits; deeper, object medians halve every range
  * at each level, so no tree is deeper than CG_SAH_DEPTH + 29 < CG_DEPTH_MAX. */
 #define CG_SAH_DEPTH 48
-
-/* --- float32 rounding outward ------------------------------------------------------ */
-
-/* The float next to f toward -inf / +inf (f finite or infinite, not NaN), without libm. */
-static inline float float_below(float f) {
-    if (f == -INFINITY) return f;
-    if (f == 0.0f) return -1.4e-45f;
-    uint32_t bits;
-    memcpy(&bits, &f, sizeof bits);
-    bits = f > 0.0f ? bits - 1 : bits + 1;
-    memcpy(&f, &bits, sizeof bits);
-    return f;
-}
-
-static inline float float_above(float f) { return -float_below(-f); }
-
-static inline float round_down(double x) {
-    if (x != x) return -INFINITY;
-    if (x > FLT_MAX) return FLT_MAX;
-    if (x < -FLT_MAX) return -INFINITY;
-    float f = (float)x;
-    return (double)f > x ? float_below(f) : f;
-}
-
-static inline float round_up(double x) {
-    if (x != x) return INFINITY;
-    if (x > FLT_MAX) return INFINITY;
-    if (x < -FLT_MAX) return -FLT_MAX;
-    float f = (float)x;
-    return (double)f < x ? float_above(f) : f;
-}
 
 /* --- build --------------------------------------------------------------------------- */
 
@@ -302,7 +274,7 @@ cg_bvh *cg_bvh_build(int64_t m, const double *centers, const double *radii) {
         box_add_sphere(&p->box, p->center, p->radius + CG_BOX_PAD * size);
     }
     if (build_node(&b, 0, m, 0) < 0 || b.failed || b.depth > CG_DEPTH_MAX) goto fail;
-    bvh->spheres = malloc(sizeof(cg_sphere) * (size_t)m);
+    bvh->spheres = calloc((size_t)m + CG_SPHERE_SLACK, sizeof(cg_sphere));
     bvh->index = malloc(sizeof(int32_t) * (size_t)m);
     if (!bvh->spheres || !bvh->index) goto fail;
     for (int64_t i = 0; i < m; ++i) {
@@ -324,11 +296,15 @@ cg_bvh *cg_bvh_build(int64_t m, const double *centers, const double *radii) {
     bvh->node_count = b.node_count;
     bvh->sphere_count = m;
     bvh->depth = b.depth;
+    /* the 8-wide tree, wherever an 8-wide traversal can run (whichever ISA is chosen
+     * later) */
+    if (cg_isa_supported(CG_ISA_AVX2) && cg_bvh8_build(bvh) != CG_OK) goto fail;
     return bvh;
 fail:
     free(b.prims);
     free(b.nodes);
     if (bvh) {
+        free(bvh->node8_memory);
         free(bvh->node_memory);
         free(bvh->spheres);
         free(bvh->index);
@@ -339,6 +315,7 @@ fail:
 
 void cg_bvh_free(cg_bvh *bvh) {
     if (!bvh) return;
+    free(bvh->node8_memory);
     free(bvh->node_memory);
     free(bvh->spheres);
     free(bvh->index);
@@ -347,8 +324,10 @@ void cg_bvh_free(cg_bvh *bvh) {
 
 int64_t cg_bvh_bytes(const cg_bvh *bvh) {
     if (!bvh) return 0;
+    int64_t nodes8 = bvh->nodes8 ? bvh->node8_count * (int64_t)sizeof(cg_node8) + CG_NODE8_ALIGN : 0;
     return (int64_t)sizeof(cg_bvh) + bvh->node_count * (int64_t)sizeof(cg_node) + CG_NODE_ALIGN +
-           bvh->sphere_count * (int64_t)(sizeof(cg_sphere) + sizeof(int32_t));
+           nodes8 + (bvh->sphere_count + CG_SPHERE_SLACK) * (int64_t)sizeof(cg_sphere) +
+           bvh->sphere_count * (int64_t)sizeof(int32_t);
 }
 
 int64_t cg_bvh_sphere_count(const cg_bvh *bvh) { return bvh ? bvh->sphere_count : 0; }
@@ -428,51 +407,15 @@ typedef struct {
     v4f near_origin[3], far_origin[3], inverse[3];
 } slab_ray;
 
-/* A slab parameter computed in float32 is (plane - origin) * (1/d) with three roundings
- * (the subtraction, 1/d, the product; 1/d rounded twice, to double then to float, costs
- * 2^-53 more): within a factor (1 +- 2^-24)^3 of the exact one. A child's entry is the
- * largest of its three computed entries, e_j say; it is moved down by SLAB_WIDEN |e_j|
- * (2^-21 = 8 * 2^-24, more than those three roundings and the two of the widening
- * itself) and by SLAB_ABSOLUTE (results that underflow), so it stays at or below the
- * exact entry E_j of that axis, hence below max_k E_k, the box's exact entry. Exits
- * alike, upward. An axis whose parameter is NaN (0 * inf: a ray on a slab's plane) is
- * left out, which only widens the interval. */
-#define SLAB_WIDEN 4.76837158203125e-07f /* 2^-21 */
-#define SLAB_ABSOLUTE 1e-30f
-
-/* x rounded to a float at or above x (x finite): x moved up by 2^-23 |x| and 1e-38 in
- * double before the conversion, which rounds to nearest, so by at most 2^-24 of the
- * result; without branches (the direction of the rounding is random for ray data). */
-static CG_INLINE float float_at_or_above(double x) {
-    return (float)fmax(x + fabs(x) * 1.1920928955078125e-07 + 1e-38, -FLT_MAX);
-}
-
-static CG_INLINE float float_at_or_below(double x) {
-    return (float)fmin(x - fabs(x) * 1.1920928955078125e-07 - 1e-38, FLT_MAX);
-}
-
-/* 1/x as a float (infinite beyond the float range); its rounding is covered by
- * SLAB_WIDEN. */
-static CG_INLINE float float_inverse(double x) {
-    double inverse = 1.0 / x;
-    return (float)(fabs(inverse) > FLT_MAX ? copysign(INFINITY, inverse) : inverse);
-}
-
 static CG_INLINE void slab_setup(const double *o, const double *d, slab_ray *ray) {
-    double size = fmax(fmax(fabs(o[0]), fabs(o[1])), fabs(o[2]));
-    double pad = CG_BOX_PAD * size;
+    cg_slab_ray scalar;
+    cg_slab_setup(o, d, &scalar);
     for (int k = 0; k < 3; ++k) {
-        double inverse = 1.0 / d[k];
-        ray->inverse[k] = v4f_splat(float_inverse(d[k]));
-        /* d >= 0: the near plane is lo, and t = (lo - o) / d is smallest for the largest
-         * o, so the near plane takes o + pad rounded up; d < 0 the other way round (an
-         * index, not a branch: the signs of ray directions are unpredictable) */
-        int negative = signbit(inverse) != 0;
-        float origin[2] = {float_at_or_above(o[k] + pad), float_at_or_below(o[k] - pad)};
-        ray->near_plane[k] = k + 3 * negative;
-        ray->far_plane[k] = k + 3 - 3 * negative;
-        ray->near_origin[k] = v4f_splat(origin[negative]);
-        ray->far_origin[k] = v4f_splat(origin[1 - negative]);
+        ray->near_plane[k] = scalar.near_plane[k];
+        ray->far_plane[k] = scalar.far_plane[k];
+        ray->near_origin[k] = v4f_splat(scalar.near_origin[k]);
+        ray->far_origin[k] = v4f_splat(scalar.far_origin[k]);
+        ray->inverse[k] = v4f_splat(scalar.inverse[k]);
     }
 }
 
@@ -506,19 +449,6 @@ static CG_INLINE unsigned slab_test(const cg_node *node, const slab_ray *ray, fl
     memcpy(t_near, &entry, sizeof entry);
     /* slots not in use never count, whatever their (empty) boxes give */
     return lane_mask(entry <= exit) & node->used;
-}
-
-static CG_INLINE double leaf_t(const cg_bvh *bvh, int64_t s, const double *o, const double *d,
-                            double a, double t_min, double t_max, const cg_offset *offsets) {
-    const cg_sphere *sphere = &bvh->spheres[s];
-    if (offsets) {
-        const cg_offset *offset = &offsets[s];
-        if (!cg_may_hit_bound(offset->f, d, a, offset->bound)) return INFINITY;
-        return cg_pair_hit_t_offset(offset->f, offset->c, d, offset->radius, t_min, t_max);
-    }
-    double f[3] = {o[0] - sphere->center[0], o[1] - sphere->center[1], o[2] - sphere->center[2]};
-    if (!cg_may_hit(f, d, a, sphere->radius)) return INFINITY;
-    return cg_pair_hit_t(o, d, sphere->center, sphere->radius, t_min, t_max);
 }
 
 /* Stack entries and child orders as 64-bit keys: a float t in the high half, mapped to
@@ -557,9 +487,9 @@ static CG_INLINE void prefetch_child(const cg_bvh *bvh, uint32_t child, const cg
     }
 }
 
-void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, double t_min,
-                          double t_max, const cg_offset *offsets, double *best_t,
-                          int64_t *best_index) {
+static void trace_nearest4(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                           double t_max, const cg_offset *offsets, double *best_t,
+                           int64_t *best_index) {
     slab_ray ray;
     slab_setup(o, d, &ray);
     double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
@@ -576,7 +506,7 @@ void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, d
             int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
             PROFILE(profile_pairs, count);
             for (int64_t s = first; s < first + count; ++s) {
-                double t = leaf_t(bvh, s, o, d, a, t_min, t_max, offsets);
+                double t = cg_leaf_t(bvh, s, o, d, a, t_min, t_max, offsets);
                 if (t < INFINITY) cg_merge_hit(t, bvh->index[s], best_t, best_index);
             }
             if (*best_t < limit) {
@@ -878,20 +808,38 @@ typedef struct {
 static CG_INLINE int leaf_any(void *context, int64_t first, int64_t count) {
     const any_ray *ray = context;
     for (int64_t s = first; s < first + count; ++s)
-        if (leaf_t(ray->bvh, s, ray->o, ray->d, ray->a, ray->t_min, ray->t_max, NULL) < INFINITY)
+        if (cg_leaf_t(ray->bvh, s, ray->o, ray->d, ray->a, ray->t_min, ray->t_max, NULL) < INFINITY)
             return 1;
     return 0;
 }
 
-int cg_bvh_trace_any(const cg_bvh *bvh, const double *o, const double *d, double t_min,
-                     double t_max) {
+static int trace_any4(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                      double t_max) {
     any_ray ray = {bvh, o, d, (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2], t_min, t_max};
     return visit_leaves(bvh, o, d, t_min, t_max, leaf_any, &ray);
 }
 
+/* The queries of one ray: the 8-wide traversal of the ISA in use where it has one
+ * (bvh8.h), else the 4-wide one above. */
+void cg_bvh_trace_nearest(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                          double t_max, const cg_offset *offsets, double *best_t,
+                          int64_t *best_index) {
+    const cg_bvh8_kernels *wide = cg_bvh8_for(bvh);
+    if (wide) wide->nearest(bvh, o, d, t_min, t_max, offsets, best_t, best_index);
+    else trace_nearest4(bvh, o, d, t_min, t_max, offsets, best_t, best_index);
+}
+
+int cg_bvh_trace_any(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                     double t_max) {
+    const cg_bvh8_kernels *wide = cg_bvh8_for(bvh);
+    return wide ? wide->any(bvh, o, d, t_min, t_max) : trace_any4(bvh, o, d, t_min, t_max);
+}
+
 void cg_bvh_visit(const cg_bvh *bvh, const double *o, const double *d, double t_min,
                   double t_max, cg_leaf_fn visit, void *context) {
-    visit_leaves(bvh, o, d, t_min, t_max, visit, context);
+    const cg_bvh8_kernels *wide = cg_bvh8_for(bvh);
+    if (wide) wide->visit(bvh, o, d, t_min, t_max, visit, context);
+    else visit_leaves(bvh, o, d, t_min, t_max, visit, context);
 }
 
 /* --- entry points -------------------------------------------------------------------- */

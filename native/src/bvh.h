@@ -38,10 +38,25 @@ typedef struct {
     uint32_t unused[CG_BVH_WIDTH - 1];
 } cg_node;
 
-/* A sphere in BVH order. */
+/* An 8-wide node (the AVX2 and AVX-512 traversals, bvh8.h): the same float32 boxes,
+ * rounded outward, of up to eight children, made by collapsing the 4-wide tree (each
+ * 8-wide node opens the 4-wide children with the largest boxes until it holds eight);
+ * empty slots hold CG_EMPTY and an empty box (+inf lows, -inf highs), which no ray
+ * meets. 224 bytes, each plane row 32-byte aligned. */
+#define CG_BVH8_WIDTH 8
+#define CG_NODE8_ALIGN 32
+typedef struct {
+    /* box[plane][child]: planes lo x, lo y, lo z, hi x, hi y, hi z */
+    float box[6][CG_BVH8_WIDTH];
+    uint32_t child[CG_BVH8_WIDTH];
+} cg_node8;
+
+/* A sphere in BVH order. The array holds CG_SPHERE_SLACK zeroed spheres past the last,
+ * so four spheres can always be loaded at once. */
 typedef struct {
     double center[3], radius;
 } cg_sphere;
+#define CG_SPHERE_SLACK 3
 
 struct cg_bvh {
     cg_node *nodes; /* aligned to CG_NODE_ALIGN within node_memory */
@@ -50,6 +65,10 @@ struct cg_bvh {
     int32_t *index; /* original index of each sphere in BVH order */
     int64_t node_count, sphere_count;
     int32_t depth; /* nodes on the longest root-to-leaf path */
+    /* the 8-wide tree over the same leaves (NULL where no 8-wide traversal can run) */
+    cg_node8 *nodes8; /* aligned to CG_NODE8_ALIGN within node8_memory */
+    void *node8_memory;
+    int64_t node8_count;
 };
 
 /* Per-sphere terms of the pair arithmetic for rays sharing one origin o, in BVH order:

@@ -10,6 +10,11 @@
  *
  *     check_reference FILE
  *
+ * The kernels run on the instruction set the library picks for this CPU, or on the one
+ * the environment variable CG_GEOMETRY_ISA names (baseline, avx2, avx512); the first
+ * line printed is "isa: NAME", and an ISA the CPU cannot run is refused (exit status 3)
+ * with the features it lacks.
+ *
  * FILE (written by tests/native/reference.py, little-endian) is the magic "CGREF001"
  * followed by cases; a case is a u32 name length, the name, a u32 array count, then
  * arrays: a kind byte ('d' double, 'q' int64, 'b' uint8), 7 padding bytes, an int64
@@ -227,11 +232,33 @@ static int run_case(FILE *file, uint32_t name_length) {
     return result;
 }
 
+static const char *const ISA_NAMES[] = {"baseline", "avx2", "avx512"};
+
+/* The ISA CG_GEOMETRY_ISA asks for, selected; 0, or 3 (with a message) when refused. */
+static int select_isa(void) {
+    const char *requested = getenv("CG_GEOMETRY_ISA");
+    if (requested == NULL || *requested == '\0') return 0;
+    for (int32_t isa = 0; isa < 3; ++isa) {
+        if (strcmp(requested, ISA_NAMES[isa]) != 0) continue;
+        if (cg_isa_select(isa) == CG_OK) return 0;
+        int32_t features = cg_cpu_features();
+        printf("refused: %s needs%s%s%s\n", requested,
+               features & CG_CPU_AVX ? "" : " AVX", features & CG_CPU_AVX2 ? "" : " AVX2",
+               isa == CG_ISA_AVX512 && !(features & CG_CPU_AVX512F) ? " AVX-512F" : "");
+        return 3;
+    }
+    printf("refused: unknown instruction set %s\n", requested);
+    return 3;
+}
+
 int main(int argc, char **argv) {
     if (argc != 2) {
         fprintf(stderr, "usage: %s REFERENCE_FILE\n", argv[0]);
         return 2;
     }
+    int refused = select_isa();
+    if (refused) return refused;
+    printf("isa: %s\n", ISA_NAMES[cg_isa_active()]);
     FILE *file = fopen(argv[1], "rb");
     char magic[8];
     if (file == NULL || !read_exact(file, magic, 8) || memcmp(magic, "CGREF001", 8) != 0) {

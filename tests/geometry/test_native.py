@@ -53,16 +53,27 @@ def cast(function, *arguments, name, **keywords):
         set_backend(previous)
 
 
+def on_isa(isa, function, *arguments, **keywords):
+    previous = native.set_isa(isa)
+    try:
+        return function(*arguments, **keywords)
+    finally:
+        native.set_isa(previous)
+
+
 def assert_same_bits(function, *arguments, **keywords):
-    """``function`` on numpy and natively (1 and 2 threads) gives the same bits; returns
-    the numpy result."""
+    """``function`` on numpy and natively (1 and 2 threads, every instruction set this
+    CPU can run) gives the same bits; returns the numpy result."""
     reference = cast(function, *arguments, name="numpy", **keywords)
-    for threads in (1, 2):
-        result = cast(function, *arguments, name="native", threads=threads, **keywords)
-        for field in FIELDS:
-            expected, got = bits(getattr(reference, field)), bits(getattr(result, field))
-            rows = (expected != got).reshape(len(expected), -1).any(axis=1)
-            assert not rows.any(), (field, threads, np.flatnonzero(rows)[:5])
+    for isa in native.supported_isas():
+        for threads in (1, 2):
+            result = on_isa(
+                isa, cast, function, *arguments, name="native", threads=threads, **keywords
+            )
+            for field in FIELDS:
+                expected, got = bits(getattr(reference, field)), bits(getattr(result, field))
+                rows = (expected != got).reshape(len(expected), -1).any(axis=1)
+                assert not rows.any(), (field, isa, threads, np.flatnonzero(rows)[:5])
     return reference
 
 
@@ -225,7 +236,8 @@ def test_set_backend_returns_the_previous_one():
     assert set_backend("numpy") == start
     assert backend() == "numpy" and backend_status() == "numpy"
     assert set_backend("native") == "numpy"
-    assert backend() == "native" and backend_status() == f"native ({native.platform_tag()})"
+    status = f"native ({native.platform_tag()}, {native.isa()})"
+    assert backend() == "native" and backend_status() == status
     set_backend(start)
     with pytest.raises(ValueError, match="backend must be one of"):
         set_backend("embree")
@@ -272,6 +284,79 @@ def test_a_library_that_does_not_load_falls_back_to_numpy(tmp_path, library):
         CG_GEOMETRY_BACKEND="native",
     )
     assert "BackendUnavailableError" in done.stderr
+
+
+def cpu_flags() -> set[str]:
+    """The CPU's flags as Linux reports them (an independent reading of CPUID)."""
+    info = Path("/proc/cpuinfo")
+    if not info.exists():
+        pytest.skip("needs /proc/cpuinfo (Linux)")
+    return set(
+        next(line for line in info.read_text().splitlines() if line.startswith("flags")).split()
+    )
+
+
+def test_the_best_instruction_set_runs_and_the_environment_forces_one():
+    if native.platform_tag() != "linux-x64":
+        pytest.skip("the variants are x86-64; this test reads /proc/cpuinfo")
+    flags = cpu_flags()
+    can = ["baseline"]
+    if {"avx", "avx2", "bmi2", "popcnt"} <= flags:
+        can.append("avx2")
+        if {"avx512f", "avx512vl", "avx512bw", "avx512dq"} <= flags:
+            can.append("avx512")
+    assert native.supported_isas() == tuple(can)
+    code = "import addon.geometry as g; print(g.native.isa()); print(g.backend_status())"
+    assert run_python(code).stdout.split("\n")[0] == can[-1]
+    for isa in can:
+        done = run_python(code, CG_GEOMETRY_ISA=isa)
+        assert done.stdout.splitlines() == [isa, f"native ({native.platform_tag()}, {isa})"]
+    done = run_python(
+        "import addon.geometry as g; print(g.backend_status())", CG_GEOMETRY_ISA="sse9"
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == (
+        "numpy (CG_GEOMETRY_ISA=sse9: the instruction set must be one of baseline, avx2, "
+        "avx512, not 'sse9')"
+    )
+
+
+def test_set_isa_refuses_unknown_names_and_gives_the_previous_one():
+    start = native.isa()
+    with pytest.raises(ValueError, match="must be one of baseline, avx2, avx512"):
+        native.set_isa("avx1024")
+    assert native.set_isa("baseline") == start
+    assert native.isa() == "baseline"
+    assert native.set_isa(start) == "baseline"
+
+
+class LibraryWithoutVariants:
+    """The real library seen without its ISA entry points, as a library built before
+    the variants (ABI 1 as well) is loaded."""
+
+    def __init__(self, library):
+        self._library = library
+
+    def __getattr__(self, name):
+        if not name.startswith("cg_") or name.startswith(("cg_isa_", "cg_cpu_")):
+            raise AttributeError(name)
+        return getattr(self._library, name)
+
+
+def test_a_library_without_the_variants_runs_baseline_and_says_so(monkeypatch):
+    old = LibraryWithoutVariants(native.load())
+    native._bind_isa(old)
+    monkeypatch.setattr(native, "_loaded", lambda: (old, None))
+    assert native.isa() == "baseline" and native.supported_isas() == ("baseline",)
+    previous = set_backend("native")
+    try:
+        status = f"native ({native.platform_tag()}, baseline: this library has no ISA variants)"
+        assert backend_status() == status
+    finally:
+        set_backend(previous)
+    assert native.set_isa("baseline") == "baseline"
+    with pytest.raises(native.NativeError, match="has no avx2 variant"):
+        native.set_isa("avx2")
 
 
 def test_unavailable_native_is_a_clear_error(monkeypatch):

@@ -6,7 +6,9 @@
 - The C check program (``native/tests/check_reference.c``) runs the library's entry
   points on reference inputs and compares every output bit for bit with what the numpy
   backend computed (``reference.py``): on this machine against the shipped linux-x64
-  library, for linux-arm64 under ``qemu-aarch64-static`` (the program and the kernels
+  library on each instruction set the CPU can run (baseline, AVX2, AVX-512), under
+  ``qemu-x86_64-static -cpu Westmere`` (no AVX: the library must pick the baseline; the
+  add-on's loader is also run under ``-cpu SandyBridge``, AVX without AVX2), for linux-arm64 under ``qemu-aarch64-static`` (the program and the kernels
   linked statically against musl) and for windows-x64 under ``wine64`` against the
   shipped DLL.
 - Every shipped library is read (``binaries.py``): its machine, that it exports exactly
@@ -23,6 +25,7 @@ import pathlib
 import re
 import shutil
 import subprocess
+import sys
 
 import binaries
 import native_build
@@ -35,6 +38,8 @@ CHECK_PROGRAM = native_build.NATIVE / "tests" / "check_reference.c"
 WINE = pathlib.Path("/usr/lib/wine/wine64")
 WINESERVER = pathlib.Path("/usr/lib/wine/wineserver")
 QEMU = pathlib.Path("/usr/bin/qemu-aarch64-static")
+QEMU_X86 = pathlib.Path("/usr/bin/qemu-x86_64-static")
+ISAS = ("baseline", "avx2", "avx512")
 SYSTEM_LIBRARIES = {
     "linux": re.compile(r"(libc|libm|libpthread|libdl|librt)\.so\.\d+|ld-linux-.*"),
     "windows": re.compile(r"KERNEL32\.dll|api-ms-win-crt-[a-z]+-l1-1-0\.dll", re.IGNORECASE),
@@ -129,12 +134,93 @@ def test_the_reference_cases_hit_and_miss(cases):
     assert sum(len(t) for t in every_hit) > 1000 and all(len(t) > 0 for t in every_hit)
 
 
-def test_linux_x64_library_matches_numpy(tmp_path, libraries, reference_file, cases):
+def host_isas() -> list[str]:
+    """The instruction sets this machine's CPU can run, from Linux's reading of CPUID."""
+    info = pathlib.Path("/proc/cpuinfo")
+    flags = set()
+    if info.exists():
+        line = next(x for x in info.read_text().splitlines() if x.startswith("flags"))
+        flags = set(line.split())
+    can = ["baseline"]
+    if {"avx", "avx2", "bmi2", "popcnt"} <= flags:
+        can.append("avx2")
+        if {"avx512f", "avx512vl", "avx512bw", "avx512dq"} <= flags:
+            can.append("avx512")
+    return can
+
+
+@pytest.mark.parametrize("isa", ISAS)
+def test_linux_x64_library_matches_numpy(tmp_path, libraries, reference_file, cases, isa):
+    if isa not in host_isas():
+        pytest.skip(f"this CPU cannot run {isa}")
     program, environment = host_check(tmp_path, libraries)
+    completed = subprocess.run(
+        [program, reference_file],
+        capture_output=True,
+        text=True,
+        env={**environment, "CG_GEOMETRY_ISA": isa},
+    )
+    assert completed.stdout.splitlines()[0] == f"isa: {isa}"
+    assert_all_passed(completed, len(cases))
+
+
+def test_the_check_program_runs_the_best_isa_by_default(tmp_path, libraries, reference_file):
+    program, environment = host_check(tmp_path, libraries)
+    environment.pop("CG_GEOMETRY_ISA", None)
     completed = subprocess.run(
         [program, reference_file], capture_output=True, text=True, env=environment
     )
+    assert completed.stdout.splitlines()[0] == f"isa: {host_isas()[-1]}"
+
+
+def test_a_cpu_without_avx_runs_the_baseline_under_qemu(tmp_path, libraries, reference_file, cases):
+    """Westmere (SSE4.2, no AVX) under qemu: the library picks the baseline, which
+    gives the numpy bits; forcing AVX2 there is refused, naming what is missing."""
+    qemu = tool_or_skip(QEMU_X86, "qemu-user-static")
+    program, environment = host_check(tmp_path, libraries)
+    environment.pop("CG_GEOMETRY_ISA", None)
+    command = [qemu, "-cpu", "Westmere", program, reference_file]
+    completed = subprocess.run(
+        command, capture_output=True, text=True, env=environment, timeout=300
+    )
+    assert completed.stdout.splitlines()[0] == "isa: baseline"
     assert_all_passed(completed, len(cases))
+    forced = {**environment, "CG_GEOMETRY_ISA": "avx2"}
+    completed = subprocess.run(command, capture_output=True, text=True, env=forced, timeout=300)
+    assert completed.returncode == 3
+    assert completed.stdout.strip() == "refused: avx2 needs AVX AVX2"
+
+
+def test_the_loader_picks_the_baseline_on_a_cpu_without_avx2_under_qemu(libraries):
+    """Sandy Bridge (AVX, no AVX2) under qemu, the add-on's own loader in Python (the
+    test environment's numpy needs more than Westmere has): baseline, and asking for
+    AVX2 is a clear error naming the features."""
+    qemu = tool_or_skip(QEMU_X86, "qemu-user-static")
+    if native_build.this_platform() != "linux-x64":
+        pytest.skip("runs the linux-x64 library")
+    code = (
+        "import addon.geometry as g\n"
+        "print(g.native.isa()); print(g.backend_status())\n"
+        "try:\n    g.native.set_isa('avx2')\nexcept g.native.NativeError as error:\n"
+        "    print(error)\n"
+    )
+    environment = {k: v for k, v in os.environ.items() if not k.startswith("CG_GEOMETRY_")}
+    environment.update(
+        PYTHONPATH=str(native_build.ROOT), CG_GEOMETRY_NATIVE_LIB=str(libraries["linux-x64"])
+    )
+    completed = subprocess.run(
+        [qemu, "-cpu", "SandyBridge", os.path.realpath(sys.executable), "-c", code],
+        capture_output=True,
+        text=True,
+        env=environment,
+        timeout=300,
+        cwd=native_build.ROOT,
+    )
+    assert completed.stdout.splitlines() == [
+        "baseline",
+        "native (linux-x64, baseline)",
+        "this CPU cannot run avx2: it lacks AVX2, BMI2",
+    ], completed.stderr[-2000:]
 
 
 def test_the_check_program_reports_one_changed_bit(tmp_path, libraries, cases):

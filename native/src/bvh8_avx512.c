@@ -1,0 +1,19 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * SPDX-FileCopyrightText: 2026 CG Geometry developers
+ *
+ * bvh8_avx512.c: the 8-wide traversals (bvh8_kernel.h) compiled for AVX-512 (F, VL, BW, DQ) on 256-bit vectors: the compiler may use EVEX encodings, mask registers and the 32 vector registers. Only
+ * cg_bvh8_for (bvh8_build.c) hands them out, and only when the CPU has every feature
+ * they need (isa.c), so no other CPU ever runs them. Empty on arm64.
+ */
+#include "bvh8.h"
+
+#if defined(__x86_64__) || defined(_M_X64)
+#include <immintrin.h>
+
+#include "slab.h"
+
+#define BVH8_VARIANT cg_bvh8_avx512
+#pragma clang attribute push(__attribute__((target("avx,avx2,bmi,bmi2,popcnt,lzcnt,avx512f,avx512vl,avx512bw,avx512dq"))), apply_to = function)
+#include "bvh8_kernel.h"
+#pragma clang attribute pop
+#endif

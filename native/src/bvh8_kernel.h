@@ -1,0 +1,289 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * SPDX-FileCopyrightText: 2026 CG Geometry developers
+ *
+ * bvh8_kernel.h: single-ray traversal of the 8-wide tree (cg_node8) with 256-bit
+ * vectors, written once and compiled per x86-64 variant: bvh8_avx2.c and bvh8_avx512.c
+ * include it inside a `#pragma clang attribute` that gives every function here their
+ * target, with BVH8_VARIANT naming the kernels' table (cg_bvh8_avx2, cg_bvh8_avx512).
+ *
+ * The design follows the published single-ray wide-BVH work, re-derived here (no code
+ * copied): all eight slab tests of a node in one pass over eight float32 lanes (Áfra,
+ * "Faster Incoherent Ray Traversal Using 8-Wide AVX Instructions", 2013), and a
+ * front-to-back order without data-dependent branches: each child's entry t becomes a
+ * sortable 32-bit key with its slot in the low 3 bits, a bitonic network sorts the
+ * eight keys in one register, and the hit children are pushed with one unaligned store
+ * (Fuetterling, Lojewski, Pfreundt and Ebert, "Accelerated Single Ray Tracing for Wide
+ * Vector Units", HPG 2017). Leaves cull four spheres at once in float64 lanes with the
+ * scalar cull's operations in the scalar order (so the same spheres survive), then run
+ * the exact pair arithmetic of sphere_pair.h on the survivors: the results are those of
+ * the 4-wide traversal and of numpy, bit for bit.
+ *
+ * Exactness of the slab test as in bvh.c: the boxes are the 4-wide tree's (padded,
+ * rounded outward), the ray's origin is widened and rounded away from each plane, and
+ * entries and exits are widened by SLAB_WIDEN and SLAB_ABSOLUTE (slab.h). An empty slot
+ * (+inf lows, -inf highs) gives entry +inf and exit -inf for every finite origin and
+ * every direction, so it never passes.
+ */
+#ifndef BVH8_VARIANT
+#error "bvh8_kernel.h is compiled through bvh8_avx2.c or bvh8_avx512.c"
+#endif
+
+#define KERNEL_INLINE inline __attribute__((always_inline))
+
+typedef struct {
+    int near_plane[3], far_plane[3];
+    __m256 near_origin[3], far_origin[3], inverse[3];
+} ray8;
+
+/* Deepest 8-wide path (the 4-wide tree's depth bounds it) times seven waiting siblings,
+ * plus the eight lanes one push stores. */
+#define STACK8_MAX (7 * CG_DEPTH_MAX + 16)
+
+enum { MODE_NEAREST, MODE_ANY, MODE_VISIT };
+
+static KERNEL_INLINE void ray8_setup(const double *o, const double *d, ray8 *ray) {
+    cg_slab_ray scalar;
+    cg_slab_setup(o, d, &scalar);
+    for (int k = 0; k < 3; ++k) {
+        ray->near_plane[k] = scalar.near_plane[k];
+        ray->far_plane[k] = scalar.far_plane[k];
+        ray->near_origin[k] = _mm256_set1_ps(scalar.near_origin[k]);
+        ray->far_origin[k] = _mm256_set1_ps(scalar.far_origin[k]);
+        ray->inverse[k] = _mm256_set1_ps(scalar.inverse[k]);
+    }
+}
+
+/* The signed-integer image of a float that orders as the float does. */
+static KERNEL_INLINE __m256i sortable(__m256 t) {
+    __m256i bits = _mm256_castps_si256(t);
+    return _mm256_xor_si256(bits, _mm256_and_si256(_mm256_srai_epi32(bits, 31),
+                                                   _mm256_set1_epi32(0x7FFFFFFF)));
+}
+
+static KERNEL_INLINE int32_t sortable_one(float t) {
+    int32_t bits;
+    memcpy(&bits, &t, sizeof bits);
+    return bits ^ ((bits >> 31) & 0x7FFFFFFF);
+}
+
+/* The slab test of a node's eight boxes: each child's entry t (widened down, clipped to
+ * t_min) in *entry_out, the lanes whose interval meets [t_min, t_limit] in *meets_out
+ * (all bits set) and their mask as the result. maxps/minps keep their second operand where the first is NaN, so a
+ * NaN parameter (0 * inf) never culls. */
+static KERNEL_INLINE unsigned slab8(const cg_node8 *node, const ray8 *ray, __m256 t_min,
+                                    __m256 t_limit, __m256 *entry_out, __m256 *meets_out) {
+    __m256 entry = _mm256_set1_ps(-INFINITY), exit = _mm256_set1_ps(INFINITY);
+    for (int k = 0; k < 3; ++k) {
+        __m256 near = _mm256_sub_ps(_mm256_load_ps(node->box[ray->near_plane[k]]),
+                                    ray->near_origin[k]);
+        __m256 far = _mm256_sub_ps(_mm256_load_ps(node->box[ray->far_plane[k]]),
+                                   ray->far_origin[k]);
+        entry = _mm256_max_ps(_mm256_mul_ps(near, ray->inverse[k]), entry);
+        exit = _mm256_min_ps(_mm256_mul_ps(far, ray->inverse[k]), exit);
+    }
+    __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
+    __m256 largest = _mm256_set1_ps(FLT_MAX);
+    __m256 entry_size = _mm256_min_ps(_mm256_and_ps(entry, magnitude), largest);
+    __m256 exit_size = _mm256_min_ps(_mm256_and_ps(exit, magnitude), largest);
+    entry = _mm256_sub_ps(_mm256_sub_ps(entry, _mm256_mul_ps(entry_size, _mm256_set1_ps(SLAB_WIDEN))),
+                          _mm256_set1_ps(SLAB_ABSOLUTE));
+    exit = _mm256_add_ps(_mm256_add_ps(exit, _mm256_mul_ps(exit_size, _mm256_set1_ps(SLAB_WIDEN))),
+                         _mm256_set1_ps(SLAB_ABSOLUTE));
+    entry = _mm256_max_ps(entry, t_min);
+    exit = _mm256_min_ps(exit, t_limit);
+    *entry_out = entry;
+    *meets_out = _mm256_cmp_ps(entry, exit, _CMP_LE_OQ);
+    return (unsigned)_mm256_movemask_ps(*meets_out);
+}
+
+/* One layer of the bitonic network: each lane against `partner`, the lanes of `take_max`
+ * keeping the larger. */
+#define EXCHANGE(v, partner, take_max)                                                       \
+    _mm256_blend_epi32(_mm256_min_epi32(v, partner), _mm256_max_epi32(v, partner), take_max)
+
+/* The eight keys in ascending order (a bitonic sorting network, six layers). */
+static KERNEL_INLINE __m256i sort8(__m256i v) {
+    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1)), 0x66);
+    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(1, 0, 3, 2)), 0x3C);
+    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1)), 0x5A);
+    v = EXCHANGE(v, _mm256_permute2x128_si256(v, v, 1), 0xF0);
+    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(1, 0, 3, 2)), 0xCC);
+    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1)), 0xAA);
+    return v;
+}
+
+/* Four spheres of a leaf from `first` (the array has slack past its end) as lanes:
+ * centre x, y, z and radius. */
+static KERNEL_INLINE void load_spheres4(const cg_sphere *spheres, __m256d *x, __m256d *y,
+                                        __m256d *z, __m256d *r) {
+    __m256d s0 = _mm256_loadu_pd(&spheres[0].center[0]);
+    __m256d s1 = _mm256_loadu_pd(&spheres[1].center[0]);
+    __m256d s2 = _mm256_loadu_pd(&spheres[2].center[0]);
+    __m256d s3 = _mm256_loadu_pd(&spheres[3].center[0]);
+    __m256d xz01 = _mm256_unpacklo_pd(s0, s1), yr01 = _mm256_unpackhi_pd(s0, s1);
+    __m256d xz23 = _mm256_unpacklo_pd(s2, s3), yr23 = _mm256_unpackhi_pd(s2, s3);
+    *x = _mm256_permute2f128_pd(xz01, xz23, 0x20);
+    *z = _mm256_permute2f128_pd(xz01, xz23, 0x31);
+    *y = _mm256_permute2f128_pd(yr01, yr23, 0x20);
+    *r = _mm256_permute2f128_pd(yr01, yr23, 0x31);
+}
+
+/* Mask of the four spheres from `first` that cg_may_hit keeps: f = o - C, the bound
+ * ((f.f) - r^2) - 1e-10 ((f.f) + r^2) and b = f.d in the scalar order, culled where
+ * b^2 < a bound with a finite bound. */
+static KERNEL_INLINE unsigned may_hit4(const cg_sphere *spheres, const __m256d *o,
+                                       const __m256d *d, __m256d a) {
+    __m256d x, y, z, r;
+    load_spheres4(spheres, &x, &y, &z, &r);
+    __m256d f0 = _mm256_sub_pd(o[0], x), f1 = _mm256_sub_pd(o[1], y), f2 = _mm256_sub_pd(o[2], z);
+    __m256d ff = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f0, f0), _mm256_mul_pd(f1, f1)),
+                               _mm256_mul_pd(f2, f2));
+    __m256d rr = _mm256_mul_pd(r, r);
+    __m256d bound = _mm256_sub_pd(_mm256_sub_pd(ff, rr),
+                                  _mm256_mul_pd(_mm256_set1_pd(1e-10), _mm256_add_pd(ff, rr)));
+    __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f0, d[0]), _mm256_mul_pd(f1, d[1])),
+                              _mm256_mul_pd(f2, d[2]));
+    __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+    __m256d finite = _mm256_cmp_pd(_mm256_and_pd(bound, magnitude), _mm256_set1_pd(INFINITY),
+                                   _CMP_LT_OQ);
+    __m256d below = _mm256_cmp_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, bound), _CMP_LT_OQ);
+    return ~(unsigned)_mm256_movemask_pd(_mm256_and_pd(finite, below)) & 0xFu;
+}
+
+typedef struct {
+    const cg_bvh *bvh;
+    const double *o, *d;
+    double a, t_min, t_max;
+    const cg_offset *offsets;
+    double *best_t;
+    int64_t *best_index;
+    __m256d o_lanes[3], d_lanes[3], a_lanes;
+} leaf_ray;
+
+/* A leaf's spheres [first, first + count) for a nearest (MODE_NEAREST) or any hit
+ * (MODE_ANY): merges hits into the best; returns 1 when an any-hit query has its hit. */
+static KERNEL_INLINE int leaf8(const leaf_ray *ray, int64_t first, int64_t count, int mode) {
+    const cg_bvh *bvh = ray->bvh;
+    if (ray->offsets) { /* shared-origin terms, per sphere */
+        for (int64_t s = first; s < first + count; ++s) {
+            double t = cg_leaf_t(bvh, s, ray->o, ray->d, ray->a, ray->t_min, ray->t_max,
+                                 ray->offsets);
+            if (t < INFINITY) {
+                if (mode == MODE_ANY) return 1;
+                cg_merge_hit(t, bvh->index[s], ray->best_t, ray->best_index);
+            }
+        }
+        return 0;
+    }
+    for (int64_t group = first; group < first + count; group += 4) {
+        int64_t left = first + count - group;
+        unsigned lanes = left >= 4 ? 0xFu : (1u << left) - 1u;
+        unsigned keep = may_hit4(&bvh->spheres[group], ray->o_lanes, ray->d_lanes, ray->a_lanes) &
+                        lanes;
+        for (; keep; keep &= keep - 1) {
+            int64_t s = group + __builtin_ctz(keep);
+            const cg_sphere *sphere = &bvh->spheres[s];
+            double t = cg_pair_hit_t(ray->o, ray->d, sphere->center, sphere->radius, ray->t_min,
+                                     ray->t_max);
+            if (t < INFINITY) {
+                if (mode == MODE_ANY) return 1;
+                cg_merge_hit(t, bvh->index[s], ray->best_t, ray->best_index);
+            }
+        }
+    }
+    return 0;
+}
+
+/* The traversal behind every query: nearest hit (the limit shrinks to the best t found),
+ * any hit (stops at the first), or every leaf the ray's interval meets (visit). */
+static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const double *d,
+                                   double t_min, double t_max, const cg_offset *offsets,
+                                   double *best_t, int64_t *best_index, cg_leaf_fn visit,
+                                   void *context, int mode) {
+    ray8 ray;
+    ray8_setup(o, d, &ray);
+    double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+    leaf_ray leaf = {bvh, o, d, a, t_min, t_max, offsets, best_t, best_index,
+                     {_mm256_set1_pd(o[0]), _mm256_set1_pd(o[1]), _mm256_set1_pd(o[2])},
+                     {_mm256_set1_pd(d[0]), _mm256_set1_pd(d[1]), _mm256_set1_pd(d[2])},
+                     _mm256_set1_pd(a)};
+    __m256 t_low = _mm256_set1_ps(round_down(t_min));
+    double limit = mode == MODE_NEAREST && *best_t < t_max ? *best_t : t_max;
+    float limit_up = round_up(limit);
+    __m256 limit_lanes = _mm256_set1_ps(limit_up);
+    /* a waiting child is dropped when its key, less its slot bits, exceeds the limit's */
+    int32_t limit_key = sortable_one(limit_up) | 7;
+    const __m256i slots = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i slot_bits = _mm256_set1_epi32(7);
+    int32_t stack_key[STACK8_MAX];
+    uint32_t stack_node[STACK8_MAX];
+    int64_t top = 0;
+    uint32_t node = 0;
+    for (;;) {
+        if (node & CG_LEAF) {
+            int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
+            if (mode == MODE_VISIT) {
+                int stop = visit(context, first, count);
+                if (stop) return stop;
+            } else if (leaf8(&leaf, first, count, mode)) {
+                return 1;
+            } else if (mode == MODE_NEAREST && *best_t < limit) {
+                limit = *best_t;
+                limit_up = round_up(limit);
+                limit_lanes = _mm256_set1_ps(limit_up);
+                limit_key = sortable_one(limit_up) | 7;
+            }
+        } else {
+            const cg_node8 *inner = &bvh->nodes8[node];
+            __m256 entry, meets;
+            unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
+            if (mask) {
+                if (!(mask & (mask - 1))) { /* one child: no order, no stack */
+                    node = inner->child[__builtin_ctz(mask)];
+                    continue;
+                }
+                __m256i children = _mm256_load_si256((const __m256i *)inner->child);
+                int count = __builtin_popcount(mask);
+                __m256i hit = _mm256_castps_si256(meets);
+                __m256i keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)), slots);
+                keys = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), keys, hit);
+                keys = sort8(keys);
+                __m256i nodes = _mm256_permutevar8x32_epi32(children, _mm256_and_si256(keys, slot_bits));
+                /* lanes count-1 .. 1 onto the stack (the nearest waiting one on top), lane 0
+                 * is visited next */
+                __m256i reverse = _mm256_sub_epi32(_mm256_set1_epi32(count - 1), slots);
+                _mm256_storeu_si256((__m256i *)(stack_key + top),
+                                    _mm256_permutevar8x32_epi32(keys, reverse));
+                _mm256_storeu_si256((__m256i *)(stack_node + top),
+                                    _mm256_permutevar8x32_epi32(nodes, reverse));
+                top += count - 1;
+                node = (uint32_t)_mm256_cvtsi256_si32(nodes);
+                continue;
+            }
+        }
+        /* the nearest waiting child that can still hold a hit within the limit */
+        while (top > 0 && stack_key[top - 1] > limit_key) --top;
+        if (top == 0) return 0;
+        node = stack_node[--top];
+    }
+}
+
+static void trace_nearest8(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                           double t_max, const cg_offset *offsets, double *best_t,
+                           int64_t *best_index) {
+    traverse8(bvh, o, d, t_min, t_max, offsets, best_t, best_index, NULL, NULL, MODE_NEAREST);
+}
+
+static int trace_any8(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                      double t_max) {
+    double best_t = INFINITY;
+    int64_t best_index = -1;
+    return traverse8(bvh, o, d, t_min, t_max, NULL, &best_t, &best_index, NULL, NULL, MODE_ANY);
+}
+
+static void visit8(const cg_bvh *bvh, const double *o, const double *d, double t_min,
+                   double t_max, cg_leaf_fn visit, void *context) {
+    traverse8(bvh, o, d, t_min, t_max, NULL, NULL, NULL, visit, context, MODE_VISIT);
+}
+
+const cg_bvh8_kernels BVH8_VARIANT = {trace_nearest8, trace_any8, visit8};
