@@ -6,7 +6,7 @@
 import bpy
 from bpy.app.translations import pgettext_iface
 
-from ..geometry import GeometryError, backend, native_available
+from ..geometry import GeometryError, backend, backend_status, native_available
 from ..ops.ray_cast import CG_OT_add_analytic_sphere, CG_OT_cast_ray, CG_OT_pick_ray
 from ..translations import contexts
 from .common import ORDER_RAY_CASTING, CGSidebarPanel, value_row, vector_row
@@ -24,13 +24,14 @@ def _pass_settings(operator, props) -> None:
 
 
 def _draw_backend(layout) -> None:
-    """Which ray casting backend runs, and a note when numpy stands in for native."""
+    """Which ray casting backend runs (native: with the platform and the instruction
+    set, "native (linux-x64, avx2)"), and a note when numpy stands in for native."""
     try:
         name = backend()
     except GeometryError as error:
         layout.label(text=error.translated(pgettext_iface), icon="ERROR", translate=False)
         return
-    value_row(layout, "Backend", name)
+    value_row(layout, "Backend", backend_status() if name == "native" else name)
     if name == "numpy" and not native_available():
         layout.label(text="The native library did not load; numpy runs", icon="INFO")
 

@@ -39,4 +39,5 @@ def test_the_installed_extension_loads_the_wheels_library(installed_addon):
     assert native.load_error() is None
     assert pathlib.Path(native.load()._name) == library
     assert backend.backend() == "native"
-    assert backend.backend_status() == f"native ({native_build.this_platform()})"
+    status = f"native ({native_build.this_platform()}, {native.supported_isas()[-1]})"
+    assert backend.backend_status() == status
