@@ -22,7 +22,7 @@ GUI_ROOT    ?= /var/cache/cg-geometry/debian-sid
 GUI_ENV     := CG_GEOMETRY_GUI_ROOT=$(GUI_ROOT)
 ZIP          = $(shell $(RUN) tools/extension.py path --output-dir dist)
 
-.PHONY: venv native build test lint demo bench fuzz format clean gui gui-root gui-screenshots
+.PHONY: venv native build test lint demo demo-update bench fuzz format clean gui gui-root gui-screenshots
 
 # .venv: a link to the oldest Blender's environment, for targeted runs (.venv/bin/python).
 venv:
@@ -38,8 +38,10 @@ native:
 build:
 	$(RUN) tools/extension.py build --output-dir dist
 
+# ruff check, and ruff format --check: the Python blocks of the Markdown pages included.
 lint:
 	$(RUN) -m ruff check .
+	$(RUN) -m ruff format --check .
 
 # The whole suite on each Blender in $(BLENDER), one after the other; fails if any fails.
 # The GUI tests run too when the machine can make their Debian root; otherwise pytest
@@ -67,8 +69,14 @@ gui-screenshots: build gui-root
 	$(GUI_ENV) CG_GEOMETRY_GUI_SCREENSHOTS=docs/images/gui $(RUN) -m pytest tests/gui/test_panels_gui.py
 
 # Demo files are built with the oldest supported Blender, so every newer one reads them.
+# `demo` writes them to build/demo/ (outside the tracked tree: a .blend file records
+# memory addresses, so every save differs); `demo-update` rewrites the committed copies
+# in demo_scenes/ and docs/images/, for a change to a demo.
 demo: build
 	$(RUN) demo_scenes/build_demos.py --zip $(ZIP)
+
+demo-update: build
+	$(RUN) demo_scenes/build_demos.py --zip $(ZIP) --committed
 
 bench:
 	@set -e; for version in $(BLENDER); do \
@@ -87,4 +95,4 @@ format:
 	$(RUN) -m ruff check --fix .
 
 clean:
-	rm -rf dist build native/build wheels .pytest_cache .ruff_cache
+	rm -rf dist build native/build wheels .pytest_cache .ruff_cache .hypothesis

@@ -8,9 +8,16 @@
 
 Each demo is a module in ``demo_scenes/`` (listed in ``DEMO_MODULES``) with ``set_up()``,
 which builds its scene from the empty file, and ``build(blend_dir, image_dir)``, which
-sets it up, saves ``<name>.blend`` and then writes its pictures to ``docs/images/``
-(running the tool first, so the saved file is the one ready to try). The files are
-reproducible from this script; ``tests/blender/test_demo_scenes.py`` checks it.
+sets it up, saves ``<name>.blend`` and then writes its pictures (running the tool first,
+so the saved file is the one ready to try).
+
+The files go to ``build/demo/`` (``build/demo/images/`` for the pictures), outside the
+tracked tree: a .blend file records memory addresses, so no two saves of the same scene
+are the same bytes. ``--committed`` writes the committed copies instead,
+``demo_scenes/*.blend`` and ``docs/images/`` (``make demo-update``), for a change to a
+demo. The pictures carry no time stamps or paths, so the same pixels are the same file.
+The committed files are reproducible from this script: ``tests/blender/test_demo_scenes.py``
+compares each with a fresh build, and ``tests/test_demo_build.py`` the pictures.
 """
 
 import importlib
@@ -36,20 +43,30 @@ DEMO_MODULES = (
     "line_fit",
     "shape_fits",
 )
+# Where the .blend files and the pictures go: by default, and with --committed.
+OUTPUT = (ROOT / "build" / "demo", ROOT / "build" / "demo" / "images")
+COMMITTED = (HERE, ROOT / "docs" / "images")
 
 
 def main() -> int:
     parser = headless.argument_parser(__doc__.splitlines()[0])
     parser.add_argument("--only", nargs="*", help="build only these demos")
-    parser.add_argument("--images", type=pathlib.Path, default=ROOT / "docs" / "images")
-    parser.add_argument("--blends", type=pathlib.Path, default=HERE, help="where to save")
+    parser.add_argument(
+        "--committed",
+        action="store_true",
+        help="write the committed copies (demo_scenes/, docs/images/) instead of build/demo/",
+    )
+    parser.add_argument("--images", type=pathlib.Path, help="where to write the pictures")
+    parser.add_argument("--blends", type=pathlib.Path, help="where to save the .blend files")
     args = parser.parse_args(headless.script_args())
+    blends, images = COMMITTED if args.committed else OUTPUT
+    blends, images = args.blends or blends, args.images or images
     bpy = headless.start(args.zip)
-    for folder in (args.images, args.blends):
+    for folder in (images, blends):
         folder.mkdir(parents=True, exist_ok=True)
     for name in args.only or DEMO_MODULES:
         bpy.ops.wm.read_homefile(use_empty=True)
-        outputs = importlib.import_module(name).build(blend_dir=args.blends, image_dir=args.images)
+        outputs = importlib.import_module(name).build(blend_dir=blends, image_dir=images)
         for path in outputs:
             print(f"wrote {path}")
     return 0

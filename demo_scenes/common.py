@@ -9,6 +9,7 @@ left, a Text Editor showing the text block "README" that says what to click.
 """
 
 import pathlib
+import zlib
 
 import bpy
 import numpy as np
@@ -16,6 +17,9 @@ import numpy as np
 SIDEBAR_TAB = "CG Geometry"
 PICTURE_SIZE = (480, 320)
 PICTURE_BACKGROUND = (0.93, 0.93, 0.93)
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+# The chunks that hold text or a time stamp, left out of the pictures.
+PNG_METADATA_CHUNKS = {b"tEXt", b"zTXt", b"iTXt", b"tIME"}
 # Share of the window's 3D View given to the README text on the left.
 README_WIDTH = 0.3
 
@@ -149,6 +153,14 @@ def render_workbench(path: pathlib.Path, color_type="MATERIAL", light="STUDIO"):
     scene.render.resolution_x, scene.render.resolution_y = PICTURE_SIZE
     scene.render.resolution_percentage = 100
     scene.render.dither_intensity = 0.0  # dithering noise would not compress
+    render_still(path)
+    return path
+
+
+def render_still(path: pathlib.Path):
+    """Render the scene camera with the scene's engine to a compressed 8-bit RGB PNG at
+    ``path``, without metadata (:func:`strip_png_metadata`)."""
+    scene = bpy.context.scene
     settings = scene.render.image_settings
     settings.file_format = "PNG"
     settings.color_mode = "RGB"
@@ -156,7 +168,34 @@ def render_workbench(path: pathlib.Path, color_type="MATERIAL", light="STUDIO"):
     settings.compression = 100
     scene.render.filepath = str(path)
     bpy.ops.render.render(write_still=True)
-    return path
+    strip_png_metadata(path)
+
+
+def png_chunks(data: bytes):
+    """The ``(type, payload)`` chunks of the PNG file ``data``, in order."""
+    if data[:8] != PNG_SIGNATURE:
+        raise ValueError("not a PNG file")
+    offset = len(PNG_SIGNATURE)
+    while offset < len(data):
+        length = int.from_bytes(data[offset : offset + 4], "big")
+        yield data[offset + 4 : offset + 8], data[offset + 8 : offset + 8 + length]
+        offset += 12 + length  # length, type, payload, CRC
+
+
+def strip_png_metadata(path: pathlib.Path):
+    """Drop the PNG's text and time chunks: Blender writes the date, the render time, the
+    .blend file's absolute path and the engine's statistics into them, so the same pixels
+    would make a different file on every run and in every checkout."""
+    data = path.read_bytes()
+    kept = [
+        len(payload).to_bytes(4, "big")
+        + kind
+        + payload
+        + zlib.crc32(kind + payload).to_bytes(4, "big")
+        for kind, payload in png_chunks(data)
+        if kind not in PNG_METADATA_CHUNKS
+    ]
+    path.write_bytes(PNG_SIGNATURE + b"".join(kept))
 
 
 def render_analytic(path: pathlib.Path, render_pass="LAMBERT", supersample=2, **options):

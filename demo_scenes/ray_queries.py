@@ -23,6 +23,7 @@ from common import (
     make_active,
     new_node_material,
     render_analytic,
+    render_still,
     save_blend,
     set_up_screen,
 )
@@ -163,11 +164,7 @@ def render_mesh_rays(path):
     scene.view_settings.view_transform = "Standard"
     scene.render.resolution_x, scene.render.resolution_y = 480, 320
     scene.render.resolution_percentage = 100
-    settings = scene.render.image_settings
-    settings.file_format, settings.color_mode, settings.color_depth = "PNG", "RGB", "8"
-    settings.compression = 100
-    scene.render.filepath = str(path)
-    bpy.ops.render.render(write_still=True)
+    render_still(path)
     scene.camera = camera
     bpy.data.objects.remove(top)
     return path
