@@ -9,7 +9,8 @@
 Each demo is a module in ``demo_scenes/`` (listed in ``DEMO_MODULES``) with ``set_up()``,
 which builds its scene from the empty file, and ``build(blend_dir, image_dir)``, which
 sets it up, saves ``<name>.blend`` and then writes its pictures (running the tool first,
-so the saved file is the one ready to try).
+so the saved file is the one ready to try). It prints the path of each file it wrote on
+stdout; Blender's log goes to stderr.
 
 The files go to ``build/demo/`` (``build/demo/images/`` for the pictures), outside the
 tracked tree: a .blend file records memory addresses, so no two saves of the same scene
@@ -61,14 +62,16 @@ def main() -> int:
     args = parser.parse_args(headless.script_args())
     blends, images = COMMITTED if args.committed else OUTPUT
     blends, images = args.blends or blends, args.images or images
-    bpy = headless.start(args.zip)
+    with headless.log_to_stderr():
+        bpy = headless.start(args.zip)
     for folder in (images, blends):
         folder.mkdir(parents=True, exist_ok=True)
     for name in args.only or DEMO_MODULES:
-        bpy.ops.wm.read_homefile(use_empty=True)
-        outputs = importlib.import_module(name).build(blend_dir=blends, image_dir=images)
+        with headless.log_to_stderr():
+            bpy.ops.wm.read_homefile(use_empty=True)
+            outputs = importlib.import_module(name).build(blend_dir=blends, image_dir=images)
         for path in outputs:
-            print(f"wrote {path}")
+            print(f"wrote {path}", flush=True)
     return 0
 
 

@@ -7,14 +7,20 @@ Each test opens ``demo_scenes/<name>.blend`` with ``wm.open_mainfile`` (the inst
 add-on stays enabled), runs the feature's operator the way the README text block says,
 and checks the result against an independent computation. The files are also checked to
 be what the builder script makes today (rebuilt in memory and compared object by object),
-small, and laid out as promised: the sidebar open and the README showing.
+small, and laid out as promised: the sidebar open and the README showing. And ``make
+demo``, the main job, run on a fresh copy of the repository, writes every file outside
+the tracked tree, draws the committed pictures byte for byte, and leaves ``git status``
+empty.
 """
 
 import importlib
 import math
+import os
 import pathlib
 import re
+import shutil
 import struct
+import subprocess
 import sys
 
 import bpy
@@ -31,6 +37,7 @@ if str(DEMO_DIR) not in sys.path:
     sys.path.append(str(DEMO_DIR))
 
 from build_demos import DEMO_MODULES  # noqa: E402
+from common import PNG_METADATA_CHUNKS, png_chunks  # noqa: E402
 
 MAX_BLEND_BYTES = 1 << 20
 MAX_IMAGE_BYTES = 100_000
@@ -403,9 +410,9 @@ def test_line_fit_orthogonal_in_the_demo():
 
 
 def _png_size(path: pathlib.Path) -> tuple[int, int]:
-    header = path.read_bytes()[:24]
-    assert header[:8] == b"\x89PNG\r\n\x1a\n", f"{path.name} is not a PNG"
-    return struct.unpack(">II", header[16:24])
+    kind, header = next(png_chunks(path.read_bytes()))
+    assert kind == b"IHDR", f"{path.name} does not start with its header"
+    return struct.unpack(">II", header[:8])
 
 
 def test_readme_pictures_exist_and_are_small():
@@ -434,3 +441,58 @@ def test_shape_fits_robust_sphere_finds_the_ball():
     np.testing.assert_allclose(fit.centre, module.CENTRE, atol=0.005)
     assert bpy.ops.cg_geometry.fit_sphere(robust=False) == {"FINISHED"}
     assert abs(scene.cg_geometry.fit.radius - module.RADIUS) > 0.05
+
+
+def _git(*args: str, cwd: pathlib.Path) -> str:
+    return subprocess.run(
+        ["git", *args], cwd=cwd, capture_output=True, text=True, check=True
+    ).stdout
+
+
+def _fresh_clone(target: pathlib.Path) -> pathlib.Path:
+    """A new repository at ``target`` holding the tracked files as they are in the work
+    tree (so uncommitted changes are tested too), committed: a clean clone."""
+    for name in _git("ls-files", "-z", cwd=ROOT).split("\0"):
+        source = ROOT / name
+        if name and source.is_file():  # a file deleted in the work tree stays out
+            (target / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(source, target / name)
+    _git("init", "-q", cwd=target)
+    _git("add", "-A", cwd=target)
+    identity = ("-c", "user.name=CG Geometry tests", "-c", "user.email=tests@invalid")
+    _git(*identity, "commit", "-q", "-m", "clean clone", cwd=target)
+    return target
+
+
+def test_make_demo_on_a_clean_clone_leaves_the_tree_clean(extension_zip, tmp_path):
+    """The README's main job on a fresh clone: every demo file and picture goes to
+    build/demo/ (the session's zip and the cached environment stand in for `make
+    build`), the pictures carry no metadata and are the committed ones byte for byte,
+    and `git status --porcelain` prints nothing."""
+    clone = _fresh_clone(tmp_path / "clone")
+    environment = {**os.environ, "BLENDER_USER_RESOURCES": str(tmp_path / "user")}
+    completed = subprocess.run(
+        ["make", "--no-print-directory", "-o", "build", "demo", f"ZIP={extension_zip}"],
+        cwd=clone,
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert completed.returncode == 0, completed.stdout + completed.stderr
+    written = [
+        pathlib.Path(line.removeprefix("wrote "))
+        for line in completed.stdout.splitlines()
+        if line.startswith("wrote ")
+    ]
+    output = clone / "build" / "demo"
+    assert all(path.is_relative_to(output) and path.is_file() for path in written), written
+    blends = {path.name for path in written if path.suffix == ".blend"}
+    assert blends == {demo(name).BLEND for name in DEMO_MODULES}
+    pictures = {path.name: path for path in written if path.suffix == ".png"}
+    assert pictures and set(pictures) <= {path.name for path in IMAGE_DIR.glob("*.png")}
+    for name, path in pictures.items():
+        data = path.read_bytes()
+        assert not {kind for kind, _ in png_chunks(data)} & PNG_METADATA_CHUNKS, name
+        assert data == (IMAGE_DIR / name).read_bytes(), f"{name} differs: run make demo-update"
+    assert _git("status", "--porcelain", cwd=clone) == ""
