@@ -3,7 +3,7 @@
 
 """Build the demo .blend files and the README pictures, headless.
 
-    python demo_scenes/build_demos.py --zip dist/cg_geometry-*.zip
+    .venv/bin/python demo_scenes/build_demos.py --zip dist/cg_geometry-*.zip
     blender --background --python demo_scenes/build_demos.py -- --zip dist/...zip
 
 Each demo is a module in ``demo_scenes/`` (listed in ``DEMO_MODULES``) with ``set_up()``,

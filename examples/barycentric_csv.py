@@ -3,7 +3,7 @@
 
 """Barycentric weights of points read from a CSV file, on the faces of a mesh; JSON or CSV.
 
-    python examples/barycentric_csv.py points.csv demo_scenes/barycentric.blend
+    .venv/bin/python examples/barycentric_csv.py points.csv demo_scenes/barycentric.blend
     blender --background --python examples/barycentric_csv.py -- points.csv FILE.blend
 
 Each row of the input holds a world-space point ``x,y,z`` (a header row is skipped).

@@ -3,7 +3,7 @@
 
 """Fit a least-squares line to the vertices of meshes in a .blend file and print JSON.
 
-    python examples/fit_line.py demo_scenes/line_fit.blend --object Samples
+    .venv/bin/python examples/fit_line.py demo_scenes/line_fit.blend --object Samples
     blender --background --python examples/fit_line.py -- demo_scenes/line_fit.blend
 
 The meshes (default: the active object) enter Edit Mode with every vertex selected and

@@ -3,7 +3,7 @@
 
 """Render the analytic surfaces of a .blend file to a PNG, one exact ray per pixel.
 
-    python examples/render_surfaces.py demo_scenes/quadrics.blend --output quadrics.png
+    .venv/bin/python examples/render_surfaces.py demo_scenes/quadrics.blend --output quadrics.png
     blender --background --python examples/render_surfaces.py -- FILE.blend --output OUT.png
 
 The scene camera sees every visible sphere Empty, ellipsoid, quadric and point cloud

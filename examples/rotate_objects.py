@@ -3,7 +3,7 @@
 
 """Rotate objects of a .blend file by quaternions from a JSON list; print their orientations.
 
-    python examples/rotate_objects.py rotations.json demo_scenes/quaternion_slerp.blend
+    .venv/bin/python examples/rotate_objects.py rotations.json demo_scenes/quaternion_slerp.blend
     blender --background --python examples/rotate_objects.py -- rotations.json FILE.blend
 
 The JSON is a list of rotations applied in order, each

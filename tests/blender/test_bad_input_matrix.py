@@ -20,6 +20,7 @@ In every cell no Python traceback reaches the console, no "Internal error" is re
 no data-block is left without users, and no object the user had is lost.
 """
 
+import pathlib
 import re
 from typing import NamedTuple
 
@@ -634,6 +635,15 @@ def test_every_row_covers_every_case(operator):
     missing = sorted(set(CASES) - set(MATRIX[operator]))
     unknown = sorted(set(MATRIX[operator]) - set(CASES))
     assert not missing and not unknown, f"missing cases {missing}, unknown cases {unknown}"
+
+
+def test_the_guarantees_page_gives_the_size_of_the_matrix():
+    page = (pathlib.Path(__file__).parents[2] / "docs" / "guarantees.md").read_text("utf-8")
+    stated = re.search(r"each of the\s+(\d+) operators in each of\s+(\d+) hostile scenes", page)
+    cells = re.search(r"variants of\s+the options: ([\d,]+) cells", page)
+    assert stated and cells, "docs/guarantees.md no longer states the matrix's size"
+    size = (len(MATRIX), len(CASES), len(CELLS))
+    assert (*map(int, stated.groups()), int(cells[1].replace(",", ""))) == size
 
 
 # --- running one cell -----------------------------------------------------------------------
