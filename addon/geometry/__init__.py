@@ -80,10 +80,12 @@ from .quaternion import (
     quat_to_euler,
     quat_to_matrix,
 )
+from .ray_scene import RaggedSceneHits, RayScene, SceneClosedError
 from .rays import RayHits, SphereRoots, prepare_interval, prepare_rays
 from .spheres import intersect_rays_spheres, sphere_roots
 from .surfaces import (
     EllipsoidGroup,
+    PointGroup,
     SceneHits,
     SceneSurfaces,
     SphereGroup,
@@ -109,9 +111,13 @@ __all__ = [
     "NonFiniteInputError",
     "PlaneFit",
     "PlaneLineFit",
+    "PointGroup",
     "Quadric",
     "QuadricGroup",
+    "RaggedSceneHits",
     "RayHits",
+    "RayScene",
+    "SceneClosedError",
     "SceneHits",
     "SceneSurfaces",
     "SphereFit",

@@ -410,7 +410,7 @@ def occluded_rays_spheres(origins, directions, centers, radii, t_min, t_max, thr
 
 
 def all_hits_rays_spheres(
-    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None
+    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None, bvh=None
 ):
     """Every hit of each ray, as :func:`.queries.all_hits_prepared` lists them, bit for bit.
 
@@ -420,6 +420,9 @@ def all_hits_rays_spheres(
         As for :func:`nearest_sphere_hits` (validated arrays).
     max_hits : int or None
         Keep at most this many hits per ray (the nearest); None keeps all.
+    bvh : SphereBVH or None
+        A BVH built over exactly these spheres (a ray scene's) to use instead of
+        building one for this call.
 
     Returns
     -------
@@ -448,7 +451,11 @@ def all_hits_rays_spheres(
     sphere_count, centers_p, radii_p = _spheres(centers, radii)
     threads = thread_count(threads)
     limit = -1 if max_hits is None else int(max_hits)
-    bvh = SphereBVH(centers, radii) if _uses_bvh(count, sphere_count) else None
+    if bvh is not None and bvh.count != sphere_count:
+        raise ValueError(f"the BVH holds {bvh.count} spheres, not {sphere_count}")
+    owned = bvh is None and _uses_bvh(count, sphere_count)
+    if owned:
+        bvh = SphereBVH(centers, radii)
     try:
         spheres = (bvh._handle if bvh else None, count, *rays, sphere_count, centers_p, radii_p)
         counts = np.empty(count, dtype=np.int64)
@@ -473,7 +480,7 @@ def all_hits_rays_spheres(
             )
         )
     finally:
-        if bvh:
+        if owned:
             bvh.close()
     return offsets, t, index, entering.view(bool)
 

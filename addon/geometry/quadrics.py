@@ -526,6 +526,13 @@ class QuadricGroup:
     def intersect(self, origins, directions, t_min, t_max, threads=None) -> RayHits:
         return intersect_rays_quadrics(origins, directions, self.quadrics, t_min, t_max, threads)
 
+    def hits_at(self, origins, directions, t, index, threads=None) -> RayHits:
+        """Points and unit normals of the hits ``(t, index)`` of validated ``(N, 3)`` rays
+        (as :func:`intersect_rays_quadrics` gives them; NaN rows where ``index`` is -1)."""
+        if not len(self):
+            return RayHits.miss(len(origins))
+        return _hits(origins, directions, _pack(self.quadrics), t, index)
+
     def line_roots(self, index: int, origin, direction) -> SphereRoots:
         return quadric_line_roots(self.quadrics[index], origin, direction)
 

@@ -36,8 +36,7 @@ from .backend import backend
 from .errors import GeometryError
 from .kernel import pair_hit_t, pair_roots
 from .rays import PAIRS_PER_BLOCK, prepare_interval, prepare_rays
-from .spheres import prepare_spheres
-from .surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
+from .surfaces import SceneSurfaces, SphereGroup
 
 # Occlusion runs every pair up to this many spheres; beyond, the nearest-hit acceleration.
 ALL_PAIRS_SPHERES = 64
@@ -69,9 +68,9 @@ class AllHits(NamedTuple):
 
 def _prepared(origins, directions, centers, radii, t_min, t_max):
     origins, directions, single = prepare_rays(origins, directions)
-    centers, radii = prepare_spheres(centers, radii)
+    spheres = SphereGroup(centers, radii)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
-    return origins, directions, centers, radii, t_min, t_max, single
+    return origins, directions, spheres, t_min, t_max, single
 
 
 def occluded_rays_spheres(
@@ -104,18 +103,25 @@ def occluded_rays_spheres(
     NonFiniteInputError
         NaN or infinity in rays or spheres, NaN in the interval.
     """
-    origins, directions, centers, radii, t_min, t_max, single = _prepared(
+    from .ray_scene import RayScene
+
+    origins, directions, spheres, t_min, t_max, single = _prepared(
         origins, directions, centers, radii, t_min, t_max
     )
-    occluded = occluded_prepared(origins, directions, centers, radii, t_min, t_max, threads)
+    occluded = RayScene._transient(SceneSurfaces(spheres=spheres))._occluded(
+        origins, directions, t_min, t_max, native.thread_count(threads)
+    )
     return bool(occluded[0]) if single else occluded
 
 
-def occluded_prepared(origins, directions, centers, radii, t_min, t_max, threads=None):
+def occluded_prepared(origins, directions, centers, radii, t_min, t_max, threads=None, bvh=None):
     """:func:`occluded_rays_spheres` of validated ``(N, 3)`` rays, ``(N,)`` bounds and
     spheres from :func:`.spheres.prepare_spheres`: ``(N,)`` bool, by the backend of
-    :func:`.backend.backend` (the native any-hit kernels, or numpy)."""
+    :func:`.backend.backend` (the native any-hit kernels, or numpy). ``bvh``: a native
+    BVH over exactly these spheres, as :func:`.spheres.intersect_prepared` takes it."""
     if backend() == "native":
+        if bvh is not None:
+            return bvh.occluded(origins, directions, t_min, t_max, threads)
         return native.occluded_rays_spheres(
             origins, directions, centers, radii, t_min, t_max, threads
         )
@@ -183,17 +189,20 @@ def all_hits_rays_spheres(
     GeometryError
         ``max_hits`` negative or not a whole number; and as :func:`occluded_rays_spheres`.
     """
+    from .ray_scene import RayScene
+
     max_hits = _check_max_hits(max_hits)
-    origins, directions, centers, radii, t_min, t_max, _ = _prepared(
+    origins, directions, spheres, t_min, t_max, _ = _prepared(
         origins, directions, centers, radii, t_min, t_max
     )
-    return all_hits_prepared(
-        origins, directions, centers, radii, t_min, t_max, max_hits, native.thread_count(threads)
+    hits = RayScene._transient(SceneSurfaces(spheres=spheres))._all_hits(
+        origins, directions, t_min, t_max, max_hits, native.thread_count(threads), geometry=False
     )
+    return AllHits(hits.offsets, hits.t, hits.index, hits.entering)
 
 
 def all_hits_prepared(
-    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None
+    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None, bvh=None
 ):
     """:func:`all_hits_rays_spheres` of validated input (see :func:`occluded_prepared`),
     by the native all-hits kernels when that backend runs (the same bits), else in numpy
@@ -201,7 +210,7 @@ def all_hits_prepared(
     if backend() == "native":
         return AllHits(
             *native.all_hits_rays_spheres(
-                origins, directions, centers, radii, t_min, t_max, max_hits, threads
+                origins, directions, centers, radii, t_min, t_max, max_hits, threads, bvh
             )
         )
     return all_hits_numpy(origins, directions, centers, radii, t_min, t_max, max_hits)
@@ -249,29 +258,22 @@ def _ragged(count: int, parts, max_hits) -> AllHits:
 # --- every analytic surface of a scene -------------------------------------------------------
 
 
-def scene_occluded(surfaces: SceneSurfaces, origins, directions, t_min=0.0, t_max=np.inf):
+def scene_occluded(
+    surfaces: SceneSurfaces, origins, directions, t_min=0.0, t_max=np.inf, threads=None
+):
     """Whether each ray hits any surface of ``surfaces`` with ``t_min <= t <= t_max``.
 
     Rays and interval as in :func:`occluded_rays_spheres`. True exactly where
     :func:`.surfaces.cast_scene` hits on the same interval. Each group only sees the
     rays no earlier group occluded. Returns ``(N,)`` bool (a bool for a single ray).
     """
+    from .ray_scene import RayScene
+
     origins, directions, single = prepare_rays(origins, directions)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
-    occluded = np.zeros(len(origins), dtype=bool)
-    for group in surfaces.groups:
-        rays = np.flatnonzero(~occluded)
-        if not rays.size:
-            break
-        if not len(group):
-            continue
-        args = (origins[rays], directions[rays], t_min[rays], t_max[rays])
-        if isinstance(group, SphereGroup):
-            o, d, low, high = args
-            hit = occluded_prepared(o, d, group.centers, group.radii, low, high)
-        else:
-            hit = group.intersect(*args).index >= 0
-        occluded[rays[hit]] = True
+    occluded = RayScene._transient(surfaces)._occluded(
+        origins, directions, t_min, t_max, native.thread_count(threads)
+    )
     return bool(occluded[0]) if single else occluded
 
 
@@ -290,37 +292,6 @@ class SceneAllHits(NamedTuple):
     normal: np.ndarray
 
 
-def _group_hits(group, origin, direction, t_min, t_max, max_hits):
-    """``(t, index, entering)`` of one ray against one group, sorted by ``t``."""
-    o, d = origin[np.newaxis], direction[np.newaxis]
-    low, high = np.array([t_min]), np.array([t_max])
-    if isinstance(group, SphereGroup):
-        hits = all_hits_prepared(o, d, group.centers, group.radii, low, high, max_hits)
-        return hits.t, hits.index, hits.entering
-    if isinstance(group, EllipsoidGroup):
-        elements = np.arange(len(group))
-        local_o, local_d = group.to_local(o, d, elements)
-        hits = all_hits_prepared(
-            np.ascontiguousarray(local_o), np.ascontiguousarray(local_d),
-            np.zeros((1, 3)), np.ones(1), np.repeat(low, len(group)), np.repeat(high, len(group)),
-        )  # fmt: skip
-        ray_of = np.repeat(np.arange(len(group)), hits.counts())
-        order = np.lexsort((~hits.entering, ray_of, hits.t))
-        return hits.t[order], ray_of[order], hits.entering[order]
-    # Any other kind: walk its nearest hits, each search starting just past the last one.
-    t_list, index_list, entering_list = [], [], []
-    start = t_min
-    while max_hits is None or len(t_list) < max_hits:
-        hits = group.intersect(o, d, np.array([start]), high)
-        if hits.index[0] < 0:
-            break
-        t_list.append(hits.t[0])
-        index_list.append(hits.index[0])
-        entering_list.append(float(hits.normal[0] @ direction) < 0.0)
-        start = np.nextafter(hits.t[0], np.inf)
-    return np.array(t_list), np.array(index_list, dtype=np.int64), np.array(entering_list, bool)
-
-
 def scene_all_hits(
     surfaces: SceneSurfaces, origin, direction, t_min=0.0, t_max=np.inf, max_hits=None
 ) -> SceneAllHits:
@@ -332,41 +303,14 @@ def scene_all_hits(
     (hits at exactly the same ``t`` within one such group count once). ``max_hits`` keeps
     the nearest ones. Raises like :func:`all_hits_rays_spheres`.
     """
+    from .ray_scene import RayScene
+
     max_hits = _check_max_hits(max_hits)
     origins, directions, _ = prepare_rays(origin, direction)
-    t_low, t_high = (float(v[0]) for v in prepare_interval(t_min, t_max, 1))
-    origin, direction = origins[0], directions[0]
-    columns = []
-    for position, group in enumerate(surfaces.groups):
-        if not len(group):
-            continue
-        t, index, entering = _group_hits(group, origin, direction, t_low, t_high, max_hits)
-        columns.append((t, np.full(len(t), position), index, entering))
-    if columns:
-        t, group, index, entering = (np.concatenate(c) for c in zip(*columns, strict=True))
-    else:
-        t, group, index = np.zeros(0), np.zeros(0, np.int64), np.zeros(0, np.int64)
-        entering = np.zeros(0, dtype=bool)
-    order = np.lexsort((~entering, index, group, t))[:max_hits]
-    t, group, index, entering = t[order], group[order], index[order], entering[order]
-    groups = surfaces.groups
-    owner = np.array([groups[g].owner[i] for g, i in zip(group, index, strict=True)], np.int64)
-    element = np.array([groups[g].element[i] for g, i in zip(group, index, strict=True)], np.int64)
-    point = origin + t[:, np.newaxis] * direction
-    normal = np.array(
-        [
-            _normal(groups[g], i, origin, direction, s)
-            for g, i, s in zip(group, index, t, strict=True)
-        ]
-    ).reshape(-1, 3)
-    return SceneAllHits(t, group, index, owner, element, entering, point, normal)
-
-
-def _normal(group, index: int, origin, direction, t: float) -> np.ndarray:
-    """The unit outward normal of element ``index`` of ``group`` at ray parameter ``t``."""
-    if isinstance(group, SphereGroup):
-        outward = (origin - group.centers[index]) + t * direction
-        return outward / np.linalg.norm(outward)
-    # Other kinds: their own nearest-hit normal, from a search that starts at t.
-    hits = group.intersect(origin[np.newaxis], direction[np.newaxis], np.array([t]), np.array([t]))
-    return hits.normal[0]
+    if len(origins) != 1:
+        raise ValueError("scene_all_hits takes one ray; RayScene.all_hits takes many")
+    t_min, t_max = prepare_interval(t_min, t_max, 1)
+    hits = RayScene._transient(surfaces)._all_hits(
+        origins, directions, t_min, t_max, max_hits, native.thread_count(None)
+    )
+    return hits.of_ray(0)

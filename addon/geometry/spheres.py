@@ -35,6 +35,7 @@ __all__ = [
     "intersect_prepared",
     "intersect_rays_spheres",
     "prepare_spheres",
+    "sphere_hit_geometry",
     "sphere_roots",
 ]
 
@@ -84,15 +85,21 @@ def intersect_rays_spheres(
         DegenerateGeometryError: a zero-length direction or a radius ``<= 0``.
         NonFiniteInputError: NaN or infinity in rays or spheres, NaN in the interval.
     """
+    from .ray_scene import RayScene
+    from .surfaces import SceneSurfaces, SphereGroup
+
     origins, directions, single = prepare_rays(origins, directions)
-    centers, radii = prepare_spheres(centers, radii)
+    spheres = SphereGroup(centers, radii)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
-    threads = native.thread_count(threads)
-    hits = intersect_prepared(origins, directions, centers, radii, t_min, t_max, threads)
+    scene = RayScene._transient(SceneSurfaces(spheres=spheres))
+    hits = scene._intersect(origins, directions, t_min, t_max, native.thread_count(threads))
+    hits = RayHits(t=hits.t, index=hits.index, point=hits.point, normal=hits.normal)
     return hits.single() if single else hits
 
 
-def intersect_prepared(origins, directions, centers, radii, t_min, t_max, threads=None) -> RayHits:
+def intersect_prepared(
+    origins, directions, centers, radii, t_min, t_max, threads=None, bvh=None
+) -> RayHits:
     """:func:`intersect_rays_spheres` of inputs validated already.
 
     Parameters
@@ -101,18 +108,34 @@ def intersect_prepared(origins, directions, centers, radii, t_min, t_max, thread
     centers : (M, 3) float64 and radii : (M,) float64, from :func:`prepare_spheres`
     t_min, t_max : (N,) float64, from :func:`.rays.prepare_interval`
     threads : int or None, for the native backend (None: every core)
+    bvh : native.SphereBVH or None
+        A BVH over exactly these spheres (a :class:`.ray_scene.RayScene`'s) for the
+        native backend; without one the native backend picks brute force or builds a
+        BVH for this call.
 
     Returns
     -------
     RayHits with ``(N,)`` fields (``index`` into the spheres).
     """
     if backend() == "native":
-        t, index = native.nearest_sphere_hits(
-            origins, directions, centers, radii, t_min, t_max, threads
-        )
+        if bvh is None:
+            t, index = native.nearest_sphere_hits(
+                origins, directions, centers, radii, t_min, t_max, threads
+            )
+        else:
+            t, index = bvh.nearest(origins, directions, t_min, t_max, threads=threads)
+    else:
+        t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max)
+    return sphere_hit_geometry(origins, directions, centers, t, index, threads)
+
+
+def sphere_hit_geometry(origins, directions, centers, t, index, threads=None) -> RayHits:
+    """The :class:`RayHits` of chosen sphere hits ``(t, index)`` of validated ``(N, 3)``
+    rays: points ``o + t d`` and unit outward normals (NaN rows where ``index`` is -1),
+    by the backend of :func:`.backend.backend` (the same bits on both)."""
+    if backend() == "native":
         point, normal = native.sphere_hit_geometry(origins, directions, centers, t, index, threads)
         return RayHits(t=t, index=index, point=point, normal=normal)
-    t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max)
     return hits_from_nearest(origins, directions, centers, t, index)
 
 

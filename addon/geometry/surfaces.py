@@ -32,7 +32,15 @@ Extension points (for point clouds and quadrics):
   ``(N, 3)`` and ``(N,)`` float64 arrays in, the native backend's thread count; ``index``
   into the group out) and
   ``line_roots(index, origin, direction) -> SphereRoots`` (the classification of the
-  whole line against element ``index``: miss, tangent or secant). Pass it in ``SceneSurfaces(extra=(...))``.
+  whole line against element ``index``: miss, tangent or secant), and optionally
+  ``hits_at(origins, directions, t, index, threads=None) -> RayHits`` (points and normals
+  of given hits, for :meth:`.ray_scene.RayScene.all_hits`; without it the group's own
+  nearest hit at exactly ``t`` is used). Pass it in ``SceneSurfaces(extra=(...))``.
+- Points of point clouds: a :class:`PointGroup` (a :class:`SphereGroup` of ``kind``
+  ``"point"``).
+
+A :class:`.ray_scene.RayScene` is a :class:`SceneSurfaces` built once for many queries;
+:func:`cast_scene` is one built for a single call.
 """
 
 from dataclasses import dataclass, field
@@ -53,7 +61,7 @@ from .rays import (
     prepare_interval,
     prepare_rays,
 )
-from .spheres import intersect_prepared, prepare_spheres, sphere_roots
+from .spheres import intersect_prepared, prepare_spheres, sphere_hit_geometry, sphere_roots
 
 # A linear part counts as a scaled rotation (the matrix maps the unit sphere to a sphere)
 # when AᵀA equals s² I to within this many rounding errors of s².
@@ -129,8 +137,19 @@ class SphereGroup:
             origins, directions, self.centers, self.radii, t_min, t_max, threads
         )
 
+    def hits_at(self, origins, directions, t, index, threads=None) -> RayHits:
+        return sphere_hit_geometry(origins, directions, self.centers, t, index, threads)
+
     def line_roots(self, index: int, origin, direction) -> SphereRoots:
         return sphere_roots(origin, direction, self.centers[index], self.radii[index])
+
+
+@dataclass(frozen=True, eq=False)
+class PointGroup(SphereGroup):
+    """The points of point clouds as spheres (``kind`` ``"point"``): ``owner`` the
+    cloud, ``element`` the point's index in it."""
+
+    kind: str = field(default="point", init=False)
 
 
 @dataclass(frozen=True, eq=False)
@@ -184,6 +203,11 @@ class EllipsoidGroup:
             )
 
         t, index = nearest_in_blocks(len(origins), len(self), pair_t, PAIRS_PER_BLOCK)
+        return self.hits_at(origins, directions, t, index)
+
+    def hits_at(self, origins, directions, t, index, threads=None) -> RayHits:
+        """Points and unit outward normals of the hits ``(t, index)`` (``index`` -1: a
+        miss, NaN rows); the normal is ``A⁻ᵀ n'`` of the local unit sphere's ``n'``."""
         hits = RayHits.miss(len(origins))
         rows = np.flatnonzero(index >= 0)
         if rows.size:
@@ -306,39 +330,14 @@ def cast_scene(
     For a single ray the fields drop the leading axis. ``threads``: threads of the native
     backend (default every core, ``os.cpu_count()``).
     """
+    from .ray_scene import RayScene
+
     origins, directions, single = prepare_rays(origins, directions)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
-    threads = native.thread_count(threads)
-    best = None
-    for group_index, group in enumerate(surfaces.groups):
-        if not len(group):
-            continue
-        if best is None:  # the first group's hits are the best so far, as they are
-            hits = group.intersect(origins, directions, t_min, t_max, threads)
-            hit = hits.index >= 0
-            best = SceneHits(
-                t=hits.t,
-                index=hits.index,
-                point=hits.point,
-                normal=hits.normal,
-                group=np.where(hit, group_index, -1),
-                owner=np.append(group.owner, -1)[hits.index],
-                element=np.append(group.element, -1)[hits.index],
-            )
-            continue
-        hits = group.intersect(origins, directions, t_min, np.minimum(t_max, best.t), threads)
-        closer = np.flatnonzero(hits.t < best.t)
-        chosen = hits.index[closer]
-        best.t[closer] = hits.t[closer]
-        best.index[closer] = chosen
-        best.point[closer] = hits.point[closer]
-        best.normal[closer] = hits.normal[closer]
-        best.group[closer] = group_index
-        best.owner[closer] = group.owner[chosen]
-        best.element[closer] = group.element[chosen]
-    if best is None:
-        best = SceneHits.miss(len(origins))
-    return best.single() if single else best
+    hits = RayScene._transient(surfaces)._intersect(
+        origins, directions, t_min, t_max, native.thread_count(threads)
+    )
+    return hits.single() if single else hits
 
 
 def hit_line_roots(surfaces: SceneSurfaces, hits: SceneHits, origin, direction):

@@ -17,11 +17,11 @@ radius of zero or less are no sphere and are left out; a point cloud without poi
 skipped; a NaN or infinite position or radius is an error that names the object.
 """
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry.surfaces import SphereGroup
+from ..geometry.surfaces import PointGroup
 from .arrays import matrix_array, transform_points
 from .errors import SceneInputError
 from .points import is_result_object
@@ -31,10 +31,8 @@ DEFAULT_RADIUS = 0.01
 
 
 @dataclass(frozen=True, eq=False)
-class PointCloudSpheres(SphereGroup):
+class PointCloudSpheres(PointGroup):
     """The points of point clouds as spheres: ``owner`` the object, ``element`` the point."""
-
-    kind: str = field(default="point", init=False)
 
 
 def point_cloud_arrays(pointcloud) -> tuple[np.ndarray, np.ndarray]:

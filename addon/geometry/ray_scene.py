@@ -1,0 +1,589 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""A ray scene built once and queried many times: what ``rtcNewScene`` and
+``rtcCommitScene`` are to Embree.
+
+:class:`RayScene` takes the surfaces of a :class:`.surfaces.SceneSurfaces` (spheres,
+ellipsoids, quadrics, the points of point clouds, and any other surface group), copies
+their arrays into read-only arrays of its own and, when the native backend runs, builds a
+BVH over each group of spheres once. Its queries take batches of rays:
+
+- :meth:`RayScene.intersect`: the nearest hit (a :class:`.surfaces.SceneHits`);
+- :meth:`RayScene.occluded`: whether anything is hit (Embree's ``rtcOccluded``);
+- :meth:`RayScene.all_hits`: every hit, sorted by ``t`` (a :class:`RaggedSceneHits`).
+
+The one-shot functions of the core (:func:`.spheres.intersect_rays_spheres`,
+:func:`.queries.occluded_rays_spheres`, :func:`.queries.all_hits_rays_spheres`,
+:func:`.surfaces.cast_scene`, :func:`.queries.scene_occluded`,
+:func:`.queries.scene_all_hits`) are a scene made for one call: no copy, no structure
+built ahead (the native backend then chooses brute force or a BVH of its own per call).
+Both ways give the same bits, and so do both backends.
+
+A scene never changes once built, so any number of Python threads may query it at once
+(the native calls release the GIL). :meth:`RayScene.close` frees its native structures
+after the queries in flight have finished; a query after that raises
+:class:`SceneClosedError`. A scene pickles as its surfaces' arrays and builds its native
+structures again when it is loaded (in a worker process, say).
+
+The built groups are held in one place, :attr:`RayScene._groups` (a tuple of
+:class:`BuiltGroup` in casting order); a new kind of query over the scene is a method
+that walks them.
+"""
+
+import threading
+from contextlib import contextmanager
+from typing import NamedTuple
+
+import numpy as np
+
+from . import native
+from .backend import backend
+from .errors import GeometryError
+from .quadrics import QuadricGroup
+from .queries import (
+    SceneAllHits,
+    _check_max_hits,
+    _ragged,
+    all_hits_prepared,
+    occluded_prepared,
+)
+from .rays import PAIRS_PER_BLOCK, RayHits, prepare_interval, prepare_rays
+from .spheres import intersect_prepared
+from .surfaces import EllipsoidGroup, PointGroup, SceneHits, SceneSurfaces, SphereGroup
+
+
+class SceneClosedError(GeometryError):
+    """A :class:`RayScene` was queried (or pickled) after :meth:`RayScene.close`."""
+
+
+class BuiltGroup(NamedTuple):
+    """One surface group of a scene and what was built for it: ``bvh``, a
+    :class:`.native.SphereBVH` over a group of spheres (None for other kinds, for few
+    spheres, on the numpy backend and in a one-shot scene)."""
+
+    group: object
+    bvh: object = None
+
+
+class RaggedSceneHits(NamedTuple):
+    """Every hit of N rays over a scene, ragged: ray ``i``'s hits are
+    ``offsets[i]:offsets[i + 1]`` of the flat arrays, sorted by ``t`` (ties: the earlier
+    group, the lower index, entry before exit).
+
+    ``offsets`` ``(N + 1,)`` int64; per hit ``t`` float64, ``group`` (the group's position
+    in :attr:`.surfaces.SceneSurfaces.groups`), ``index`` (within the group), ``owner``
+    and ``element`` int64, ``entering`` bool, and ``point`` and unit outward ``normal``
+    ``(H, 3)`` float64.
+    """
+
+    offsets: np.ndarray
+    t: np.ndarray
+    group: np.ndarray
+    index: np.ndarray
+    owner: np.ndarray
+    element: np.ndarray
+    entering: np.ndarray
+    point: np.ndarray | None
+    normal: np.ndarray | None
+
+    def counts(self) -> np.ndarray:
+        """``(N,)`` int64: the number of hits of each ray."""
+        return np.diff(self.offsets)
+
+    def of_ray(self, ray: int) -> SceneAllHits:
+        """The hits of ray ``ray`` as a :class:`.queries.SceneAllHits`."""
+        rows = slice(self.offsets[ray], self.offsets[ray + 1])
+        return SceneAllHits(*(values[rows] for values in self[1:]))
+
+
+def _owned(group):
+    """``group`` with arrays of its own, every one read-only (a point cloud's points as a
+    core :class:`.surfaces.PointGroup`, so the scene pickles without ``bpy``); a group of
+    another kind is kept as it is."""
+    if isinstance(group, SphereGroup):
+        kind = PointGroup if group.kind == "point" else SphereGroup
+        group = kind(
+            *(np.array(a) for a in (group.centers, group.radii, group.owner, group.element))
+        )
+    elif isinstance(group, EllipsoidGroup):
+        group = EllipsoidGroup(*(np.array(a) for a in (group.matrices, group.owner, group.element)))
+    elif isinstance(group, QuadricGroup):
+        group = QuadricGroup(group.quadrics, np.array(group.owner), np.array(group.element))
+    else:
+        return group
+    for value in vars(group).values():
+        if isinstance(value, np.ndarray):
+            value.flags.writeable = False
+    return group
+
+
+def _bvh_for(group):
+    """A native BVH over ``group`` when it is a group of spheres that one pays for and the
+    native backend runs, else None."""
+    if (
+        isinstance(group, SphereGroup)
+        and len(group) > native.BRUTE_FORCE_SPHERES
+        and backend() == "native"
+    ):
+        return native.SphereBVH(group.centers, group.radii)
+    return None
+
+
+def _nbytes(value, depth: int = 0) -> int:
+    """Bytes of the numpy arrays ``value`` holds (itself, its attributes, its tuples'
+    items, two levels deep)."""
+    if isinstance(value, np.ndarray):
+        return value.nbytes
+    if depth > 2:
+        return 0
+    if isinstance(value, (tuple, list)):
+        return sum(_nbytes(item, depth + 1) for item in value)
+    if hasattr(value, "__dict__"):
+        return sum(_nbytes(item, depth + 1) for item in vars(value).values())
+    return 0
+
+
+def _real_array(values, name: str):
+    """``values`` as an array, refused unless its dtype is a real number type (a complex,
+    string or object array would be converted silently or with an unclear message)."""
+    array = np.asarray(values)
+    if array.dtype.kind not in "biuf":
+        raise TypeError(f"{name} must be real numbers (float64), not an array of {array.dtype}")
+    return array
+
+
+class RayScene:
+    """Analytic surfaces built once for many ray queries (see the module).
+
+    Parameters
+    ----------
+    surfaces : SceneSurfaces
+        The spheres, ellipsoids and ``extra`` groups (quadrics, point clouds, ...). Their
+        arrays are copied: changing them afterwards does not change the scene.
+
+    Attributes
+    ----------
+    surfaces : SceneSurfaces
+        The scene's own copy (its arrays are read-only).
+    nbytes : int
+        Memory held: the surfaces' arrays and the native structures.
+
+    Raises
+    ------
+    native.NativeError
+        When the native library cannot build a structure (memory).
+
+    Notes
+    -----
+    Structures are built for the backend that runs when the scene is built: a BVH per
+    group of more than ``native.BRUTE_FORCE_SPHERES`` spheres on the native backend,
+    nothing ahead on numpy. A scene built on numpy and queried on native (or the reverse)
+    still gives the same bits; it just builds nothing ahead.
+    """
+
+    def __init__(self, surfaces: SceneSurfaces):
+        if not isinstance(surfaces, SceneSurfaces):
+            raise TypeError(
+                f"RayScene takes a SceneSurfaces (or use RayScene.from_spheres), "
+                f"not {type(surfaces).__name__}"
+            )
+        owned = SceneSurfaces(
+            spheres=_owned(surfaces.spheres),
+            ellipsoids=_owned(surfaces.ellipsoids),
+            extra=tuple(_owned(group) for group in surfaces.extra),
+        )
+        self._setup(owned, build=True)
+
+    @classmethod
+    def from_spheres(cls, centers, radii, owner=None, element=None) -> "RayScene":
+        """A scene of spheres ``centers (M, 3)`` and ``radii (M,)`` (or a scalar), as
+        :class:`.surfaces.SphereGroup` takes them. Raises like
+        :func:`.spheres.intersect_rays_spheres` on bad spheres."""
+        return cls(SceneSurfaces(spheres=SphereGroup(centers, radii, owner, element)))
+
+    @classmethod
+    def _transient(cls, surfaces: SceneSurfaces) -> "RayScene":
+        """A scene over ``surfaces`` as they are, for one call of a one-shot function: no
+        copy, nothing built ahead."""
+        scene = cls.__new__(cls)
+        scene._setup(surfaces, build=False)
+        return scene
+
+    def _setup(self, surfaces: SceneSurfaces, build: bool) -> None:
+        self._surfaces = surfaces
+        self._closed = False
+        self._active = 0
+        self._idle = threading.Condition()
+        built = []
+        try:
+            for group in surfaces.groups:
+                built.append(BuiltGroup(group, _bvh_for(group) if build else None))
+        except BaseException:
+            for group in built:
+                if group.bvh is not None:
+                    group.bvh.close()
+            raise
+        self._groups = tuple(built)
+
+    # --- what it holds ----------------------------------------------------------------
+
+    @property
+    def surfaces(self) -> SceneSurfaces:
+        """The scene's surfaces (their arrays are read-only)."""
+        return self._surfaces
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by the scene: its surfaces' arrays plus its native structures."""
+        arrays = sum(_nbytes(group.group) for group in self._groups)
+        return arrays + sum(group.bvh.bytes for group in self._groups if group.bvh is not None)
+
+    @property
+    def closed(self) -> bool:
+        """Whether :meth:`close` was called."""
+        return self._closed
+
+    def __len__(self) -> int:
+        """The number of surface elements (spheres, ellipsoids, quadrics, points)."""
+        return len(self._surfaces)
+
+    def __repr__(self) -> str:
+        kinds = ", ".join(f"{len(g.group)} {g.group.kind}" for g in self._groups if len(g.group))
+        state = "closed" if self._closed else f"{self.nbytes} bytes"
+        return f"<RayScene: {kinds or 'empty'}; {state}>"
+
+    # --- life cycle -------------------------------------------------------------------
+
+    def close(self) -> None:
+        """Free the native structures once the queries in flight have finished. Queries
+        after this raise :class:`SceneClosedError`; closing twice does nothing."""
+        with self._idle:
+            self._closed = True
+            self._idle.wait_for(lambda: self._active == 0)
+            for group in self._groups:
+                if group.bvh is not None:
+                    group.bvh.close()
+
+    def __enter__(self) -> "RayScene":
+        return self
+
+    def __exit__(self, *exc_info) -> None:
+        self.close()
+
+    def __reduce__(self):
+        if self._closed:
+            raise SceneClosedError("the ray scene is closed; a closed scene cannot be pickled")
+        return (RayScene, (self._surfaces,))
+
+    @contextmanager
+    def _open(self):
+        """Hold the scene open for one query (:meth:`close` waits for it)."""
+        with self._idle:
+            if self._closed:
+                raise SceneClosedError(
+                    "the ray scene is closed; build a new RayScene to cast more rays"
+                )
+            self._active += 1
+        try:
+            yield
+        finally:
+            with self._idle:
+                self._active -= 1
+                self._idle.notify_all()
+
+    def _rays(self, origins, directions, t_min, t_max, threads):
+        """The validated query: ``(origins, directions, t_min, t_max, threads, single)``."""
+        origins = _real_array(origins, "ray origin")
+        directions = _real_array(directions, "ray direction")
+        origins, directions, single = prepare_rays(origins, directions)
+        t_min = _real_array(t_min, "t_min")
+        t_max = _real_array(t_max, "t_max")
+        t_min, t_max = prepare_interval(t_min, t_max, len(origins))
+        return origins, directions, t_min, t_max, native.thread_count(threads), single
+
+    # --- queries ----------------------------------------------------------------------
+
+    def intersect(self, origins, directions, t_min=0.0, t_max=np.inf, threads=None) -> SceneHits:
+        """The nearest hit of each ray with ``t_min <= t <= t_max``.
+
+        Parameters
+        ----------
+        origins, directions : (N, 3) or (3,) array_like
+            Broadcast against each other; any non-zero direction length (``t`` is in its
+            units).
+        t_min, t_max : scalar or (N,) array_like
+            The accepted interval, both ends inclusive.
+        threads : int, optional
+            Threads of the native backend (default: every core); numpy runs on one.
+
+        Returns
+        -------
+        SceneHits
+            ``t``, ``index`` (within the group), ``point``, unit outward ``normal``,
+            ``group``, ``owner``, ``element``; as :func:`.surfaces.cast_scene` gives them
+            (a single ray drops the leading axis).
+
+        Raises
+        ------
+        SceneClosedError
+            After :meth:`close`.
+        TypeError
+            Arrays that are not real numbers.
+        ValueError
+            Shapes that do not broadcast; ``threads`` not a positive integer.
+        DegenerateGeometryError
+            A zero-length direction.
+        NonFiniteInputError
+            NaN or infinity in the rays, NaN in the interval.
+        """
+        origins, directions, t_min, t_max, threads, single = self._rays(
+            origins, directions, t_min, t_max, threads
+        )
+        with self._open():
+            hits = self._intersect(origins, directions, t_min, t_max, threads)
+        return hits.single() if single else hits
+
+    def occluded(self, origins, directions, t_min=0.0, t_max=np.inf, threads=None):
+        """Whether each ray hits anything with ``t_min <= t <= t_max`` (``rtcOccluded``).
+
+        Arguments and errors as :meth:`intersect`. Returns ``(N,)`` bool (a bool for a
+        single ray), True exactly where :meth:`intersect` hits.
+        """
+        origins, directions, t_min, t_max, threads, single = self._rays(
+            origins, directions, t_min, t_max, threads
+        )
+        with self._open():
+            occluded = self._occluded(origins, directions, t_min, t_max, threads)
+        return bool(occluded[0]) if single else occluded
+
+    def all_hits(
+        self, origins, directions, t_min=0.0, t_max=np.inf, max_hits=None, threads=None
+    ) -> RaggedSceneHits:
+        """Every hit of each ray with ``t_min <= t <= t_max``, sorted by ``t``.
+
+        Spheres, points and ellipsoids give both roots of every element crossed (a tangent
+        ray: the same ``t`` twice, entering then leaving); quadrics their hits one after
+        another (hits at exactly the same ``t`` within one quadric group count once), as
+        :func:`.queries.scene_all_hits` lists them for one ray.
+
+        Parameters
+        ----------
+        origins, directions, t_min, t_max, threads
+            As for :meth:`intersect` (a single ray is ``N = 1``).
+        max_hits : int, optional
+            Keep at most this many hits per ray (the nearest); None keeps all.
+
+        Returns
+        -------
+        RaggedSceneHits
+            The first hit of each ray is bit for bit the nearest hit of :meth:`intersect`.
+
+        Raises
+        ------
+        GeometryError
+            ``max_hits`` negative or not a whole number; and as :meth:`intersect`.
+        """
+        max_hits = _check_max_hits(max_hits)
+        origins, directions, t_min, t_max, threads, _ = self._rays(
+            origins, directions, t_min, t_max, threads
+        )
+        with self._open():
+            return self._all_hits(origins, directions, t_min, t_max, max_hits, threads)
+
+    # --- the queries on validated arrays (the one-shot functions call these) ----------
+
+    def _intersect(self, origins, directions, t_min, t_max, threads) -> SceneHits:
+        """:meth:`intersect` of ``(N, 3)`` rays and ``(N,)`` bounds validated already.
+
+        Each group after the first only searches up to the nearest hit found so far; on
+        equal ``t`` the earlier group wins."""
+        best = None
+        for position, built in enumerate(self._groups):
+            group = built.group
+            if not len(group):
+                continue
+            limit = t_max if best is None else np.minimum(t_max, best.t)
+            hits = _group_nearest(built, origins, directions, t_min, limit, threads)
+            if best is None:  # the first group's hits are the best so far, as they are
+                best = SceneHits(
+                    t=hits.t,
+                    index=hits.index,
+                    point=hits.point,
+                    normal=hits.normal,
+                    group=np.where(hits.index >= 0, position, -1),
+                    owner=np.append(group.owner, -1)[hits.index],
+                    element=np.append(group.element, -1)[hits.index],
+                )
+                continue
+            closer = np.flatnonzero(hits.t < best.t)
+            chosen = hits.index[closer]
+            best.t[closer] = hits.t[closer]
+            best.index[closer] = chosen
+            best.point[closer] = hits.point[closer]
+            best.normal[closer] = hits.normal[closer]
+            best.group[closer] = position
+            best.owner[closer] = group.owner[chosen]
+            best.element[closer] = group.element[chosen]
+        return SceneHits.miss(len(origins)) if best is None else best
+
+    def _occluded(self, origins, directions, t_min, t_max, threads) -> np.ndarray:
+        """:meth:`occluded` of validated arrays: each group sees only the rays no earlier
+        group occluded."""
+        occluded = np.zeros(len(origins), dtype=bool)
+        for built in self._groups:
+            if not len(built.group):
+                continue
+            rays = np.flatnonzero(~occluded)
+            if not rays.size:
+                break
+            hit = _group_occluded(
+                built, origins[rays], directions[rays], t_min[rays], t_max[rays], threads
+            )
+            occluded[rays[hit]] = True
+        return occluded
+
+    def _all_hits(
+        self, origins, directions, t_min, t_max, max_hits, threads, geometry=True
+    ) -> RaggedSceneHits:
+        """:meth:`all_hits` of validated arrays; ``geometry=False`` leaves ``point`` and
+        ``normal`` None (the one-shot sphere query has no use for them)."""
+        count = len(origins)
+        parts, starts, first = [], [], 0
+        for position, built in enumerate(self._groups):
+            starts.append(first)
+            first += len(built.group)
+            if not len(built.group):
+                continue
+            ray, t, index, entering = _group_all_hits(
+                built, origins, directions, t_min, t_max, max_hits, threads
+            )
+            parts.append((ray, t, index, entering, position))
+        if len(parts) == 1:  # one group lists its hits in order already
+            ray, t, index, entering, position = parts[0]
+            group = np.full(len(t), position, dtype=np.int64)
+            offsets = np.zeros(count + 1, dtype=np.int64)
+            np.cumsum(np.bincount(ray, minlength=count), out=offsets[1:])
+        else:
+            # One index over all groups, in group order: sorting by it sorts by group, then
+            # by the index within the group.
+            starts = np.array(starts, dtype=np.int64)
+            joined = [(ray, t, starts[g] + index, entering) for ray, t, index, entering, g in parts]
+            offsets, t, index, entering = _ragged(count, joined, max_hits)
+            group = np.searchsorted(starts, index, side="right") - 1
+            group = group.astype(np.int64)
+            index = index - starts[group] if len(index) else index
+        owner, element = (np.empty(len(t), dtype=np.int64) for _ in range(2))
+        point = normal = None
+        if geometry:
+            point, normal = np.empty((len(t), 3)), np.empty((len(t), 3))
+        ray = np.repeat(np.arange(count), np.diff(offsets))
+        for position, built in enumerate(self._groups):
+            rows = np.flatnonzero(group == position)
+            if not rows.size:
+                continue
+            chosen = index[rows]
+            owner[rows] = built.group.owner[chosen]
+            element[rows] = built.group.element[chosen]
+            if geometry:
+                hits = _group_hits_at(
+                    built.group, origins[ray[rows]], directions[ray[rows]], t[rows], chosen,
+                    threads,
+                )  # fmt: skip
+                point[rows] = hits.point
+                normal[rows] = hits.normal
+        return RaggedSceneHits(offsets, t, group, index, owner, element, entering, point, normal)
+
+
+# --- one group ---------------------------------------------------------------------------
+
+
+def _group_nearest(built: BuiltGroup, origins, directions, t_min, t_max, threads) -> RayHits:
+    group = built.group
+    if isinstance(group, SphereGroup):
+        return intersect_prepared(
+            origins, directions, group.centers, group.radii, t_min, t_max, threads, built.bvh
+        )
+    return group.intersect(origins, directions, t_min, t_max, threads)
+
+
+def _group_occluded(built: BuiltGroup, origins, directions, t_min, t_max, threads):
+    group = built.group
+    if isinstance(group, SphereGroup):
+        return occluded_prepared(
+            origins, directions, group.centers, group.radii, t_min, t_max, threads, built.bvh
+        )
+    return group.intersect(origins, directions, t_min, t_max, threads).index >= 0
+
+
+def _group_all_hits(built: BuiltGroup, origins, directions, t_min, t_max, max_hits, threads):
+    """``(ray, t, index, entering)`` of every hit of the rays on one group, sorted by ray,
+    then ``t``, index and entry first."""
+    group = built.group
+    if isinstance(group, SphereGroup):
+        hits = all_hits_prepared(
+            origins, directions, group.centers, group.radii, t_min, t_max, max_hits, threads,
+            built.bvh,
+        )  # fmt: skip
+        return np.repeat(np.arange(len(origins)), hits.counts()), *hits[1:]
+    if isinstance(group, EllipsoidGroup):
+        return _ellipsoid_all_hits(group, origins, directions, t_min, t_max, max_hits, threads)
+    return _walk_all_hits(group, origins, directions, t_min, t_max, max_hits, threads)
+
+
+def _ellipsoid_all_hits(group, origins, directions, t_min, t_max, max_hits, threads):
+    """Every ray against every ellipsoid, as rays in each one's local frame against the
+    unit sphere (the same ``t``), in blocks of :data:`.rays.PAIRS_PER_BLOCK` pairs."""
+    count, elements = len(origins), len(group)
+    unit_center, unit_radius = np.zeros((1, 3)), np.ones(1)
+    parts = []
+    block = max(1, PAIRS_PER_BLOCK // elements)
+    for start in range(0, count, block):
+        rays = slice(start, min(start + block, count))
+        local_o, local_d = group.to_local(
+            origins[rays, np.newaxis], directions[rays, np.newaxis], slice(None)
+        )
+        hits = all_hits_prepared(
+            np.ascontiguousarray(local_o.reshape(-1, 3)),
+            np.ascontiguousarray(local_d.reshape(-1, 3)),
+            unit_center, unit_radius,
+            np.repeat(t_min[rays], elements), np.repeat(t_max[rays], elements),
+            max_hits, threads,
+        )  # fmt: skip
+        pair = np.repeat(np.arange(len(hits.offsets) - 1), hits.counts())
+        parts.append((start + pair // elements, hits.t, pair % elements, hits.entering))
+    return _ragged_columns(count, parts, max_hits)
+
+
+def _walk_all_hits(group, origins, directions, t_min, t_max, max_hits, threads):
+    """Every hit of another kind of group: its nearest hits one after another, each
+    search starting just past the previous hit, all rays together."""
+    rays = np.arange(len(origins))
+    start = t_min
+    parts = []
+    while rays.size and (max_hits is None or len(parts) < max_hits):
+        o, d = origins[rays], directions[rays]
+        hits = group.intersect(o, d, start, t_max[rays], threads)
+        hit = np.flatnonzero(hits.index >= 0)
+        rays, t = rays[hit], hits.t[hit]
+        facing = np.einsum("ij,ij->i", hits.normal[hit], d[hit]) < 0.0
+        parts.append((rays, t, hits.index[hit], facing))
+        start = np.nextafter(t, np.inf)
+    return _ragged_columns(len(origins), parts, max_hits)
+
+
+def _ragged_columns(count, parts, max_hits):
+    """``(ray, t, index, entering)`` of ``parts`` sorted by ray, ``t``, index, entry first."""
+    offsets, t, index, entering = _ragged(count, parts, max_hits)
+    return np.repeat(np.arange(count), np.diff(offsets)), t, index, entering
+
+
+def _group_hits_at(group, origins, directions, t, index, threads) -> RayHits:
+    """Points and normals of the hits ``(t, index)`` on ``group``: its ``hits_at``, or
+    for a group without one, its own nearest hit searched at exactly ``t``."""
+    if hasattr(group, "hits_at"):
+        return group.hits_at(origins, directions, t, index, threads)
+    return group.intersect(origins, directions, t, t, threads)
+
+
+__all__ = ["BuiltGroup", "RaggedSceneHits", "RayScene", "SceneClosedError"]
