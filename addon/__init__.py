@@ -23,6 +23,7 @@ MODULE_NAMES = (
     "ops.quaternion",
     "ops.barycentric",
     "ops.render",
+    "engine",
     "ui.line_fit",
     "ui.ray_cast",
     "ui.mesh_rays",

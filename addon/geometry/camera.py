@@ -39,6 +39,8 @@ PASSES = ("DEPTH", "NORMAL", "INDEX", "LAMBERT", "SHADOW", "AMBIENT_OCCLUSION")
 LIGHT_PASSES = ("SHADOW", "AMBIENT_OCCLUSION")
 
 _GOLDEN_RATIO_CONJUGATE = 0.6180339887498949
+# Where in its pixel a pixel's ray passes by default.
+CENTRE = (0.5, 0.5)
 
 
 @dataclass(frozen=True)
@@ -219,24 +221,76 @@ class PixelGrid:
     clip: tuple[float, float]
 
 
-def pixel_grid(camera: CameraParameters) -> PixelGrid:
-    """The :class:`PixelGrid` of ``camera``; raises as :func:`camera_rays`."""
+def full_window(camera: CameraParameters) -> tuple[int, int, int, int]:
+    """``(x, y, width, height)``: the window of every pixel of ``camera``'s image."""
+    return (0, 0, *camera.resolution)
+
+
+def pixel_grid(camera: CameraParameters, jitter=CENTRE, window: tuple | None = None) -> PixelGrid:
+    """The :class:`PixelGrid` of ``camera``; raises as :func:`camera_rays`.
+
+    ``jitter`` ``(jx, jy)`` in ``[0, 1)`` is where in every pixel the rays pass
+    (``(0.5, 0.5)``: the centre); ``window`` ``(x, y, width, height)`` the rectangle of
+    pixels cast (default the whole image; a border render casts part of it).
+    """
     x_min, x_max, y_min, y_max = view_plane(camera)
     width, height = camera.resolution
-    x = x_min + (np.arange(width) + 0.5) * ((x_max - x_min) / width)
-    y = y_min + (np.arange(height) + 0.5) * ((y_max - y_min) / height)
+    left, bottom, columns, rows = full_window(camera) if window is None else window
+    if not (left >= 0 and bottom >= 0 and columns >= 1 and rows >= 1):
+        raise ValueError(f"the window {window} has no pixel")
+    if left + columns > width or bottom + rows > height:
+        raise ValueError(f"the window {window} reaches outside the {width} × {height} image")
+    jx, jy = (float(v) for v in jitter)
+    x = x_min + (np.arange(left, left + columns) + jx) * ((x_max - x_min) / width)
+    y = y_min + (np.arange(bottom, bottom + rows) + jy) * ((y_max - y_min) / height)
     rigid = rigid_part(camera.matrix)
     clip = (float(camera.clip[0]), float(camera.clip[1]))
     return PixelGrid(x, y, rigid[:3, :3].copy(), rigid[:3, 3].copy(), camera.orthographic, clip)
 
 
-def camera_rays(camera: CameraParameters) -> CameraRays:
+def pixel_samples(samples: int, seed: int = 0) -> np.ndarray:
+    """Where in a pixel each of ``samples`` antialiasing samples passes, ``(S, 2)``.
+
+    One sample passes through the pixel centre. More are stratified in both axes
+    (N-rooks, Shirley's "multi-jittered" sampling without the 2D strata): sample ``s``
+    lies in column stratum ``s`` and in row stratum ``π(s)`` of a random permutation
+    ``π``, uniformly jittered within both; the numbers come from numpy's PCG64 seeded
+    with ``seed``, so a render is the same every time.
+
+    Parameters
+    ----------
+    samples : int
+        At least 1.
+    seed : int
+        The random numbers' seed.
+
+    Returns
+    -------
+    numpy.ndarray, shape (samples, 2)
+        ``(jx, jy)`` in ``[0, 1)`` per sample.
+    """
+    samples = int(samples)
+    if samples < 1:
+        raise ValueError(f"samples must be at least 1, not {samples}")
+    if samples == 1:
+        return np.array([CENTRE])
+    generator = np.random.Generator(np.random.PCG64(seed))
+    rows = generator.permutation(samples)
+    jitter = generator.random((samples, 2))
+    strata = np.column_stack((np.arange(samples), rows))
+    return (strata + jitter) / samples
+
+
+def camera_rays(camera: CameraParameters, jitter=CENTRE, window=None) -> CameraRays:
     """One ray through each pixel centre (see the module docstring for the model).
 
     Parameters
     ----------
     camera : CameraParameters
         The camera's ``(4, 4)`` world matrix and the render settings.
+    jitter, window : optional
+        Where in each pixel the rays pass and which pixels (see :func:`pixel_grid`);
+        the width and height of the rays are the window's.
 
     Returns
     -------
@@ -255,7 +309,7 @@ def camera_rays(camera: CameraParameters) -> CameraRays:
     Rotations are written out per component, ``(a_0 r_k0 + a_1 r_k1) + a_2 r_k2``, the
     order the native render (``cg_render_spheres``) repeats.
     """
-    grid = pixel_grid(camera)
+    grid = pixel_grid(camera, jitter, window)
     x, y, rotation, location = grid.x, grid.y, grid.rotation, grid.location
     width, height = len(x), len(y)
     count = width * height
@@ -378,3 +432,38 @@ def shade_pass(
         np.copyto(image[:, :3], color, casting="same_kind", where=hit[:, np.newaxis])
     image[:, 3] = hit
     return image.reshape(height, width, 4)
+
+
+# --- data passes of camera-ray hits, as Cycles defines them ---------------------------------
+
+
+def camera_depth(grid: PixelGrid, t) -> np.ndarray:
+    """``(N,)`` the camera-space depth of hits at distance ``t`` ``(N,)`` along the rays of
+    ``grid`` (``N = len(x) · len(y)``, rows from the bottom): Cycles' Z pass, the distance
+    of the hit from the camera's plane, not along its ray. A perspective ray through
+    ``(x, y, -1)`` reaches depth ``t / |(x, y, -1)|``; an orthographic ray runs along
+    the view axis, so its depth is ``t``. ``inf`` stays ``inf`` (a miss)."""
+    t = np.asarray(t, dtype=np.float64)
+    if grid.orthographic:
+        return t.copy()
+    length = np.sqrt((grid.x * grid.x)[np.newaxis, :] + (grid.y * grid.y)[:, np.newaxis] + 1.0)
+    return t / length.reshape(-1)
+
+
+def hit_positions(grid: PixelGrid, t) -> np.ndarray:
+    """``(N, 3)`` the world points at distance ``t`` ``(N,)`` along the rays of ``grid``:
+    ``location + s (x r_0 + y r_1) - z r_2`` with ``z`` the :func:`camera_depth` and
+    ``s = z`` (perspective) or 1 (orthographic), ``r_k`` the camera's axes. NaN or
+    ``inf`` where ``t`` is ``inf``."""
+    depth = camera_depth(grid, t)
+    width, height = len(grid.x), len(grid.y)
+    plane_x = np.tile(grid.x, height)
+    plane_y = np.repeat(grid.y, width)
+    scale = 1.0 if grid.orthographic else depth
+    with np.errstate(invalid="ignore"):
+        return (
+            grid.location
+            + (scale * plane_x)[:, np.newaxis] * grid.rotation[:, 0]
+            + (scale * plane_y)[:, np.newaxis] * grid.rotation[:, 1]
+            - depth[:, np.newaxis] * grid.rotation[:, 2]
+        )

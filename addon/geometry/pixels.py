@@ -22,7 +22,7 @@ import numpy as np
 
 from . import native
 from .backend import backend
-from .camera import CameraParameters, camera_rays, pixel_grid
+from .camera import CENTRE, CameraParameters, camera_rays, full_window, pixel_grid
 from .lighting import direct_light, packed_lights
 from .surfaces import SceneSurfaces, SphereGroup, cast_scene
 
@@ -73,6 +73,9 @@ class PixelCaster:
         with lights, else the Lambert pass).
     threads : int, optional
         Threads of the native backend (default every core).
+    window : tuple of int, optional
+        ``(x, y, width, height)``: the pixels cast (default the whole image; see
+        :func:`.camera.pixel_grid`). :meth:`cast` counts pixels within the window.
     """
 
     def __init__(
@@ -83,17 +86,18 @@ class PixelCaster:
         points: bool = False,
         image: bool = False,
         threads=None,
+        window=None,
     ):
         self.camera, self.surfaces, self.threads = camera, surfaces, threads
         self.image = image
         self.lights = None if lights is None else list(lights)
-        self.width, self.height = camera.resolution
+        self.window = full_window(camera) if window is None else tuple(window)
+        self.width, self.height = self.window[2:]
         self.count = self.width * self.height
         spheres = sphere_scene(surfaces) if backend() == "native" and not points else None
         self.native = spheres is not None
-        self._rays = None
+        self._rays = {}  # the rays (reference) or grid (native) of the last jitter cast
         if self.native:
-            self._grid = pixel_grid(camera)
             self._spheres, point_group = spheres
             # per sphere index, with -1 (a miss) reading the last entry
             self._owner_of = np.append(self._spheres.owner, -1)
@@ -106,16 +110,30 @@ class PixelCaster:
 
     @property
     def rays(self):
-        """The :class:`.camera.CameraRays` of every pixel (made on first use)."""
-        if self._rays is None:
-            self._rays = camera_rays(self.camera)
-        return self._rays
+        """The :class:`.camera.CameraRays` of every pixel's centre (made on first use)."""
+        return self._rays_for(CENTRE)
 
-    def cast(self, begin: int, end: int) -> PixelHits:
-        """The :class:`PixelHits` of pixels ``begin:end``."""
+    def grid(self, jitter=CENTRE):
+        """The :class:`.camera.PixelGrid` of the window's pixels at ``jitter``."""
+        return pixel_grid(self.camera, jitter, self.window)
+
+    def _rays_for(self, jitter):
+        """The camera rays (reference) or pixel grid (native) of ``jitter``; the last
+        one is kept (the steps of a render cast the same jitter many times)."""
+        jitter = tuple(float(v) for v in jitter)
+        if jitter not in self._rays:
+            made = (
+                self.grid(jitter) if self.native else camera_rays(self.camera, jitter, self.window)
+            )
+            self._rays = {jitter: made}
+        return self._rays[jitter]
+
+    def cast(self, begin: int, end: int, jitter=CENTRE) -> PixelHits:
+        """The :class:`PixelHits` of pixels ``begin:end`` (of the window), their rays
+        passing at ``jitter`` in each pixel (see :func:`.camera.pixel_grid`)."""
         if self.native:
-            return self._cast_native(begin, end)
-        rays, run = self.rays, slice(begin, end)
+            return self._cast_native(begin, end, self._rays_for(jitter))
+        rays, run = self._rays_for(jitter), slice(begin, end)
         origins = rays.origins if rays.origins.ndim == 1 else rays.origins[run]
         hits = cast_scene(
             self.surfaces,
@@ -137,10 +155,10 @@ class PixelCaster:
             hits.t, hits.normal, hits.owner, hits.element, point_group, hits.point, light
         )
 
-    def _cast_native(self, begin: int, end: int) -> PixelHits:
+    def _cast_native(self, begin: int, end: int, grid) -> PixelHits:
         spheres = self._spheres
         t, index, normal, light, image = self._bvh.render(
-            spheres.centers, self._grid, begin, end, self._packed, self.image, self.threads
+            spheres.centers, grid, begin, end, self._packed, self.image, self.threads
         )
         owner = self._owner_of.take(index)
         element = self._element_of.take(index)

@@ -2,7 +2,8 @@
 # SPDX-FileCopyrightText: 2026 CG Geometry developers
 
 """Property groups: per-feature settings and last results, attached once as
-``Scene.cg_geometry`` and ``Object.cg_geometry``.
+``Scene.cg_geometry``, ``Object.cg_geometry`` and ``ViewLayer.cg_geometry`` (the render
+engine's own passes).
 
 Each feature keeps its groups in its own module (a ``CLASSES`` tuple, nested groups
 first); this module gathers them under the two root groups. A package rather than one
@@ -48,9 +49,13 @@ def register():
         bpy.utils.register_class(cls)
     bpy.types.Scene.cg_geometry = bpy.props.PointerProperty(type=CGGeometrySceneProps)
     bpy.types.Object.cg_geometry = bpy.props.PointerProperty(type=CGGeometryObjectProps)
+    bpy.types.ViewLayer.cg_geometry = bpy.props.PointerProperty(
+        type=render.CGGeometryViewLayerProps
+    )
 
 
 def unregister():
+    del bpy.types.ViewLayer.cg_geometry
     del bpy.types.Object.cg_geometry
     del bpy.types.Scene.cg_geometry
     for cls in reversed(tuple(_classes())):

@@ -58,11 +58,27 @@ def ao_distance_property():
 
 
 class CGGeometryRenderProps(bpy.types.PropertyGroup):
-    """Properties of the analytic surface render (pass, output image)."""
+    """Properties of the analytic surface render (pass, output image) and of the
+    "CG Analytic" render engine (samples, world occlusion)."""
 
     render_pass: render_pass_property()
     ao_samples: ao_samples_property()
     ao_distance: ao_distance_property()
+    samples: bpy.props.IntProperty(
+        name="Samples",
+        default=4,
+        min=1,
+        soft_max=64,
+        max=4096,
+        description="Antialiasing samples per pixel of the Combined pass (stratified, "
+        "with a fixed seed); the data passes take the pixel centre",
+    )
+    use_world_occlusion: bpy.props.BoolProperty(
+        name="World Occlusion",
+        default=False,
+        description="Trace the world's light on surfaces with ambient occlusion rays "
+        "(AO Samples, AO Distance); off, the world lights every surface whole",
+    )
     has_result: bpy.props.BoolProperty(name="Has Result", default=False)
     image_name: bpy.props.StringProperty(name="Image", description="The image last rendered")
     width: bpy.props.IntProperty(name="Width", min=0)
@@ -72,4 +88,22 @@ class CGGeometryRenderProps(bpy.types.PropertyGroup):
     seconds: bpy.props.FloatProperty(name="Time", min=0.0, subtype="TIME_ABSOLUTE")
 
 
-CLASSES = (CGGeometryRenderProps,)
+class CGGeometryViewLayerProps(bpy.types.PropertyGroup):
+    """The "CG Analytic" engine's own passes of a view layer."""
+
+    use_pass_point_index: bpy.props.BoolProperty(
+        name="Point Index",
+        description="The point of a point cloud each pixel shows (-1 elsewhere)",
+    )
+    use_pass_surface_kind: bpy.props.BoolProperty(
+        name="Surface Kind",
+        description="What each pixel shows: 0 nothing, 1 sphere, 2 ellipsoid, 3 quadric, "
+        "4 point of a point cloud",
+    )
+    use_pass_shadow: bpy.props.BoolProperty(
+        name="Shadow",
+        description="The sun and point lights on a white diffuse surface, with hard shadows",
+    )
+
+
+CLASSES = (CGGeometryRenderProps, CGGeometryViewLayerProps)

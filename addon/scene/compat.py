@@ -10,6 +10,9 @@ number) and falls back on the older spelling.
 - F-Curve creation in an action's channelbag: 5.0 added ``group_name`` to
   ``ActionChannelbagFCurves.new()``; 4.5 creates the curve outside any group, so it is
   put in the (found or new) group afterwards.
+- Multilayer OpenEXR output: 5.0 made it a media type of its own
+  (``image_settings.media_type = 'MULTI_LAYER_IMAGE'``); 4.5 spells it as a file format
+  (``file_format = 'OPEN_EXR_MULTILAYER'``).
 """
 
 import bpy
@@ -31,3 +34,21 @@ def new_fcurve(bag, data_path: str, index: int, group_name: str):
     fcurve = bag.fcurves.new(data_path, index=index)
     fcurve.group = bag.groups.get(group_name) or bag.groups.new(group_name)
     return fcurve
+
+
+HAS_MEDIA_TYPE = "media_type" in bpy.types.ImageFormatSettings.bl_rna.properties
+
+
+def set_multilayer_exr(image_settings) -> None:
+    """Make ``image_settings`` (e.g. ``scene.render.image_settings``) write multilayer
+    OpenEXR files, every pass of every view layer in one file."""
+    if HAS_MEDIA_TYPE:
+        image_settings.media_type = "MULTI_LAYER_IMAGE"
+    image_settings.file_format = "OPEN_EXR_MULTILAYER"
+
+
+def is_multilayer_exr(image_settings) -> bool:
+    """Whether ``image_settings`` write multilayer OpenEXR files."""
+    if HAS_MEDIA_TYPE and image_settings.media_type != "MULTI_LAYER_IMAGE":
+        return False
+    return image_settings.file_format == "OPEN_EXR_MULTILAYER"

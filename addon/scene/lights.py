@@ -15,19 +15,20 @@ import numpy as np
 from ..geometry.lighting import Light
 from .arrays import matrix_array
 from .errors import SceneInputError
+from .view import is_visible
 
 KINDS = {"SUN": "SUN", "POINT": "POINT"}
 
 
-def scene_lights(context) -> list[Light]:
+def scene_lights(context, required: bool = True) -> list[Light]:
     """The visible sun and point lights of the view layer.
 
-    Raises :class:`SceneInputError` when there is none, or when a light's transform is non-finite or a sun has no direction.
+    Raises :class:`SceneInputError` when there is none (if ``required``), or when a light's transform is non-finite or a sun has no direction.
     """
     depsgraph = context.evaluated_depsgraph_get()
     lights = []
     for obj in context.visible_objects:
-        if obj.type != "LIGHT" or not obj.visible_get():
+        if obj.type != "LIGHT" or not is_visible(context, obj):
             continue
         if obj.data.type not in KINDS:
             continue
@@ -55,7 +56,7 @@ def scene_lights(context) -> list[Light]:
         else:
             vector = matrix[:3, 3].copy()
         lights.append(Light(KINDS[data.type], vector, np.array(data.color[:]), float(data.energy)))
-    if not lights:
+    if required and not lights:
         raise SceneInputError(
             "The Shadow pass is lit by sun and point lights, and the scene has none that "
             "shines: add one (Add › Light › Sun), visible and with a strength above zero "

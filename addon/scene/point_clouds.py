@@ -25,6 +25,7 @@ from ..geometry.surfaces import PointGroup
 from .arrays import matrix_array, transform_points
 from .errors import SceneInputError
 from .points import is_result_object
+from .view import is_visible
 
 # Cycles' radius for point clouds without a "radius" attribute.
 DEFAULT_RADIUS = 0.01
@@ -64,10 +65,10 @@ def world_spheres(matrix: np.ndarray, positions: np.ndarray, radii: np.ndarray, 
     return transform_points(matrix, positions), radii * scale
 
 
-def _is_chosen(instance, owner, selected_only: bool) -> bool:
+def _is_chosen(context, instance, owner, selected_only: bool) -> bool:
     """Whether a depsgraph instance's point cloud takes part (visible, selected if asked)."""
     source = instance.parent if instance.is_instance and instance.parent else owner
-    if is_result_object(owner) or (not instance.is_instance and not owner.visible_get()):
+    if is_result_object(owner) or (not instance.is_instance and not is_visible(context, owner)):
         return False
     return not selected_only or source.select_get() or owner.select_get()
 
@@ -89,7 +90,7 @@ def point_cloud_spheres(context, selected_only: bool = False, first_owner: int =
         if evaluated.type != "POINTCLOUD":
             continue
         owner = evaluated.original
-        if not _is_chosen(instance, owner, selected_only):
+        if not _is_chosen(context, instance, owner, selected_only):
             continue
         positions, point_radii = point_cloud_arrays(evaluated.data)
         if not len(positions):

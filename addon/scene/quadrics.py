@@ -29,6 +29,7 @@ from ..geometry.quadrics import Quadric, canonical_quadric
 from .arrays import matrix_array
 from .errors import SceneInputError
 from .results import edge_mesh
+from .view import is_visible
 
 PREVIEW_PROPERTY = "cg_geometry_quadric_preview"
 CLOSED = frozenset({"SPHERE", "ELLIPSOID"})
@@ -42,7 +43,7 @@ def is_quadric(obj) -> bool:
 def quadric_empties(context, selected_only: bool = False) -> list:
     """The visible quadric Empties of the view layer (only selected ones if asked)."""
     candidates = context.selected_objects if selected_only else context.visible_objects
-    return [obj for obj in candidates if is_quadric(obj) and obj.visible_get()]
+    return [obj for obj in candidates if is_quadric(obj) and is_visible(context, obj)]
 
 
 def semi_axes(settings) -> tuple[float, float, float]:

@@ -22,10 +22,12 @@ import bpy
 import numpy as np
 
 from ..geometry.backend import backend_status
-from ..geometry.camera import LIGHT_PASSES, shade_pass
+from ..geometry.camera import LIGHT_PASSES, pixel_samples, shade_pass
 from ..geometry.lighting import ambient_occlusion
 from ..geometry.pixels import PixelCaster
+from ..geometry.shading import shade_combined
 from .camera import camera_parameters
+from .colors import surface_albedos, world_color
 from .lights import scene_lights
 from .png import png_bytes
 from .surfaces import scene_surfaces
@@ -41,6 +43,24 @@ AO_SEED = 0
 
 
 @dataclass(frozen=True)
+class FrameSettings:
+    """What a render engine's frame adds to a job (see :class:`RenderJob`).
+
+    ``samples``: antialiasing samples per pixel of the Combined pass
+    (:func:`~..geometry.camera.pixel_samples`); ``world_occlusion``: whether the world's
+    light on a surface is occluded (traced with the job's ambient occlusion rays) or
+    reaches every surface whole; ``ambient_occlusion``: whether to make the Ambient
+    Occlusion pass; ``window``: the pixels rendered ``(x, y, width, height)`` (a border
+    render's), None for all.
+    """
+
+    samples: int = 1
+    world_occlusion: bool = False
+    ambient_occlusion: bool = False
+    window: tuple | None = None
+
+
+@dataclass(frozen=True)
 class RenderResult:
     """A finished render. Arrays are ``(height, width, ...)``, rows from the bottom.
 
@@ -52,7 +72,11 @@ class RenderResult:
     ``backend`` says which ray casting backend ran (``geometry.backend_status()``).
     ``light`` is the light passes' shading before display: ``(H, W, 3)`` irradiance for
     ``SHADOW`` (:func:`~..geometry.lighting.direct_light`), ``(H, W)`` the unoccluded
-    fraction for ``AMBIENT_OCCLUSION``; None for the other passes.
+    fraction for ``AMBIENT_OCCLUSION``; None for the other passes. A frame of the render
+    engine (a job with :class:`FrameSettings`) has ``light`` (zero without lights),
+    ``combined`` ``(H, W, 4)`` float64, the Combined pass averaged over its samples
+    (:mod:`..geometry.shading`), and ``ambient`` ``(H, W)`` the Ambient Occlusion pass
+    (when asked for; 0 on the background).
     """
 
     render_pass: str
@@ -67,6 +91,8 @@ class RenderResult:
     seconds: float
     backend: str
     light: np.ndarray | None = None
+    combined: np.ndarray | None = None
+    ambient: np.ndarray | None = None
 
     @functools.cached_property
     def hit_pixels(self) -> int:
@@ -89,15 +115,27 @@ class RenderJob:
         rays_per_step: int = ONE_STEP,
         ao_samples: int = 16,
         ao_distance: float = 1.0,
+        frame: FrameSettings | None = None,
     ):
         self.render_pass = render_pass
+        self.frame = frame
         camera = camera_parameters(context)
-        self.surfaces, objects = scene_surfaces(context)
-        lights = scene_lights(context) if render_pass == "SHADOW" else None
-        ambient = render_pass == "AMBIENT_OCCLUSION"
-        shown = render_pass in ("LAMBERT", "SHADOW")  # passes the native render shows
-        self.caster = PixelCaster(camera, self.surfaces, lights, points=ambient, image=shown)
+        self.surfaces, objects = scene_surfaces(context, required=frame is None)
+        if frame is not None:  # a frame is lit by whatever lights there are, if any
+            lights = scene_lights(context, required=False) or None
+        else:
+            lights = scene_lights(context) if render_pass == "SHADOW" else None
+        self.ambient = render_pass == "AMBIENT_OCCLUSION" or (
+            frame is not None and frame.ambient_occlusion
+        )
+        occlusion = self.ambient or (frame is not None and frame.world_occlusion)
+        shown = frame is None and render_pass in ("LAMBERT", "SHADOW")  # what native shows
+        window = None if frame is None else frame.window
+        self.caster = PixelCaster(
+            camera, self.surfaces, lights, points=occlusion, image=shown, window=window
+        )
         self.ao_samples, self.ao_distance = ao_samples, ao_distance
+        self.objects = tuple(objects)
         self.object_names = tuple(obj.name for obj in objects)
         count = self.caster.count
         self.rays_per_step = max(1, int(rays_per_step))
@@ -107,9 +145,20 @@ class RenderJob:
         self.owner = np.empty(count, dtype=np.int64)
         self.point = np.empty(count, dtype=np.int64)
         self.light = None
-        if render_pass in LIGHT_PASSES:
+        if render_pass in LIGHT_PASSES and frame is None:
             self.light = np.zeros((count, 3) if render_pass == "SHADOW" else count)
         self.image = None  # the pass as shown, where the native render made it
+        self.combined = None
+        if frame is not None:
+            self.light = np.zeros((count, 3))
+            if self.ambient:
+                self.light_ambient = np.zeros(count)
+            self.combined = np.zeros((count, 4))
+            # per owner, and a last row for -1 (a miss)
+            self.albedo = np.vstack([surface_albedos(objects), np.zeros(3)])
+            self.world = world_color(context.scene)
+            self.transparent = bool(context.scene.render.film_transparent)
+            self.jitters = pixel_samples(frame.samples)
         self.done = 0
         self.started = time.perf_counter()
 
@@ -126,7 +175,9 @@ class RenderJob:
         rays = slice(self.done, min(self.done + self.rays_per_step, len(self.t)))
         hits = self.caster.cast(rays.start, rays.stop)
         point = np.where(hits.point_group, hits.element, -1)
-        if rays == slice(0, len(self.t)):
+        if self.frame is not None:
+            self._frame_step(rays, hits)
+        elif rays == slice(0, len(self.t)):
             self.t, self.normal, self.owner, self.point = hits.t, hits.normal, hits.owner, point
             if hits.light is not None:
                 self.light = hits.light
@@ -142,22 +193,59 @@ class RenderJob:
                 if self.image is None:
                     self.image = np.empty((len(self.t), 4), dtype=np.float32)
                 self.image[rays] = hits.image
-        if self.render_pass == "AMBIENT_OCCLUSION":
+        if self.frame is None and self.render_pass == "AMBIENT_OCCLUSION":
             self._ambient(rays, hits)
         self.done = rays.stop
 
-    def _ambient(self, rays: slice, hits) -> None:
-        """The Ambient Occlusion pass's shading of the pixels ``rays`` hit."""
+    def _occlusion(self, rays: slice, hits, sample: int = 0) -> np.ndarray:
+        """``(P,)`` the unoccluded fraction at the hits of the pixels ``rays`` (0 on a
+        miss); ``sample`` numbers the antialiasing sample (its own random numbers)."""
         rows = np.flatnonzero(hits.owner >= 0)
-        self.light[rays.start + rows] = ambient_occlusion(
+        fraction = np.zeros(len(hits.t))
+        keys = (rays.start + rows) + sample * len(self.t)
+        fraction[rows] = ambient_occlusion(
             self.surfaces,
             hits.point[rows],
             hits.normal[rows],
             self.ao_samples,
             self.ao_distance,
             AO_SEED,
-            rays.start + rows,
+            keys,
         )
+        return fraction
+
+    def _ambient(self, rays: slice, hits) -> None:
+        """The Ambient Occlusion pass's shading of the pixels ``rays`` hit."""
+        rows = np.flatnonzero(hits.owner >= 0)
+        self.light[rays.start + rows] = self._occlusion(rays, hits)[rows]
+
+    def _frame_step(self, rays: slice, hits) -> None:
+        """A render engine frame's step: the centre's passes, then every sample's
+        Combined (the first sample is the centre's hits when there is one sample)."""
+        self.t[rays], self.normal[rays], self.owner[rays] = hits.t, hits.normal, hits.owner
+        self.point[rays] = np.where(hits.point_group, hits.element, -1)
+        if hits.light is not None:
+            self.light[rays] = hits.light
+        centre_occlusion = None
+        if self.ambient or (self.frame.world_occlusion and len(self.jitters) == 1):
+            centre_occlusion = self._occlusion(rays, hits)
+        if self.ambient:
+            self.light_ambient[rays] = centre_occlusion
+        for sample, jitter in enumerate(self.jitters):
+            if len(self.jitters) > 1:
+                hits = self.caster.cast(rays.start, rays.stop, jitter)
+            visibility = None
+            if self.frame.world_occlusion:
+                visibility = (
+                    centre_occlusion
+                    if len(self.jitters) == 1
+                    else self._occlusion(rays, hits, sample + 1)
+                )
+            hit = hits.owner >= 0
+            albedo = self.albedo.take(hits.owner, axis=0)
+            self.combined[rays] += shade_combined(
+                albedo, hits.light, self.world, visibility, hit, self.transparent
+            )
 
     def result(self) -> RenderResult:
         """The finished render (every step done)."""
@@ -165,13 +253,20 @@ class RenderJob:
         keys = None
         if self.render_pass == "INDEX":
             keys = self.owner * KEY_STRIDE + np.maximum(self.point, 0)
-        if self.image is not None:
+        if self.frame is not None:
+            image = np.zeros((height, width, 4), dtype=np.float32)  # the engine has passes
+        elif self.image is not None:
             image = self.image.reshape(height, width, 4)
         else:
             directions = self.caster.rays.directions if self.render_pass == "LAMBERT" else None
             image = shade_pass(
                 self.render_pass, self.t, self.normal, directions, keys, width, height, self.light
             )
+        combined = ambient = None
+        if self.frame is not None:
+            combined = (self.combined / len(self.jitters)).reshape(height, width, 4)
+            if self.ambient:
+                ambient = self.light_ambient.reshape(height, width)
         return RenderResult(
             render_pass=self.render_pass,
             width=width,
@@ -187,6 +282,8 @@ class RenderJob:
             light=None
             if self.light is None
             else self.light.reshape(height, width, *self.light.shape[1:]),
+            combined=combined,
+            ambient=ambient,
         )
 
 

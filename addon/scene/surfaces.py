@@ -27,6 +27,7 @@ from .errors import SceneInputError
 from .point_clouds import point_cloud_spheres
 from .points import is_result_object
 from .quadrics import is_quadric, quadric_empties, world_quadrics
+from .view import is_visible
 
 
 def is_analytic_sphere(obj) -> bool:
@@ -53,7 +54,7 @@ def add_analytic_sphere(context, name: str, location, radius: float):
 def sphere_empties(context, selected_only: bool = False) -> list:
     """The visible analytic sphere Empties of the view layer (only selected ones if asked)."""
     candidates = context.selected_objects if selected_only else context.visible_objects
-    return [obj for obj in candidates if is_analytic_sphere(obj) and obj.visible_get()]
+    return [obj for obj in candidates if is_analytic_sphere(obj) and is_visible(context, obj)]
 
 
 def unit_sphere_matrices(context, objects) -> np.ndarray:
@@ -67,11 +68,14 @@ def unit_sphere_matrices(context, objects) -> np.ndarray:
     return matrices
 
 
-def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces, list]:
+def scene_surfaces(
+    context, selected_only: bool = False, required: bool = True
+) -> tuple[SceneSurfaces, list]:
     """The scene's analytic surfaces and their owner objects (``owner`` indexes the list).
 
     Raises :class:`SceneInputError` naming the object when there is no sphere or quadric
-    Empty nor point cloud to cast against, when an Empty's world matrix is non-finite or
+    Empty nor point cloud to cast against (unless not ``required``: a render engine
+    renders an empty frame), when an Empty's world matrix is non-finite or
     singular (a zero scale on some axis, its own or a parent's), when a quadric's
     parameters describe no surface, or when a point cloud has non-finite points.
     """
@@ -80,7 +84,7 @@ def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces,
     points, cloud_objects = point_cloud_spheres(
         context, selected_only, first_owner=len(objects) + len(quadric_objects)
     )
-    if not objects and not quadric_objects and not len(points):
+    if required and not objects and not quadric_objects and not len(points):
         if selected_only:
             raise SceneInputError(
                 "No selected sphere Empty or quadric to cast against, nor a point cloud: "

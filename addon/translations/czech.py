@@ -26,7 +26,7 @@ DEFAULT_CONTEXT = "*"  # bpy.app.translations.contexts.default
 # fmt: off
 UNCHANGED = frozenset(
     {
-        "CG Geometry", "Paraboloid", "Lambert", "Slerp", "Squad", "A", "B", "C", "a", "b", "t", "R²", "λ₂/λ₁", "w, x, y, z",
+        "CG Geometry", "Paraboloid", "Lambert", "Slerp", "Squad", "Cryptomatte", "A", "B", "C", "a", "b", "t", "R²", "λ₂/λ₁", "w, x, y, z",
         "x² + y² + z² = r²", "(x/a)² + (y/b)² + (z/c)² = 1", "(x/a)² + (y/b)² - (z/c)² = 1",
     }
 )
@@ -1015,6 +1015,45 @@ BACKEND = {
     "{variable} must be native or numpy, not {value}":
         "{variable} musí být native nebo numpy, ne {value}",
 }
+
+# The "CG Analytic" render engine.
+RENDER_ENGINE = {
+    "Sampling": "Vzorkování",
+    "Samples of the Combined pass and the world's occlusion.":
+        "Vzorky průchodu Kombinovaný a zastínění světa.",
+    "Samples": "Vzorky",
+    "Antialiasing samples per pixel of the Combined pass (stratified, with a fixed seed); "
+    "the data passes take the pixel centre":
+        "Vzorky vyhlazování na pixel průchodu Kombinovaný (stratifikované, s pevným "
+        "semínkem); datové průchody berou střed pixelu",
+    "World Occlusion": "Zastínění světa",
+    "Trace the world's light on surfaces with ambient occlusion rays (AO Samples, AO "
+    "Distance); off, the world lights every surface whole":
+        "Sledovat světlo světa na plochách paprsky okolního zastínění (Vzorky AO, Vzdálenost "
+        "AO); vypnuto, svět osvětluje každou plochu celou",
+    "Passes": "Průchody",
+    "The passes the engine renders for the view layer.":
+        "Průchody, které jádro vykresluje pro vrstvu pohledu.",
+    "Data": "Údaje",
+    "Light": "Světlo",
+    "Analytic": "Analytické",
+    "Levels": "Úrovně",
+    "Shadow": "Stíny",
+    "The sun and point lights on a white diffuse surface, with hard shadows":
+        "Slunce a bodová světla na bílé difuzní ploše, s ostrými stíny",
+    "Point Index": "Index bodu",
+    "The point of a point cloud each pixel shows (-1 elsewhere)":
+        "Bod mračna bodů, který pixel ukazuje (jinde -1)",
+    "Surface Kind": "Druh plochy",
+    "What each pixel shows: 0 nothing, 1 sphere, 2 ellipsoid, 3 quadric, 4 point of a point "
+    "cloud":
+        "Co pixel ukazuje: 0 nic, 1 kouli, 2 elipsoid, 3 kvadriku, 4 bod mračna bodů",
+    "The render border is {blender} pixels in Blender and {ours} here; move the border a "
+    "little":
+        "Výřez vykreslení má v Blenderu {blender} pixelů a zde {ours}; výřez trochu posuňte",
+    "{surfaces} analytic surfaces, {left_out} other objects left out":
+        "{surfaces} analytických ploch, {left_out} jiných objektů vynecháno",
+}
 # fmt: on
 
 MESSAGES = {
@@ -1024,6 +1063,7 @@ MESSAGES = {
     **RAY_QUERIES,
     **QUADRICS,
     **RENDER,
+    **RENDER_ENGINE,
     **BARYCENTRIC,
     **QUATERNION,
     **LINE_FIT,

@@ -24,7 +24,9 @@ REGISTRABLE_BASES = (
     bpy.types.PropertyGroup,
     bpy.types.UIList,
     bpy.types.AddonPreferences,
+    bpy.types.RenderEngine,
 )
+ENGINE = "CG_ANALYTIC"
 MENUS_WE_EXTEND = (
     "VIEW3D_MT_add",
     "VIEW3D_MT_object",
@@ -90,11 +92,22 @@ def our_draw_handlers() -> list:
     return handles
 
 
+def panels_open_to_the_engine() -> list:
+    """Blender's panels whose ``COMPAT_ENGINES`` name the add-on's engine."""
+    return [
+        panel.__name__
+        for panel in bpy.types.Panel.__subclasses__()
+        if ENGINE in getattr(panel, "COMPAT_ENGINES", ()) and panel.is_registered
+    ]
+
+
 def assert_nothing_of_ours_remains():
     assert our_classes() == []
     assert our_operator_ids() == []
     assert not hasattr(bpy.types.Scene, "cg_geometry")
     assert not hasattr(bpy.types.Object, "cg_geometry")
+    assert not hasattr(bpy.types.ViewLayer, "cg_geometry")
+    assert panels_open_to_the_engine() == []
     assert our_menu_entries() == []
     assert our_keymap_items() == []
     assert our_app_handlers() == []
@@ -107,6 +120,8 @@ def assert_everything_is_back(expected_classes: set, expected_ops: set):
     assert our_menu_entries(), "the Add menu entry is missing"
     scene = bpy.context.scene
     assert scene.cg_geometry is not None
+    assert bpy.context.view_layer.cg_geometry is not None
+    assert "RENDER_PT_format" in panels_open_to_the_engine()
     assert bpy.context.object is None or bpy.context.object.cg_geometry is not None
 
 
@@ -157,3 +172,30 @@ def test_enable_disable_cycles_leave_nothing_behind(installed_addon):
 def test_menus_have_our_entries(installed_addon, menu):
     draw_funcs = getattr(bpy.types, menu).draw._draw_funcs
     assert any(getattr(f, "__module__", "").startswith(ADDON_MODULE) for f in draw_funcs)
+
+
+def test_disabling_the_addon_with_its_engine_selected_leaves_a_file_that_renders(
+    installed_addon, tmp_path
+):
+    """Render with the engine, save, disable the add-on: the file opens, and renders with
+    another engine (Workbench here) once the user picks it."""
+    scene = bpy.context.scene
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    scene.render.resolution_x, scene.render.resolution_y = 32, 24
+    scene.render.engine = ENGINE
+    scene.render.filepath = str(tmp_path / "ours.png")
+    bpy.ops.render.render(write_still=True)
+    blend = tmp_path / "engine.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(blend))
+    try:
+        addon_utils.disable(installed_addon, default_set=True)
+        bpy.ops.wm.open_mainfile(filepath=str(blend))
+        scene = bpy.context.scene
+        scene.render.engine = "BLENDER_WORKBENCH"
+        scene.render.filepath = str(tmp_path / "workbench.png")
+        bpy.ops.render.render(write_still=True)
+        assert (tmp_path / "workbench.png").stat().st_size > 0
+    finally:
+        addon_utils.enable(installed_addon, default_set=True)

@@ -49,6 +49,10 @@ ALLOWED_UNRESOLVED = {
         "a domain error's translated template; the templates are collected where raised",
         (),
     ),
+    ("addon/scene/frames.py", "error.translated(pgettext_rpt)"): (
+        "a domain error's translated template, reported by the render engine",
+        (),
+    ),
     ("addon/ops/ray_cast.py", "error.translated(pgettext_tip)"): (
         "a domain error's translated template, shown in the header while picking",
         (),

@@ -24,7 +24,7 @@ from addon.geometry import (
     native,
     set_backend,
 )
-from addon.geometry.camera import camera_rays, shade_pass
+from addon.geometry.camera import CENTRE, camera_rays, shade_pass
 from addon.geometry.lighting import Light
 from addon.geometry.pixels import PixelCaster, sphere_scene
 from addon.scene.point_clouds import PointCloudSpheres
@@ -156,9 +156,11 @@ def test_bad_calls_are_refused():
         with pytest.raises(ValueError, match="not within the image"):
             caster.cast(5, 4)
         with pytest.raises(TypeError, match="lights must be"):
-            caster._bvh.render(caster._spheres.centers, caster._grid, 0, 4, np.zeros((1, 7)))
+            caster._bvh.render(
+                caster._spheres.centers, caster._rays_for(CENTRE), 0, 4, np.zeros((1, 7))
+            )
         with pytest.raises(TypeError, match="centers must be"):
-            caster._bvh.render(np.zeros((2, 3)), caster._grid, 0, 4)
+            caster._bvh.render(np.zeros((2, 3)), caster._rays_for(CENTRE), 0, 4)
     finally:
         set_backend(previous)
     with pytest.raises(Exception, match="at least one sun or point light"):

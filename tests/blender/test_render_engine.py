@@ -1,0 +1,309 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""The "CG Analytic" render engine: F12, animations and passes against the core's arrays.
+
+Every data pass the engine writes into a multilayer OpenEXR file (read back with the
+``openexr`` wheel) is the float32 rounding of what the core computes for the same
+scene: ``cg_geometry.render_surfaces``' arrays (``addon.api``, the same job) and the
+camera functions of ``addon.geometry.camera``. Depths are also checked by hand
+(distance minus radius straight ahead), and Cycles' own passes are compared in
+``test_engine_cycles.py``.
+"""
+
+import math
+
+import bpy
+import numpy as np
+import pytest
+from engine_scenes import (
+    ENGINE,
+    add_camera,
+    add_point_cloud,
+    add_sphere,
+    addon_module,
+    enable_passes,
+    exr_header,
+    mixed_scene,
+    read_exr,
+    render_exr,
+)
+
+
+def core_arrays():
+    """The core's arrays of the scene: the job's result and its centre pixel grid."""
+    render = addon_module("scene.render")
+    job = render.RenderJob(bpy.context, "DEPTH")
+    job.step()
+    return job.result(), job.caster.grid()
+
+
+def test_the_engine_is_in_the_render_engine_list():
+    engines = {
+        getattr(cls, "bl_idname", None): getattr(cls, "bl_label", None)
+        for cls in bpy.types.RenderEngine.__subclasses__()
+    }
+    assert engines[ENGINE] == "CG Analytic"
+    bpy.context.scene.render.engine = ENGINE  # an item of the (dynamic) engine list
+    assert bpy.context.scene.render.engine == ENGINE
+
+
+@pytest.mark.parametrize("orthographic", [False, True], ids=["perspective", "orthographic"])
+def test_every_data_pass_is_the_core_arrays_in_float32(tmp_path, orthographic):
+    mixed_scene(orthographic)
+    enable_passes()
+    bpy.context.scene.cg_geometry.render.samples = 1
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    result, grid = core_arrays()
+    camera = addon_module("geometry.camera")
+    hit = result.object_index >= 0
+    kinds = {obj: i for i, obj in enumerate(result.objects)}
+    assert {"Sphere", "Ellipsoid", "Cloud", "Quadric"} <= set(kinds)
+    # every kind of surface is in the picture
+    assert set(np.unique(result.object_index[hit])) == set(range(len(result.objects)))
+    depth = camera.camera_depth(grid, result.depth.ravel()).reshape(hit.shape)
+    expected_depth = np.where(hit, depth, 1e10).astype(np.float32)
+    np.testing.assert_array_equal(passes["Depth"][..., 0], expected_depth)
+    normal = np.where(hit[..., None], result.normal, 0.0).astype(np.float32)
+    np.testing.assert_array_equal(passes["Normal"], normal)
+    position = camera.hit_positions(grid, result.depth.ravel()).reshape(normal.shape)
+    np.testing.assert_array_equal(
+        passes["Position"], np.where(hit[..., None], position, 0.0).astype(np.float32)
+    )
+    pass_index = np.array([bpy.data.objects[n].pass_index for n in result.objects] + [0])
+    np.testing.assert_array_equal(
+        passes["IndexOB"][..., 0], pass_index[result.object_index].astype(np.float32)
+    )
+    np.testing.assert_array_equal(passes["CG Point Index"][..., 0], result.point_index)
+    kind = passes["CG Surface Kind"][..., 0]
+    expected_kind = {"Sphere": 1, "Ellipsoid": 2, "Quadric": 3, "Cloud": 4}
+    for name, code in expected_kind.items():
+        assert np.all(kind[result.object_index == kinds[name]] == code), name
+    assert np.all(kind[~hit] == 0)
+    # alpha of the Combined pass is the coverage: 1 on hits at one sample, and an opaque
+    # film's background shows the (black) world with alpha 1
+    np.testing.assert_array_equal(passes["Combined"][..., 3], 1.0)
+
+
+def test_centre_depth_is_distance_minus_radius_and_not_the_ray_length(tmp_path):
+    add_camera(size=(65, 49))
+    add_sphere("Ahead", (0.0, 0.0, 0.0), 1.5)
+    add_sphere("Aside", (3.0, 0.0, 0.0), 0.5, pass_index=4)
+    enable_passes()
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    assert passes["Depth"][24, 32, 0] == pytest.approx(10.0 - 1.5, abs=1e-6)
+    # Cycles' Z is the depth along the view axis: the nearest point of the sphere aside
+    # is at depth 10 - 0.5 (its centre's depth minus its radius), although its ray is
+    # longer (sqrt(9 + 9.5²) > 9.5)
+    aside = passes["IndexOB"][..., 0] == 4
+    depth = passes["Depth"][..., 0][aside]
+    assert 9.5 - 1e-6 < depth.min() < 9.52
+    ray_length = np.linalg.norm(passes["Position"][aside] - (0.0, -10.0, 0.0), axis=1)
+    assert np.all(ray_length > depth + 0.2)
+    normal = passes["Normal"][24, 32]
+    np.testing.assert_allclose(normal, (0.0, -1.0, 0.0), atol=1e-3)
+    np.testing.assert_allclose(passes["Position"][24, 32], (0.0, -1.5, 0.0), atol=1e-3)
+
+
+def test_an_animation_of_moving_spheres_writes_every_frame(tmp_path):
+    add_camera()
+    mover = add_sphere("Mover", (-2.0, 0.0, 0.0), 0.7, pass_index=1)
+    scene = bpy.context.scene
+    for frame, x in ((1, -2.0), (3, 2.0)):
+        mover.location.x = x
+        mover.keyframe_insert("location", index=0, frame=frame)
+    scene.frame_start, scene.frame_end = 1, 3
+    enable_passes()
+    render_exr(tmp_path / "frame_", animation=True)
+    centres = []
+    for frame in (1, 2, 3):
+        passes = read_exr(tmp_path / f"frame_{frame:04d}.exr")
+        hit = passes["IndexOB"][..., 0] == 1
+        assert hit.any()
+        centres.append(passes["Position"][hit][:, 0].mean())
+        # the hit points lie on the sphere where the animation has it
+        position = passes["Position"][hit]
+        fcurve_x = (-2.0, 0.0, 2.0)[frame - 1]
+        radius = np.linalg.norm(position - (fcurve_x, 0.0, 0.0), axis=1)
+        np.testing.assert_allclose(radius, 0.7, atol=1e-5)
+    assert centres[0] < centres[1] < centres[2]
+
+
+def test_a_geometry_nodes_point_cloud_renders_its_points(tmp_path):
+    add_camera()
+    mesh = bpy.data.meshes.new("Grid")
+    mesh.from_pydata([(x, 0.0, z) for x in (-1.5, 0.0, 1.5) for z in (-1.0, 1.0)], [], [])
+    obj = bpy.data.objects.new("Grid", mesh)
+    bpy.context.scene.collection.objects.link(obj)
+    tree = bpy.data.node_groups.new("To Points", "GeometryNodeTree")
+    tree.interface.new_socket("Geometry", in_out="INPUT", socket_type="NodeSocketGeometry")
+    tree.interface.new_socket("Geometry", in_out="OUTPUT", socket_type="NodeSocketGeometry")
+    group_in = tree.nodes.new("NodeGroupInput")
+    group_out = tree.nodes.new("NodeGroupOutput")
+    to_points = tree.nodes.new("GeometryNodeMeshToPoints")
+    to_points.inputs["Radius"].default_value = 0.4
+    tree.links.new(group_in.outputs[0], to_points.inputs["Mesh"])
+    tree.links.new(to_points.outputs[0], group_out.inputs[0])
+    obj.modifiers.new("To Points", "NODES").node_group = tree
+    enable_passes()
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    points = passes["CG Point Index"][..., 0]
+    assert set(np.unique(points)) == {-1.0, 0.0, 1.0, 2.0, 3.0, 4.0, 5.0}
+    assert np.all(passes["CG Surface Kind"][..., 0][points >= 0] == 4)
+    hit = points >= 0
+    centres = np.array([v.co[:] for v in mesh.vertices])[points[hit].astype(int)]
+    radius = np.linalg.norm(passes["Position"][hit] - centres, axis=1)
+    np.testing.assert_allclose(radius, 0.4, atol=1e-5)
+
+
+@pytest.mark.parametrize("crop", [True, False], ids=["crop", "no-crop"])
+def test_a_border_render_is_the_full_render_inside_the_border(tmp_path, crop):
+    mixed_scene()
+    enable_passes()
+    render_exr(tmp_path / "full.exr")
+    full = read_exr(tmp_path / "full.exr")
+    render = bpy.context.scene.render
+    render.use_border, render.use_crop_to_border = True, crop
+    render.border_min_x, render.border_max_x = 0.25, 0.75
+    render.border_min_y, render.border_max_y = 0.1, 0.6
+    render_exr(tmp_path / "border.exr")
+    border = read_exr(tmp_path / "border.exr")
+    x0, x1, y0, y1 = 16, 48, 4, 28  # the border's corners times 64 × 48, truncated
+    inside = (slice(y0, y1), slice(x0, x1))
+    for name in ("Depth", "Normal", "IndexOB", "Combined"):
+        window = border[name] if crop else border[name][inside]
+        np.testing.assert_array_equal(window, full[name][inside], err_msg=name)
+    if not crop:
+        assert border["Depth"].shape == full["Depth"].shape
+        outside = np.ones(full["Depth"].shape[:2], bool)
+        outside[inside] = False
+        assert np.all(border["Combined"][outside] == 0.0)
+
+
+def test_cryptomatte_ids_and_manifest_follow_the_specification(tmp_path):
+    add_camera()
+    add_sphere("Left", (-1.5, 0.0, 0.0), 1.0)
+    add_sphere("Right", (1.5, 0.0, 0.0), 1.0)
+    enable_passes(cryptomatte=True)
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    header = exr_header(tmp_path / "frame.exr")
+    # the layer's key: the first 7 hex digits of MurmurHash3_32("ViewLayer.CryptoObject"),
+    # computed here with mpmath-free integer arithmetic from the reference algorithm
+    crypto = {k.split("/")[-1]: v for k, v in header.items() if k.startswith("cryptomatte/")}
+    assert crypto["name"] == "ViewLayer.CryptoObject"
+    assert crypto["hash"] == "MurmurHash3_32" and crypto["conversion"] == "uint32_to_float32"
+    import json
+
+    manifest = json.loads(crypto["manifest"])
+    assert set(manifest) == {"Left", "Right"}
+    ids = passes["CryptoObject00"][..., 0].view(np.uint32)
+    for name, digits in manifest.items():
+        side = slice(0, 32) if name == "Left" else slice(32, 64)
+        found = set(np.unique(ids[:, side])) - {0}
+        bits = int(digits, 16)
+        exponent = min(max((bits >> 23) & 0xFF, 1), 254)
+        assert found == {(bits & 0x807FFFFF) | (exponent << 23)}, name
+    coverage = passes["CryptoObject00"][..., 1]
+    assert set(np.unique(coverage)) == {0.0, 1.0}
+
+
+def test_esc_stops_the_render_before_anything_is_written(tmp_path):
+    """The engine's job told that Esc was pressed (what ``test_break`` says once the user
+    presses it; headless Blender has no key to press and RNA's ``test_break`` cannot
+    be overridden) leaves the render result empty."""
+    frames = addon_module("scene.frames")
+
+    class Interrupted(bpy.types.RenderEngine):
+        """The engine's job, with Esc pressed (a class of its own: a subclass of the
+        registered engine would share its RNA type and break it on unregister)."""
+
+        bl_idname = "CG_ANALYTIC_TEST_ESC"
+        bl_label = "CG Analytic (Esc)"
+
+        def render(self, depsgraph):
+            frames.render_frame(self, depsgraph, stop_requested=lambda: True)
+
+        def update_render_passes(self, scene=None, renderlayer=None):
+            for name, channels, channel_ids, kind in frames.registered_passes(renderlayer):
+                self.register_pass(scene, renderlayer, name, channels, channel_ids, kind)
+
+    bpy.utils.register_class(Interrupted)
+    try:
+        mixed_scene()
+        enable_passes()
+        grey_world()
+        render_exr(tmp_path / "frame.exr", engine="CG_ANALYTIC_TEST_ESC")
+        passes = read_exr(tmp_path / "frame.exr")
+        # an empty result: every surface has a pass index, the world a colour
+        assert not np.any(passes["IndexOB"])
+        assert not np.any(passes["Combined"][..., :3])
+    finally:
+        bpy.utils.unregister_class(Interrupted)
+
+
+def grey_world(color=(0.1, 0.2, 0.3)):
+    """A world of one colour: its Background node's (5.x worlds always have nodes), else
+    its viewport colour."""
+    world = bpy.data.worlds.new("World")
+    bpy.context.scene.world = world
+    world.color = color
+    background = world.node_tree and world.node_tree.nodes.get("Background")
+    if background is not None:
+        background.inputs["Color"].default_value = (*color, 1.0)
+        background.inputs["Strength"].default_value = 1.0
+
+
+def test_a_frame_without_analytic_surfaces_shows_the_world(tmp_path):
+    add_camera()
+    bpy.ops.mesh.primitive_cube_add()
+    grey_world()
+    enable_passes()
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    np.testing.assert_allclose(passes["Combined"][5, 5], (0.1, 0.2, 0.3, 1.0), rtol=1e-6)
+    assert np.all(passes["Depth"] == np.float32(1e10))
+
+
+@pytest.mark.parametrize("case", ["nan transform", "zero size", "no camera"])
+def test_bad_input_is_reported_and_writes_no_frame_file(tmp_path, case):
+    camera = add_camera()
+    sphere = add_sphere("Sphere", (0.0, 0.0, 0.0), 1.0)
+    if case == "nan transform":
+        sphere.location.x = math.nan
+    elif case == "zero size":
+        bpy.context.scene.render.resolution_percentage = 1  # 0 × 0 pixels
+    else:
+        bpy.data.objects.remove(camera)
+    enable_passes()
+    with pytest.raises(RuntimeError) as error:
+        render_exr(tmp_path / "frame.exr")
+    print(error.value)
+    expected = {"nan transform": "non-finite", "zero size": "too small", "no camera": "camera"}
+    assert expected[case] in str(error.value)
+    assert not (tmp_path / "frame.exr").exists()
+
+
+def test_a_camera_inside_a_sphere_sees_its_inside(tmp_path):
+    add_camera(location=(0.0, 0.0, 0.0))
+    add_sphere("Around", (0.0, 0.0, 0.0), 3.0, pass_index=2)
+    enable_passes()
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    assert np.all(passes["IndexOB"] == 2.0)
+    np.testing.assert_allclose(np.linalg.norm(passes["Position"], axis=-1), 3.0, rtol=1e-5)
+
+
+def test_a_point_cloud_without_radii_renders_with_cycles_default_radius(tmp_path):
+    add_camera(location=(0.0, -1.0, 0.0))
+    cloud = add_point_cloud("Cloud", [(0.0, 0.0, 0.0)], [0.5])
+    cloud.data.attributes.remove(cloud.data.attributes["radius"])
+    enable_passes()
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    hit = passes["CG Point Index"][..., 0] == 0
+    assert hit.any()
+    np.testing.assert_allclose(np.linalg.norm(passes["Position"][hit], axis=1), 0.01, rtol=1e-4)
