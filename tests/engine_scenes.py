@@ -117,7 +117,8 @@ def render_exr(path, animation=False, engine=ENGINE):
 
 def read_exr(path) -> dict:
     """The passes of a multilayer OpenEXR file: ``"Pass"`` → ``(H, W, C)`` float32, rows
-    from the bottom as Blender stores pixels (the layer name is dropped)."""
+    from the bottom as Blender stores pixels (the layer name is dropped; 5.x's
+    "Object Index" and "Ambient Occlusion" are read as 4.5's "IndexOB" and "AO")."""
     passes = {}
     with OpenEXR.File(str(path), separate_channels=True) as exr:
         for part in exr.parts:  # 4.5 writes one part; 5.x a part per pass
@@ -126,8 +127,9 @@ def read_exr(path) -> dict:
                 pixels = np.array(channel.pixels)[::-1]
                 passes.setdefault(pass_name, {})[component] = pixels
     order = "RGBAXYZVUW"
+    names = {addon_module("scene.compat").pass_name(n): n for n in ("IndexOB", "AO")}
     return {
-        name: np.stack(
+        names.get(name, name): np.stack(
             [parts[c] for c in sorted(parts, key=lambda c: order.find(c[-1]))], axis=-1
         ).astype(np.float32)
         for name, parts in passes.items()

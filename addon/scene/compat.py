@@ -13,6 +13,10 @@ number) and falls back on the older spelling.
 - Multilayer OpenEXR output: 5.0 made it a media type of its own
   (``image_settings.media_type = 'MULTI_LAYER_IMAGE'``); 4.5 spells it as a file format
   (``file_format = 'OPEN_EXR_MULTILAYER'``).
+- Render pass names: 5.0 renamed Cycles' (and every engine's) built-in passes
+  "IndexOB" to "Object Index" and "AO" to "Ambient Occlusion", in the release that
+  made media types; the media type stands for the rename (the names themselves exist
+  only once a render has run).
 """
 
 import bpy
@@ -52,3 +56,12 @@ def is_multilayer_exr(image_settings) -> bool:
     if HAS_MEDIA_TYPE and image_settings.media_type != "MULTI_LAYER_IMAGE":
         return False
     return image_settings.file_format == "OPEN_EXR_MULTILAYER"
+
+
+# The built-in passes whose names differ (see the module); the others are the same.
+PASS_NAMES = {"IndexOB": "Object Index", "AO": "Ambient Occlusion"} if HAS_MEDIA_TYPE else {}
+
+
+def pass_name(name: str) -> str:
+    """The running Blender's name of the built-in pass 4.5 calls ``name``."""
+    return PASS_NAMES.get(name, name)

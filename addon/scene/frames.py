@@ -19,8 +19,9 @@ The passes (:data:`PASSES`), per pixel, with Cycles' names and channels:
   (:func:`~..geometry.camera.camera_depth`); 1e10 on the background, as in Cycles;
 - ``Normal``, ``Position`` (XYZ): the world normal and point of the centre's hit, 0 on
   the background;
-- ``IndexOB`` (X): the hit object's Pass Index, 0 on the background;
-- ``AO`` (RGB): the unoccluded fraction of the Ambient Occlusion rays at the centre's
+- ``IndexOB`` (X; "Object Index" in 5.x, :func:`.compat.pass_name`): the hit object's
+  Pass Index, 0 on the background;
+- ``AO`` (RGB; "Ambient Occlusion" in 5.x): the unoccluded fraction of the Ambient Occlusion rays at the centre's
   hit (AO Samples, AO Distance), 0 on the background;
 - the engine's own: ``CG Point Index`` (X, the point of a point cloud, -1 elsewhere),
   ``CG Surface Kind`` (X, :data:`SURFACE_KINDS`, 0 on the background) and
@@ -35,6 +36,7 @@ from bpy.app.translations import pgettext_rpt
 
 from ..geometry import cryptomatte
 from ..geometry.camera import camera_depth, hit_positions
+from .compat import pass_name
 from .errors import USER_ERRORS, SceneInputError
 from .render import RAYS_PER_STEP, FrameSettings, RenderJob
 from .view import DepsgraphView
@@ -57,8 +59,8 @@ PASSES = (
     ("Depth", 1, "Z", "VALUE", _enabled("use_pass_z")),
     ("Normal", 3, "XYZ", "VECTOR", _enabled("use_pass_normal")),
     ("Position", 3, "XYZ", "VECTOR", _enabled("use_pass_position")),
-    ("IndexOB", 1, "X", "VALUE", _enabled("use_pass_object_index")),
-    ("AO", 3, "RGB", "COLOR", _enabled("use_pass_ambient_occlusion")),
+    (pass_name("IndexOB"), 1, "X", "VALUE", _enabled("use_pass_object_index")),
+    (pass_name("AO"), 3, "RGB", "COLOR", _enabled("use_pass_ambient_occlusion")),
     ("CG Point Index", 1, "X", "VALUE", _own("use_pass_point_index")),
     ("CG Surface Kind", 1, "X", "VALUE", _own("use_pass_surface_kind")),
     ("CG Shadow", 3, "RGB", "COLOR", _own("use_pass_shadow")),
@@ -140,11 +142,12 @@ def frame_passes(job: RenderJob, names) -> dict:
         arrays["Normal"] = np.where(hit[:, np.newaxis], job.normal, 0.0)
     if "Position" in wanted:
         arrays["Position"] = np.where(hit[:, np.newaxis], hit_positions(grid, job.t), 0.0)
-    if "IndexOB" in wanted:
+    if pass_name("IndexOB") in wanted:
         index = np.array([obj.pass_index for obj in job.objects] + [0], dtype=np.float32)
-        arrays["IndexOB"] = index[owner][:, np.newaxis]
-    if "AO" in wanted and result.ambient is not None:
-        arrays["AO"] = np.repeat(result.ambient.reshape(-1, 1), 3, axis=1)
+        arrays[pass_name("IndexOB")] = index[owner][:, np.newaxis]
+    if pass_name("AO") in wanted and result.ambient is not None:
+        ambient = np.repeat(result.ambient.reshape(-1, 1), 3, axis=1)
+        arrays[pass_name("AO")] = ambient
     if "CG Point Index" in wanted:
         arrays["CG Point Index"] = job.point[:, np.newaxis]
     if "CG Surface Kind" in wanted:

@@ -193,3 +193,31 @@ def test_convert_rotation_mode_writes_the_committed_curves(
         for got, want in zip(curves, expected, strict=True):
             # Keys and handles are float32 in Blender: equal to float32 rounding.
             np.testing.assert_allclose(_numbers(got), _numbers(want), rtol=2e-7, atol=2e-7)
+
+
+def test_multilayer_exr_is_set_with_this_blenders_spelling(compat, tmp_path):
+    settings = bpy.context.scene.render.image_settings
+    compat.set_multilayer_exr(settings)
+    assert compat.is_multilayer_exr(settings)
+    assert settings.file_format == "OPEN_EXR_MULTILAYER"
+    if compat.HAS_MEDIA_TYPE:
+        assert settings.media_type == "MULTI_LAYER_IMAGE"
+        settings.media_type = "IMAGE"
+        assert not compat.is_multilayer_exr(settings)
+    else:
+        settings.file_format = "OPEN_EXR"
+        assert not compat.is_multilayer_exr(settings)
+
+
+def test_the_built_in_pass_names_are_cycles_own(compat):
+    """The names ``pass_name`` gives are those Cycles registers on this Blender."""
+    import cycles.engine
+
+    view_layer = bpy.context.view_layer
+    view_layer.use_pass_object_index = view_layer.use_pass_ambient_occlusion = True
+    view_layer.use_pass_z = view_layer.use_pass_normal = True
+    registered = {
+        name for name, *_ in cycles.engine.list_render_passes(bpy.context.scene, view_layer)
+    }
+    names = {compat.pass_name(name) for name in ("IndexOB", "AO", "Depth", "Normal")}
+    assert names <= registered, registered
