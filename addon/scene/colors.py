@@ -22,6 +22,8 @@ is black, as in Cycles.
 
 import numpy as np
 
+from .compat import uses_nodes
+
 DEFAULT_ALBEDO = (0.8, 0.8, 0.8)
 WHITE = (1.0, 1.0, 1.0, 1.0)
 
@@ -43,7 +45,7 @@ def material_albedo(material) -> tuple:
     """The linear RGB a material renders with (see the module)."""
     if material is None:
         return DEFAULT_ALBEDO
-    if getattr(material, "use_nodes", True):
+    if uses_nodes(material):
         shader = _output_shader(material.node_tree, "OUTPUT_MATERIAL")
         socket = {"BSDF_PRINCIPLED": "Base Color", "BSDF_DIFFUSE": "Color"}.get(
             getattr(shader, "type", None)
@@ -71,7 +73,7 @@ def world_color(scene) -> np.ndarray:
     world = scene.world
     if world is None:
         return np.zeros(3)
-    if getattr(world, "use_nodes", True):
+    if uses_nodes(world):
         background = _output_shader(world.node_tree, "OUTPUT_WORLD")
         if getattr(background, "type", None) == "BACKGROUND":
             color = np.array(background.inputs["Color"].default_value[:3], dtype=np.float64)

@@ -13,6 +13,8 @@ number) and falls back on the older spelling.
 - Multilayer OpenEXR output: 5.0 made it a media type of its own
   (``image_settings.media_type = 'MULTI_LAYER_IMAGE'``); 4.5 spells it as a file format
   (``file_format = 'OPEN_EXR_MULTILAYER'``).
+- Node-based materials and worlds: 5.0 made every material and world use its nodes
+  and deprecated ``use_nodes`` (reading it warns).
 - Render pass names: 5.0 renamed Cycles' (and every engine's) built-in passes
   "IndexOB" to "Object Index" and "AO" to "Ambient Occlusion", in the release that
   made media types; the media type stands for the rename (the names themselves exist
@@ -65,3 +67,12 @@ PASS_NAMES = {"IndexOB": "Object Index", "AO": "Ambient Occlusion"} if HAS_MEDIA
 def pass_name(name: str) -> str:
     """The running Blender's name of the built-in pass 4.5 calls ``name``."""
     return PASS_NAMES.get(name, name)
+
+
+def uses_nodes(datablock) -> bool:
+    """Whether a material or world renders through its node tree (always, where
+    ``use_nodes`` is deprecated)."""
+    prop = type(datablock).bl_rna.properties.get("use_nodes")
+    if prop is None or getattr(prop, "is_deprecated", False):
+        return True
+    return datablock.use_nodes

@@ -221,3 +221,15 @@ def test_the_built_in_pass_names_are_cycles_own(compat):
     }
     names = {compat.pass_name(name) for name in ("IndexOB", "AO", "Depth", "Normal")}
     assert names <= registered, registered
+
+
+def test_a_world_and_a_material_say_whether_they_render_their_nodes(compat):
+    world, material = bpy.data.worlds.new("World"), bpy.data.materials.new("Material")
+    for datablock in (world, material):
+        if bpy.types.World.bl_rna.properties["use_nodes"].is_deprecated:
+            assert compat.uses_nodes(datablock)
+        else:
+            datablock.use_nodes = False
+            assert not compat.uses_nodes(datablock)
+            datablock.use_nodes = True
+            assert compat.uses_nodes(datablock)
