@@ -14,8 +14,9 @@
 # has none (or CG_GEOMETRY_CHROOT=1), a Debian root made with debootstrap provides it
 # (3.11: bookworm, 3.13: trixie) and the command runs there with chroot, this tree
 # bind-mounted at the same path. Everything is cached under $CG_GEOMETRY_CACHE
-# (default ~/.cache/cg-geometry), keyed by the requirements file's contents, and built
-# under a lock so parallel runs share one copy.
+# (default ~/.cache/cg-geometry), keyed by the contents of the requirements file and of
+# the files it includes ("-r farm.txt", beside it), and built under a lock so parallel
+# runs share one copy.
 set -euo pipefail
 
 ROOT_DIR="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -33,6 +34,14 @@ requirements_of() {
     [[ -f $file ]] || die "no environment for Blender '$1' (requirements/blender-*.txt: $(
         cd "$ROOT_DIR/requirements" && ls blender-*.txt | sed 's/blender-\(.*\)\.txt/\1/' | tr '\n' ' '))"
     echo "$file"
+}
+
+# The files requirements file $1 includes with "-r NAME" (NAME beside it), one a line.
+included_of() {
+    local name
+    sed -n 's/^-r *\([^ #]*\).*/\1/p' "$1" | while read -r name; do
+        echo "$(dirname "$1")/$name"
+    done
 }
 
 python_version_of() {
@@ -91,6 +100,8 @@ make_venv() { # make_venv PYTHON VENV REQUIREMENTS [PREFIX...]: build the venv a
     rm -rf "${ROOT_PREFIX:-}$venv"
     "$@" "$python" -m venv "$venv"
     cp "$requirements" "${ROOT_PREFIX:-}$venv/requirements.txt"
+    # shellcheck disable=SC2046 # one included file a line, none with spaces
+    [[ -z $(included_of "$requirements") ]] || cp $(included_of "$requirements") "${ROOT_PREFIX:-}$venv/"
     "$@" "$venv/bin/python" -m pip install --quiet --no-input --disable-pip-version-check \
         -r "$venv/requirements.txt"
     touch "${ROOT_PREFIX:-}$venv/.complete"
@@ -173,7 +184,8 @@ prepare() {
     requirements="$(requirements_of "$blender")"
     version="$(python_version_of "$requirements")"
     [[ -n $version ]] || die "$requirements names no '# python: X.Y'"
-    key="$(key_of "$requirements")"
+    # shellcheck disable=SC2046
+    key="$(key_of "$requirements" $(included_of "$requirements"))"
     python="$(host_python "$version")"
     if [[ -n $python ]]; then
         local venv="$CACHE/venv/blender-$blender-py$version-$key"
