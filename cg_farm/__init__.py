@@ -1,0 +1,105 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""CG Geometry's farm: frames and ray batches on a Dask cluster (not part of the extension).
+
+:func:`render` renders frames of a .blend with the extension installed in every worker's
+headless Blender; :func:`cast` casts ray batches from ``.npy`` files against a scene
+file, and :func:`.rays.cast_dask` casts ``dask.array`` rays. Both run on an existing
+scheduler (``scheduler="tcp://HOST:PORT"``) or on a local cluster on 127.0.0.1, and
+survive a worker that dies: its chunk runs again elsewhere. The command line is
+``python -m cg_farm`` (``docs/farm.md``).
+"""
+
+from .cluster import TLSFiles, connect
+from .errors import FarmInputError
+from .frame_range import parse_frames
+from .frames import FrameSettings, render_here, render_on_cluster, verify
+from .progress import Summary
+from .rays import RayFiles, cast_dask, cast_files
+from .scene_file import read_scene
+
+__all__ = [
+    "FarmInputError",
+    "FrameSettings",
+    "RayFiles",
+    "Summary",
+    "TLSFiles",
+    "cast",
+    "cast_dask",
+    "cast_files",
+    "connect",
+    "parse_frames",
+    "read_scene",
+    "render",
+    "render_here",
+    "render_on_cluster",
+    "verify",
+]
+
+
+def render(
+    blend,
+    frames,
+    output,
+    *,
+    zip_path=None,
+    render_pass: str = "LAMBERT",
+    chunk: int = 1,
+    retries: int = 2,
+    executable: str | None = None,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    threads_per_worker: int = 1,
+    tls: TLSFiles | None = None,
+    progress_stream=None,
+) -> Summary:
+    """Render ``frames`` (``"1-250"`` or a list of ints) of the .blend ``blend`` into the
+    folder ``output`` as ``frame_NNNN.png`` with a manifest, skipping frames already done.
+
+    ``zip_path``: the extension zip (default: this machine's from ``make build``);
+    ``executable``: a Blender executable for the workers (default: the ``bpy`` module).
+    The cluster is ``scheduler`` (with ``tls``) or a local one of ``workers`` processes
+    of ``threads_per_worker`` threads. Returns the :class:`Summary`; raises
+    :class:`FarmInputError` for bad input.
+    """
+    frame_list = parse_frames(frames) if isinstance(frames, str) else [int(f) for f in frames]
+    settings = FrameSettings(render_pass=render_pass)
+    with connect(scheduler, workers, threads_per_worker, tls) as client:
+        return render_on_cluster(
+            client,
+            blend,
+            frame_list,
+            output,
+            zip_path=zip_path,
+            settings=settings,
+            chunk=chunk,
+            retries=retries,
+            executable=executable,
+            progress_stream=progress_stream,
+        )
+
+
+def cast(
+    scene,
+    rays,
+    output,
+    *,
+    mode: str = "nearest",
+    chunk: int = 1 << 20,
+    retries: int = 2,
+    scheduler: str | None = None,
+    workers: int | None = None,
+    threads_per_worker: int = 1,
+    tls: TLSFiles | None = None,
+    progress_stream=None,
+) -> Summary:
+    """Cast the rays of ``rays`` (a folder of ``origins.npy`` and ``directions.npy``, or
+    one ``(N, 6)`` ``.npy``) against the scene file ``scene`` (``.npz``) in chunks of
+    ``chunk`` rays, writing ``t.npy``, ``index.npy``, ``group.npy``, ``point.npy`` and
+    ``normal.npy`` (``mode="nearest"``) or ``occluded.npy`` into ``output``. The cluster
+    as in :func:`render`. Returns the :class:`Summary`."""
+    arrays = read_scene(scene)
+    ray_files = RayFiles(rays)
+    with connect(scheduler, workers, threads_per_worker, tls) as client:
+        return cast_files(client, arrays, ray_files, output, mode, chunk, retries, progress_stream)

@@ -1,0 +1,274 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""Frames of a .blend rendered on a Dask cluster, each frame file whole or absent.
+
+The client checks the input, sends the extension zip to every worker once (the worker
+plugin :class:`ExtensionPlugin` installs it in the worker's headless Blender) and the
+.blend's bytes once per worker that needs them, and submits one task per chunk of
+frames. A task returns the chunk's PNG files; the client writes each one under a
+temporary name and renames it (:func:`.files.write_whole`), and records it in the
+manifest (:mod:`.manifest`). A worker that dies costs its chunk: the scheduler runs it
+again on another worker, and since only the client writes, nothing is written twice or
+half. A fault in the input (a .blend Blender cannot read, a scene without a camera)
+comes back as a message, not an exception, so it is never retried: the run stops with
+it and the frames done so far stay done.
+"""
+
+import hashlib
+import json
+import pathlib
+import time
+import uuid
+from dataclasses import asdict, dataclass
+
+from distributed import WorkerPlugin, as_completed, get_worker
+
+from . import blender
+from .cluster import retried_tasks
+from .errors import FarmInputError
+from .extension_zip import check_zip
+from .files import readable_file, sha256_of_bytes, writable_folder, write_whole
+from .frame_range import check_in_scene
+from .manifest import Manifest, frame_file_name
+from .progress import ProgressBar, Summary
+from .worker_blender import BlenderChild
+
+PLUGIN_NAME = "cg-farm-extension"
+# The first bytes of a .blend: plain, gzip- or zstd-compressed.
+BLEND_MAGIC = (b"BLENDER", b"\x1f\x8b", b"\x28\xb5\x2f\xfd")
+RENDER_PASSES = ("LAMBERT", "DEPTH", "NORMAL", "INDEX", "SHADOW", "AMBIENT_OCCLUSION")
+
+
+@dataclass(frozen=True)
+class FrameSettings:
+    """How frames are rendered: the renderer (``render_surfaces``: the add-on's operator)
+    and its pass. Part of the scene hash: a change renders every frame again."""
+
+    renderer: str = "render_surfaces"
+    render_pass: str = "LAMBERT"
+
+    def __post_init__(self):
+        if self.renderer not in blender.RENDERERS:
+            raise FarmInputError(f"renderer {self.renderer!r}: one of {sorted(blender.RENDERERS)}")
+        if self.render_pass not in RENDER_PASSES:
+            raise FarmInputError(
+                f"render pass {self.render_pass!r}: one of {', '.join(RENDER_PASSES)}"
+            )
+
+
+@dataclass(frozen=True)
+class BlendInput:
+    """The .blend to render: its name in messages, its bytes and their SHA-256."""
+
+    name: str
+    data: bytes
+    sha256: str
+
+    @classmethod
+    def read(cls, path) -> "BlendInput":
+        file = readable_file(path, ".blend")
+        data = file.read_bytes()
+        if not data.startswith(BLEND_MAGIC):
+            raise FarmInputError(f"{file}: not a .blend file")
+        return cls(str(file), data, sha256_of_bytes(data))
+
+
+def scene_hash(blend: BlendInput, zip_sha256: str, settings: FrameSettings) -> str:
+    """The hash a frame is made from: the .blend, the extension and the settings."""
+    text = json.dumps([blend.sha256, zip_sha256, asdict(settings)], sort_keys=True)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+class FrameWriter:
+    """Writes rendered frames into the output folder and records them in its manifest."""
+
+    def __init__(
+        self, folder: pathlib.Path, manifest: Manifest, scene: str, settings: FrameSettings
+    ):
+        self.folder, self.manifest = folder, manifest
+        self.scene, self.settings = scene, asdict(settings)
+
+    def write(self, rendered: list[tuple[int, bytes]]) -> None:
+        for frame, data in rendered:
+            name = frame_file_name(frame)
+            write_whole(self.folder / name, data)
+            self.manifest.record(
+                frame,
+                {
+                    "file": name,
+                    "sha256": sha256_of_bytes(data),
+                    "bytes": len(data),
+                    "scene": self.scene,
+                    "settings": self.settings,
+                },
+            )
+        self.manifest.save()
+
+
+def chunks(frames: list[int], size: int) -> list[list[int]]:
+    if size < 1:
+        raise FarmInputError(f"--chunk must be at least 1 frame, not {size}")
+    return [frames[start : start + size] for start in range(0, len(frames), size)]
+
+
+class ExtensionPlugin(WorkerPlugin):
+    """Gives each worker a headless Blender with the extension zip installed, once: a
+    :class:`.worker_blender.BlenderChild` rendering with the worker's threads (a worker
+    that joins later gets one too). ``executable`` is a Blender executable to run
+    instead of the ``bpy`` module."""
+
+    name = PLUGIN_NAME
+
+    def __init__(self, zip_name: str, zip_data: bytes, executable: str | None = None):
+        self.zip_name, self.zip_data, self.executable = zip_name, zip_data, executable
+
+    def setup(self, worker):
+        path = pathlib.Path(worker.local_directory) / self.zip_name
+        write_whole(path, self.zip_data)
+        _children[worker.address] = BlenderChild(path, worker.state.nthreads, self.executable)
+
+    def teardown(self, worker):
+        child = _children.pop(worker.address, None)
+        if child is not None:
+            child.close()
+
+
+# The Blender child of each worker of this process (a worker process has one worker).
+_children: dict[str, BlenderChild] = {}
+
+
+def _in_blender(request: str, name: str, sha256: str, data: bytes, *args) -> dict:
+    """Run ``request`` on the .blend ``data`` in this worker's Blender child:
+    ``{"value": ..., "worker": address}``, or ``{"input_error": message}`` for a fault in
+    the input (returned, not raised, so that Dask does not retry it)."""
+    worker = get_worker()
+    try:
+        path = blender.local_copy(name, sha256, data)
+        value = _children[worker.address].call(request, path, name, *args)
+    except FarmInputError as error:
+        return {"input_error": str(error)}
+    return {"value": value, "worker": worker.address}
+
+
+def _blend_bytes(data: bytes) -> bytes:
+    return data
+
+
+def _value(result: dict):
+    if "input_error" in result:
+        raise FarmInputError(result["input_error"])
+    return result["value"]
+
+
+def render_on_cluster(
+    client,
+    blend_path,
+    frames: list[int],
+    output,
+    zip_path=None,
+    settings: FrameSettings = FrameSettings(),
+    chunk: int = 1,
+    retries: int = 2,
+    executable: str | None = None,
+    progress_stream=None,
+    on_chunk_done=None,
+) -> Summary:
+    """Render ``frames`` of ``blend_path`` into ``output`` on the cluster of ``client``.
+
+    Frames already in the output folder's manifest with the current scene hash and an
+    intact file are skipped (resume). ``chunk`` frames go to a task; ``retries`` is how
+    often a task that raised is run again (a lost worker's task is rerun by the
+    scheduler itself). ``executable``: a Blender executable for the workers to run
+    instead of the ``bpy`` module. ``on_chunk_done(frames)`` is called after each chunk is written.
+    Returns the :class:`.progress.Summary`; raises :class:`FarmInputError` for a fault in
+    the input, after the frames finished before it were written.
+    """
+    started = time.perf_counter()
+    blend = BlendInput.read(blend_path)
+    folder = writable_folder(output)
+    manifest = Manifest(folder)
+    zip_file = check_zip(zip_path)
+    zip_data = zip_file.read_bytes()
+    current = scene_hash(blend, sha256_of_bytes(zip_data), settings)
+    summary = Summary("frames")
+
+    client.register_plugin(ExtensionPlugin(zip_file.name, zip_data, executable))
+    # A task's result, not scattered data: if the worker holding it dies, it is made again.
+    data = client.submit(_blend_bytes, blend.data, key=f"blend-{blend.sha256[:16]}")
+    inspect = client.submit(_in_blender, "scene_info", blend.name, blend.sha256, data, pure=False)
+    info = _value(inspect.result())
+    check_in_scene(frames, info["frame_start"], info["frame_end"], blend.name)
+    todo = [frame for frame in frames if manifest.problem(frame, current) is not None]
+    summary.skipped = len(frames) - len(todo)
+
+    writer = FrameWriter(folder, manifest, current, settings)
+    bar = ProgressBar(len(todo), "frames", progress_stream)
+    run = uuid.uuid4().hex[:8]
+    submitted = time.perf_counter()
+    futures = [
+        client.submit(
+            _in_blender,
+            "render_frames",
+            blend.name,
+            blend.sha256,
+            data,
+            part,
+            asdict(settings),
+            key=f"render-frames-{part[0]}-{part[-1]}-{run}",
+            retries=retries,
+        )
+        for part in chunks(todo, chunk)
+    ]
+    try:
+        for future in as_completed(futures):
+            result = future.result()
+            rendered = _value(result)
+            writer.write(rendered)
+            summary.workers.add(result["worker"])
+            summary.count += len(rendered)
+            bar.advance(len(rendered))
+            if on_chunk_done is not None:
+                on_chunk_done([frame for frame, _ in rendered])
+        summary.retried = retried_tasks(client, [future.key for future in futures])
+    finally:
+        bar.close()
+        client.cancel(futures)
+    summary.seconds = time.perf_counter() - submitted
+    summary.total_seconds = time.perf_counter() - started
+    return summary
+
+
+def render_here(
+    blend_path, frames: list[int], output, zip_path=None, settings=FrameSettings()
+) -> Summary:
+    """Render ``frames`` in this process (the per-chunk command a Flamenco or Deadline job
+    runs): the same files and manifest as :func:`render_on_cluster`."""
+    started = time.perf_counter()
+    blend = BlendInput.read(blend_path)
+    folder = writable_folder(output)
+    manifest = Manifest(folder)
+    zip_file = check_zip(zip_path)
+    current = scene_hash(blend, sha256_of_bytes(zip_file.read_bytes()), settings)
+    blender.install_extension(zip_file)
+    path = pathlib.Path(blend.name)
+    info = blender.scene_info(path, blend.name)
+    check_in_scene(frames, info["frame_start"], info["frame_end"], blend.name)
+    todo = [frame for frame in frames if manifest.problem(frame, current) is not None]
+    writer = FrameWriter(folder, manifest, current, settings)
+    summary = Summary("frames", skipped=len(frames) - len(todo), workers={"this process"})
+    submitted = time.perf_counter()
+    for frame in todo:
+        writer.write(blender.render_frames(path, blend.name, [frame], asdict(settings)))
+        summary.count += 1
+    summary.seconds = time.perf_counter() - submitted
+    summary.total_seconds = time.perf_counter() - started
+    return summary
+
+
+def verify(output) -> dict[int, str]:
+    """The frames of ``output``'s manifest whose files are missing or changed."""
+    folder = pathlib.Path(output)
+    if not (folder / "cg_farm.json").is_file():
+        raise FarmInputError(f"{folder}: no cg_farm.json manifest")
+    return Manifest(folder).verify()

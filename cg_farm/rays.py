@@ -1,0 +1,292 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""Ray batches cast on a Dask cluster, in chunks, bit-identical to one process.
+
+The scene (:mod:`.scene_file`) is built once per worker, from arrays that reach each
+worker once. Rays come from memory-mapped ``.npy`` files or from ``dask.array``\\ s:
+
+- :func:`cast_files`: the workers memory-map the ray files and write their chunk's
+  slice of every output ``.npy`` in place; only paths and ray ranges cross the network,
+  so the files must be on a file system every worker sees (always so on one machine).
+  The outputs are ``<field>.npy.partial`` until the last chunk is done, then renamed:
+  a chunk whose worker died is cast again and writes the same bytes, and a run that
+  fails leaves no output at all.
+- :func:`cast_dask`: lazily, one structured block per chunk of rays (:data:`FIELDS`).
+
+Each ray is cast on its own (the core's kernels have no cross-ray state), so the
+chunks together equal one call of :func:`addon.geometry.cast_scene` on every ray, bit
+for bit. Rays a chunk cannot cast (NaN, a zero direction) end the run with an error
+naming the ray range; such a chunk is not retried.
+"""
+
+import pathlib
+import time
+import uuid
+
+import numpy as np
+from distributed import as_completed, get_worker
+
+from .cluster import retried_tasks
+from .errors import FarmInputError
+from .files import writable_folder
+from .progress import ProgressBar, Summary
+from .scene_file import build_surfaces, scene_sha256
+
+# The outputs per mode: name -> (dtype, per-ray shape).
+FIELDS = {
+    "nearest": {
+        "t": (np.float64, ()),
+        "index": (np.int64, ()),
+        "group": (np.int64, ()),
+        "point": (np.float64, (3,)),
+        "normal": (np.float64, (3,)),
+    },
+    "occluded": {"occluded": (np.bool_, ())},
+}
+CHUNK = 1 << 20
+_surfaces: dict[str, object] = {}  # per worker process: scene hash -> built surfaces
+
+
+def _scene_surfaces(sha256: str, arrays: dict):
+    """The surfaces of the scene ``sha256`` in this process, built the first time."""
+    if sha256 not in _surfaces:
+        _surfaces.clear()
+        _surfaces[sha256] = build_surfaces(arrays)
+    return _surfaces[sha256]
+
+
+def cast_chunk(surfaces, origins, directions, mode: str, threads: int | None = None) -> dict:
+    """The fields of ``mode`` for one chunk of rays (arrays ``(n, 3)``)."""
+    from addon.geometry import cast_scene
+    from addon.geometry.queries import scene_occluded
+
+    if mode == "occluded":
+        return {"occluded": scene_occluded(surfaces, origins, directions)}
+    hits = cast_scene(surfaces, origins, directions, threads=threads)
+    return {
+        "t": hits.t,
+        "index": hits.index,
+        "group": hits.group,
+        "point": hits.point,
+        "normal": hits.normal,
+    }
+
+
+def check_chunk(surfaces, origins, directions, mode, threads, where: str, start: int) -> dict:
+    """:func:`cast_chunk` of rays ``start...``, or :class:`FarmInputError` naming ``where``
+    and the ray range (and the first non-finite ray)."""
+    stop = start + len(origins)
+    finite = np.isfinite(origins).all(axis=1) & np.isfinite(directions).all(axis=1)
+    if not finite.all():
+        ray = start + int(np.argmin(finite))
+        raise FarmInputError(f"{where}, rays {start}-{stop - 1}: ray {ray} is NaN or infinite")
+    try:
+        return cast_chunk(surfaces, origins, directions, mode, threads)
+    except (ValueError, ArithmeticError) as error:  # the geometry core's checks
+        raise FarmInputError(f"{where}, rays {start}-{stop - 1}: {error}") from None
+
+
+def hit_count(fields: dict) -> int:
+    """Rays that hit (``nearest``) or are occluded (``occluded``)."""
+    if "occluded" in fields:
+        return int(np.count_nonzero(fields["occluded"]))
+    return int(np.count_nonzero(fields["index"] >= 0))
+
+
+class RayFiles:
+    """Rays as ``.npy`` files: a folder with ``origins.npy`` and ``directions.npy``
+    (each ``(N, 3)`` float64), or one ``(N, 6)`` float64 file (origin, direction)."""
+
+    def __init__(self, path):
+        self.path = pathlib.Path(path)
+        if self.path.is_dir():
+            self.files = (self.path / "origins.npy", self.path / "directions.npy")
+        else:
+            self.files = (self.path,)
+        shape = (None, 3) if len(self.files) == 2 else (None, 6)
+        lengths = []
+        for file in self.files:
+            array = self._open(file)
+            if array.dtype != np.float64 or array.ndim != 2 or array.shape[1] != shape[1]:
+                raise FarmInputError(
+                    f"rays {file}: {array.dtype} {array.shape}, not float64 (N, {shape[1]})"
+                )
+            lengths.append(len(array))
+        if len(set(lengths)) > 1:
+            raise FarmInputError(f"rays {self.path}: origins and directions differ in length")
+        self.count = lengths[0]
+        if not self.count:
+            raise FarmInputError(f"rays {self.path}: no ray")
+
+    @staticmethod
+    def _open(file: pathlib.Path) -> np.ndarray:
+        if not file.is_file():
+            raise FarmInputError(f"rays {file}: no such file")
+        try:
+            return np.load(file, mmap_mode="r", allow_pickle=False)
+        except (OSError, ValueError) as error:
+            raise FarmInputError(f"rays {file}: not a .npy file ({error})") from None
+
+    def slice(self, start: int, stop: int) -> tuple[np.ndarray, np.ndarray]:
+        """Origins and directions of rays ``start:stop`` (read from the memory map)."""
+        if len(self.files) == 2:
+            origins, directions = (self._open(file)[start:stop] for file in self.files)
+        else:
+            both = self._open(self.files[0])[start:stop]
+            origins, directions = both[:, :3], both[:, 3:]
+        return np.ascontiguousarray(origins), np.ascontiguousarray(directions)
+
+
+def _file_task(scene_sha, arrays, rays: RayFiles, start, stop, mode, partials) -> dict:
+    """Cast rays ``start:stop`` of ``rays`` and write them into the ``partials`` files."""
+    worker = get_worker()
+    surfaces = _scene_surfaces(scene_sha, arrays)
+    origins, directions = rays.slice(start, stop)
+    threads = worker.state.nthreads
+    try:
+        fields = check_chunk(
+            surfaces, origins, directions, mode, threads, f"rays {rays.path}", start
+        )
+    except FarmInputError as error:  # returned, not raised: Dask must not retry it
+        return {"input_error": str(error)}
+    for name, values in fields.items():
+        output = np.load(partials[name], mmap_mode="r+")
+        output[start:stop] = values
+        output.flush()
+        del output
+    return {"rays": stop - start, "hits": hit_count(fields), "worker": worker.address}
+
+
+def _scene_arrays(arrays: dict) -> dict:
+    return arrays
+
+
+def cast_files(
+    client,
+    scene: dict,
+    rays,
+    output,
+    mode: str = "nearest",
+    chunk: int = CHUNK,
+    retries: int = 2,
+    progress_stream=None,
+) -> Summary:
+    """Cast the rays of the ``.npy`` files ``rays`` (:class:`RayFiles`) against the
+    checked ``scene`` arrays (:func:`.scene_file.read_scene`) on the cluster of
+    ``client``, writing ``<field>.npy`` of :data:`FIELDS` ``[mode]`` into ``output``.
+    Returns the :class:`.progress.Summary`; raises :class:`FarmInputError` naming the ray
+    range of the first chunk with rays that cannot be cast, leaving no output file."""
+    from addon.geometry import backend_status
+
+    started = time.perf_counter()
+    if mode not in FIELDS:
+        raise FarmInputError(f"mode {mode!r}: one of {', '.join(FIELDS)}")
+    if chunk < 1:
+        raise FarmInputError(f"--chunk must be at least 1 ray, not {chunk}")
+    rays = rays if isinstance(rays, RayFiles) else RayFiles(rays)
+    folder = writable_folder(output)
+    finals = {name: folder / f"{name}.npy" for name in FIELDS[mode]}
+    partials = {name: path.with_name(path.name + ".partial") for name, path in finals.items()}
+    for name, (dtype, shape) in FIELDS[mode].items():
+        np.lib.format.open_memmap(partials[name], "w+", dtype, (rays.count, *shape)).flush()
+    summary = Summary("rays", backend=backend_status())
+    sha = scene_sha256(scene)
+    arrays = client.submit(_scene_arrays, scene, key=f"scene-{sha[:16]}")
+    run = uuid.uuid4().hex[:8]
+    submitted = time.perf_counter()
+    futures = [
+        client.submit(
+            _file_task,
+            sha,
+            arrays,
+            rays,
+            start,
+            min(start + chunk, rays.count),
+            mode,
+            {name: str(path) for name, path in partials.items()},
+            key=f"cast-rays-{start}-{run}",
+            retries=retries,
+        )
+        for start in range(0, rays.count, chunk)
+    ]
+    bar = ProgressBar(rays.count, "rays", progress_stream)
+    finished = False
+    try:
+        for _, result in as_completed(futures, with_results=True):
+            if "input_error" in result:
+                raise FarmInputError(result["input_error"])
+            summary.workers.add(result["worker"])
+            summary.hits += result["hits"]
+            bar.advance(result["rays"])
+        summary.retried = retried_tasks(client, [future.key for future in futures])
+        finished = True
+    finally:
+        bar.close()
+        client.cancel(futures)
+        for name, partial in partials.items():
+            if finished:
+                partial.replace(finals[name])
+            else:
+                partial.unlink(missing_ok=True)
+    summary.count = rays.count
+    summary.seconds = time.perf_counter() - submitted
+    summary.total_seconds = time.perf_counter() - started
+    return summary
+
+
+def _block_task(scene_sha, arrays, mode, origins, directions, block_info=None) -> np.ndarray:
+    """One block of :func:`cast_dask`: a structured array of the fields of ``mode``."""
+    from distributed import get_worker
+
+    start = block_info[None]["array-location"][0][0] if block_info else 0
+    try:
+        threads = get_worker().state.nthreads
+    except ValueError:  # not on a worker (dask's local scheduler)
+        threads = None
+    surfaces = _scene_surfaces(scene_sha, arrays)
+    fields = check_chunk(surfaces, origins, directions, mode, threads, "dask.array rays", start)
+    block = np.empty(len(origins), dtype=record_dtype(mode))
+    for name, values in fields.items():
+        block[name] = values
+    return block
+
+
+def record_dtype(mode: str) -> np.dtype:
+    """The structured dtype of :func:`cast_dask`'s result: one field per output."""
+    return np.dtype([(name, dtype, shape) for name, (dtype, shape) in FIELDS[mode].items()])
+
+
+def cast_dask(scene: dict, origins, directions, mode: str = "nearest"):
+    """Lazily cast ``dask.array`` rays ``origins`` and ``directions`` (N, 3) against the
+    checked ``scene`` arrays: a ``dask.array`` ``(N,)`` of :func:`record_dtype` records
+    (``result["t"]``, ``result["normal"]`` ...), chunked as ``origins``. Computing it
+    raises :class:`FarmInputError` for rays that cannot be cast, naming their range."""
+    import dask
+    import dask.array as da
+
+    if mode not in FIELDS:
+        raise FarmInputError(f"mode {mode!r}: one of {', '.join(FIELDS)}")
+    origins, directions = da.asarray(origins), da.asarray(directions)
+    for name, array in (("origins", origins), ("directions", directions)):
+        if array.ndim != 2 or array.shape[1] != 3 or array.dtype != np.float64:
+            raise FarmInputError(
+                f"dask.array rays: {name} {array.dtype} {array.shape}, not float64 (N, 3)"
+            )
+    if origins.shape != directions.shape:
+        raise FarmInputError("dask.array rays: origins and directions differ in shape")
+    origins = origins.rechunk({1: 3})
+    directions = directions.rechunk(origins.chunks)
+    sha = scene_sha256(scene)
+    arrays = dask.delayed(scene, name=f"scene-{sha[:16]}", pure=True)
+    return da.map_blocks(
+        _block_task,
+        sha,
+        arrays,
+        mode,
+        origins,
+        directions,
+        dtype=record_dtype(mode),
+        drop_axis=1,
+        chunks=(origins.chunks[0],),
+    )
