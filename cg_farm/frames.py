@@ -34,7 +34,6 @@ from .manifest import Manifest, frame_file_name
 from .progress import ProgressBar, Summary
 from .worker_blender import BlenderChild
 
-PLUGIN_NAME = "cg-farm-extension"
 # The first bytes of a .blend: plain, gzip- or zstd-compressed.
 BLEND_MAGIC = (b"BLENDER", b"\x1f\x8b", b"\x28\xb5\x2f\xfd")
 RENDER_PASSES = ("LAMBERT", "DEPTH", "NORMAL", "INDEX", "SHADOW", "AMBIENT_OCCLUSION")
@@ -116,39 +115,44 @@ class ExtensionPlugin(WorkerPlugin):
     """Gives each worker a headless Blender with the extension zip installed, once: a
     :class:`.worker_blender.BlenderChild` rendering with the worker's threads (a worker
     that joins later gets one too). ``executable`` is a Blender executable to run
-    instead of the ``bpy`` module."""
-
-    name = PLUGIN_NAME
+    instead of the ``bpy`` module. Its name is made from the zip and the executable, so
+    that a second run with the same ones finds it registered and starts nothing."""
 
     def __init__(self, zip_name: str, zip_data: bytes, executable: str | None = None):
         self.zip_name, self.zip_data, self.executable = zip_name, zip_data, executable
+        key = json.dumps([sha256_of_bytes(zip_data), executable])
+        self.name = f"cg-farm-blender-{hashlib.sha256(key.encode()).hexdigest()[:16]}"
 
     def setup(self, worker):
         path = pathlib.Path(worker.local_directory) / self.zip_name
         write_whole(path, self.zip_data)
-        _children[worker.address] = BlenderChild(path, worker.state.nthreads, self.executable)
+        _children[self.name] = BlenderChild(path, worker.state.nthreads, self.executable)
 
     def teardown(self, worker):
-        child = _children.pop(worker.address, None)
+        child = _children.pop(self.name, None)
         if child is not None:
             child.close()
 
 
-# The Blender child of each worker of this process (a worker process has one worker).
+# The Blender children of this worker process, by plugin name (a process has one worker).
 _children: dict[str, BlenderChild] = {}
 
 
-def _in_blender(request: str, name: str, sha256: str, data: bytes, *args) -> dict:
-    """Run ``request`` on the .blend ``data`` in this worker's Blender child:
+def _in_blender(plugin: str, request: str, name: str, sha256: str, data: bytes, *args) -> dict:
+    """Run ``request`` on the .blend ``data`` in this worker's Blender child of ``plugin``:
     ``{"value": ..., "worker": address}``, or ``{"input_error": message}`` for a fault in
     the input (returned, not raised, so that Dask does not retry it)."""
     worker = get_worker()
     try:
         path = blender.local_copy(name, sha256, data)
-        value = _children[worker.address].call(request, path, name, *args)
+        value = _children[plugin].call(request, path, name, *args)
     except FarmInputError as error:
         return {"input_error": str(error)}
     return {"value": value, "worker": worker.address}
+
+
+def _has_plugin(dask_scheduler, name: str) -> bool:
+    return name in dask_scheduler.worker_plugins
 
 
 def _blend_bytes(data: bytes) -> bytes:
@@ -193,10 +197,14 @@ def render_on_cluster(
     current = scene_hash(blend, sha256_of_bytes(zip_data), settings)
     summary = Summary("frames")
 
-    client.register_plugin(ExtensionPlugin(zip_file.name, zip_data, executable))
+    plugin = ExtensionPlugin(zip_file.name, zip_data, executable)
+    if not client.run_on_scheduler(_has_plugin, name=plugin.name):
+        client.register_plugin(plugin)
     # A task's result, not scattered data: if the worker holding it dies, it is made again.
     data = client.submit(_blend_bytes, blend.data, key=f"blend-{blend.sha256[:16]}")
-    inspect = client.submit(_in_blender, "scene_info", blend.name, blend.sha256, data, pure=False)
+    inspect = client.submit(
+        _in_blender, plugin.name, "scene_info", blend.name, blend.sha256, data, pure=False
+    )
     info = _value(inspect.result())
     check_in_scene(frames, info["frame_start"], info["frame_end"], blend.name)
     todo = [frame for frame in frames if manifest.problem(frame, current) is not None]
@@ -209,6 +217,7 @@ def render_on_cluster(
     futures = [
         client.submit(
             _in_blender,
+            plugin.name,
             "render_frames",
             blend.name,
             blend.sha256,

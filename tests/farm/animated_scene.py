@@ -4,10 +4,13 @@
 """Write an animated .blend of analytic spheres for the farm's tests and benchmark.
 
     python tests/farm/animated_scene.py OUT.blend [--spheres N] [--size W H] [--frames N]
+                                                  [--vanish-from FRAME]
 
 Sphere Empties (what the add-on renders) in a seeded random cloud, a camera that moves
-along x over the frames and every tenth sphere keyframed, so each frame differs. Pure
-``bpy``: the scene needs no add-on to be made.
+along x over the frames and every tenth sphere keyframed, so each frame differs. With
+``--vanish-from``, every sphere is hidden from that frame on, so those frames have no
+surface to render (an input fault in the middle of a run). Pure ``bpy``: the scene
+needs no add-on to be made.
 """
 
 import argparse
@@ -16,7 +19,7 @@ import bpy
 import numpy as np
 
 
-def build(path: str, spheres: int = 12, size=(32, 24), frames: int = 8) -> None:
+def build(path: str, spheres: int = 12, size=(32, 24), frames: int = 8, vanish_from=None) -> None:
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
     scene.render.resolution_x, scene.render.resolution_y = size
@@ -35,6 +38,11 @@ def build(path: str, spheres: int = 12, size=(32, 24), frames: int = 8) -> None:
             obj.keyframe_insert("location", frame=1)
             obj.location.z += 1.5
             obj.keyframe_insert("location", frame=frames)
+        if vanish_from is not None:
+            obj.hide_viewport = False
+            obj.keyframe_insert("hide_viewport", frame=vanish_from - 1)
+            obj.hide_viewport = True
+            obj.keyframe_insert("hide_viewport", frame=vanish_from)
     camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     scene.collection.objects.link(camera)
     scene.camera = camera
@@ -51,8 +59,9 @@ def main() -> None:
     parser.add_argument("--spheres", type=int, default=12)
     parser.add_argument("--size", type=int, nargs=2, default=(32, 24))
     parser.add_argument("--frames", type=int, default=8)
+    parser.add_argument("--vanish-from", type=int)
     args = parser.parse_args()
-    build(args.path, args.spheres, tuple(args.size), args.frames)
+    build(args.path, args.spheres, tuple(args.size), args.frames, args.vanish_from)
 
 
 if __name__ == "__main__":

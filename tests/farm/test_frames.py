@@ -1,0 +1,143 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""Frames on a local cluster of 2 worker processes: bit for bit the frames of one process.
+
+One cluster for the module. The reference is the per-chunk command run in one process
+(``python -m cg_farm chunk``). Checked: the 8 frames and their manifest, resume after an
+interrupted run (only the missing, changed or stale frames are rendered again),
+verification, an input fault in the middle of the run (the frames before it stay
+done), and, last, a worker killed by its pid while frames are in flight.
+"""
+
+import json
+import os
+import signal
+
+import pytest
+from farm_helpers import FRAMES, frame_bytes, make_scene
+
+from cg_farm import FarmInputError, FrameSettings, render_on_cluster, verify
+from cg_farm.files import sha256_of_file
+
+
+def render(client, blend, output, zip_path, **options):
+    return render_on_cluster(client, blend, FRAMES, output, zip_path=zip_path, **options)
+
+
+def test_two_workers_render_the_frames_of_one_process(
+    local_client, animated_blend, extension_zip, reference_frames, tmp_path
+):
+    summary = render(local_client, animated_blend, tmp_path, extension_zip)
+    assert frame_bytes(tmp_path) == reference_frames
+    assert (summary.count, summary.skipped, summary.retried) == (8, 0, 0)
+    assert len(summary.workers) == 2 and all(
+        w.startswith("tcp://127.0.0.1:") for w in summary.workers
+    )
+    manifest = json.loads((tmp_path / "cg_farm.json").read_text())
+    assert sorted(map(int, manifest["frames"])) == FRAMES
+    for frame, entry in manifest["frames"].items():
+        assert entry["file"] == f"frame_{int(frame):04d}.png"
+        assert entry["sha256"] == sha256_of_file(tmp_path / entry["file"])
+        assert entry["settings"] == {"renderer": "render_surfaces", "render_pass": "LAMBERT"}
+    assert len({entry["scene"] for entry in manifest["frames"].values()}) == 1
+    assert verify(tmp_path) == {}
+
+
+def test_resume_after_an_interrupted_run_renders_only_what_is_missing(
+    local_client, animated_blend, extension_zip, reference_frames, tmp_path
+):
+    written = []
+
+    def interrupt(frames):
+        written.extend(frames)
+        if len(written) >= 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        render(local_client, animated_blend, tmp_path, extension_zip, on_chunk_done=interrupt)
+    done = frame_bytes(tmp_path)
+    assert 3 <= len(done) < 8 and not [name for name in done if name.endswith(".partial")]
+    assert all(reference_frames[name] == data for name, data in done.items())
+
+    summary = render(local_client, animated_blend, tmp_path, extension_zip)
+    assert (summary.count, summary.skipped) == (8 - len(done), len(done))
+    assert frame_bytes(tmp_path) == reference_frames
+
+    # a deleted frame and a changed one are rendered again, and only they
+    (tmp_path / "frame_0002.png").unlink()
+    (tmp_path / "frame_0006.png").write_bytes(b"not the frame")
+    assert verify(tmp_path) == {2: "missing", 6: "changed"}
+    summary = render(local_client, animated_blend, tmp_path, extension_zip)
+    assert (summary.count, summary.skipped) == (2, 6)
+    assert frame_bytes(tmp_path) == reference_frames
+    assert verify(tmp_path) == {}
+
+
+def test_other_settings_make_every_frame_stale(
+    local_client, animated_blend, extension_zip, reference_frames, tmp_path
+):
+    render(local_client, animated_blend, tmp_path, extension_zip)
+    summary = render(
+        local_client,
+        animated_blend,
+        tmp_path,
+        extension_zip,
+        settings=FrameSettings(render_pass="DEPTH"),
+    )
+    assert (summary.count, summary.skipped) == (8, 0)
+    assert all(frame_bytes(tmp_path)[name] != data for name, data in reference_frames.items())
+
+
+def test_an_input_fault_mid_run_stops_it_and_keeps_the_frames_done(
+    local_client, extension_zip, tmp_path
+):
+    blend = make_scene(tmp_path / "vanishing.blend", "--vanish-from", "5")
+    output = tmp_path / "out"
+    with pytest.raises(FarmInputError, match=r"vanishing\.blend, frame [5-8]: No visible sphere"):
+        render(local_client, blend, output, extension_zip)
+    files = frame_bytes(output)
+    assert files and not [name for name in files if name.endswith(".partial")]
+    assert set(files) <= {f"frame_{frame:04d}.png" for frame in range(1, 5)}
+    assert verify(output) == {}
+    assert sorted(json.loads((output / "cg_farm.json").read_text())["frames"]) == sorted(
+        str(int(name[6:10])) for name in files
+    )
+
+
+def test_frames_outside_the_scene_and_an_unreadable_blend(
+    local_client, extension_zip, tmp_path, animated_blend
+):
+    with pytest.raises(
+        FarmInputError, match=r"animated\.blend: frame 9 is outside the scene's frames 1-8"
+    ):
+        render_on_cluster(local_client, animated_blend, [8, 9], tmp_path, zip_path=extension_zip)
+    corrupt = tmp_path / "corrupt.blend"
+    corrupt.write_bytes(animated_blend.read_bytes()[:200])
+    with pytest.raises(
+        FarmInputError, match=r"corrupt\.blend: not a \.blend file Blender can read"
+    ):
+        render_on_cluster(local_client, corrupt, [1], tmp_path, zip_path=extension_zip)
+    assert not list(tmp_path.glob("frame_*"))
+
+
+def test_a_worker_killed_mid_run_costs_only_its_chunk(
+    local_client, animated_blend, extension_zip, reference_frames, tmp_path
+):
+    pids = local_client.run(os.getpid)
+    killed = []
+
+    def kill_one(frames):
+        if not killed:
+            address = sorted(pids)[0]
+            os.kill(pids[address], signal.SIGKILL)
+            killed.append(address)
+
+    summary = render(local_client, animated_blend, tmp_path, extension_zip, on_chunk_done=kill_one)
+    assert killed
+    assert frame_bytes(tmp_path) == reference_frames
+    assert summary.count == 8 and summary.retried >= 1
+    assert verify(tmp_path) == {}
+    # the nanny starts a new worker in its place, with its own Blender
+    local_client.wait_for_workers(2, timeout=60)
+    assert os.getpid() not in local_client.run(os.getpid).values()
