@@ -14,9 +14,16 @@ survive a worker that dies: its chunk runs again elsewhere. The command line is
 from .cluster import TLSFiles, connect
 from .errors import FarmInputError
 from .frame_range import parse_frames
-from .frames import FrameSettings, render_here, render_on_cluster, verify
+from .frames import (
+    FrameSettings,
+    prepare_frames,
+    render_here,
+    render_on_cluster,
+    run_frames,
+    verify,
+)
 from .progress import Summary
-from .rays import RayFiles, cast_dask, cast_files
+from .rays import RayFiles, cast_dask, cast_files, prepare_cast, run_cast
 from .scene_file import read_scene
 
 __all__ = [
@@ -30,10 +37,14 @@ __all__ = [
     "cast_files",
     "connect",
     "parse_frames",
+    "prepare_cast",
+    "prepare_frames",
     "read_scene",
     "render",
     "render_here",
     "render_on_cluster",
+    "run_cast",
+    "run_frames",
     "verify",
 ]
 
@@ -65,19 +76,9 @@ def render(
     """
     frame_list = parse_frames(frames) if isinstance(frames, str) else [int(f) for f in frames]
     settings = FrameSettings(render_pass=render_pass)
+    job = prepare_frames(blend, output, zip_path, settings, chunk, executable)
     with connect(scheduler, workers, threads_per_worker, tls) as client:
-        return render_on_cluster(
-            client,
-            blend,
-            frame_list,
-            output,
-            zip_path=zip_path,
-            settings=settings,
-            chunk=chunk,
-            retries=retries,
-            executable=executable,
-            progress_stream=progress_stream,
-        )
+        return run_frames(client, job, frame_list, retries, progress_stream)
 
 
 def cast(

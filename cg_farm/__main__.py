@@ -19,9 +19,8 @@ import sys
 from .cluster import CONNECT_TIMEOUT, TLSFiles, connect, dashboard
 from .errors import FarmInputError
 from .frame_range import parse_frames
-from .frames import RENDER_PASSES, FrameSettings, render_here, render_on_cluster, verify
-from .rays import CHUNK, FIELDS, RayFiles, cast_files
-from .scene_file import read_scene
+from .frames import RENDER_PASSES, FrameSettings, prepare_frames, render_here, run_frames, verify
+from .rays import CHUNK, FIELDS, prepare_cast, run_cast
 
 EXIT_INPUT = 2
 
@@ -132,32 +131,15 @@ def run(args) -> int:
         )
         print(summary.text())
         return 0
+    # the input is checked before any cluster starts
     if args.command == "render":
         frames = parse_frames(args.frames)
         settings = FrameSettings(render_pass=args.render_pass)
-        _on_cluster(
-            args,
-            lambda client: render_on_cluster(
-                client,
-                args.blend,
-                frames,
-                args.output,
-                zip_path=args.zip,
-                settings=settings,
-                chunk=args.chunk,
-                retries=args.retries,
-                executable=args.blender,
-            ),
-        )
+        job = prepare_frames(args.blend, args.output, args.zip, settings, args.chunk, args.blender)
+        _on_cluster(args, lambda client: run_frames(client, job, frames, args.retries))
         return 0
-    scene = read_scene(args.scene)
-    rays = RayFiles(args.rays)
-    _on_cluster(
-        args,
-        lambda client: cast_files(
-            client, scene, rays, args.output, args.mode, args.chunk, args.retries
-        ),
-    )
+    job = prepare_cast(args.scene, args.rays, args.output, args.mode, args.chunk)
+    _on_cluster(args, lambda client: run_cast(client, job, args.retries))
     return 0
 
 

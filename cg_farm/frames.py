@@ -106,8 +106,6 @@ class FrameWriter:
 
 
 def chunks(frames: list[int], size: int) -> list[list[int]]:
-    if size < 1:
-        raise FarmInputError(f"--chunk must be at least 1 frame, not {size}")
     return [frames[start : start + size] for start in range(0, len(frames), size)]
 
 
@@ -165,39 +163,66 @@ def _value(result: dict):
     return result["value"]
 
 
-def render_on_cluster(
-    client,
+@dataclass(frozen=True)
+class FrameJob:
+    """A frame render with its input checked (:func:`prepare_frames`), ready to run."""
+
+    blend: BlendInput
+    folder: pathlib.Path
+    manifest: Manifest
+    zip_name: str
+    zip_data: bytes
+    settings: FrameSettings
+    scene: str
+    chunk: int
+    executable: str | None
+
+
+def prepare_frames(
     blend_path,
-    frames: list[int],
     output,
     zip_path=None,
     settings: FrameSettings = FrameSettings(),
     chunk: int = 1,
-    retries: int = 2,
     executable: str | None = None,
-    progress_stream=None,
-    on_chunk_done=None,
-) -> Summary:
-    """Render ``frames`` of ``blend_path`` into ``output`` on the cluster of ``client``.
-
-    Frames already in the output folder's manifest with the current scene hash and an
-    intact file are skipped (resume). ``chunk`` frames go to a task; ``retries`` is how
-    often a task that raised is run again (a lost worker's task is rerun by the
-    scheduler itself). ``executable``: a Blender executable for the workers to run
-    instead of the ``bpy`` module. ``on_chunk_done(frames)`` is called after each chunk is written.
-    Returns the :class:`.progress.Summary`; raises :class:`FarmInputError` for a fault in
-    the input, after the frames finished before it were written.
-    """
-    started = time.perf_counter()
+) -> FrameJob:
+    """Check everything :func:`run_frames` can check without a worker: the .blend, the
+    output folder and its manifest, the zip, the chunk size. Raises
+    :class:`FarmInputError`."""
     blend = BlendInput.read(blend_path)
     folder = writable_folder(output)
     manifest = Manifest(folder)
     zip_file = check_zip(zip_path)
     zip_data = zip_file.read_bytes()
-    current = scene_hash(blend, sha256_of_bytes(zip_data), settings)
-    summary = Summary("frames")
+    if chunk < 1:
+        raise FarmInputError(f"--chunk must be at least 1 frame, not {chunk}")
+    scene = scene_hash(blend, sha256_of_bytes(zip_data), settings)
+    return FrameJob(
+        blend, folder, manifest, zip_file.name, zip_data, settings, scene, chunk, executable
+    )
 
-    plugin = ExtensionPlugin(zip_file.name, zip_data, executable)
+
+def run_frames(
+    client,
+    job: FrameJob,
+    frames: list[int],
+    retries: int = 2,
+    progress_stream=None,
+    on_chunk_done=None,
+) -> Summary:
+    """Render ``frames`` of the prepared ``job`` on the cluster of ``client``.
+
+    Frames already in the output folder's manifest with the current scene hash and an
+    intact file are skipped (resume). ``job.chunk`` frames go to a task; ``retries`` is
+    how often a task that raised is run again (a lost worker's task is rerun by the
+    scheduler itself). ``on_chunk_done(frames)`` is called after each chunk is written.
+    Returns the :class:`.progress.Summary`; raises :class:`FarmInputError` for a fault
+    in the input, after the frames finished before it were written.
+    """
+    started = time.perf_counter()
+    blend, manifest, settings = job.blend, job.manifest, job.settings
+    summary = Summary("frames")
+    plugin = ExtensionPlugin(job.zip_name, job.zip_data, job.executable)
     if not client.run_on_scheduler(_has_plugin, name=plugin.name):
         client.register_plugin(plugin)
     # A task's result, not scattered data: if the worker holding it dies, it is made again.
@@ -207,10 +232,10 @@ def render_on_cluster(
     )
     info = _value(inspect.result())
     check_in_scene(frames, info["frame_start"], info["frame_end"], blend.name)
-    todo = [frame for frame in frames if manifest.problem(frame, current) is not None]
+    todo = [frame for frame in frames if manifest.problem(frame, job.scene) is not None]
     summary.skipped = len(frames) - len(todo)
 
-    writer = FrameWriter(folder, manifest, current, settings)
+    writer = FrameWriter(job.folder, manifest, job.scene, settings)
     bar = ProgressBar(len(todo), "frames", progress_stream)
     run = uuid.uuid4().hex[:8]
     submitted = time.perf_counter()
@@ -227,7 +252,7 @@ def render_on_cluster(
             key=f"render-frames-{part[0]}-{part[-1]}-{run}",
             retries=retries,
         )
-        for part in chunks(todo, chunk)
+        for part in chunks(todo, job.chunk)
     ]
     try:
         for future in as_completed(futures):
@@ -246,6 +271,27 @@ def render_on_cluster(
     summary.seconds = time.perf_counter() - submitted
     summary.total_seconds = time.perf_counter() - started
     return summary
+
+
+def render_on_cluster(
+    client,
+    blend_path,
+    frames: list[int],
+    output,
+    zip_path=None,
+    settings: FrameSettings = FrameSettings(),
+    chunk: int = 1,
+    retries: int = 2,
+    executable: str | None = None,
+    progress_stream=None,
+    on_chunk_done=None,
+) -> Summary:
+    """:func:`prepare_frames` and :func:`run_frames` in one: render ``frames`` of
+    ``blend_path`` into ``output`` on the cluster of ``client``. ``zip_path`` is the
+    extension zip (default: this machine's from ``make build``), ``executable`` a Blender
+    executable for the workers to run instead of the ``bpy`` module."""
+    job = prepare_frames(blend_path, output, zip_path, settings, chunk, executable)
+    return run_frames(client, job, frames, retries, progress_stream, on_chunk_done)
 
 
 def render_here(

@@ -23,6 +23,7 @@ naming the ray range; such a chunk is not retried.
 import pathlib
 import time
 import uuid
+from dataclasses import dataclass
 
 import numpy as np
 from distributed import as_completed, get_worker
@@ -31,7 +32,7 @@ from .cluster import retried_tasks
 from .errors import FarmInputError
 from .files import writable_folder
 from .progress import ProgressBar, Summary
-from .scene_file import build_surfaces, scene_sha256
+from .scene_file import build_surfaces, read_scene, scene_sha256
 
 # The outputs per mode: name -> (dtype, per-ray shape).
 FIELDS = {
@@ -162,37 +163,46 @@ def _scene_arrays(arrays: dict) -> dict:
     return arrays
 
 
-def cast_files(
-    client,
-    scene: dict,
-    rays,
-    output,
-    mode: str = "nearest",
-    chunk: int = CHUNK,
-    retries: int = 2,
-    progress_stream=None,
-) -> Summary:
-    """Cast the rays of the ``.npy`` files ``rays`` (:class:`RayFiles`) against the
-    checked ``scene`` arrays (:func:`.scene_file.read_scene`) on the cluster of
-    ``client``, writing ``<field>.npy`` of :data:`FIELDS` ``[mode]`` into ``output``.
-    Returns the :class:`.progress.Summary`; raises :class:`FarmInputError` naming the ray
-    range of the first chunk with rays that cannot be cast, leaving no output file."""
-    from addon.geometry import backend_status
+@dataclass(frozen=True)
+class CastJob:
+    """A ray cast with its input checked (:func:`prepare_cast`), ready to run."""
 
-    started = time.perf_counter()
+    scene: dict
+    rays: RayFiles
+    folder: pathlib.Path
+    mode: str
+    chunk: int
+
+
+def prepare_cast(scene, rays, output, mode: str = "nearest", chunk: int = CHUNK) -> CastJob:
+    """Check everything :func:`run_cast` can check without a worker: ``scene`` (checked
+    arrays, or a scene file for :func:`.scene_file.read_scene`), the ray files (a path or
+    a :class:`RayFiles`), the output folder, ``mode`` and ``chunk``."""
     if mode not in FIELDS:
         raise FarmInputError(f"mode {mode!r}: one of {', '.join(FIELDS)}")
     if chunk < 1:
         raise FarmInputError(f"--chunk must be at least 1 ray, not {chunk}")
+    arrays = scene if isinstance(scene, dict) else read_scene(scene)
     rays = rays if isinstance(rays, RayFiles) else RayFiles(rays)
-    folder = writable_folder(output)
-    finals = {name: folder / f"{name}.npy" for name in FIELDS[mode]}
+    return CastJob(arrays, rays, writable_folder(output), mode, chunk)
+
+
+def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Summary:
+    """Cast the rays of the prepared ``job`` on the cluster of ``client``, writing
+    ``<field>.npy`` of :data:`FIELDS` ``[job.mode]`` into its folder. Returns the
+    :class:`.progress.Summary`; raises :class:`FarmInputError` naming the ray range of
+    the first chunk with rays that cannot be cast, leaving no output file."""
+    from addon.geometry import backend_status
+
+    started = time.perf_counter()
+    rays, mode, chunk = job.rays, job.mode, job.chunk
+    finals = {name: job.folder / f"{name}.npy" for name in FIELDS[mode]}
     partials = {name: path.with_name(path.name + ".partial") for name, path in finals.items()}
     for name, (dtype, shape) in FIELDS[mode].items():
         np.lib.format.open_memmap(partials[name], "w+", dtype, (rays.count, *shape)).flush()
     summary = Summary("rays", backend=backend_status())
-    sha = scene_sha256(scene)
-    arrays = client.submit(_scene_arrays, scene, key=f"scene-{sha[:16]}")
+    sha = scene_sha256(job.scene)
+    arrays = client.submit(_scene_arrays, job.scene, key=f"scene-{sha[:16]}")
     run = uuid.uuid4().hex[:8]
     submitted = time.perf_counter()
     futures = [
@@ -233,6 +243,23 @@ def cast_files(
     summary.seconds = time.perf_counter() - submitted
     summary.total_seconds = time.perf_counter() - started
     return summary
+
+
+def cast_files(
+    client,
+    scene,
+    rays,
+    output,
+    mode: str = "nearest",
+    chunk: int = CHUNK,
+    retries: int = 2,
+    progress_stream=None,
+) -> Summary:
+    """:func:`prepare_cast` and :func:`run_cast` in one: cast the rays of the ``.npy``
+    files ``rays`` against ``scene`` on the cluster of ``client`` into ``output``."""
+    return run_cast(
+        client, prepare_cast(scene, rays, output, mode, chunk), retries, progress_stream
+    )
 
 
 def _block_task(scene_sha, arrays, mode, origins, directions, block_info=None) -> np.ndarray:
