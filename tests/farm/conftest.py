@@ -16,6 +16,16 @@ import pytest
 from farm_helpers import FRAMES, farm, frame_bytes, make_scene
 
 
+def pytest_collection_modifyitems(config, items):
+    """The ``farm_long`` runs only when asked for (``-m farm_long``)."""
+    if "farm_long" in (config.option.markexpr or ""):
+        return
+    skip = pytest.mark.skip(reason="a long run: pytest -m farm_long tests/farm")
+    for item in items:
+        if item.get_closest_marker("farm_long"):
+            item.add_marker(skip)
+
+
 @pytest.fixture(scope="session")
 def animated_blend(tmp_path_factory) -> pathlib.Path:
     """8 frames of 12 moving spheres at 32 × 24."""
