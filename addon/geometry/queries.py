@@ -196,7 +196,7 @@ def all_hits_rays_spheres(
         origins, directions, centers, radii, t_min, t_max
     )
     hits = RayScene._transient(SceneSurfaces(spheres=spheres))._all_hits(
-        origins, directions, t_min, t_max, max_hits, native.thread_count(threads), geometry=False
+        origins, directions, t_min, t_max, max_hits, native.thread_count(threads), details=False
     )
     return AllHits(hits.offsets, hits.t, hits.index, hits.entering)
 

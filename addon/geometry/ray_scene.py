@@ -393,8 +393,10 @@ class RayScene:
 
     # --- the queries on validated arrays (the one-shot functions call these) ----------
 
-    def _intersect(self, origins, directions, t_min, t_max, threads) -> SceneHits:
-        """:meth:`intersect` of ``(N, 3)`` rays and ``(N,)`` bounds validated already.
+    def _intersect(self, origins, directions, t_min, t_max, threads, labels=True) -> SceneHits:
+        """:meth:`intersect` of ``(N, 3)`` rays and ``(N,)`` bounds validated already;
+        ``labels=False`` leaves ``group``, ``owner`` and ``element`` None (a one-shot
+        function of one group has no use for them).
 
         Each group after the first only searches up to the nearest hit found so far; on
         equal ``t`` the earlier group wins."""
@@ -406,92 +408,92 @@ class RayScene:
             limit = t_max if best is None else np.minimum(t_max, best.t)
             hits = _group_nearest(built, origins, directions, t_min, limit, threads)
             if best is None:  # the first group's hits are the best so far, as they are
-                best = SceneHits(
-                    t=hits.t,
-                    index=hits.index,
-                    point=hits.point,
-                    normal=hits.normal,
-                    group=np.where(hits.index >= 0, position, -1),
-                    owner=np.append(group.owner, -1)[hits.index],
-                    element=np.append(group.element, -1)[hits.index],
-                )
+                found = {}
+                if labels:
+                    found = {
+                        "group": np.where(hits.index >= 0, position, -1),
+                        "owner": np.append(group.owner, -1)[hits.index],
+                        "element": np.append(group.element, -1)[hits.index],
+                    }
+                best = SceneHits(**vars(hits), **found)
                 continue
             closer = np.flatnonzero(hits.t < best.t)
             chosen = hits.index[closer]
-            best.t[closer] = hits.t[closer]
-            best.index[closer] = chosen
-            best.point[closer] = hits.point[closer]
-            best.normal[closer] = hits.normal[closer]
-            best.group[closer] = position
-            best.owner[closer] = group.owner[chosen]
-            best.element[closer] = group.element[chosen]
-        return SceneHits.miss(len(origins)) if best is None else best
+            for name in ("t", "index", "point", "normal"):
+                getattr(best, name)[closer] = getattr(hits, name)[closer]
+            if labels:
+                best.group[closer] = position
+                best.owner[closer] = group.owner[chosen]
+                best.element[closer] = group.element[chosen]
+        if best is None:
+            return SceneHits.miss(len(origins))
+        return best
 
     def _occluded(self, origins, directions, t_min, t_max, threads) -> np.ndarray:
         """:meth:`occluded` of validated arrays: each group sees only the rays no earlier
         group occluded."""
         occluded = np.zeros(len(origins), dtype=bool)
+        rays = None  # every ray, until a group occludes some
         for built in self._groups:
             if not len(built.group):
                 continue
-            rays = np.flatnonzero(~occluded)
+            if rays is None:
+                occluded = _group_occluded(built, origins, directions, t_min, t_max, threads)
+                rays = np.flatnonzero(~occluded)
+                continue
             if not rays.size:
                 break
             hit = _group_occluded(
                 built, origins[rays], directions[rays], t_min[rays], t_max[rays], threads
             )
             occluded[rays[hit]] = True
+            rays = rays[~hit]
         return occluded
 
     def _all_hits(
-        self, origins, directions, t_min, t_max, max_hits, threads, geometry=True
+        self, origins, directions, t_min, t_max, max_hits, threads, details=True
     ) -> RaggedSceneHits:
-        """:meth:`all_hits` of validated arrays; ``geometry=False`` leaves ``point`` and
-        ``normal`` None (the one-shot sphere query has no use for them)."""
+        """:meth:`all_hits` of validated arrays; ``details=False`` leaves ``owner``,
+        ``element``, ``point`` and ``normal`` None (the one-shot sphere query has no use
+        for them)."""
         count = len(origins)
-        parts, starts, first = [], [], 0
-        for position, built in enumerate(self._groups):
-            starts.append(first)
-            first += len(built.group)
-            if not len(built.group):
-                continue
-            ray, t, index, entering = _group_all_hits(
-                built, origins, directions, t_min, t_max, max_hits, threads
-            )
-            parts.append((ray, t, index, entering, position))
+        sizes = [len(built.group) for built in self._groups]
+        parts = [
+            (position, _group_all_hits(built, origins, directions, t_min, t_max, max_hits, threads))
+            for position, built in enumerate(self._groups)
+            if sizes[position]
+        ]
         if len(parts) == 1:  # one group lists its hits in order already
-            ray, t, index, entering, position = parts[0]
+            position, (offsets, t, index, entering) = parts[0]
             group = np.full(len(t), position, dtype=np.int64)
-            offsets = np.zeros(count + 1, dtype=np.int64)
-            np.cumsum(np.bincount(ray, minlength=count), out=offsets[1:])
         else:
             # One index over all groups, in group order: sorting by it sorts by group, then
             # by the index within the group.
-            starts = np.array(starts, dtype=np.int64)
-            joined = [(ray, t, starts[g] + index, entering) for ray, t, index, entering, g in parts]
+            starts = np.cumsum([0, *sizes[:-1]], dtype=np.int64)
+            joined = [
+                (np.repeat(np.arange(count), hits.counts()), hits.t, starts[g] + hits.index,
+                 hits.entering)
+                for g, hits in parts
+            ]  # fmt: skip
             offsets, t, index, entering = _ragged(count, joined, max_hits)
-            group = np.searchsorted(starts, index, side="right") - 1
-            group = group.astype(np.int64)
-            index = index - starts[group] if len(index) else index
-        owner, element = (np.empty(len(t), dtype=np.int64) for _ in range(2))
-        point = normal = None
-        if geometry:
-            point, normal = np.empty((len(t), 3)), np.empty((len(t), 3))
+            group = np.searchsorted(starts, index, side="right").astype(np.int64) - 1
+            index = index - starts[group]
+        if not details:
+            return RaggedSceneHits(offsets, t, group, index, None, None, entering, None, None)
+        owner, element = np.empty(len(t), dtype=np.int64), np.empty(len(t), dtype=np.int64)
+        point, normal = np.empty((len(t), 3)), np.empty((len(t), 3))
         ray = np.repeat(np.arange(count), np.diff(offsets))
-        for position, built in enumerate(self._groups):
-            rows = np.flatnonzero(group == position)
-            if not rows.size:
-                continue
+        for position, _ in parts:
+            rows = slice(None) if len(parts) == 1 else np.flatnonzero(group == position)
             chosen = index[rows]
-            owner[rows] = built.group.owner[chosen]
-            element[rows] = built.group.element[chosen]
-            if geometry:
-                hits = _group_hits_at(
-                    built.group, origins[ray[rows]], directions[ray[rows]], t[rows], chosen,
-                    threads,
-                )  # fmt: skip
-                point[rows] = hits.point
-                normal[rows] = hits.normal
+            surface = self._groups[position].group
+            owner[rows] = surface.owner[chosen]
+            element[rows] = surface.element[chosen]
+            hits = _group_hits_at(
+                surface, origins[ray[rows]], directions[ray[rows]], t[rows], chosen, threads
+            )
+            point[rows] = hits.point
+            normal[rows] = hits.normal
         return RaggedSceneHits(offsets, t, group, index, owner, element, entering, point, normal)
 
 
@@ -517,15 +519,14 @@ def _group_occluded(built: BuiltGroup, origins, directions, t_min, t_max, thread
 
 
 def _group_all_hits(built: BuiltGroup, origins, directions, t_min, t_max, max_hits, threads):
-    """``(ray, t, index, entering)`` of every hit of the rays on one group, sorted by ray,
-    then ``t``, index and entry first."""
+    """The :class:`.queries.AllHits` of the rays on one group: sorted by ``t`` within
+    each ray, index and entry first on ties."""
     group = built.group
     if isinstance(group, SphereGroup):
-        hits = all_hits_prepared(
+        return all_hits_prepared(
             origins, directions, group.centers, group.radii, t_min, t_max, max_hits, threads,
             built.bvh,
         )  # fmt: skip
-        return np.repeat(np.arange(len(origins)), hits.counts()), *hits[1:]
     if isinstance(group, EllipsoidGroup):
         return _ellipsoid_all_hits(group, origins, directions, t_min, t_max, max_hits, threads)
     return _walk_all_hits(group, origins, directions, t_min, t_max, max_hits, threads)
@@ -552,7 +553,7 @@ def _ellipsoid_all_hits(group, origins, directions, t_min, t_max, max_hits, thre
         )  # fmt: skip
         pair = np.repeat(np.arange(len(hits.offsets) - 1), hits.counts())
         parts.append((start + pair // elements, hits.t, pair % elements, hits.entering))
-    return _ragged_columns(count, parts, max_hits)
+    return _ragged(count, parts, max_hits)
 
 
 def _walk_all_hits(group, origins, directions, t_min, t_max, max_hits, threads):
@@ -569,13 +570,7 @@ def _walk_all_hits(group, origins, directions, t_min, t_max, max_hits, threads):
         facing = np.einsum("ij,ij->i", hits.normal[hit], d[hit]) < 0.0
         parts.append((rays, t, hits.index[hit], facing))
         start = np.nextafter(t, np.inf)
-    return _ragged_columns(len(origins), parts, max_hits)
-
-
-def _ragged_columns(count, parts, max_hits):
-    """``(ray, t, index, entering)`` of ``parts`` sorted by ray, ``t``, index, entry first."""
-    offsets, t, index, entering = _ragged(count, parts, max_hits)
-    return np.repeat(np.arange(count), np.diff(offsets)), t, index, entering
+    return _ragged(len(origins), parts, max_hits)
 
 
 def _group_hits_at(group, origins, directions, t, index, threads) -> RayHits:

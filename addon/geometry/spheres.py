@@ -92,7 +92,8 @@ def intersect_rays_spheres(
     spheres = SphereGroup(centers, radii)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
     scene = RayScene._transient(SceneSurfaces(spheres=spheres))
-    hits = scene._intersect(origins, directions, t_min, t_max, native.thread_count(threads))
+    threads = native.thread_count(threads)
+    hits = scene._intersect(origins, directions, t_min, t_max, threads, labels=False)
     hits = RayHits(t=hits.t, index=hits.index, point=hits.point, normal=hits.normal)
     return hits.single() if single else hits
 

@@ -276,12 +276,17 @@ def split_sphere_matrices(matrices, owner=None) -> tuple[SphereGroup, EllipsoidG
     return spheres, ellipsoids
 
 
+# The empty groups of a scene without spheres or ellipsoids (shared: nothing can change them).
+_NO_SPHERES = SphereGroup(np.zeros((0, 3)), [])
+_NO_ELLIPSOIDS = EllipsoidGroup(np.zeros((0, 4, 4)))
+
+
 @dataclass(frozen=True, eq=False)
 class SceneSurfaces:
     """All analytic surfaces of a scene: spheres, ellipsoids and any ``extra`` groups."""
 
-    spheres: SphereGroup = field(default_factory=lambda: SphereGroup(np.zeros((0, 3)), []))
-    ellipsoids: EllipsoidGroup = field(default_factory=lambda: EllipsoidGroup(np.zeros((0, 4, 4))))
+    spheres: SphereGroup = field(default_factory=lambda: _NO_SPHERES)
+    ellipsoids: EllipsoidGroup = field(default_factory=lambda: _NO_ELLIPSOIDS)
     extra: tuple = ()
 
     @property
