@@ -110,7 +110,7 @@ class _Spheres:
         return len(self.radii)
 
 
-def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max):
+def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, grid=None):
     """Each ray's nearest sphere: ``(t, index)``, bit-identical to brute force.
 
     Inputs are validated arrays as for :func:`.kernel.nearest_hits_brute_force`:
@@ -120,7 +120,8 @@ def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max):
 
     Few pairs go to brute force, few spheres to every pair, rays sharing an origin to
     :class:`AngularGrid` and everything else (and any block of rays the angular grid
-    does not cover) to :class:`SphereGrid`; rays are processed in blocks of
+    does not cover) to :class:`SphereGrid` (``grid``, built over exactly these spheres
+    ahead, or here when first needed); rays are processed in blocks of
     :data:`RAYS_PER_BLOCK`.
     """
     ray_count, sphere_count = len(origins), len(centers)
@@ -135,7 +136,6 @@ def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max):
         searches.append(lambda rays, spheres: _search_all_pairs(rays, spheres, shared))
     elif shared is not None:
         searches.append(AngularGrid(origins[0], directions, spheres, shared).search)
-    grid = None
     for block in _blocks(ray_count, RAYS_PER_BLOCK):
         rays = _Rays(
             origins[block],

@@ -114,11 +114,14 @@ def occluded_rays_spheres(
     return bool(occluded[0]) if single else occluded
 
 
-def occluded_prepared(origins, directions, centers, radii, t_min, t_max, threads=None, bvh=None):
+def occluded_prepared(
+    origins, directions, centers, radii, t_min, t_max, threads=None, bvh=None, grid=None
+):
     """:func:`occluded_rays_spheres` of validated ``(N, 3)`` rays, ``(N,)`` bounds and
     spheres from :func:`.spheres.prepare_spheres`: ``(N,)`` bool, by the backend of
     :func:`.backend.backend` (the native any-hit kernels, or numpy). ``bvh``: a native
-    BVH over exactly these spheres, as :func:`.spheres.intersect_prepared` takes it."""
+    BVH over exactly these spheres and ``grid`` a numpy grid, as
+    :func:`.spheres.intersect_prepared` takes them."""
     if backend() == "native":
         if bvh is not None:
             return bvh.occluded(origins, directions, t_min, t_max, threads)
@@ -127,7 +130,7 @@ def occluded_prepared(origins, directions, centers, radii, t_min, t_max, threads
         )
     count = len(origins)
     if len(radii) > ALL_PAIRS_SPHERES:
-        _, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max)
+        _, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, grid)
         return index >= 0
     occluded = np.zeros(count, dtype=bool)
     if not len(radii):

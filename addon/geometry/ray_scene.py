@@ -38,6 +38,7 @@ from typing import NamedTuple
 import numpy as np
 
 from . import native
+from .accel import ALL_PAIRS_SPHERES, SphereGrid
 from .backend import backend
 from .errors import GeometryError
 from .quadrics import QuadricGroup
@@ -58,12 +59,14 @@ class SceneClosedError(GeometryError):
 
 
 class BuiltGroup(NamedTuple):
-    """One surface group of a scene and what was built for it: ``bvh``, a
-    :class:`.native.SphereBVH` over a group of spheres (None for other kinds, for few
-    spheres, on the numpy backend and in a one-shot scene)."""
+    """One surface group of a scene and what was built for it over a group of spheres:
+    ``bvh``, a :class:`.native.SphereBVH` (on the native backend), or ``grid``, an
+    :class:`.accel.SphereGrid` (on numpy). Both None for other kinds, for few spheres
+    and in a one-shot scene."""
 
     group: object
     bvh: object = None
+    grid: object = None
 
 
 class RaggedSceneHits(NamedTuple):
@@ -118,16 +121,18 @@ def _owned(group):
     return group
 
 
-def _bvh_for(group):
-    """A native BVH over ``group`` when it is a group of spheres that one pays for and the
-    native backend runs, else None."""
-    if (
-        isinstance(group, SphereGroup)
-        and len(group) > native.BRUTE_FORCE_SPHERES
-        and backend() == "native"
-    ):
-        return native.SphereBVH(group.centers, group.radii)
-    return None
+def _built(group) -> BuiltGroup:
+    """``group`` with its structure for the backend that runs: a native BVH over more
+    than ``native.BRUTE_FORCE_SPHERES`` spheres, a numpy grid over more than
+    ``accel.ALL_PAIRS_SPHERES``; nothing for other kinds."""
+    if not isinstance(group, SphereGroup):
+        return BuiltGroup(group)
+    if backend() == "native":
+        if len(group) > native.BRUTE_FORCE_SPHERES:
+            return BuiltGroup(group, bvh=native.SphereBVH(group.centers, group.radii))
+    elif len(group) > ALL_PAIRS_SPHERES:
+        return BuiltGroup(group, grid=SphereGrid(group.centers, group.radii))
+    return BuiltGroup(group)
 
 
 def _nbytes(value, depth: int = 0) -> int:
@@ -176,10 +181,11 @@ class RayScene:
 
     Notes
     -----
-    Structures are built for the backend that runs when the scene is built: a BVH per
-    group of more than ``native.BRUTE_FORCE_SPHERES`` spheres on the native backend,
-    nothing ahead on numpy. A scene built on numpy and queried on native (or the reverse)
-    still gives the same bits; it just builds nothing ahead.
+    Structures are built for the backend that runs when the scene is built, per group of
+    spheres: a BVH on the native backend (over more than ``native.BRUTE_FORCE_SPHERES``
+    spheres), a uniform grid (:class:`.accel.SphereGrid`, over more than
+    ``accel.ALL_PAIRS_SPHERES``) on numpy. A scene built on one backend and queried on
+    the other still gives the same bits; it builds what that backend needs per call.
     """
 
     def __init__(self, surfaces: SceneSurfaces):
@@ -218,7 +224,7 @@ class RayScene:
         built = []
         try:
             for group in surfaces.groups:
-                built.append(BuiltGroup(group, _bvh_for(group) if build else None))
+                built.append(_built(group) if build else BuiltGroup(group))
         except BaseException:
             for group in built:
                 if group.bvh is not None:
@@ -236,8 +242,8 @@ class RayScene:
     @property
     def nbytes(self) -> int:
         """Bytes held by the scene: its surfaces' arrays plus its native structures."""
-        arrays = sum(_nbytes(group.group) for group in self._groups)
-        return arrays + sum(group.bvh.bytes for group in self._groups if group.bvh is not None)
+        arrays = sum(_nbytes(built.group) + _nbytes(built.grid) for built in self._groups)
+        return arrays + sum(built.bvh.bytes for built in self._groups if built.bvh is not None)
 
     @property
     def closed(self) -> bool:
@@ -504,7 +510,7 @@ def _group_nearest(built: BuiltGroup, origins, directions, t_min, t_max, threads
     group = built.group
     if isinstance(group, SphereGroup):
         return intersect_prepared(
-            origins, directions, group.centers, group.radii, t_min, t_max, threads, built.bvh
+            origins, directions, group.centers, group.radii, t_min, t_max, threads, *built[1:]
         )
     return group.intersect(origins, directions, t_min, t_max, threads)
 
@@ -513,7 +519,7 @@ def _group_occluded(built: BuiltGroup, origins, directions, t_min, t_max, thread
     group = built.group
     if isinstance(group, SphereGroup):
         return occluded_prepared(
-            origins, directions, group.centers, group.radii, t_min, t_max, threads, built.bvh
+            origins, directions, group.centers, group.radii, t_min, t_max, threads, *built[1:]
         )
     return group.intersect(origins, directions, t_min, t_max, threads).index >= 0
 

@@ -99,7 +99,7 @@ def intersect_rays_spheres(
 
 
 def intersect_prepared(
-    origins, directions, centers, radii, t_min, t_max, threads=None, bvh=None
+    origins, directions, centers, radii, t_min, t_max, threads=None, bvh=None, grid=None
 ) -> RayHits:
     """:func:`intersect_rays_spheres` of inputs validated already.
 
@@ -113,6 +113,8 @@ def intersect_prepared(
         A BVH over exactly these spheres (a :class:`.ray_scene.RayScene`'s) for the
         native backend; without one the native backend picks brute force or builds a
         BVH for this call.
+    grid : accel.SphereGrid or None
+        The same for the numpy backend: a grid over exactly these spheres.
 
     Returns
     -------
@@ -126,7 +128,7 @@ def intersect_prepared(
         else:
             t, index = bvh.nearest(origins, directions, t_min, t_max, threads=threads)
     else:
-        t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max)
+        t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, grid)
     return sphere_hit_geometry(origins, directions, centers, t, index, threads)
 
 

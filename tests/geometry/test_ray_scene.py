@@ -272,12 +272,14 @@ def test_the_scene_owns_read_only_copies_and_counts_its_bytes(each_backend):
         with pytest.raises(ValueError, match="read-only"):
             array[0] = 0
     arrays = 500 * (3 * 8 + 8 + 8 + 8)  # centres, radii, owner, element
-    bvh = scene._groups[0].bvh
+    built = scene._groups[0]
     if each_backend == "native":
-        assert bvh is not None and bvh.bytes > 0
-        assert scene.nbytes == arrays + bvh.bytes
+        assert built.grid is None and built.bvh.bytes > 0
+        assert scene.nbytes == arrays + built.bvh.bytes
     else:
-        assert bvh is None and scene.nbytes == arrays
+        grid = sum(a.nbytes for a in vars(built.grid).values() if isinstance(a, np.ndarray))
+        assert built.bvh is None and grid > 0
+        assert scene.nbytes == arrays + grid
     assert len(scene) == 500 and "500 sphere" in repr(scene)
 
 
