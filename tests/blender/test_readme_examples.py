@@ -11,49 +11,14 @@ directory. Pure-core lines import ``addon.geometry`` from the source tree (on
 fenced as ```text. Tracebacks point at the page's own file and line numbers.
 """
 
-import pathlib
 import re
 
 import pytest
+from docs_pages import PAGES, fenced_blocks
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 # Languages a fenced block may declare; anything else (```py, ```python3) would escape
 # this test, so it is refused below.
 KNOWN_LANGUAGES = {"", "python", "text"}
-
-
-def fenced_blocks(page: pathlib.Path) -> list[dict]:
-    """Every fenced block of ``page``: its language, first line number (1-based), source and
-    the nearest heading above it (headings inside fences do not count)."""
-    blocks, heading, lines = [], "(top)", page.read_text(encoding="utf-8").splitlines()
-    name = page.relative_to(ROOT).as_posix()
-    index = 0
-    while index < len(lines):
-        line = lines[index]
-        if line.startswith("```"):
-            start = index + 1
-            end = start
-            while end < len(lines) and not lines[end].startswith("```"):
-                end += 1
-            assert end < len(lines), f"{name}:{index + 1}: unclosed code fence"
-            source = "\n".join(lines[start:end]) + "\n"
-            blocks.append(
-                {
-                    "page": page,
-                    "language": line[3:].strip(),
-                    "line": start + 1,
-                    "source": source,
-                    "heading": heading,
-                }
-            )
-            index = end + 1
-            continue
-        if re.match(r"#{1,6} ", line):
-            heading = line.lstrip("#").strip()
-        index += 1
-    return blocks
-
 
 BLOCKS = [block for page in PAGES for block in fenced_blocks(page)]
 PYTHON_BLOCKS = [block for block in BLOCKS if block["language"] == "python"]
