@@ -241,8 +241,11 @@ class RayScene:
 
     @property
     def nbytes(self) -> int:
-        """Bytes held by the scene: its surfaces' arrays plus its native structures."""
+        """Bytes held by the scene: its surfaces' arrays and its structures (the native
+        BVHs until :meth:`close` frees them)."""
         arrays = sum(_nbytes(built.group) + _nbytes(built.grid) for built in self._groups)
+        if self._closed:
+            return arrays
         return arrays + sum(built.bvh.bytes for built in self._groups if built.bvh is not None)
 
     @property

@@ -32,6 +32,7 @@ from addon.geometry import (
     SphereGroup,
     cast_scene,
     cylinder,
+    intersect_rays_quadrics,
     intersect_rays_spheres,
     set_backend,
 )
@@ -113,6 +114,35 @@ def test_intersect_and_occluded_give_the_bits_of_the_one_shot_functions(each_bac
     )
 
 
+def test_intersect_is_the_nearest_of_each_kind_s_own_function(each_backend):
+    """The scene's nearest hit, rebuilt here from each group's own kernel: the least
+    ``t`` over the groups, the earlier group on a tie."""
+    surfaces = mixed_surfaces()
+    origins, directions = rays(31, 2000)
+    spheres, ellipsoids, (quadrics, points) = surfaces.spheres, surfaces.ellipsoids, surfaces.extra
+    per_group = [
+        intersect_rays_spheres(origins, directions, spheres.centers, spheres.radii),
+        ellipsoids.intersect(origins, directions, np.zeros(2000), np.full(2000, np.inf)),
+        intersect_rays_quadrics(origins, directions, quadrics.quadrics),
+        intersect_rays_spheres(origins, directions, points.centers, points.radii),
+    ]
+    t = np.stack([hits.t for hits in per_group])
+    winner = np.argmin(t, axis=0)  # the first group among equal t
+    rows = np.arange(2000)
+    hits = RayScene(surfaces).intersect(origins, directions)
+    hit = np.isfinite(t[winner, rows])
+    np.testing.assert_array_equal(hits.group, np.where(hit, winner, -1))
+    np.testing.assert_array_equal(hits.t, t[winner, rows])
+    index = np.stack([h.index for h in per_group])[winner, rows]
+    np.testing.assert_array_equal(hits.index, np.where(hit, index, -1))
+    normal = np.stack([h.normal for h in per_group])[winner, rows]
+    np.testing.assert_array_equal(hits.normal[hit], normal[hit])
+    owner = np.array([spheres.owner[0] * 0 + 300, 301, 302])  # ellipsoid, quadric, points
+    expected_owner = np.where(winner == 0, index, owner[np.maximum(winner - 1, 0)])
+    np.testing.assert_array_equal(hits.owner, np.where(hit, expected_owner, -1))
+    assert np.all(np.bincount(winner[hit], minlength=4) > 0)
+
+
 def test_sphere_queries_give_the_bits_of_the_sphere_functions(each_backend):
     centers, radii = sphere_cloud(5, 1000)
     scene = RayScene.from_spheres(centers, radii)
@@ -155,34 +185,36 @@ def test_all_hits_of_each_ray_are_the_single_ray_hits_and_start_at_the_nearest(e
     np.testing.assert_array_equal(limited.counts(), np.minimum(counts, 2))
 
 
-def reference_nearest_t(origin, direction, centers, radii):
-    """The nearest root ``t >= 0`` over every sphere, at 50 digits (None: a miss)."""
+def reference_roots(origin, direction, centers, radii):
+    """Every root ``t >= 0`` over every sphere, ascending, at 50 digits."""
     o, d = ([mpmath.mpf(float(x)) for x in v] for v in (origin, direction))
-    best = None
+    roots = []
     for center, radius in zip(centers, radii, strict=True):
         f = [o[i] - mpmath.mpf(float(center[i])) for i in range(3)]
         a = sum(x * x for x in d)
         b = -sum(f[i] * d[i] for i in range(3))
         disc = b * b - a * (sum(x * x for x in f) - mpmath.mpf(float(radius)) ** 2)
-        if disc < 0:
-            continue
-        for t in ((b - mpmath.sqrt(disc)) / a, (b + mpmath.sqrt(disc)) / a):
-            if t >= 0 and (best is None or t < best):
-                best = t
-    return best
+        if disc >= 0:
+            roots += [
+                t for t in ((b - mpmath.sqrt(disc)) / a, (b + mpmath.sqrt(disc)) / a) if t >= 0
+            ]
+    return sorted(roots)
 
 
-def test_nearest_sphere_hits_match_50_digit_roots(each_backend):
+def test_sphere_hits_match_50_digit_roots(each_backend):
     centers, radii = sphere_cloud(8, 40)
     scene = RayScene.from_spheres(centers, radii)
     origins, directions = rays(9, 150)
     hits = scene.intersect(origins, directions)
+    every = scene.all_hits(origins, directions)
     for ray in range(len(origins)):
-        expected = reference_nearest_t(origins[ray], directions[ray], centers, radii)
-        if expected is None:
-            assert hits.index[ray] == -1
-        else:
-            assert math.isclose(hits.t[ray], float(expected), rel_tol=1e-12, abs_tol=1e-12)
+        expected = [
+            float(t) for t in reference_roots(origins[ray], directions[ray], centers, radii)
+        ]
+        assert hits.index[ray] == (-1 if not expected else hits.index[ray])
+        if expected:
+            assert math.isclose(hits.t[ray], expected[0], rel_tol=1e-12, abs_tol=1e-12)
+        np.testing.assert_allclose(every.of_ray(ray).t, expected, rtol=1e-12, atol=1e-12)
     assert 20 < np.count_nonzero(hits.index >= 0) < len(origins)
 
 
@@ -215,6 +247,7 @@ def test_four_threads_querying_one_scene_give_the_bits_of_one(each_backend):
     batches = [rays(20 + k, 1500) for k in range(8)]
     expected = [scene.intersect(o, d, threads=1) for o, d in batches]
     expected_occluded = [scene.occluded(o, d, t_max=4.0) for o, d in batches]
+    expected_all = [scene.all_hits(o[:100], d[:100]) for o, d in batches]
     results = [None] * len(batches)
     errors = []
     start = threading.Barrier(4)
@@ -224,7 +257,11 @@ def test_four_threads_querying_one_scene_give_the_bits_of_one(each_backend):
             start.wait()
             for k in range(worker, len(batches), 4):
                 o, d = batches[k]
-                results[k] = (scene.intersect(o, d, threads=2), scene.occluded(o, d, t_max=4.0))
+                results[k] = (
+                    scene.intersect(o, d, threads=2),
+                    scene.occluded(o, d, t_max=4.0),
+                    scene.all_hits(o[:100], d[:100]),
+                )
         except Exception as error:  # reported below, in the main thread
             errors.append(error)
 
@@ -234,9 +271,10 @@ def test_four_threads_querying_one_scene_give_the_bits_of_one(each_backend):
     for thread in threads:
         thread.join()
     assert not errors
-    for k, (hits, occluded) in enumerate(results):
+    for k, (hits, occluded, every) in enumerate(results):
         assert_same_bits(hits, expected[k], HIT_FIELDS)
         np.testing.assert_array_equal(occluded, expected_occluded[k])
+        assert_same_bits(every, expected_all[k], (*ALL_HIT_FIELDS, "point", "normal"))
 
 
 def test_a_pickled_scene_gives_the_same_bits(each_backend):
@@ -281,6 +319,9 @@ def test_the_scene_owns_read_only_copies_and_counts_its_bytes(each_backend):
         assert built.bvh is None and grid > 0
         assert scene.nbytes == arrays + grid
     assert len(scene) == 500 and "500 sphere" in repr(scene)
+    scene.close()
+    assert scene.nbytes == arrays + (0 if built.grid is None else grid)
+    assert "closed" in repr(scene)
 
 
 def test_a_closed_scene_refuses_queries_and_pickling(each_backend):
