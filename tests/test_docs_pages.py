@@ -5,6 +5,7 @@
 
 - Every demo file in ``demo_scenes/`` has its row in ``docs/demos.md``, every picture
   ``make demo`` writes is named there, and every demo file the page names exists.
+- No list item is glued onto the end of the previous one (``...nothing).- `cg_...``).
 - A measured figure (a time, a size) on a page comes from ``bench/README.md``, where
   the benchmarks record their figures with machine and date, or carries its own date:
   each figure's numbers appear in ``bench/README.md``, or its paragraph gives the day it
@@ -46,6 +47,26 @@ def test_every_demo_picture_is_named_in_the_demos_page():
     assert pictures, "no pictures found"
     missing = {stem for stem in pictures if f"`{stem}`" not in text}
     assert not missing, f"pictures docs/demos.md does not describe: {missing}"
+
+
+# A sentence's end, then a list item's "- " on the same line: a lost line break.
+GLUED_ITEM = re.compile(r"[.)]- [`*\w]")
+
+
+@pytest.mark.parametrize("page", PAGES, ids=page_name)
+def test_no_list_item_is_glued_onto_the_previous_one(page):
+    glued = [
+        line.strip()
+        for section in prose_sections(page)
+        for line in section.text.splitlines()
+        if GLUED_ITEM.search(line)
+    ]
+    assert not glued, f"{page_name(page)}: a list item lost its line break: {glued}"
+
+
+def test_the_glued_item_pattern_finds_one_and_not_a_dash():
+    assert GLUED_ITEM.search("changes nothing).- `cg_geometry.convert_rotation_mode`")
+    assert not GLUED_ITEM.search("the 0–2 diagonal - a split") and not GLUED_ITEM.search("- `a`")
 
 
 def _in_bench(figure: str) -> bool:
