@@ -32,6 +32,7 @@ from .native_library import library_candidates, platform_tag
 
 ABI_VERSION = 1
 QUADRIC_DOUBLES = 36
+ELLIPSOID_DOUBLES = 15
 # Below this many ray/sphere pairs (or this many spheres) brute force beats building a BVH.
 BRUTE_FORCE_PAIRS = 1 << 14
 BRUTE_FORCE_SPHERES = 4
@@ -41,6 +42,8 @@ _int64_p = ctypes.POINTER(ctypes.c_int64)
 _uint8_p = ctypes.POINTER(ctypes.c_uint8)
 _i64, _i32 = ctypes.c_int64, ctypes.c_int32
 _RAYS = [_i64, _double_p, _double_p, _double_p, _double_p]
+# distance, point, normal, index and inside count of point queries
+_CLOSEST_OUT = [_double_p, _double_p, _double_p, _int64_p, ctypes.POINTER(ctypes.c_int32)]
 _SIGNATURES = {
     "cg_abi_version": (_i32, []),
     "cg_processor_count": (_i32, []),
@@ -70,6 +73,8 @@ _SIGNATURES = {
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
+    "cg_bvh_closest": (_i32, [ctypes.c_void_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
+    "cg_ellipsoids_closest": (_i32, [_i64, _double_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
     "cg_spheres_all_hits_count": (
         _i32,
         [ctypes.c_void_p, *_RAYS, _i64, _double_p, _double_p, _i64, _int64_p, _i32],
@@ -323,6 +328,24 @@ class SphereBVH:
         )
         return t, index, normal, light, image
 
+    def closest(self, points, threads=None):
+        """The nearest sphere surface of each point ``(N, 3)``, as
+        :func:`.point_queries.closest_points` finds it: ``(distance, point, normal,
+        index, inside)`` (signed ``(N,)``, ``(N, 3)``, ``(N, 3)``, int64 ``(N,)``, int64
+        ``(N,)``)."""
+        count = len(_array(points, np.float64, (None, 3), "points"))
+        outputs = _closest_outputs(count)
+        _check(
+            _library().cg_bvh_closest(
+                self._handle,
+                count,
+                _pointer(points, _double_p),
+                *_closest_pointers(outputs),
+                thread_count(threads),
+            )
+        )
+        return _closest_results(outputs)
+
     def occluded(self, origins, directions, t_min, t_max, threads=None):
         """``(N,)`` bool: whether each ray hits any sphere with ``t_min <= t <= t_max``."""
         count, rays = _rays(origins, directions, t_min, t_max)
@@ -524,3 +547,49 @@ def nearest_quadric_hits(origins, directions, packed, t_min, t_max, threads=None
         )
     )
     return t, index
+
+
+def _closest_outputs(count: int):
+    return (
+        np.empty(count),
+        np.empty((count, 3)),
+        np.empty((count, 3)),
+        np.empty(count, dtype=np.int64),
+        np.empty(count, dtype=np.int32),
+    )
+
+
+def _closest_pointers(outputs):
+    distance, point, normal, index, inside = outputs
+    return (
+        _pointer(distance, _double_p),
+        _pointer(point, _double_p),
+        _pointer(normal, _double_p),
+        _pointer(index, _int64_p),
+        _pointer(inside, ctypes.POINTER(ctypes.c_int32)),
+    )
+
+
+def _closest_results(outputs):
+    distance, point, normal, index, inside = outputs
+    return distance, point, normal, index, inside.astype(np.int64)
+
+
+def closest_ellipsoids(points, frames, threads=None):
+    """The nearest of ``frames (K, 15)`` ellipsoids (``EllipsoidFrames.packed``, K >= 1)
+    for each point ``(N, 3)``: as :meth:`SphereBVH.closest`."""
+    library = _library()
+    count = len(_array(points, np.float64, (None, 3), "points"))
+    ellipsoid_count = len(_array(frames, np.float64, (None, ELLIPSOID_DOUBLES), "frames"))
+    outputs = _closest_outputs(count)
+    _check(
+        library.cg_ellipsoids_closest(
+            count,
+            _pointer(points, _double_p),
+            ellipsoid_count,
+            _pointer(frames, _double_p),
+            *_closest_pointers(outputs),
+            thread_count(threads),
+        )
+    )
+    return _closest_results(outputs)

@@ -144,6 +144,26 @@ CG_API int32_t cg_spheres_all_hits_fill(const cg_bvh *bvh, int64_t n, const doub
                                         double *t_out, int64_t *index_out,
                                         uint8_t *entering_out, int32_t threads);
 
+/* --- point queries ------------------------------------------------------------------ */
+
+/* The nearest sphere surface of n points through the BVH (branch and bound, nearest box
+ * first), with the arithmetic of addon/geometry/point_queries.py: distance_out[n] (signed,
+ * negative inside), point_out[n*3] and normal_out[n*3] (the closest point and the unit
+ * outward normal), index_out[n] (the lowest index among equally near spheres) and
+ * inside_out[n] (how many spheres hold the point strictly inside). */
+CG_API int32_t cg_bvh_closest(const cg_bvh *bvh, int64_t n, const double *points,
+                              double *distance_out, double *point_out, double *normal_out,
+                              int64_t *index_out, int32_t *inside_out, int32_t threads);
+
+/* The same over k >= 1 ellipsoids, each CG_ELLIPSOID_DOUBLES doubles: the world -> local
+ * rotation (row-major 3x3, rows the principal directions), the centre, the semi-axes in
+ * descending order; Eberly's bisected root per pair, pairs behind a distance bound. */
+#define CG_ELLIPSOID_DOUBLES 15
+CG_API int32_t cg_ellipsoids_closest(int64_t n, const double *points, int64_t k,
+                                     const double *frames, double *distance_out,
+                                     double *point_out, double *normal_out, int64_t *index_out,
+                                     int32_t *inside_out, int32_t threads);
+
 /* --- a render of spheres ------------------------------------------------------------- */
 
 /* Camera rays, nearest hits and, with lights, Lambert shading with hard shadows of the

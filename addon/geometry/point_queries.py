@@ -1,0 +1,646 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""Point queries on analytic surfaces: the closest point, the signed distance, inside.
+
+For each query point ``p`` and the surfaces of a :class:`.surfaces.SceneSurfaces`
+(spheres, point-cloud points, ellipsoids, sphere and ellipsoid quadrics),
+:func:`closest_points` finds the *nearest surface* (the smallest unsigned distance
+from ``p`` to the surface itself, not to the solid; ties go to the earlier group, then
+to the lowest index, as the rays' ties do) and gives, as a :class:`PointQuery`:
+
+- ``distance``: the distance to that surface, negative when ``p`` lies inside it;
+- ``point`` and ``normal``: the closest point on it and the unit outward normal there;
+- ``group``, ``index``, ``owner``, ``element``: where that surface is (as
+  :class:`.surfaces.SceneHits` names a hit);
+- ``inside``: how many closed surfaces (all of them, not only the nearest) hold ``p``
+  strictly inside.
+
+How each distance is computed, and how exact it is:
+
+- Spheres (and point-cloud points, which are spheres): ``|p - C| - r`` as
+  ``c / (|f| + r)`` with ``f = p - C`` and ``c = |p - C|² - r²`` evaluated in twice the
+  working precision (:func:`.kernel.offset_and_c`, the ray kernel's arithmetic), so no
+  digit is lost to cancellation near the surface: a few ulps of the distance itself.
+  ``p`` is inside when ``c < 0``. At the centre every surface point is nearest; the
+  answer is the one along +Z.
+- Ellipsoids: the world ellipsoid ``T + A S²`` (``S²`` the unit sphere) has semi-axes
+  the singular values of ``A`` along its left singular vectors. ``p`` is mapped into that
+  frame, reflected into the first octant, and the closest point found as Eberly does
+  ("Distance from a Point to an Ellipse, an Ellipsoid, or a Hyperellipsoid", Geometric
+  Tools, 2013): the one root of a monotone function of one variable, bracketed and
+  bisected until the bracket's midpoint is one of its ends, so it is the root to the
+  last bit of its own evaluation; points on an axis or in a coordinate plane (the centre
+  included) take Eberly's lower-dimensional branches, which are exact there. The
+  distance is ``|y - x| = s |y_i / (s + r_i)|``, free of the cancellation of ``y - x``.
+  Far from the surface it is within a few ulps of the exact distance; within about
+  ``1e-8`` semi-axes of the surface the evaluation of the root's function (whose terms
+  are rounded once) bounds the error to a few ulps of the semi-axes instead.
+
+Other quadrics (cylinders, cones, paraboloids, hyperboloids) and clipped quadrics are
+not handled: :func:`closest_points` raises :class:`UnsupportedSurfaceError` naming the
+shape.
+
+Backends: the native library (:mod:`.native`) walks the rays' 4-wide BVH over the
+spheres, nearest box first, and prunes every box farther than the nearest surface
+found (branch and bound); ellipsoids are tried one by one behind the bound
+``max(|p - T| - e_max, e_min - |p - T|)``. The numpy backend tests every pair in blocks,
+behind a cheap prefilter. Both evaluate each pair with the same float64 operations in
+the same order, and the answer (the minimum with its tie rule) does not depend on the
+search order, so both give the same bits.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import native
+from ._arrays import as_float_array
+from .backend import backend
+from .errors import GeometryError, InsufficientInputError
+from .kernel import offset_and_c
+from .quadrics import QuadricGroup
+from .rays import PAIRS_PER_BLOCK
+from .surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
+
+# The prefilter's slack: the plain |p - C| - r is within 4 ε (|p - C| + r) of the exact
+# distance; pairs are kept while their plain distance is within this relative slack of
+# the best plain one (many times that rounding).
+PREFILTER_SLACK = 1e-12
+# The bisection's longest run: the bracket of a double halves to adjacent doubles within
+# 53 - (-1021) steps (Eberly's bound); it ends far sooner in practice.
+MAX_BISECTIONS = 1074
+# The closest point of a sphere's centre (every surface point is as close): along +Z.
+CENTRE_DIRECTION = (0.0, 0.0, 1.0)
+# Doubles per ellipsoid in the native layout: world -> local rotation (row-major 3x3),
+# centre T, semi-axes e0 >= e1 >= e2.
+ELLIPSOID_DOUBLES = 15
+
+_NO_INDEX = np.iinfo(np.int64).max
+
+
+class UnsupportedSurfaceError(GeometryError):
+    """A surface the point queries do not handle (a cylinder, cone, paraboloid,
+    hyperboloid or a clipped quadric)."""
+
+
+@dataclass(frozen=True, eq=False)
+class PointQuery:
+    """The nearest surface of each query point (see the module docstring).
+
+    ``distance`` ``(N,)`` (signed: negative inside the nearest surface), ``point`` and
+    ``normal`` ``(N, 3)``, ``group``, ``index``, ``owner``, ``element`` and ``inside``
+    ``(N,)`` int64. For a single point the fields drop the leading axis.
+    """
+
+    distance: np.ndarray
+    point: np.ndarray
+    normal: np.ndarray
+    group: np.ndarray
+    index: np.ndarray
+    owner: np.ndarray
+    element: np.ndarray
+    inside: np.ndarray
+
+    def single(self) -> "PointQuery":
+        """The same query with the leading axis of every field dropped (one point)."""
+        return PointQuery(**{name: value[0] for name, value in vars(self).items()})
+
+
+@dataclass(frozen=True, eq=False)
+class _Nearest:
+    """One group's nearest element per point: signed ``distance``, ``point``, ``normal``,
+    ``index`` into the group and the ``inside`` count."""
+
+    distance: np.ndarray
+    point: np.ndarray
+    normal: np.ndarray
+    index: np.ndarray
+    inside: np.ndarray
+
+
+# --- spheres -------------------------------------------------------------------------
+
+
+def sphere_pairs(points, centers, radii):
+    """Signed distance, closest point and outward normal of point/sphere pairs.
+
+    Parameters
+    ----------
+    points, centers : (..., 3) float64, broadcast against each other
+    radii : (...) float64
+
+    Returns
+    -------
+    distance : (...) float64, ``|p - C| - r`` to a few ulps (negative inside)
+    point, normal : lists of three (...) arrays, the closest point's and the unit outward
+        normal's components (along +Z at the centre)
+    inside : (...) bool, ``|p - C|² < r²`` decided exactly
+
+    Every value is computed elementwise in a fixed order (the native library repeats it).
+    """
+    high, c = offset_and_c(points, centers, radii)
+    length = np.sqrt((high[0] * high[0] + high[1] * high[1]) + high[2] * high[2])
+    distance = c / (length + radii)
+    at_centre = length == 0.0
+    safe = np.where(at_centre, 1.0, length)
+    normal = [np.where(at_centre, CENTRE_DIRECTION[axis], high[axis] / safe) for axis in range(3)]
+    near = np.abs(distance) <= radii  # from p inward or outward, else from the centre
+    point = [
+        np.where(
+            near,
+            points[..., axis] - distance * normal[axis],
+            centers[..., axis] + radii * normal[axis],
+        )
+        for axis in range(3)
+    ]
+    return distance, point, normal, c < 0.0
+
+
+def _sphere_bounds(points, centers, radii):
+    """The prefilter of point/sphere pairs: ``(lower, upper, may_be_inside)`` ``(B, S)``
+    from the plain distance, bounds of the exact ``|distance|`` with a wide slack."""
+
+    def bounds(rows, spheres):
+        offset = points[rows, np.newaxis, :] - centers[np.newaxis, spheres, :]
+        length = np.sqrt(np.einsum("ijk,ijk->ij", offset, offset))
+        radius = radii[spheres]
+        plain = np.abs(length - radius)
+        slack = PREFILTER_SLACK * (length + radius)
+        return plain - slack, plain + slack, length <= radius * (1.0 + PREFILTER_SLACK)
+
+    return bounds
+
+
+def _sphere_exact(points, centers, radii):
+    def exact(rows, spheres):
+        distance, point, normal, inside = sphere_pairs(
+            points[rows], centers[spheres], radii[spheres]
+        )
+        return distance, np.stack(point, axis=-1), np.stack(normal, axis=-1), inside
+
+    return exact
+
+
+# --- ellipsoids ------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class EllipsoidFrames:
+    """Ellipsoids in their principal frames: ``rotation`` ``(K, 3, 3)`` (world → local,
+    rows the principal directions), ``center`` ``(K, 3)`` and semi-axes ``axes``
+    ``(K, 3)``, descending along each row."""
+
+    rotation: np.ndarray
+    center: np.ndarray
+    axes: np.ndarray
+
+    @classmethod
+    def from_matrices(cls, matrices) -> "EllipsoidFrames":
+        """The ellipsoids ``M S²`` of unit spheres under affine ``matrices`` ``(K, 4, 4)``
+        (validated): ``A = U Σ Vᵀ`` gives semi-axes ``Σ`` along ``U``'s columns."""
+        matrices = np.asarray(matrices, dtype=np.float64).reshape(-1, 4, 4)
+        if not len(matrices):
+            return cls(np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 3)))
+        left, singular, _ = np.linalg.svd(matrices[:, :3, :3])
+        return cls(
+            rotation=np.ascontiguousarray(np.transpose(left, (0, 2, 1))),
+            center=np.ascontiguousarray(matrices[:, :3, 3]),
+            axes=np.ascontiguousarray(singular),
+        )
+
+    def __len__(self) -> int:
+        return len(self.axes)
+
+    def packed(self) -> np.ndarray:
+        """``(K, ELLIPSOID_DOUBLES)`` C-contiguous: rotation, centre, semi-axes."""
+        return np.ascontiguousarray(
+            np.concatenate([self.rotation.reshape(-1, 9), self.center, self.axes], axis=1)
+        )
+
+
+def _local(points, rotation, center):
+    """``R (p - T)`` per component in a fixed order, and ``|p - T|``."""
+    q = [points[..., k] - center[..., k] for k in range(3)]
+    local = [
+        (rotation[..., row, 0] * q[0] + rotation[..., row, 1] * q[1]) + rotation[..., row, 2] * q[2]
+        for row in range(3)
+    ]
+    return local, np.sqrt((q[0] * q[0] + q[1] * q[1]) + q[2] * q[2])
+
+
+def _level(y, axes):
+    """``Σ (y_k / e_k)² - 1``: negative inside, as Eberly's ``g``."""
+    z = [y[k] / axes[..., k] for k in range(3)]
+    return ((z[0] * z[0] + z[1] * z[1]) + z[2] * z[2]) - 1.0
+
+
+def _robust_length(values):
+    """``|v|`` as Eberly's RobustLength: scaled by the largest magnitude (all > 0 here)."""
+    largest = values[0]
+    for value in values[1:]:
+        largest = np.maximum(largest, value)
+    scaled = [value / largest for value in values]
+    total = scaled[0] * scaled[0]
+    for value in scaled[1:]:
+        total = total + value * value
+    return largest * np.sqrt(total)
+
+
+def _bisect(numerators, ratios, s0, s1):
+    """The root ``s`` of ``Σ (n_k / (s + r_k))² = 1`` in ``[s0, s1]`` (Eberly's GetRoot),
+    bisected until the midpoint is an end of the bracket or the function is zero."""
+    s = np.zeros_like(s0)
+    active = np.arange(len(s0))
+    for _ in range(MAX_BISECTIONS):
+        if not active.size:
+            break
+        low, high = s0[active], s1[active]
+        middle = 0.5 * (low + high)
+        s[active] = middle
+        moving = np.flatnonzero((middle != low) & (middle != high))
+        active, middle = active[moving], middle[moving]
+        terms = [n[active] / (middle + r[active]) for n, r in zip(numerators, ratios, strict=True)]
+        total = terms[0] * terms[0]
+        for term in terms[1:]:
+            total = total + term * term
+        g = total - 1.0
+        above, below = g > 0.0, g < 0.0
+        s0[active[above]] = middle[above]
+        s1[active[below]] = middle[below]
+        active = active[above | below]
+    return s
+
+
+def _ellipse(e0, e1, y0, y1):
+    """Eberly's DistancePointEllipse for ``e0 >= e1 > 0``, ``y0, y1 >= 0`` (1-D arrays):
+    the closest point ``(x0, x1)`` and the distance."""
+    x0, x1, distance = np.empty_like(y0), np.empty_like(y0), np.empty_like(y0)
+    upper = y1 > 0.0
+    general = np.flatnonzero(upper & (y0 > 0.0))
+    if general.size:
+        a0, a1, f0, f1 = y0[general], y1[general], e0[general], e1[general]
+        z0, z1 = a0 / f0, a1 / f1
+        g = (z0 * z0 + z1 * z1) - 1.0
+        ratio = (f0 / f1) * (f0 / f1)
+        n0 = ratio * z0
+        s1 = np.where(g < 0.0, 0.0, _robust_length([n0, z1]) - 1.0)
+        s = _bisect([n0, z1], [ratio, np.ones_like(ratio)], z1 - 1.0, s1)
+        u0, u1 = a0 / (s + ratio), a1 / (s + 1.0)
+        on_curve = g == 0.0  # Eberly's exact case: the point itself
+        x0[general] = np.where(on_curve, a0, ratio * u0)
+        x1[general] = np.where(on_curve, a1, u1)
+        distance[general] = np.where(on_curve, 0.0, np.abs(s) * np.sqrt(u0 * u0 + u1 * u1))
+    on_minor = np.flatnonzero(upper & (y0 <= 0.0))
+    x0[on_minor], x1[on_minor] = 0.0, e1[on_minor]
+    distance[on_minor] = np.abs(y1[on_minor] - e1[on_minor])
+    on_major = np.flatnonzero(~upper)
+    if on_major.size:
+        a0, f0, f1 = y0[on_major], e0[on_major], e1[on_major]
+        numerator, denominator = f0 * a0, f0 * f0 - f1 * f1
+        inner = numerator < denominator
+        ratio = np.where(inner, numerator / np.where(inner, denominator, 1.0), 1.0)
+        p0 = np.where(inner, f0 * ratio, f0)
+        p1 = np.where(inner, f1 * np.sqrt(1.0 - ratio * ratio), 0.0)
+        x0[on_major], x1[on_major] = p0, p1
+        distance[on_major] = np.where(
+            inner, np.sqrt((p0 - a0) * (p0 - a0) + p1 * p1), np.abs(a0 - f0)
+        )
+    return x0, x1, distance
+
+
+def _ellipsoid_octant(e, y, g):
+    """Eberly's DistancePointEllipsoid in the first octant: semi-axes ``e`` (three 1-D
+    arrays, ``e0 >= e1 >= e2 > 0``), the point ``y`` (three arrays ``>= 0``) and its
+    level ``g`` (:func:`_level`); returns the closest point ``x`` (three arrays) and the
+    distance."""
+    x = [np.empty_like(y[0]) for _ in range(3)]
+    distance = np.empty_like(y[0])
+    raised = y[2] > 0.0
+    general = np.flatnonzero(raised & (y[1] > 0.0) & (y[0] > 0.0))
+    if general.size:
+        a = [y[k][general] for k in range(3)]
+        f = [e[k][general] for k in range(3)]
+        level = g[general]
+        ratios = [(f[0] / f[2]) * (f[0] / f[2]), (f[1] / f[2]) * (f[1] / f[2])]
+        ratios.append(np.ones_like(ratios[0]))
+        z = [a[k] / f[k] for k in range(3)]
+        numerators = [ratios[0] * z[0], ratios[1] * z[1], z[2]]
+        s1 = np.where(level < 0.0, 0.0, _robust_length(numerators) - 1.0)
+        s = _bisect(numerators, ratios, z[2] - 1.0, s1)
+        u = [a[k] / (s + ratios[k]) for k in range(3)]
+        on_surface = level == 0.0  # Eberly's exact case: the point itself
+        for k in range(3):
+            x[k][general] = np.where(on_surface, a[k], ratios[k] * u[k])
+        length = np.sqrt((u[0] * u[0] + u[1] * u[1]) + u[2] * u[2])
+        distance[general] = np.where(on_surface, 0.0, np.abs(s) * length)
+    # y0 = 0 < y1 or y1 = 0 < y0: the closest point stays in that plane (Eberly's 2-D case)
+    for zero, kept in ((0, 1), (1, 0)):
+        plane = np.flatnonzero(raised & (y[zero] <= 0.0) & (y[kept] > 0.0))
+        if plane.size:
+            x[zero][plane] = 0.0
+            x[kept][plane], x[2][plane], distance[plane] = _ellipse(
+                e[kept][plane], e[2][plane], y[kept][plane], y[2][plane]
+            )
+    axis = np.flatnonzero(raised & (y[1] <= 0.0) & (y[0] <= 0.0))
+    x[0][axis], x[1][axis], x[2][axis] = 0.0, 0.0, e[2][axis]
+    distance[axis] = np.abs(y[2][axis] - e[2][axis])
+    flat = np.flatnonzero(~raised)
+    if flat.size:
+        a = [y[k][flat] for k in range(3)]
+        f = [e[k][flat] for k in range(3)]
+        denominators = [f[0] * f[0] - f[2] * f[2], f[1] * f[1] - f[2] * f[2]]
+        numerators = [f[0] * a[0], f[1] * a[1]]
+        tried = (numerators[0] < denominators[0]) & (numerators[1] < denominators[1])
+        xde = [
+            np.where(tried, n / np.where(tried, d, 1.0), 0.0)
+            for n, d in zip(numerators, denominators, strict=True)
+        ]
+        discriminant = (1.0 - xde[0] * xde[0]) - xde[1] * xde[1]
+        off_plane = tried & (discriminant > 0.0)
+        p = [f[0] * xde[0], f[1] * xde[1], f[2] * np.sqrt(np.where(off_plane, discriminant, 0.0))]
+        in_plane = np.flatnonzero(~off_plane)
+        q0, q1, in_plane_distance = _ellipse(
+            f[0][in_plane], f[1][in_plane], a[0][in_plane], a[1][in_plane]
+        )
+        p[0][in_plane], p[1][in_plane], p[2][in_plane] = q0, q1, 0.0
+        dx, dy = p[0] - a[0], p[1] - a[1]
+        flat_distance = np.sqrt((dx * dx + dy * dy) + p[2] * p[2])
+        flat_distance[in_plane] = in_plane_distance
+        for k in range(3):
+            x[k][flat] = p[k]
+        distance[flat] = flat_distance
+    return x, distance
+
+
+def ellipsoid_pairs(points, rotation, center, axes):
+    """Signed distance, closest point and outward normal of point/ellipsoid pairs.
+
+    Parameters
+    ----------
+    points : (P, 3) float64
+    rotation : (P, 3, 3), center : (P, 3), axes : (P, 3) float64, the ellipsoids as
+        :class:`EllipsoidFrames` holds them (semi-axes descending)
+
+    Returns
+    -------
+    distance : (P,) float64, negative inside
+    point, normal : lists of three (P,) arrays, the closest point and the unit outward
+        normal there, in world space
+    inside : (P,) bool, ``Σ (y_k / e_k)² < 1`` in the ellipsoid's frame
+    """
+    y, _ = _local(points, rotation, center)
+    level = _level(y, axes)
+    e = [axes[:, k] for k in range(3)]
+    sign = [np.where(y[k] < 0.0, -1.0, 1.0) for k in range(3)]
+    local, distance = _ellipsoid_octant(e, [np.abs(y[k]) for k in range(3)], level)
+    local = [sign[k] * local[k] for k in range(3)]
+    gradient = [local[k] / (e[k] * e[k]) for k in range(3)]
+    length = np.sqrt(
+        (gradient[0] * gradient[0] + gradient[1] * gradient[1]) + gradient[2] * gradient[2]
+    )
+    gradient = [gradient[k] / length for k in range(3)]
+
+    def to_world(vector):
+        return [
+            (rotation[:, 0, j] * vector[0] + rotation[:, 1, j] * vector[1])
+            + rotation[:, 2, j] * vector[2]
+            for j in range(3)
+        ]
+
+    point = [center[:, j] + offset for j, offset in enumerate(to_world(local))]
+    inside = level < 0.0
+    return np.where(inside, -distance, distance), point, to_world(gradient), inside
+
+
+def _ellipsoid_bounds(points, frames: EllipsoidFrames):
+    """The prefilter of point/ellipsoid pairs: every surface point lies between
+    ``e_min`` and ``e_max`` from the centre, which bounds the distance both ways."""
+
+    def bounds(rows, ids):
+        y, length = _local(
+            points[rows, np.newaxis, :], frames.rotation[np.newaxis, ids], frames.center[ids]
+        )
+        largest, smallest = frames.axes[ids, 0], frames.axes[ids, 2]
+        slack = PREFILTER_SLACK * (length + largest)
+        lower = np.maximum(np.maximum(length - largest, smallest - length), 0.0)
+        upper = np.maximum(np.abs(length - smallest), np.abs(length - largest))
+        return lower - slack, upper + slack, _level(y, frames.axes[ids]) < 0.0
+
+    return bounds
+
+
+def _ellipsoid_exact(points, frames: EllipsoidFrames):
+    def exact(rows, ids):
+        distance, point, normal, inside = ellipsoid_pairs(
+            points[rows], frames.rotation[ids], frames.center[ids], frames.axes[ids]
+        )
+        return distance, np.stack(point, axis=-1), np.stack(normal, axis=-1), inside
+
+    return exact
+
+
+# --- the search ------------------------------------------------------------------------
+
+
+def _no_nearest(count: int) -> _Nearest:
+    return _Nearest(
+        distance=np.full(count, np.inf),
+        point=np.full((count, 3), np.nan),
+        normal=np.full((count, 3), np.nan),
+        index=np.full(count, -1, dtype=np.int64),
+        inside=np.zeros(count, dtype=np.int64),
+    )
+
+
+def _search_numpy(count: int, element_count: int, bounds, exact) -> _Nearest:
+    """Each point's nearest element by brute force in blocks of pairs.
+
+    ``bounds(rows, ids)`` gives ``(lower, upper, may_be_inside)`` ``(B, S)`` for the
+    points ``rows`` against the elements ``ids``: bounds of the exact ``|distance|``
+    and a superset of the pairs whose point is inside; ``exact(rows, ids)`` the exact
+    ``(distance, point, normal, inside)`` of pairs. Only pairs whose lower bound does not
+    exceed the point's smallest upper bound (or that may be inside) are evaluated.
+    """
+    best = _no_nearest(count)
+    point_block = max(1, PAIRS_PER_BLOCK // element_count)
+    element_block = max(1, PAIRS_PER_BLOCK // point_block)
+    for start in range(0, count, point_block):
+        rows = np.arange(start, min(start + point_block, count))
+        parts = []
+        for first in range(0, element_count, element_block):
+            ids = np.arange(first, min(first + element_block, element_count))
+            parts.append((ids, *bounds(rows, ids)))
+        limit = np.min([np.min(upper, axis=1) for _, _, upper, _ in parts], axis=0)
+        local, elements, near = [], [], []
+        for ids, lower, _, may_be_inside in parts:
+            close = lower <= limit[:, np.newaxis]
+            pair_row, pair_id = np.nonzero(close | may_be_inside)
+            local.append(pair_row)
+            elements.append(ids[pair_id])
+            near.append(close[pair_row, pair_id])
+        local, elements, near = (np.concatenate(part) for part in (local, elements, near))
+        if len(parts) > 1:
+            order = np.argsort(local, kind="stable")
+            local, elements, near = local[order], elements[order], near[order]
+        distance, point, normal, inside = exact(rows[local], elements)
+        best.inside[rows] = np.bincount(local[inside], minlength=len(rows))
+        _merge_pairs(
+            best, rows, local[near], elements[near], distance[near], point[near], normal[near]
+        )
+    return best
+
+
+def _merge_pairs(best: _Nearest, rows, local, element, distance, point, normal) -> None:
+    """Each row's nearest pair (smallest ``|distance|``, then lowest ``element``) among
+    pairs of ``local`` (non-decreasing indices into ``rows``), written into ``best``."""
+    if not len(local):
+        return
+    starts = np.flatnonzero(np.concatenate(([True], local[1:] != local[:-1])))
+    lengths = np.diff(np.append(starts, len(local)))
+    unsigned = np.abs(distance)
+    tied = unsigned == np.repeat(np.minimum.reduceat(unsigned, starts), lengths)
+    lowest = np.minimum.reduceat(np.where(tied, element, _NO_INDEX), starts)
+    winner = np.flatnonzero(tied & (element == np.repeat(lowest, lengths)))
+    target = rows[local[winner]]
+    best.distance[target] = distance[winner]
+    best.point[target] = point[winner]
+    best.normal[target] = normal[winner]
+    best.index[target] = element[winner]
+
+
+def _sphere_nearest(points, group: SphereGroup, threads, use_native: bool) -> _Nearest:
+    if use_native:
+        bvh = native.SphereBVH(group.centers, group.radii)
+        try:
+            return _Nearest(*bvh.closest(points, threads))
+        finally:
+            bvh.close()
+    return _search_numpy(
+        len(points),
+        len(group),
+        _sphere_bounds(points, group.centers, group.radii),
+        _sphere_exact(points, group.centers, group.radii),
+    )
+
+
+def _ellipsoid_nearest(points, frames: EllipsoidFrames, threads, use_native: bool) -> _Nearest:
+    if use_native:
+        return _Nearest(*native.closest_ellipsoids(points, frames.packed(), threads))
+    return _search_numpy(
+        len(points),
+        len(frames),
+        _ellipsoid_bounds(points, frames),
+        _ellipsoid_exact(points, frames),
+    )
+
+
+def quadric_ellipsoid_matrices(group: QuadricGroup) -> np.ndarray:
+    """``(K, 4, 4)``: each quadric of ``group`` as the unit sphere under a matrix.
+
+    Raises :class:`UnsupportedSurfaceError` for a quadric other than an unclipped sphere
+    or ellipsoid (the point queries handle no other).
+    """
+    matrices = []
+    for index, quadric in enumerate(group.quadrics):
+        if quadric.shape not in ("SPHERE", "ELLIPSOID") or quadric.z_range is not None:
+            raise UnsupportedSurfaceError(
+                "closest points are computed on spheres and ellipsoids only, not on the "
+                "{shape} quadric {index}{clipped}",
+                shape=quadric.shape.lower().replace("_", " "),
+                index=index,
+                clipped=" (clipped)" if quadric.z_range is not None else "",
+            )
+        matrices.append(quadric.to_world @ np.diag([*quadric.semi_axes, 1.0]))
+    return np.array(matrices).reshape(-1, 4, 4)
+
+
+def _group_searches(surfaces: SceneSurfaces):
+    """``(group position, search(points, threads, native))`` for every non-empty group,
+    each checked before any search runs."""
+    searches = []
+    for position, group in enumerate(surfaces.groups):
+        if not len(group):
+            continue
+        if isinstance(group, SphereGroup):
+            searches.append((position, lambda p, t, n, g=group: _sphere_nearest(p, g, t, n)))
+            continue
+        if isinstance(group, EllipsoidGroup):
+            frames = EllipsoidFrames.from_matrices(group.matrices)
+        elif isinstance(group, QuadricGroup):
+            frames = EllipsoidFrames.from_matrices(quadric_ellipsoid_matrices(group))
+        else:
+            raise UnsupportedSurfaceError(
+                "closest points are not computed on surfaces of kind {kind}", kind=group.kind
+            )
+        searches.append((position, lambda p, t, n, f=frames: _ellipsoid_nearest(p, f, t, n)))
+    if not searches:
+        raise InsufficientInputError("there is no surface to measure the distance to")
+    return searches
+
+
+def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
+    """The nearest surface of each point: signed distance, closest point, normal, inside.
+
+    Parameters
+    ----------
+    points : (3,) or (N, 3) array_like
+        The query points (world space).
+    surfaces : SceneSurfaces
+        Spheres, point clouds, ellipsoids and unclipped sphere or ellipsoid quadrics.
+    threads : int or None
+        Threads of the native backend (default every core); numpy ignores it.
+
+    Returns
+    -------
+    PointQuery
+        Per point (see the module docstring); single-point fields for a ``(3,)`` input.
+
+    Raises
+    ------
+    NonFiniteInputError
+        NaN or infinity in ``points``.
+    InsufficientInputError
+        ``surfaces`` holds no surface.
+    UnsupportedSurfaceError
+        A cylinder, cone, paraboloid, hyperboloid or clipped quadric among ``surfaces``.
+    """
+    points, single = as_float_array(points, "query points")
+    points = np.ascontiguousarray(points)
+    threads = native.thread_count(threads)
+    use_native = backend() == "native"
+    searches = _group_searches(surfaces)
+    count = len(points)
+    result = PointQuery(
+        distance=np.full(count, np.inf),
+        point=np.full((count, 3), np.nan),
+        normal=np.full((count, 3), np.nan),
+        group=np.full(count, -1, dtype=np.int64),
+        index=np.full(count, -1, dtype=np.int64),
+        owner=np.full(count, -1, dtype=np.int64),
+        element=np.full(count, -1, dtype=np.int64),
+        inside=np.zeros(count, dtype=np.int64),
+    )
+    for position, search in searches if count else ():
+        nearest = search(points, threads, use_native)
+        group = surfaces.groups[position]
+        closer = np.flatnonzero(np.abs(nearest.distance) < np.abs(result.distance))
+        chosen = nearest.index[closer]
+        result.distance[closer] = nearest.distance[closer]
+        result.point[closer] = nearest.point[closer]
+        result.normal[closer] = nearest.normal[closer]
+        result.group[closer] = position
+        result.index[closer] = chosen
+        result.owner[closer] = group.owner[chosen]
+        result.element[closer] = group.element[chosen]
+        np.add(result.inside, nearest.inside, out=result.inside)
+    return result.single() if single else result
+
+
+def closest_points_spheres(points, centers, radii, threads=None) -> PointQuery:
+    """:func:`closest_points` against the spheres ``centers (M, 3)``, ``radii (M,)``.
+
+    Raises as :func:`closest_points`, and :class:`DegenerateGeometryError` on a radius
+    ``<= 0``.
+    """
+    return closest_points(points, SceneSurfaces(spheres=SphereGroup(centers, radii)), threads)

@@ -1,0 +1,415 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * SPDX-FileCopyrightText: 2026 CG Geometry developers
+ *
+ * point_query.c: the nearest surface of query points: spheres through the 4-wide BVH of
+ * bvh.h (branch and bound on the boxes' distance, nearest box first), ellipsoids one by
+ * one behind a distance bound, with the arithmetic of addon/geometry/point_queries.py
+ * (sphere_pairs, ellipsoid_pairs), operation for operation. Compile with
+ * -ffp-contract=off.
+ */
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "bvh.h"
+#include "cg_geometry.h"
+#include "parallel.h"
+#include "sphere_pair.h"
+
+/* Relative slack of every bound (PREFILTER_SLACK in point_queries.py): a box or bound is
+ * skipped only when it is farther than the best distance by more than this. */
+#define SLACK 1e-12
+/* Eberly's longest bisection (MAX_BISECTIONS). */
+#define MAX_BISECTIONS 1074
+/* Points per block of the thread pool. */
+#define POINTS_PER_BLOCK 256
+
+/* --- spheres ------------------------------------------------------------------------- */
+
+/* sphere_pairs for one pair: the signed distance, and (when point is not NULL) the
+ * closest point and outward normal; *inside = c < 0. */
+static void sphere_pair(const double *p, const double *center, double r, double *distance,
+                        int *inside, double *point, double *normal) {
+    double f[3];
+    double c = cg_offset_and_c(p, center, r, f);
+    double length = sqrt((f[0] * f[0] + f[1] * f[1]) + f[2] * f[2]);
+    double d = c / (length + r);
+    *distance = d;
+    *inside = c < 0.0;
+    if (!point) return;
+    for (int k = 0; k < 3; ++k) normal[k] = length == 0.0 ? (k == 2 ? 1.0 : 0.0) : f[k] / length;
+    int near = fabs(d) <= r;
+    for (int k = 0; k < 3; ++k)
+        point[k] = near ? p[k] - d * normal[k] : center[k] + r * normal[k];
+}
+
+/* The squared distance from p to child c's box (0 inside), from the float32 bounds. */
+static inline double box_distance2(const cg_node *node, int c, const double *p) {
+    double total = 0.0;
+    for (int k = 0; k < 3; ++k) {
+        double below = (double)node->box[k][c] - p[k], above = p[k] - (double)node->box[3 + k][c];
+        double gap = below > above ? below : above;
+        if (gap > 0.0) total += gap * gap;
+    }
+    return total;
+}
+
+/* The squared bound a box must not exceed to be visited, for the best |distance| so far. */
+static inline double limit2(double best) {
+    double widened = best * (1.0 + SLACK);
+    return widened * widened;
+}
+
+typedef struct {
+    double best;     /* the best |distance| */
+    int64_t index;   /* its sphere's original index (-1: none) */
+    int64_t slot;    /* and its position in BVH order */
+} sphere_best;
+
+static inline void try_sphere(const cg_bvh *bvh, int64_t s, const double *p, sphere_best *best) {
+    double d;
+    int inside;
+    sphere_pair(p, bvh->spheres[s].center, bvh->spheres[s].radius, &d, &inside, NULL, NULL);
+    double unsigned_d = fabs(d);
+    int64_t index = bvh->index[s];
+    if (unsigned_d < best->best || (unsigned_d == best->best && index < best->index)) {
+        best->best = unsigned_d;
+        best->index = index;
+        best->slot = s;
+    }
+}
+
+/* The nearest sphere of p, starting from *best (a sphere already tried, or none). */
+static void nearest_sphere(const cg_bvh *bvh, const double *p, sphere_best *best) {
+    struct {
+        uint32_t child;
+        double bound2;
+    } stack[CG_STACK_MAX];
+    int64_t top = 0;
+    stack[top].child = 0;
+    stack[top++].bound2 = 0.0;
+    while (top > 0) {
+        --top;
+        uint32_t child = stack[top].child;
+        if (stack[top].bound2 > limit2(best->best)) continue;
+        if (child & CG_LEAF) {
+            int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
+            for (int64_t s = first; s < first + count; ++s) try_sphere(bvh, s, p, best);
+            continue;
+        }
+        const cg_node *node = &bvh->nodes[child];
+        double bound2[CG_BVH_WIDTH];
+        int order[CG_BVH_WIDTH], kept = 0;
+        double limit = limit2(best->best);
+        for (int c = 0; c < CG_BVH_WIDTH; ++c) {
+            if (!(node->used >> c & 1)) continue;
+            bound2[c] = box_distance2(node, c, p);
+            if (bound2[c] > limit) continue;
+            int at = kept++; /* insertion sort, nearest last (on top of the stack) */
+            while (at > 0 && bound2[order[at - 1]] < bound2[c]) {
+                order[at] = order[at - 1];
+                --at;
+            }
+            order[at] = c;
+        }
+        for (int i = 0; i < kept; ++i) {
+            stack[top].child = node->child[order[i]];
+            stack[top++].bound2 = bound2[order[i]];
+        }
+    }
+}
+
+/* How many spheres hold p strictly inside (c < 0): every leaf whose box holds p. */
+static int32_t spheres_inside(const cg_bvh *bvh, const double *p) {
+    uint32_t stack[CG_STACK_MAX];
+    int64_t top = 0;
+    int32_t count = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        uint32_t child = stack[--top];
+        if (child & CG_LEAF) {
+            int64_t first = (child & ~CG_LEAF) >> 3, leaf_count = (child & 7) + 1;
+            for (int64_t s = first; s < first + leaf_count; ++s) {
+                double f[3];
+                count += cg_offset_and_c(p, bvh->spheres[s].center, bvh->spheres[s].radius, f) < 0.0;
+            }
+            continue;
+        }
+        const cg_node *node = &bvh->nodes[child];
+        for (int c = 0; c < CG_BVH_WIDTH; ++c)
+            if (node->used >> c & 1 && box_distance2(node, c, p) == 0.0) stack[top++] = node->child[c];
+    }
+    return count;
+}
+
+typedef struct {
+    const cg_bvh *bvh;
+    const double *points;
+    double *distance_out, *point_out, *normal_out;
+    int64_t *index_out;
+    int32_t *inside_out;
+} sphere_job;
+
+static void sphere_block(void *context, int64_t begin, int64_t end) {
+    const sphere_job *job = context;
+    const cg_bvh *bvh = job->bvh;
+    int64_t previous = -1; /* the slot nearest to the point before: a tight first bound */
+    for (int64_t i = begin; i < end; ++i) {
+        const double *p = job->points + 3 * i;
+        sphere_best best = {INFINITY, -1, -1};
+        if (previous >= 0) try_sphere(bvh, previous, p, &best);
+        nearest_sphere(bvh, p, &best);
+        previous = best.slot;
+        int inside;
+        sphere_pair(p, bvh->spheres[best.slot].center, bvh->spheres[best.slot].radius,
+                    job->distance_out + i, &inside, job->point_out + 3 * i,
+                    job->normal_out + 3 * i);
+        job->index_out[i] = best.index;
+        job->inside_out[i] = spheres_inside(bvh, p);
+    }
+}
+
+int32_t cg_bvh_closest(const cg_bvh *bvh, int64_t n, const double *points, double *distance_out,
+                       double *point_out, double *normal_out, int64_t *index_out,
+                       int32_t *inside_out, int32_t threads) {
+    if (n < 0 || n > INT64_MAX / 3) return CG_ERR_SIZE;
+    if (!bvh) return CG_ERR_NULL;
+    if (n > 0 && (!points || !distance_out || !point_out || !normal_out || !index_out ||
+                  !inside_out))
+        return CG_ERR_NULL;
+    sphere_job job = {.bvh = bvh,
+                      .points = points,
+                      .distance_out = distance_out,
+                      .point_out = point_out,
+                      .normal_out = normal_out,
+                      .index_out = index_out,
+                      .inside_out = inside_out};
+    cg_parallel_for(n, POINTS_PER_BLOCK, threads, sphere_block, &job);
+    return CG_OK;
+}
+
+/* --- ellipsoids (Eberly) --------------------------------------------------------------- */
+
+/* _robust_length of n values, all > 0 */
+static double robust_length(const double *v, int n) {
+    double largest = v[0];
+    for (int k = 1; k < n; ++k) largest = cg_np_maximum(largest, v[k]);
+    double total = 0.0;
+    for (int k = 0; k < n; ++k) {
+        double scaled = v[k] / largest;
+        total = k == 0 ? scaled * scaled : total + scaled * scaled;
+    }
+    return largest * sqrt(total);
+}
+
+/* _bisect for one root: sum_k (n_k / (s + r_k))^2 = 1 in [s0, s1] */
+static double bisect(const double *numerators, const double *ratios, int n, double s0,
+                     double s1) {
+    double s = 0.0;
+    for (int i = 0; i < MAX_BISECTIONS; ++i) {
+        s = 0.5 * (s0 + s1);
+        if (s == s0 || s == s1) break;
+        double total = 0.0;
+        for (int k = 0; k < n; ++k) {
+            double term = numerators[k] / (s + ratios[k]);
+            total = k == 0 ? term * term : total + term * term;
+        }
+        double g = total - 1.0;
+        if (g > 0.0) s0 = s;
+        else if (g < 0.0) s1 = s;
+        else break;
+    }
+    return s;
+}
+
+/* _ellipse: e0 >= e1 > 0, y0, y1 >= 0; writes x0, x1, returns the distance */
+static double ellipse(double e0, double e1, double y0, double y1, double *x0, double *x1) {
+    if (y1 > 0.0) {
+        if (y0 > 0.0) {
+            double z0 = y0 / e0, z1 = y1 / e1;
+            double g = (z0 * z0 + z1 * z1) - 1.0;
+            if (g == 0.0) {
+                *x0 = y0;
+                *x1 = y1;
+                return 0.0;
+            }
+            double ratio = (e0 / e1) * (e0 / e1);
+            double numerators[2] = {ratio * z0, z1}, ratios[2] = {ratio, 1.0};
+            double s1 = g < 0.0 ? 0.0 : robust_length(numerators, 2) - 1.0;
+            double s = bisect(numerators, ratios, 2, z1 - 1.0, s1);
+            double u0 = y0 / (s + ratio), u1 = y1 / (s + 1.0);
+            *x0 = ratio * u0;
+            *x1 = u1;
+            return fabs(s) * sqrt(u0 * u0 + u1 * u1);
+        }
+        *x0 = 0.0;
+        *x1 = e1;
+        return fabs(y1 - e1);
+    }
+    double numerator = e0 * y0, denominator = e0 * e0 - e1 * e1;
+    if (numerator < denominator) {
+        double ratio = numerator / denominator;
+        double p0 = e0 * ratio, p1 = e1 * sqrt(1.0 - ratio * ratio);
+        *x0 = p0;
+        *x1 = p1;
+        return sqrt((p0 - y0) * (p0 - y0) + p1 * p1);
+    }
+    *x0 = e0;
+    *x1 = 0.0;
+    return fabs(y0 - e0);
+}
+
+/* _ellipsoid_octant: e descending, y >= 0, g its level; writes x, returns the distance */
+static double ellipsoid_octant(const double *e, const double *y, double g, double *x) {
+    if (y[2] > 0.0) {
+        if (y[1] > 0.0 && y[0] > 0.0) {
+            if (g == 0.0) {
+                for (int k = 0; k < 3; ++k) x[k] = y[k];
+                return 0.0;
+            }
+            double ratios[3] = {(e[0] / e[2]) * (e[0] / e[2]), (e[1] / e[2]) * (e[1] / e[2]), 1.0};
+            double z[3] = {y[0] / e[0], y[1] / e[1], y[2] / e[2]};
+            double numerators[3] = {ratios[0] * z[0], ratios[1] * z[1], z[2]};
+            double s1 = g < 0.0 ? 0.0 : robust_length(numerators, 3) - 1.0;
+            double s = bisect(numerators, ratios, 3, z[2] - 1.0, s1);
+            double u[3];
+            for (int k = 0; k < 3; ++k) {
+                u[k] = y[k] / (s + ratios[k]);
+                x[k] = ratios[k] * u[k];
+            }
+            return fabs(s) * sqrt((u[0] * u[0] + u[1] * u[1]) + u[2] * u[2]);
+        }
+        for (int zero = 0; zero < 2; ++zero) {
+            int kept = 1 - zero;
+            if (y[zero] <= 0.0 && y[kept] > 0.0) {
+                x[zero] = 0.0;
+                return ellipse(e[kept], e[2], y[kept], y[2], &x[kept], &x[2]);
+            }
+        }
+        x[0] = x[1] = 0.0;
+        x[2] = e[2];
+        return fabs(y[2] - e[2]);
+    }
+    double denominators[2] = {e[0] * e[0] - e[2] * e[2], e[1] * e[1] - e[2] * e[2]};
+    double numerators[2] = {e[0] * y[0], e[1] * y[1]};
+    if (numerators[0] < denominators[0] && numerators[1] < denominators[1]) {
+        double xde0 = numerators[0] / denominators[0], xde1 = numerators[1] / denominators[1];
+        double discriminant = (1.0 - xde0 * xde0) - xde1 * xde1;
+        if (discriminant > 0.0) {
+            x[0] = e[0] * xde0;
+            x[1] = e[1] * xde1;
+            x[2] = e[2] * sqrt(discriminant);
+            double dx = x[0] - y[0], dy = x[1] - y[1];
+            return sqrt((dx * dx + dy * dy) + x[2] * x[2]);
+        }
+    }
+    x[2] = 0.0;
+    return ellipse(e[0], e[1], y[0], y[1], &x[0], &x[1]);
+}
+
+/* _local: R (p - T) and |p - T| */
+static double to_local(const double *frame, const double *p, double *y) {
+    const double *rotation = frame, *center = frame + 9;
+    double q[3];
+    for (int k = 0; k < 3; ++k) q[k] = p[k] - center[k];
+    for (int row = 0; row < 3; ++row)
+        y[row] = (rotation[3 * row] * q[0] + rotation[3 * row + 1] * q[1]) +
+                 rotation[3 * row + 2] * q[2];
+    return sqrt((q[0] * q[0] + q[1] * q[1]) + q[2] * q[2]);
+}
+
+/* _level */
+static double level(const double *y, const double *e) {
+    double z[3];
+    for (int k = 0; k < 3; ++k) z[k] = y[k] / e[k];
+    return ((z[0] * z[0] + z[1] * z[1]) + z[2] * z[2]) - 1.0;
+}
+
+/* ellipsoid_pairs for one pair, y and g given: signed distance, point, normal (world) */
+static double ellipsoid_pair(const double *frame, const double *y, double g, double *point,
+                             double *normal) {
+    const double *rotation = frame, *center = frame + 9, *e = frame + 12;
+    double sign[3], a[3], x[3], gradient[3];
+    for (int k = 0; k < 3; ++k) {
+        sign[k] = y[k] < 0.0 ? -1.0 : 1.0;
+        a[k] = fabs(y[k]);
+    }
+    double distance = ellipsoid_octant(e, a, g, x);
+    for (int k = 0; k < 3; ++k) {
+        x[k] = sign[k] * x[k];
+        gradient[k] = x[k] / (e[k] * e[k]);
+    }
+    double length = sqrt((gradient[0] * gradient[0] + gradient[1] * gradient[1]) +
+                         gradient[2] * gradient[2]);
+    for (int k = 0; k < 3; ++k) gradient[k] = gradient[k] / length;
+    if (point) {
+        for (int j = 0; j < 3; ++j) {
+            point[j] = center[j] + ((rotation[j] * x[0] + rotation[3 + j] * x[1]) +
+                                    rotation[6 + j] * x[2]);
+            normal[j] = (rotation[j] * gradient[0] + rotation[3 + j] * gradient[1]) +
+                        rotation[6 + j] * gradient[2];
+        }
+    }
+    return g < 0.0 ? -distance : distance;
+}
+
+typedef struct {
+    int64_t k;
+    const double *frames, *points;
+    double *distance_out, *point_out, *normal_out;
+    int64_t *index_out;
+    int32_t *inside_out;
+} ellipsoid_job;
+
+static void ellipsoid_block(void *context, int64_t begin, int64_t end) {
+    const ellipsoid_job *job = context;
+    for (int64_t i = begin; i < end; ++i) {
+        const double *p = job->points + 3 * i;
+        double best = INFINITY;
+        int64_t best_index = -1;
+        int32_t inside = 0;
+        for (int64_t j = 0; j < job->k; ++j) {
+            const double *frame = job->frames + CG_ELLIPSOID_DOUBLES * j, *e = frame + 12;
+            double y[3];
+            double length = to_local(frame, p, y);
+            double g = level(y, e);
+            inside += g < 0.0;
+            double slack = SLACK * (length + e[0]);
+            double lower = cg_np_maximum(cg_np_maximum(length - e[0], e[2] - length), 0.0);
+            if (lower - slack > best) continue;
+            double d = fabs(ellipsoid_pair(frame, y, g, NULL, NULL));
+            if (d < best) {
+                best = d;
+                best_index = j;
+            }
+        }
+        const double *frame = job->frames + CG_ELLIPSOID_DOUBLES * best_index;
+        double y[3];
+        to_local(frame, p, y);
+        job->distance_out[i] = ellipsoid_pair(frame, y, level(y, frame + 12),
+                                              job->point_out + 3 * i, job->normal_out + 3 * i);
+        job->index_out[i] = best_index;
+        job->inside_out[i] = inside;
+    }
+}
+
+int32_t cg_ellipsoids_closest(int64_t n, const double *points, int64_t k, const double *frames,
+                              double *distance_out, double *point_out, double *normal_out,
+                              int64_t *index_out, int32_t *inside_out, int32_t threads) {
+    if (n < 0 || n > INT64_MAX / 3 || k < 1 || k > INT64_MAX / CG_ELLIPSOID_DOUBLES)
+        return CG_ERR_SIZE;
+    if (!frames) return CG_ERR_NULL;
+    if (n > 0 && (!points || !distance_out || !point_out || !normal_out || !index_out ||
+                  !inside_out))
+        return CG_ERR_NULL;
+    ellipsoid_job job = {.k = k,
+                         .frames = frames,
+                         .points = points,
+                         .distance_out = distance_out,
+                         .point_out = point_out,
+                         .normal_out = normal_out,
+                         .index_out = index_out,
+                         .inside_out = inside_out};
+    cg_parallel_for(n, POINTS_PER_BLOCK / 4, threads, ellipsoid_block, &job);
+    return CG_OK;
+}
