@@ -58,7 +58,7 @@ from . import native
 from ._arrays import as_float_array
 from .backend import backend
 from .errors import GeometryError, InsufficientInputError
-from .kernel import offset_and_c
+from .kernel import offset_and_c, two_square, two_sum
 from .quadrics import QuadricGroup
 from .rays import PAIRS_PER_BLOCK
 from .surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
@@ -76,6 +76,11 @@ CENTRE_DIRECTION = (0.0, 0.0, 1.0)
 # centre T, semi-axes e0 >= e1 >= e2.
 ELLIPSOID_DOUBLES = 15
 
+# Newton steps that polish the bisected root (the first lands within rounding of the
+# exact problem's root, the second settles its last bit).
+NEWTON_STEPS = 2
+
+_SPLITTER = 134217729.0  # 2**27 + 1: Dekker's splitting constant
 _NO_INDEX = np.iinfo(np.int64).max
 
 
@@ -229,10 +234,66 @@ def _local(points, rotation, center):
     return local, np.sqrt((q[0] * q[0] + q[1] * q[1]) + q[2] * q[2])
 
 
+def _two_product(a, b):
+    """``a * b`` as ``(product, error)`` exactly (Dekker's TwoProduct), elementwise."""
+    product = a * b
+    a_high, a_low = _split(a)
+    b_high, b_low = _split(b)
+    error = ((a_high * b_high - product) + a_high * b_low + a_low * b_high) + a_low * b_low
+    return product, error
+
+
+def _split(a):
+    scaled = _SPLITTER * a
+    high = scaled - (scaled - a)
+    return high, a - high
+
+
+def _shifted(t, t_low, e_k):
+    """``t + e_k²`` in twice the working precision for ``t = t + t_low`` (two doubles)."""
+    square, square_low = two_square(e_k)
+    high, low = two_sum(t, square)
+    return two_sum(high, low + (t_low + square_low))
+
+
+def _level_at(t, t_low, y, e):
+    """``F(t) = Σ (e_k y_k / (t + e_k²))² - 1`` over the coordinates in the lists ``y``
+    and ``e``, for ``t = t + t_low``, evaluated in twice the working precision and
+    rounded once.
+
+    ``F(0) = Σ (y_k / e_k)² - 1`` is the level of the point (negative inside); the
+    closest point is ``x_k = e_k² y_k / (t + e_k²)`` at the largest root of ``F``.
+    """
+    total, total_low = -1.0, 0.0
+    for y_k, e_k in zip(y, e, strict=True):
+        denominator, denominator_low = _shifted(t, t_low, e_k)
+        numerator, numerator_low = _two_product(e_k, y_k)
+        quotient = numerator / denominator
+        product, product_low = _two_product(quotient, denominator)
+        remainder = (
+            ((numerator - product) - product_low) + numerator_low
+        ) - quotient * denominator_low
+        quotient_low = remainder / denominator
+        term, term_low = two_square(quotient)
+        term_low = term_low + 2.0 * quotient * quotient_low
+        total, error = two_sum(total, term)
+        total_low = total_low + (error + term_low)
+    return total + total_low
+
+
+def _slope_at(t, t_low, y, e):
+    """``F'(t) = -2 Σ q_k² / (t + e_k²)`` with ``q_k = e_k y_k / (t + e_k²)``, in float64."""
+    total = 0.0
+    for y_k, e_k in zip(y, e, strict=True):
+        denominator, _ = _shifted(t, t_low, e_k)
+        quotient = (e_k * y_k) / denominator
+        total = total + quotient * quotient / denominator
+    return -2.0 * total
+
+
 def _level(y, axes):
-    """``Σ (y_k / e_k)² - 1``: negative inside, as Eberly's ``g``."""
-    z = [y[k] / axes[..., k] for k in range(3)]
-    return ((z[0] * z[0] + z[1] * z[1]) + z[2] * z[2]) - 1.0
+    """The level ``F(0)`` of points ``y`` (three arrays) for semi-axes ``axes (..., 3)``."""
+    return _level_at(0.0, 0.0, y, [axes[..., k] for k in range(3)])
 
 
 def _robust_length(values):
@@ -272,6 +333,42 @@ def _bisect(numerators, ratios, s0, s1):
     return s
 
 
+def _general_root(a, f, level):
+    """Eberly's general case over ``n`` coordinates (lists of 1-D arrays): every ``a_k > 0``,
+    semi-axes ``f`` descending, ``level = F(0)``. Returns the closest point and the
+    distance.
+
+    The root is bracketed and bisected on Eberly's scaled function (``s = t / f_n²``,
+    ``r_k = (f_k / f_n)²``); its rounded terms move the surface by a few ulps of the
+    semi-axes, so :data:`NEWTON_STEPS` Newton steps on the unscaled ``F`` evaluated in
+    twice the working precision (:func:`_level_at`) polish it to the root of the exact
+    problem; ``t`` is carried as two doubles, so ``t + f_k²`` keeps its digits where it
+    cancels (deep inside, near an axis). The distance is ``|t| |y_k / (t + f_k²)|``,
+    free of the cancellation of ``y - x`` near the surface.
+    """
+    last = f[-1]
+    ratios = [(f_k / last) * (f_k / last) for f_k in f[:-1]] + [np.ones_like(last)]
+    z = [a_k / f_k for a_k, f_k in zip(a, f, strict=True)]
+    numerators = [r_k * z_k for r_k, z_k in zip(ratios[:-1], z[:-1], strict=True)] + [z[-1]]
+    s1 = np.where(level < 0.0, 0.0, _robust_length(numerators) - 1.0)
+    t = _bisect(numerators, ratios, z[-1] - 1.0, s1) * (last * last)
+    t_low = np.zeros_like(t)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for _ in range(NEWTON_STEPS):
+            step = _level_at(t, t_low, a, f) / _slope_at(t, t_low, a, f)
+            moved, error = two_sum(t, -np.where(np.isfinite(step), step, 0.0))
+            t, t_low = two_sum(moved, t_low + error)
+        w = [a_k / _shifted(t, t_low, f_k)[0] for a_k, f_k in zip(a, f, strict=True)]
+    on_surface = level == 0.0  # Eberly's exact case: the point itself
+    x = [
+        np.where(on_surface, a_k, (f_k * f_k) * w_k) for a_k, f_k, w_k in zip(a, f, w, strict=True)
+    ]
+    total = w[0] * w[0]
+    for w_k in w[1:]:
+        total = total + w_k * w_k
+    return x, np.where(on_surface, 0.0, np.abs(t) * np.sqrt(total))
+
+
 def _ellipse(e0, e1, y0, y1):
     """Eberly's DistancePointEllipse for ``e0 >= e1 > 0``, ``y0, y1 >= 0`` (1-D arrays):
     the closest point ``(x0, x1)`` and the distance."""
@@ -279,33 +376,28 @@ def _ellipse(e0, e1, y0, y1):
     upper = y1 > 0.0
     general = np.flatnonzero(upper & (y0 > 0.0))
     if general.size:
-        a0, a1, f0, f1 = y0[general], y1[general], e0[general], e1[general]
-        z0, z1 = a0 / f0, a1 / f1
-        g = (z0 * z0 + z1 * z1) - 1.0
-        ratio = (f0 / f1) * (f0 / f1)
-        n0 = ratio * z0
-        s1 = np.where(g < 0.0, 0.0, _robust_length([n0, z1]) - 1.0)
-        s = _bisect([n0, z1], [ratio, np.ones_like(ratio)], z1 - 1.0, s1)
-        u0, u1 = a0 / (s + ratio), a1 / (s + 1.0)
-        on_curve = g == 0.0  # Eberly's exact case: the point itself
-        x0[general] = np.where(on_curve, a0, ratio * u0)
-        x1[general] = np.where(on_curve, a1, u1)
-        distance[general] = np.where(on_curve, 0.0, np.abs(s) * np.sqrt(u0 * u0 + u1 * u1))
+        a, f = [y0[general], y1[general]], [e0[general], e1[general]]
+        (x0[general], x1[general]), distance[general] = _general_root(
+            a, f, _level_at(0.0, 0.0, a, f)
+        )
     on_minor = np.flatnonzero(upper & (y0 <= 0.0))
     x0[on_minor], x1[on_minor] = 0.0, e1[on_minor]
     distance[on_minor] = np.abs(y1[on_minor] - e1[on_minor])
     on_major = np.flatnonzero(~upper)
     if on_major.size:
         a0, f0, f1 = y0[on_major], e0[on_major], e1[on_major]
-        numerator, denominator = f0 * a0, f0 * f0 - f1 * f1
+        numerator, denominator = f0 * a0, (f0 - f1) * (f0 + f1)
         inner = numerator < denominator
-        ratio = np.where(inner, numerator / np.where(inner, denominator, 1.0), 1.0)
+        safe = np.where(inner, denominator, 1.0)
+        ratio = np.where(inner, numerator / safe, 1.0)
         p0 = np.where(inner, f0 * ratio, f0)
-        p1 = np.where(inner, f1 * np.sqrt(1.0 - ratio * ratio), 0.0)
+        square, square_low = two_square(f1)
+        with np.errstate(divide="ignore", invalid="ignore"):  # 1 - ratio² as -F(-e1²)
+            rest = -_level_at(-square, -square_low, [a0], [f0])
+        p1 = np.where(inner, f1 * np.sqrt(np.where(inner, rest, 0.0)), 0.0)
+        gap = (a0 * (f1 * f1)) / safe  # x0 - y0 without its cancellation
         x0[on_major], x1[on_major] = p0, p1
-        distance[on_major] = np.where(
-            inner, np.sqrt((p0 - a0) * (p0 - a0) + p1 * p1), np.abs(a0 - f0)
-        )
+        distance[on_major] = np.where(inner, np.sqrt(gap * gap + p1 * p1), np.abs(a0 - f0))
     return x0, x1, distance
 
 
@@ -319,21 +411,10 @@ def _ellipsoid_octant(e, y, g):
     raised = y[2] > 0.0
     general = np.flatnonzero(raised & (y[1] > 0.0) & (y[0] > 0.0))
     if general.size:
-        a = [y[k][general] for k in range(3)]
-        f = [e[k][general] for k in range(3)]
-        level = g[general]
-        ratios = [(f[0] / f[2]) * (f[0] / f[2]), (f[1] / f[2]) * (f[1] / f[2])]
-        ratios.append(np.ones_like(ratios[0]))
-        z = [a[k] / f[k] for k in range(3)]
-        numerators = [ratios[0] * z[0], ratios[1] * z[1], z[2]]
-        s1 = np.where(level < 0.0, 0.0, _robust_length(numerators) - 1.0)
-        s = _bisect(numerators, ratios, z[2] - 1.0, s1)
-        u = [a[k] / (s + ratios[k]) for k in range(3)]
-        on_surface = level == 0.0  # Eberly's exact case: the point itself
+        a, f = [y[k][general] for k in range(3)], [e[k][general] for k in range(3)]
+        local, distance[general] = _general_root(a, f, g[general])
         for k in range(3):
-            x[k][general] = np.where(on_surface, a[k], ratios[k] * u[k])
-        length = np.sqrt((u[0] * u[0] + u[1] * u[1]) + u[2] * u[2])
-        distance[general] = np.where(on_surface, 0.0, np.abs(s) * length)
+            x[k][general] = local[k]
     # y0 = 0 < y1 or y1 = 0 < y0: the closest point stays in that plane (Eberly's 2-D case)
     for zero, kept in ((0, 1), (1, 0)):
         plane = np.flatnonzero(raised & (y[zero] <= 0.0) & (y[kept] > 0.0))
@@ -349,14 +430,14 @@ def _ellipsoid_octant(e, y, g):
     if flat.size:
         a = [y[k][flat] for k in range(3)]
         f = [e[k][flat] for k in range(3)]
-        denominators = [f[0] * f[0] - f[2] * f[2], f[1] * f[1] - f[2] * f[2]]
+        denominators = [(f[0] - f[2]) * (f[0] + f[2]), (f[1] - f[2]) * (f[1] + f[2])]
         numerators = [f[0] * a[0], f[1] * a[1]]
         tried = (numerators[0] < denominators[0]) & (numerators[1] < denominators[1])
-        xde = [
-            np.where(tried, n / np.where(tried, d, 1.0), 0.0)
-            for n, d in zip(numerators, denominators, strict=True)
-        ]
-        discriminant = (1.0 - xde[0] * xde[0]) - xde[1] * xde[1]
+        safe = [np.where(tried, d, 1.0) for d in denominators]
+        xde = [np.where(tried, n / d, 0.0) for n, d in zip(numerators, safe, strict=True)]
+        square, square_low = two_square(f[2])
+        with np.errstate(divide="ignore", invalid="ignore"):  # 1 - Σ xde² as -F(-e2²)
+            discriminant = -_level_at(-square, -square_low, a[:2], f[:2])
         off_plane = tried & (discriminant > 0.0)
         p = [f[0] * xde[0], f[1] * xde[1], f[2] * np.sqrt(np.where(off_plane, discriminant, 0.0))]
         in_plane = np.flatnonzero(~off_plane)
@@ -364,7 +445,8 @@ def _ellipsoid_octant(e, y, g):
             f[0][in_plane], f[1][in_plane], a[0][in_plane], a[1][in_plane]
         )
         p[0][in_plane], p[1][in_plane], p[2][in_plane] = q0, q1, 0.0
-        dx, dy = p[0] - a[0], p[1] - a[1]
+        square = f[2] * f[2]  # x_k - y_k = y_k e2² / (e_k² - e2²), without its cancellation
+        dx, dy = (a[0] * square) / safe[0], (a[1] * square) / safe[1]
         flat_distance = np.sqrt((dx * dx + dy * dy) + p[2] * p[2])
         flat_distance[in_plane] = in_plane_distance
         for k in range(3):

@@ -21,6 +21,8 @@
 #define SLACK 1e-12
 /* Eberly's longest bisection (MAX_BISECTIONS). */
 #define MAX_BISECTIONS 1074
+/* Newton steps polishing the bisected root (NEWTON_STEPS). */
+#define NEWTON_STEPS 2
 /* Points per block of the thread pool. */
 #define POINTS_PER_BLOCK 256
 
@@ -190,6 +192,61 @@ int32_t cg_bvh_closest(const cg_bvh *bvh, int64_t n, const double *points, doubl
 
 /* --- ellipsoids (Eberly) --------------------------------------------------------------- */
 
+/* _split and _two_product: a * b = product + *error exactly (Dekker) */
+static inline void split(double a, double *high, double *low) {
+    double scaled = CG_SPLITTER * a;
+    *high = scaled - (scaled - a);
+    *low = a - *high;
+}
+
+static inline double two_product(double a, double b, double *error) {
+    double product = a * b, a_high, a_low, b_high, b_low;
+    split(a, &a_high, &a_low);
+    split(b, &b_high, &b_low);
+    *error = ((a_high * b_high - product) + a_high * b_low + a_low * b_high) + a_low * b_low;
+    return product;
+}
+
+/* _shifted: t + e^2 in two doubles for t = t + t_low */
+static inline double shifted(double t, double t_low, double e, double *low) {
+    double square_low, sum_low;
+    double square = cg_two_square(e, &square_low);
+    double high = cg_two_sum(t, square, &sum_low);
+    return cg_two_sum(high, sum_low + (t_low + square_low), low);
+}
+
+/* _level_at: F(t) = sum_k (e_k y_k / (t + e_k^2))^2 - 1 in two doubles, rounded once */
+static double level_at(double t, double t_low, const double *y, const double *e, int n) {
+    double total = -1.0, total_low = 0.0;
+    for (int k = 0; k < n; ++k) {
+        double denominator_low, numerator_low, product_low, term_low, error;
+        double denominator = shifted(t, t_low, e[k], &denominator_low);
+        double numerator = two_product(e[k], y[k], &numerator_low);
+        double quotient = numerator / denominator;
+        double product = two_product(quotient, denominator, &product_low);
+        double remainder =
+            (((numerator - product) - product_low) + numerator_low) - quotient * denominator_low;
+        double quotient_low = remainder / denominator;
+        double term = cg_two_square(quotient, &term_low);
+        term_low = term_low + 2.0 * quotient * quotient_low;
+        total = cg_two_sum(total, term, &error);
+        total_low = total_low + (error + term_low);
+    }
+    return total + total_low;
+}
+
+/* _slope_at: F'(t) in float64 */
+static double slope_at(double t, double t_low, const double *y, const double *e, int n) {
+    double total = 0.0;
+    for (int k = 0; k < n; ++k) {
+        double ignored;
+        double denominator = shifted(t, t_low, e[k], &ignored);
+        double quotient = (e[k] * y[k]) / denominator;
+        total = total + quotient * quotient / denominator;
+    }
+    return -2.0 * total;
+}
+
 /* _robust_length of n values, all > 0 */
 static double robust_length(const double *v, int n) {
     double largest = v[0];
@@ -222,37 +279,60 @@ static double bisect(const double *numerators, const double *ratios, int n, doub
     return s;
 }
 
+/* _general_root over n = 2 or 3 coordinates: every a_k > 0, f descending, level F(0) */
+static double general_root(const double *a, const double *f, int n, double level, double *x) {
+    if (level == 0.0) {
+        for (int k = 0; k < n; ++k) x[k] = a[k];
+        return 0.0;
+    }
+    double last = f[n - 1], ratios[3], z[3], numerators[3], w[3];
+    for (int k = 0; k < n; ++k) {
+        ratios[k] = k < n - 1 ? (f[k] / last) * (f[k] / last) : 1.0;
+        z[k] = a[k] / f[k];
+        numerators[k] = k < n - 1 ? ratios[k] * z[k] : z[k];
+    }
+    double s1 = level < 0.0 ? 0.0 : robust_length(numerators, n) - 1.0;
+    double t = bisect(numerators, ratios, n, z[n - 1] - 1.0, s1) * (last * last), t_low = 0.0;
+    for (int i = 0; i < NEWTON_STEPS; ++i) {
+        double step = level_at(t, t_low, a, f, n) / slope_at(t, t_low, a, f, n);
+        double error;
+        double moved = cg_two_sum(t, -(isfinite(step) ? step : 0.0), &error);
+        t = cg_two_sum(moved, t_low + error, &t_low);
+    }
+    double total = 0.0;
+    for (int k = 0; k < n; ++k) {
+        double ignored;
+        w[k] = a[k] / shifted(t, t_low, f[k], &ignored);
+        x[k] = (f[k] * f[k]) * w[k];
+        total = k == 0 ? w[k] * w[k] : total + w[k] * w[k];
+    }
+    return fabs(t) * sqrt(total);
+}
+
 /* _ellipse: e0 >= e1 > 0, y0, y1 >= 0; writes x0, x1, returns the distance */
 static double ellipse(double e0, double e1, double y0, double y1, double *x0, double *x1) {
     if (y1 > 0.0) {
         if (y0 > 0.0) {
-            double z0 = y0 / e0, z1 = y1 / e1;
-            double g = (z0 * z0 + z1 * z1) - 1.0;
-            if (g == 0.0) {
-                *x0 = y0;
-                *x1 = y1;
-                return 0.0;
-            }
-            double ratio = (e0 / e1) * (e0 / e1);
-            double numerators[2] = {ratio * z0, z1}, ratios[2] = {ratio, 1.0};
-            double s1 = g < 0.0 ? 0.0 : robust_length(numerators, 2) - 1.0;
-            double s = bisect(numerators, ratios, 2, z1 - 1.0, s1);
-            double u0 = y0 / (s + ratio), u1 = y1 / (s + 1.0);
-            *x0 = ratio * u0;
-            *x1 = u1;
-            return fabs(s) * sqrt(u0 * u0 + u1 * u1);
+            double a[2] = {y0, y1}, f[2] = {e0, e1}, x[2];
+            double distance = general_root(a, f, 2, level_at(0.0, 0.0, a, f, 2), x);
+            *x0 = x[0];
+            *x1 = x[1];
+            return distance;
         }
         *x0 = 0.0;
         *x1 = e1;
         return fabs(y1 - e1);
     }
-    double numerator = e0 * y0, denominator = e0 * e0 - e1 * e1;
+    double numerator = e0 * y0, denominator = (e0 - e1) * (e0 + e1);
     if (numerator < denominator) {
-        double ratio = numerator / denominator;
-        double p0 = e0 * ratio, p1 = e1 * sqrt(1.0 - ratio * ratio);
-        *x0 = p0;
+        double square_low;
+        double square = cg_two_square(e1, &square_low);
+        double rest = -level_at(-square, -square_low, &y0, &e0, 1); /* 1 - ratio^2 */
+        double p1 = e1 * sqrt(rest);
+        double gap = (y0 * (e1 * e1)) / denominator;
+        *x0 = e0 * (numerator / denominator);
         *x1 = p1;
-        return sqrt((p0 - y0) * (p0 - y0) + p1 * p1);
+        return sqrt(gap * gap + p1 * p1);
     }
     *x0 = e0;
     *x1 = 0.0;
@@ -262,23 +342,7 @@ static double ellipse(double e0, double e1, double y0, double y1, double *x0, do
 /* _ellipsoid_octant: e descending, y >= 0, g its level; writes x, returns the distance */
 static double ellipsoid_octant(const double *e, const double *y, double g, double *x) {
     if (y[2] > 0.0) {
-        if (y[1] > 0.0 && y[0] > 0.0) {
-            if (g == 0.0) {
-                for (int k = 0; k < 3; ++k) x[k] = y[k];
-                return 0.0;
-            }
-            double ratios[3] = {(e[0] / e[2]) * (e[0] / e[2]), (e[1] / e[2]) * (e[1] / e[2]), 1.0};
-            double z[3] = {y[0] / e[0], y[1] / e[1], y[2] / e[2]};
-            double numerators[3] = {ratios[0] * z[0], ratios[1] * z[1], z[2]};
-            double s1 = g < 0.0 ? 0.0 : robust_length(numerators, 3) - 1.0;
-            double s = bisect(numerators, ratios, 3, z[2] - 1.0, s1);
-            double u[3];
-            for (int k = 0; k < 3; ++k) {
-                u[k] = y[k] / (s + ratios[k]);
-                x[k] = ratios[k] * u[k];
-            }
-            return fabs(s) * sqrt((u[0] * u[0] + u[1] * u[1]) + u[2] * u[2]);
-        }
+        if (y[1] > 0.0 && y[0] > 0.0) return general_root(y, e, 3, g, x);
         for (int zero = 0; zero < 2; ++zero) {
             int kept = 1 - zero;
             if (y[zero] <= 0.0 && y[kept] > 0.0) {
@@ -290,16 +354,18 @@ static double ellipsoid_octant(const double *e, const double *y, double g, doubl
         x[2] = e[2];
         return fabs(y[2] - e[2]);
     }
-    double denominators[2] = {e[0] * e[0] - e[2] * e[2], e[1] * e[1] - e[2] * e[2]};
+    double denominators[2] = {(e[0] - e[2]) * (e[0] + e[2]), (e[1] - e[2]) * (e[1] + e[2])};
     double numerators[2] = {e[0] * y[0], e[1] * y[1]};
     if (numerators[0] < denominators[0] && numerators[1] < denominators[1]) {
-        double xde0 = numerators[0] / denominators[0], xde1 = numerators[1] / denominators[1];
-        double discriminant = (1.0 - xde0 * xde0) - xde1 * xde1;
+        double square_low;
+        double square = cg_two_square(e[2], &square_low);
+        double discriminant = -level_at(-square, -square_low, y, e, 2); /* 1 - sum xde^2 */
         if (discriminant > 0.0) {
-            x[0] = e[0] * xde0;
-            x[1] = e[1] * xde1;
+            x[0] = e[0] * (numerators[0] / denominators[0]);
+            x[1] = e[1] * (numerators[1] / denominators[1]);
             x[2] = e[2] * sqrt(discriminant);
-            double dx = x[0] - y[0], dy = x[1] - y[1];
+            double squared = e[2] * e[2];
+            double dx = (y[0] * squared) / denominators[0], dy = (y[1] * squared) / denominators[1];
             return sqrt((dx * dx + dy * dy) + x[2] * x[2]);
         }
     }
@@ -318,12 +384,8 @@ static double to_local(const double *frame, const double *p, double *y) {
     return sqrt((q[0] * q[0] + q[1] * q[1]) + q[2] * q[2]);
 }
 
-/* _level */
-static double level(const double *y, const double *e) {
-    double z[3];
-    for (int k = 0; k < 3; ++k) z[k] = y[k] / e[k];
-    return ((z[0] * z[0] + z[1] * z[1]) + z[2] * z[2]) - 1.0;
-}
+/* _level: F(0), negative inside */
+static double level(const double *y, const double *e) { return level_at(0.0, 0.0, y, e, 3); }
 
 /* ellipsoid_pairs for one pair, y and g given: signed distance, point, normal (world) */
 static double ellipsoid_pair(const double *frame, const double *y, double g, double *point,
