@@ -2,7 +2,8 @@
  * SPDX-FileCopyrightText: 2026 CG Geometry developers */
 
 /* Embree 3 baseline for bench/bench_rays.py: analytic spheres through rtcIntersect1 and
- * rtcIntersect16.
+ * rtcIntersect16; and for bench/bench_point_queries.py: the nearest sphere surface of
+ * points through rtcPointQuery with a sphere callback.
  *
  * Compiled at benchmark time (gcc -O2 -shared) and called through ctypes, so the loop
  * over rays runs in C and the benchmark measures Embree, not ctypes. A device is made
@@ -11,6 +12,7 @@
  */
 #include <embree3/rtcore.h>
 #include <math.h>
+#include <stdbool.h>
 #include <pthread.h>
 #include <stddef.h>
 #include <stdio.h>
@@ -143,4 +145,114 @@ void shim_intersect(RTCScene scene, const float *origins, const float *direction
 void shim_release(RTCScene scene)
 {
     rtcReleaseScene(scene);
+}
+
+/* --- point queries ------------------------------------------------------------------- */
+
+typedef struct {
+    const float *spheres; /* (x, y, z, radius) per sphere, as shim_build took them */
+    float best;           /* the smallest |distance| found */
+    int index;
+} closest_state;
+
+/* Called for each sphere whose box meets the query ball: |p - C| - r, the ball shrunk to
+ * the best distance so far (returning true tells Embree that it changed). */
+static bool closest_callback(struct RTCPointQueryFunctionArguments *args)
+{
+    closest_state *state = args->userPtr;
+    const float *sphere = state->spheres + 4 * (size_t)args->primID;
+    float dx = args->query->x - sphere[0], dy = args->query->y - sphere[1];
+    float dz = args->query->z - sphere[2];
+    float distance = fabsf(sqrtf(dx * dx + dy * dy + dz * dz) - sphere[3]);
+    if (distance < state->best) {
+        state->best = distance;
+        state->index = (int)args->primID;
+        args->query->radius = distance;
+        return true;
+    }
+    return false;
+}
+
+/* Embree's point queries do not visit its built-in sphere primitives: the point-query
+ * scene holds the spheres as user geometry, each bounded by its box. */
+static void sphere_bounds(const struct RTCBoundsFunctionArguments *args)
+{
+    const float *sphere = (const float *)args->geometryUserPtr + 4 * (size_t)args->primID;
+    args->bounds_o->lower_x = sphere[0] - sphere[3];
+    args->bounds_o->lower_y = sphere[1] - sphere[3];
+    args->bounds_o->lower_z = sphere[2] - sphere[3];
+    args->bounds_o->upper_x = sphere[0] + sphere[3];
+    args->bounds_o->upper_y = sphere[1] + sphere[3];
+    args->bounds_o->upper_z = sphere[2] + sphere[3];
+}
+
+/* A point-query scene of `count` spheres (x, y, z, radius; the array must outlive the
+ * scene) on a device with `threads` threads; NULL on error. */
+RTCScene shim_build_points(const float *spheres, unsigned int count, unsigned int threads)
+{
+    RTCScene probe = shim_build(spheres, 1, threads); /* makes the device */
+    if (probe == NULL)
+        return NULL;
+    rtcReleaseScene(probe);
+    RTCDevice device = devices[threads];
+    RTCScene scene = rtcNewScene(device);
+    RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+    rtcSetGeometryUserPrimitiveCount(geometry, count);
+    rtcSetGeometryUserData(geometry, (void *)spheres);
+    rtcSetGeometryBoundsFunction(geometry, sphere_bounds, NULL);
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene);
+    return scene;
+}
+
+typedef struct {
+    RTCScene scene;
+    const float *spheres, *points;
+    size_t begin, end;
+    float *distance;
+    int *index;
+} closest_job;
+
+static void *run_closest(void *argument)
+{
+    closest_job *work = argument;
+    struct RTCPointQueryContext context;
+    for (size_t i = work->begin; i < work->end; ++i) {
+        struct RTCPointQuery query;
+        query.x = work->points[3 * i];
+        query.y = work->points[3 * i + 1];
+        query.z = work->points[3 * i + 2];
+        query.time = 0.0f;
+        query.radius = INFINITY;
+        closest_state state = {work->spheres, INFINITY, -1};
+        rtcInitPointQueryContext(&context);
+        rtcPointQuery(work->scene, &query, &context, closest_callback, &state);
+        work->distance[i] = state.best;
+        work->index[i] = state.index;
+    }
+    return NULL;
+}
+
+/* The nearest sphere surface of each point (count x 3 floats) of a scene from
+ * shim_build_points over `spheres`, on `threads` threads: the unsigned distance and the sphere's index. */
+void shim_closest(RTCScene scene, const float *spheres, const float *points, size_t count,
+                  float *distance, int *index, unsigned int threads)
+{
+    closest_job jobs[MAX_DEVICES];
+    pthread_t handles[MAX_DEVICES];
+    if (threads < 1 || threads >= MAX_DEVICES)
+        threads = 1;
+    size_t share = (count + threads - 1) / threads;
+    for (unsigned int k = 0; k < threads; ++k) {
+        size_t begin = k * share < count ? k * share : count;
+        size_t end = begin + share < count ? begin + share : count;
+        jobs[k] = (closest_job){scene, spheres, points, begin, end, distance, index};
+    }
+    for (unsigned int k = 1; k < threads; ++k)
+        pthread_create(&handles[k], NULL, run_closest, &jobs[k]);
+    run_closest(&jobs[0]);
+    for (unsigned int k = 1; k < threads; ++k)
+        pthread_join(handles[k], NULL);
 }

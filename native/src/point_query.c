@@ -10,15 +10,20 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
 
 #include "bvh.h"
 #include "cg_geometry.h"
 #include "parallel.h"
+#include "ray_order.h"
 #include "sphere_pair.h"
 
 /* Relative slack of every bound (PREFILTER_SLACK in point_queries.py): a box or bound is
  * skipped only when it is farther than the best distance by more than this. */
 #define SLACK 1e-12
+/* Relative slack of the float32 node test (its rounding is below 2^-20). */
+#define NODE_SLACK 1e-5
 /* Eberly's longest bisection (MAX_BISECTIONS). */
 #define MAX_BISECTIONS 1074
 /* Newton steps polishing the bisected root (NEWTON_STEPS). */
@@ -45,108 +50,227 @@ static void sphere_pair(const double *p, const double *center, double r, double 
         point[k] = near ? p[k] - d * normal[k] : center[k] + r * normal[k];
 }
 
-/* The squared distance from p to child c's box (0 inside), from the float32 bounds. */
-static inline double box_distance2(const cg_node *node, int c, const double *p) {
-    double total = 0.0;
+/* A node's four children at once (GCC/Clang vector extensions, SSE or NEON). */
+typedef float v4f __attribute__((vector_size(16)));
+typedef int32_t v4i __attribute__((vector_size(16)));
+
+static inline v4f v4f_load(const float *p) {
+    v4f value;
+    memcpy(&value, p, sizeof value);
+    return value;
+}
+
+static inline v4f v4f_splat(float x) { return (v4f){x, x, x, x}; }
+
+/* x where take, else y (take: lanes of all ones or zeros) */
+static inline v4f v4f_select(v4i take, v4f x, v4f y) {
+    return (v4f)((take & (v4i)x) | (~take & (v4i)y));
+}
+
+/* The float nearest to x that is >= x (<= x): p rounded so the gaps stay lower bounds. */
+static inline float float_up(double x) {
+    float f = (float)x; /* moved by at least one ulp when it rounded down (no libm call) */
+    return (double)f < x ? f + (fabsf(f) * 0x1p-23f + 0x1p-126f) : f;
+}
+
+static inline float float_down(double x) {
+    float f = (float)x;
+    return (double)f > x ? f - (fabsf(f) * 0x1p-23f + 0x1p-126f) : f;
+}
+
+/* A query point as the node test takes it: rounded up and down to float32. */
+typedef struct {
+    v4f up[3], down[3];
+} box_query;
+
+static inline void box_query_setup(const double *p, box_query *query) {
     for (int k = 0; k < 3; ++k) {
-        double below = (double)node->box[k][c] - p[k], above = p[k] - (double)node->box[3 + k][c];
-        double gap = below > above ? below : above;
-        if (gap > 0.0) total += gap * gap;
+        query->up[k] = v4f_splat(float_up(p[k]));
+        query->down[k] = v4f_splat(float_down(p[k]));
+    }
+}
+
+/* The squared distances from the point to the four children's boxes (0 inside), in
+ * float32: each gap is below the true one but for its rounding (a few 2^-24), so the
+ * bound, less NODE_SLACK, is a lower bound of the true squared distance. */
+static inline v4f box_distances2(const cg_node *node, const box_query *query) {
+    v4f total = v4f_splat(0.0f), zero = v4f_splat(0.0f);
+    for (int k = 0; k < 3; ++k) {
+        v4f below = v4f_load(node->box[k]) - query->up[k];
+        v4f above = query->down[k] - v4f_load(node->box[3 + k]);
+        v4f gap = v4f_select(below > above, below, above);
+        gap = v4f_select(gap > zero, gap, zero);
+        total += gap * gap;
     }
     return total;
 }
 
-/* The squared bound a box must not exceed to be visited, for the best |distance| so far. */
-static inline double limit2(double best) {
+/* The float32 bound a box's squared distance must not exceed to be visited, for the best
+ * |distance| so far: widened by NODE_SLACK for the float32 rounding of the test. */
+static inline float limit2(double best) {
     double widened = best * (1.0 + SLACK);
-    return widened * widened;
+    return float_up(widened * widened * (1.0 + NODE_SLACK));
 }
 
-typedef struct {
-    double best;     /* the best |distance| */
-    int64_t index;   /* its sphere's original index (-1: none) */
-    int64_t slot;    /* and its position in BVH order */
-} sphere_best;
+/* Spheres a query keeps as candidates before the exact arithmetic decides among them. */
+#define CANDIDATES 8
 
-static inline void try_sphere(const cg_bvh *bvh, int64_t s, const double *p, sphere_best *best) {
+typedef struct {
+    double lower; /* a lower bound of the sphere's exact |distance| */
+    int64_t slot; /* its position in BVH order */
+} candidate;
+
+/* One query's search state: an upper bound of the nearest exact |distance|, the spheres
+ * that may still be nearest (their lower bound does not exceed it), and the count of the
+ * spheres that hold the point among the leaves visited. */
+typedef struct {
+    double upper;
+    candidate kept[CANDIDATES];
+    int count;
+    int32_t inside;
+} sphere_search;
+
+/* The exact |distance| of sphere slot s, and the original index it breaks ties with. */
+static inline double exact_distance(const cg_bvh *bvh, int64_t s, const double *p) {
     double d;
     int inside;
     sphere_pair(p, bvh->spheres[s].center, bvh->spheres[s].radius, &d, &inside, NULL, NULL);
-    double unsigned_d = fabs(d);
-    int64_t index = bvh->index[s];
-    if (unsigned_d < best->best || (unsigned_d == best->best && index < best->index)) {
-        best->best = unsigned_d;
-        best->index = index;
-        best->slot = s;
-    }
+    return fabs(d);
 }
 
-/* The nearest sphere of p, starting from *best (a sphere already tried, or none). */
-static void nearest_sphere(const cg_bvh *bvh, const double *p, sphere_best *best) {
+/* The candidates whose lower bound exceeds the upper bound are dropped; when the list is
+ * still full, the exact arithmetic settles it to its nearest sphere. */
+static void compact(const cg_bvh *bvh, const double *p, sphere_search *search) {
+    int kept = 0;
+    for (int i = 0; i < search->count; ++i)
+        if (search->kept[i].lower <= search->upper) search->kept[kept++] = search->kept[i];
+    search->count = kept;
+    if (kept < CANDIDATES) return;
+    candidate best = {INFINITY, -1};
+    for (int i = 0; i < kept; ++i) {
+        int64_t s = search->kept[i].slot;
+        double d = exact_distance(bvh, s, p);
+        if (d < best.lower || (d == best.lower && bvh->index[s] < bvh->index[best.slot]))
+            best = (candidate){d, s};
+    }
+    search->kept[0] = best;
+    search->count = 1;
+    search->upper = best.lower < search->upper ? best.lower : search->upper;
+}
+
+/* Sphere s against p. The plain |p - C| bounds the exact distance within SLACK (many
+ * times its rounding), so only spheres that may be nearest are kept; a sphere that may
+ * hold p is counted when the plain |p - C|^2 or, near its surface, the exact c < 0 says so. */
+static inline void try_sphere(const cg_bvh *bvh, int64_t s, const double *p,
+                              sphere_search *search, int count_inside) {
+    const double *center = bvh->spheres[s].center, r = bvh->spheres[s].radius;
+    double f[3];
+    for (int k = 0; k < 3; ++k) f[k] = p[k] - center[k];
+    double ff = (f[0] * f[0] + f[1] * f[1]) + f[2] * f[2], rr = r * r;
+    if (count_inside && ff < rr * (1.0 + SLACK)) {
+        if (ff < rr * (1.0 - SLACK)) ++search->inside;
+        else search->inside += cg_offset_and_c(p, center, r, f) < 0.0;
+    }
+    double reach = search->upper * (1.0 + SLACK), far = r + reach, deep = r - reach;
+    if (ff > far * far * (1.0 + SLACK) || (deep > 0.0 && ff < deep * deep * (1.0 - SLACK)))
+        return;
+    double length = sqrt(ff), plain = fabs(length - r), slack = SLACK * (length + r);
+    if (plain - slack > search->upper) return;
+    if (plain + slack < search->upper) search->upper = plain + slack;
+    if (search->count == CANDIDATES) compact(bvh, p, search);
+    search->kept[search->count++] = (candidate){plain - slack, s};
+}
+
+/* The nearest sphere among the candidates left (the lower original index on a tie). */
+static int64_t nearest_candidate(const cg_bvh *bvh, const double *p, const sphere_search *search) {
+    int left = 0;
+    int64_t slot = -1;
+    for (int i = 0; i < search->count; ++i)
+        if (search->kept[i].lower <= search->upper) {
+            ++left;
+            slot = search->kept[i].slot;
+        }
+    if (left == 1) return slot; /* the only one: no exact distance needed to choose it */
+    double best = INFINITY;
+    slot = -1;
+    for (int i = 0; i < search->count; ++i) {
+        int64_t s = search->kept[i].slot;
+        if (search->kept[i].lower > search->upper) continue;
+        double d = exact_distance(bvh, s, p);
+        if (slot < 0 || d < best || (d == best && bvh->index[s] < bvh->index[slot])) {
+            best = d;
+            slot = s;
+        }
+    }
+    return slot;
+}
+
+/* The children of a node whose box may hold a nearer sphere, ordered by their bound
+ * (nearest last); returns how many. */
+static inline int near_children(const cg_node *node, const box_query *query, float limit,
+                                float *bounds, int *order) {
+    v4f distances = box_distances2(node, query);
+    memcpy(bounds, &distances, sizeof distances);
+    int kept = 0;
+    for (int c = 0; c < CG_BVH_WIDTH; ++c) {
+        if (!(node->used >> c & 1) || bounds[c] > limit) continue;
+        int at = kept++; /* insertion sort */
+        while (at > 0 && bounds[order[at - 1]] < bounds[c]) {
+            order[at] = order[at - 1];
+            --at;
+        }
+        order[at] = c;
+    }
+    return kept;
+}
+
+/* Every sphere that may be nearest to p, through the BVH nearest box first (branch and
+ * bound: a box farther than the upper bound is skipped), and the spheres that hold p:
+ * every leaf whose box holds p is visited (its bound is zero). */
+static void search_spheres(const cg_bvh *bvh, const double *p, sphere_search *search) {
     struct {
         uint32_t child;
-        double bound2;
+        float bound2;
     } stack[CG_STACK_MAX];
+    box_query query;
+    box_query_setup(p, &query);
     int64_t top = 0;
-    stack[top].child = 0;
-    stack[top++].bound2 = 0.0;
-    while (top > 0) {
-        --top;
-        uint32_t child = stack[top].child;
-        if (stack[top].bound2 > limit2(best->best)) continue;
+    uint32_t child = 0; /* the node visited next, and its box's bound */
+    float bound2 = 0.0f, limit = limit2(search->upper);
+    for (;;) {
         if (child & CG_LEAF) {
             int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
-            for (int64_t s = first; s < first + count; ++s) try_sphere(bvh, s, p, best);
-            continue;
-        }
-        const cg_node *node = &bvh->nodes[child];
-        double bound2[CG_BVH_WIDTH];
-        int order[CG_BVH_WIDTH], kept = 0;
-        double limit = limit2(best->best);
-        for (int c = 0; c < CG_BVH_WIDTH; ++c) {
-            if (!(node->used >> c & 1)) continue;
-            bound2[c] = box_distance2(node, c, p);
-            if (bound2[c] > limit) continue;
-            int at = kept++; /* insertion sort, nearest last (on top of the stack) */
-            while (at > 0 && bound2[order[at - 1]] < bound2[c]) {
-                order[at] = order[at - 1];
-                --at;
+            for (int64_t s = first; s < first + count; ++s)
+                try_sphere(bvh, s, p, search, bound2 == 0.0f);
+            limit = limit2(search->upper);
+        } else {
+            float bounds[CG_BVH_WIDTH];
+            int order[CG_BVH_WIDTH];
+            const cg_node *node = &bvh->nodes[child];
+            int kept = near_children(node, &query, limit, bounds, order);
+            for (int i = 0; i + 1 < kept; ++i) {
+                stack[top].child = node->child[order[i]];
+                stack[top++].bound2 = bounds[order[i]];
             }
-            order[at] = c;
-        }
-        for (int i = 0; i < kept; ++i) {
-            stack[top].child = node->child[order[i]];
-            stack[top++].bound2 = bound2[order[i]];
-        }
-    }
-}
-
-/* How many spheres hold p strictly inside (c < 0): every leaf whose box holds p. */
-static int32_t spheres_inside(const cg_bvh *bvh, const double *p) {
-    uint32_t stack[CG_STACK_MAX];
-    int64_t top = 0;
-    int32_t count = 0;
-    stack[top++] = 0;
-    while (top > 0) {
-        uint32_t child = stack[--top];
-        if (child & CG_LEAF) {
-            int64_t first = (child & ~CG_LEAF) >> 3, leaf_count = (child & 7) + 1;
-            for (int64_t s = first; s < first + leaf_count; ++s) {
-                double f[3];
-                count += cg_offset_and_c(p, bvh->spheres[s].center, bvh->spheres[s].radius, f) < 0.0;
+            if (kept) { /* the nearest child next, without the stack */
+                child = node->child[order[kept - 1]];
+                bound2 = bounds[order[kept - 1]];
+                continue;
             }
-            continue;
         }
-        const cg_node *node = &bvh->nodes[child];
-        for (int c = 0; c < CG_BVH_WIDTH; ++c)
-            if (node->used >> c & 1 && box_distance2(node, c, p) == 0.0) stack[top++] = node->child[c];
+        do { /* the nearest waiting child still within the bound */
+            if (top == 0) return;
+            --top;
+            child = stack[top].child;
+            bound2 = stack[top].bound2;
+        } while (bound2 > limit);
     }
-    return count;
 }
 
 typedef struct {
     const cg_bvh *bvh;
     const double *points;
+    const int32_t *order; /* the order to query the points in (point_order), or NULL */
     double *distance_out, *point_out, *normal_out;
     int64_t *index_out;
     int32_t *inside_out;
@@ -156,19 +280,47 @@ static void sphere_block(void *context, int64_t begin, int64_t end) {
     const sphere_job *job = context;
     const cg_bvh *bvh = job->bvh;
     int64_t previous = -1; /* the slot nearest to the point before: a tight first bound */
-    for (int64_t i = begin; i < end; ++i) {
+    for (int64_t j = begin; j < end; ++j) {
+        int64_t i = job->order ? job->order[j] : j;
         const double *p = job->points + 3 * i;
-        sphere_best best = {INFINITY, -1, -1};
-        if (previous >= 0) try_sphere(bvh, previous, p, &best);
-        nearest_sphere(bvh, p, &best);
-        previous = best.slot;
+        sphere_search search = {.upper = INFINITY, .count = 0, .inside = 0};
+        if (previous >= 0) try_sphere(bvh, previous, p, &search, 0);
+        search_spheres(bvh, p, &search);
+        int64_t slot = nearest_candidate(bvh, p, &search);
+        previous = slot;
         int inside;
-        sphere_pair(p, bvh->spheres[best.slot].center, bvh->spheres[best.slot].radius,
+        sphere_pair(p, bvh->spheres[slot].center, bvh->spheres[slot].radius,
                     job->distance_out + i, &inside, job->point_out + 3 * i,
                     job->normal_out + 3 * i);
-        job->index_out[i] = best.index;
-        job->inside_out[i] = spheres_inside(bvh, p);
+        job->index_out[i] = bvh->index[slot];
+        job->inside_out[i] = search.inside;
     }
+}
+
+/* The points in an order along a Morton curve (cg_ray_order on the points mapped to the
+ * cube [-1, 1]^3 as directions from one origin), so that each point's neighbour in the
+ * order gives it a tight first bound and the same nodes stay in cache; NULL: as given. */
+static int32_t *point_order(int64_t n, const double *points, const cg_bvh *bvh) {
+    if (n < CG_ORDER_MIN_RAYS || n > INT32_MAX || bvh->sphere_count < CG_ORDER_MIN_SPHERES)
+        return NULL;
+    double low[3], high[3];
+    for (int k = 0; k < 3; ++k) low[k] = high[k] = points[k];
+    for (int64_t i = 1; i < n; ++i)
+        for (int k = 0; k < 3; ++k) {
+            double x = points[3 * i + k];
+            low[k] = x < low[k] ? x : low[k];
+            high[k] = x > high[k] ? x : high[k];
+        }
+    double *cube = malloc((size_t)n * 3 * sizeof *cube);
+    if (!cube) return NULL;
+    for (int64_t i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) {
+            double extent = high[k] - low[k];
+            cube[3 * i + k] = extent > 0.0 ? 2.0 * (points[3 * i + k] - low[k]) / extent - 1.0 : 0.0;
+        }
+    int32_t *order = cg_ray_order(n, points, cube, 1);
+    free(cube);
+    return order;
 }
 
 int32_t cg_bvh_closest(const cg_bvh *bvh, int64_t n, const double *points, double *distance_out,
@@ -179,14 +331,17 @@ int32_t cg_bvh_closest(const cg_bvh *bvh, int64_t n, const double *points, doubl
     if (n > 0 && (!points || !distance_out || !point_out || !normal_out || !index_out ||
                   !inside_out))
         return CG_ERR_NULL;
+    int32_t *order = point_order(n, points, bvh);
     sphere_job job = {.bvh = bvh,
                       .points = points,
+                      .order = order,
                       .distance_out = distance_out,
                       .point_out = point_out,
                       .normal_out = normal_out,
                       .index_out = index_out,
                       .inside_out = inside_out};
     cg_parallel_for(n, POINTS_PER_BLOCK, threads, sphere_block, &job);
+    free(order);
     return CG_OK;
 }
 
