@@ -42,6 +42,12 @@ from .line_fit import (
     fit_line_in_plane,
     line_mesh_arrays,
 )
+from .point_queries import (
+    PointQuery,
+    UnsupportedSurfaceError,
+    closest_points,
+    closest_points_spheres,
+)
 from .quadric_mesh import SurfaceMesh, tessellate_quadric
 from .quadrics import (
     Quadric,
@@ -109,6 +115,7 @@ __all__ = [
     "NonFiniteInputError",
     "PlaneFit",
     "PlaneLineFit",
+    "PointQuery",
     "Quadric",
     "QuadricGroup",
     "RayHits",
@@ -118,6 +125,7 @@ __all__ = [
     "SphereGroup",
     "SphereRoots",
     "SurfaceMesh",
+    "UnsupportedSurfaceError",
     "axis_angle_compatible",
     "axis_angle_filter",
     "backend",
@@ -128,6 +136,8 @@ __all__ = [
     "camera_rays",
     "canonical_quadric",
     "cast_scene",
+    "closest_points",
+    "closest_points_spheres",
     "cone",
     "cylinder",
     "ellipsoid",

@@ -1,0 +1,422 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""Point queries (addon.geometry.point_queries) against 50-digit references and brute force.
+
+Distances of spheres and axis-aligned ellipsoids are checked against mpmath at 50 digits
+(4 ulp), near the surface on both sides, at the centre, on the axes and coordinate
+planes, deep inside and far away; the accelerated search against every pair; numpy and
+native bit for bit; and the bad input.
+"""
+
+import ctypes
+import functools
+
+import mpmath
+import numpy as np
+import pytest
+
+from addon.geometry import native, set_backend
+from addon.geometry.errors import (
+    DegenerateGeometryError,
+    InsufficientInputError,
+    NonFiniteInputError,
+)
+from addon.geometry.point_queries import (
+    EllipsoidFrames,
+    UnsupportedSurfaceError,
+    closest_points,
+    closest_points_spheres,
+    ellipsoid_pairs,
+    sphere_pairs,
+)
+from addon.geometry.quadrics import QuadricGroup, cylinder, ellipsoid, sphere
+from addon.geometry.surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
+
+mpmath.mp.dps = 50
+ULPS = 4
+FIELDS = ("distance", "point", "normal", "group", "index", "owner", "element", "inside")
+
+
+def ulps_off(value, reference) -> float:
+    """How many ulps of the reference ``value`` is from it."""
+    reference_float = float(reference)
+    scale = np.spacing(abs(reference_float)) if reference_float else np.finfo(float).tiny
+    return float(abs(mpmath.mpf(float(value)) - reference) / mpmath.mpf(scale))
+
+
+def sphere_reference(point, center, radius):
+    offset = [
+        mpmath.mpf(float(p)) - mpmath.mpf(float(c)) for p, c in zip(point, center, strict=True)
+    ]
+    return mpmath.sqrt(sum(v * v for v in offset)) - mpmath.mpf(float(radius))
+
+
+def ellipsoid_reference(axes, y):
+    """The distance from ``y`` to the ellipsoid of semi-axes ``axes`` at the origin: the
+    smallest over every critical point of the distance on the surface (Lagrange:
+    ``x_k = e_k² y_k / (t + e_k²)``, or ``t = -e_j²`` where ``y_j = 0``)."""
+    e = [mpmath.mpf(float(a)) for a in axes]
+    y = [mpmath.mpf(float(v)) for v in y]
+    candidates = []
+    nonzero = [k for k in range(3) if y[k] != 0]
+    if nonzero:
+
+        def level(t):
+            return sum((e[k] * y[k] / (t + e[k] ** 2)) ** 2 for k in nonzero) - 1
+
+        low, high = -min(e[k] ** 2 for k in nonzero), mpmath.mpf(1)
+        while level(high) > 0:
+            high *= 2
+        for _ in range(220):  # F decreases on (low, inf): its largest root, to 2^-200
+            middle = (low + high) / 2
+            low, high = (middle, high) if level(middle) > 0 else (low, middle)
+        t = (low + high) / 2
+        candidates.append([e[k] ** 2 * y[k] / (t + e[k] ** 2) for k in range(3)])
+    for j in (k for k in range(3) if y[k] == 0):
+        x = [mpmath.mpf(0)] * 3
+        if any(y[k] != 0 and e[k] == e[j] for k in range(3) if k != j):
+            continue
+        for k in (k for k in range(3) if k != j and y[k] != 0):
+            x[k] = e[k] ** 2 * y[k] / (e[k] ** 2 - e[j] ** 2)
+        rest = 1 - sum((x[k] / e[k]) ** 2 for k in range(3) if k != j)
+        if rest >= 0:
+            x[j] = e[j] * mpmath.sqrt(rest)
+            candidates.append(x)
+    for k in range(3):  # the vertices, critical when y is on their axis
+        if all(y[i] == 0 for i in range(3) if i != k):
+            candidates.append([e[i] if i == k else mpmath.mpf(0) for i in range(3)])
+    return min(mpmath.sqrt(sum((x[k] - y[k]) ** 2 for k in range(3))) for x in candidates)
+
+
+def on_backend(name, function, *arguments, **keywords):
+    previous = set_backend(name)
+    try:
+        return function(*arguments, **keywords)
+    finally:
+        set_backend(previous)
+
+
+def assert_same_bits(a, b):
+    for field in FIELDS:
+        x, y = np.asarray(getattr(a, field)), np.asarray(getattr(b, field))
+        if x.dtype == np.float64:
+            x, y = x.view(np.int64), y.view(np.int64)
+        assert np.array_equal(x, y), (field, np.flatnonzero((x != y).reshape(len(x), -1).any(1)))
+
+
+def unit_vectors(rng, count):
+    vectors = rng.normal(size=(count, 3))
+    return vectors / np.linalg.norm(vectors, axis=1)[:, np.newaxis]
+
+
+def diagonal_ellipsoid(axes, center=(0.0, 0.0, 0.0)):
+    matrix = np.diag([*axes, 1.0])
+    matrix[:3, 3] = center
+    return SceneSurfaces(ellipsoids=EllipsoidGroup(matrix[np.newaxis]))
+
+
+# --- spheres against 50 digits -----------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("center", "radius"),
+    [((0.0, 0.0, 0.0), 1.0), ((1e3, -2e3, 5e2), 0.75), ((3.5, 1e-3, -7.0), 1e4)],
+)
+def test_sphere_distances_are_within_4_ulp_of_50_digits(each_backend, center, radius):
+    rng = np.random.default_rng(11)
+    directions = unit_vectors(rng, 40)
+    center = np.array(center)
+    shells = [1.0 - 1e-13, 1.0 + 1e-13, 1.0 - 1e-9, 1.0 + 1e-7, 0.5, 1e-3, 3.0, 1e6]
+    points = np.concatenate([center + radius * s * directions for s in shells])
+    result = closest_points_spheres(points, center, radius)
+    worst = max(
+        ulps_off(d, sphere_reference(p, center, radius))
+        for d, p in zip(result.distance, points, strict=True)
+    )
+    assert worst <= ULPS
+    assert np.array_equal(result.inside, (result.distance < 0).astype(np.int64))
+
+
+def test_the_centre_of_a_sphere_is_minus_the_radius_along_z(each_backend):
+    result = closest_points_spheres([1.0, 2.0, 3.0], [1.0, 2.0, 3.0], 0.5)
+    assert result.distance == -0.5
+    assert np.array_equal(result.point, [1.0, 2.0, 3.5])
+    assert np.array_equal(result.normal, [0.0, 0.0, 1.0])
+    assert result.inside == 1
+
+
+def test_points_on_a_sphere_are_at_distance_zero(each_backend):
+    # (3, 4, 0) / 5 scaled by 10 lies exactly on the sphere of radius 10
+    result = closest_points_spheres([[6.0, 8.0, 0.0], [0.0, 0.0, -10.0]], [0.0, 0.0, 0.0], 10.0)
+    assert np.array_equal(result.distance, [0.0, 0.0])
+    assert np.array_equal(result.inside, [0, 0])
+    assert np.array_equal(result.normal, [[0.6, 0.8, 0.0], [0.0, 0.0, -1.0]])
+
+
+# --- ellipsoids against 50 digits --------------------------------------------------------
+
+AXES = [(3.0, 2.0, 1.0), (2.0, 2.0, 0.5), (2.5, 1.0, 1.0), (1.0, 1.0, 1.0), (1e3, 7.0, 1e-2)]
+
+
+def ellipsoid_cases(axes, rng):
+    """Points of every kind around the ellipsoid ``axes`` at the origin."""
+    axes = np.asarray(axes)
+    directions = unit_vectors(rng, 12)
+    surface = directions * axes
+    normals = surface / axes**2
+    normals /= np.linalg.norm(normals, axis=1)[:, np.newaxis]
+    size = axes.max()
+    near = [surface + offset * size * normals for offset in (-1e-13, 1e-13, -1e-8, 1e-6)]
+    on_axes = []
+    for k in range(3):
+        for factor in (0.25, 0.999, 1.001, 2.0, 10.0):
+            point = np.zeros(3)
+            point[k] = axes[k] * factor * (-1) ** k
+            on_axes.append(point)
+    planes = []
+    for k in range(3):
+        vectors = unit_vectors(rng, 8)
+        vectors[:, k] = 0.0
+        vectors /= np.linalg.norm(vectors, axis=1)[:, np.newaxis]
+        planes.append(vectors * axes * rng.uniform(0.05, 2.0, (8, 1)))
+    inside = surface * rng.uniform(0.0, 1.0, (12, 1))
+    far = surface * rng.uniform(5.0, 1e6, (12, 1))
+    return np.concatenate([*near, np.zeros((1, 3)), on_axes, *planes, inside, far])
+
+
+@functools.cache
+def ellipsoid_references(axes):
+    """The cases of ``axes`` and their 50-digit distances (shared by both backends)."""
+    points = ellipsoid_cases(axes, np.random.default_rng(5))
+    return points, [ellipsoid_reference(axes, point) for point in points]
+
+
+@pytest.mark.parametrize("axes", AXES)
+def test_ellipsoid_distances_are_within_4_ulp_of_50_digits(each_backend, axes):
+    points, references = ellipsoid_references(axes)
+    result = closest_points(points, diagonal_ellipsoid(axes))
+    errors = [
+        ulps_off(abs(d), reference)
+        for d, reference in zip(result.distance, references, strict=True)
+    ]
+    assert max(errors) <= ULPS, points[int(np.argmax(errors))]
+
+
+def test_ellipsoid_signs_points_and_normals(each_backend):
+    rng = np.random.default_rng(8)
+    matrices = np.zeros((4, 4, 4))
+    matrices[:, 3, 3] = 1.0
+    matrices[:, :3, :3] = rng.normal(size=(4, 3, 3))
+    matrices[:, :3, 3] = rng.uniform(-3, 3, (4, 3))
+    surfaces = SceneSurfaces(ellipsoids=EllipsoidGroup(matrices))
+    points = rng.uniform(-4, 4, (400, 3))
+    result = closest_points(points, surfaces)
+    inverse = np.linalg.inv(matrices[result.index, :3, :3])
+    local = np.einsum("kij,kj->ki", inverse, result.point - matrices[result.index, :3, 3])
+    assert np.allclose(np.linalg.norm(local, axis=1), 1.0, atol=1e-12)
+    offset = points - result.point
+    assert np.allclose(np.linalg.norm(offset, axis=1), np.abs(result.distance), atol=1e-12)
+    assert np.allclose(np.linalg.norm(result.normal, axis=1), 1.0)
+    assert np.allclose(np.cross(offset, result.normal), 0.0, atol=1e-11)
+    # the normal points out: along p - x outside, against it inside
+    along = np.einsum("ij,ij->i", offset, result.normal)
+    assert np.all(along * result.distance >= -1e-12)
+    assert np.array_equal(result.distance < 0, result.inside > 0)
+
+
+def test_inside_counts_every_closed_surface(each_backend):
+    spheres = SphereGroup([[0, 0, 0], [0.5, 0, 0], [5, 5, 5]], [1.0, 1.0, 1.0])
+    ellipsoids = EllipsoidGroup(np.diag([2.0, 1.0, 1.0, 1.0])[np.newaxis])
+    surfaces = SceneSurfaces(spheres=spheres, ellipsoids=ellipsoids)
+    result = closest_points([[0.25, 0, 0], [1.8, 0, 0], [5, 5, 5.5], [9, 9, 9]], surfaces)
+    assert np.array_equal(result.inside, [3, 1, 1, 0])
+    assert np.array_equal(result.group, [0, 1, 0, 0])
+    assert result.distance[0] < 0 and result.distance[3] > 0
+
+
+# --- the accelerated search against every pair ----------------------------------------
+
+
+def brute_force(points, surfaces):
+    """The nearest element of each point over every pair of every group (the tie rules:
+    the earlier group, then the lowest index), with the pair functions of the core."""
+    best = np.full(len(points), np.inf)
+    group = np.full(len(points), -1)
+    index = np.full(len(points), -1)
+    inside = np.zeros(len(points), dtype=np.int64)
+    for position, element in enumerate(surfaces.groups):
+        if not len(element):
+            continue
+        if isinstance(element, SphereGroup):
+            distance, _, _, holds = sphere_pairs(
+                points[:, None, :], element.centers[None], element.radii[None]
+            )
+        else:
+            frames = EllipsoidFrames.from_matrices(element.matrices)
+            rows, ids = np.divmod(np.arange(len(points) * len(frames)), len(frames))
+            distance, _, _, holds = ellipsoid_pairs(
+                points[rows], frames.rotation[ids], frames.center[ids], frames.axes[ids]
+            )
+            distance, holds = distance.reshape(len(points), -1), holds.reshape(len(points), -1)
+        inside += holds.sum(axis=1)
+        nearest = np.argmin(np.abs(distance), axis=1)  # the first (lowest) of equal ones
+        value = np.abs(distance[np.arange(len(points)), nearest])
+        closer = value < best
+        best[closer], group[closer], index[closer] = value[closer], position, nearest[closer]
+    return best, group, index, inside
+
+
+@pytest.mark.parametrize(("points", "spheres", "spread"), [(1500, 2000, 25.0), (500, 40, 4.0)])
+def test_the_search_finds_the_brute_force_nearest(each_backend, points, spheres, spread):
+    rng = np.random.default_rng(points + spheres)
+    centers = rng.uniform(-spread, spread, (spheres, 3))
+    radii = rng.uniform(0.05, 1.5, spheres)
+    centers[1::7] = centers[::7][: len(centers[1::7])]  # duplicates: ties to the lowest index
+    radii[1::7] = radii[::7][: len(radii[1::7])]
+    matrices = np.tile(np.eye(4), (3, 1, 1))
+    matrices[:, :3, :3] = rng.normal(size=(3, 3, 3))
+    matrices[:, :3, 3] = rng.uniform(-spread, spread, (3, 3))
+    surfaces = SceneSurfaces(
+        spheres=SphereGroup(centers, radii), ellipsoids=EllipsoidGroup(matrices)
+    )
+    query = rng.uniform(-spread - 2, spread + 2, (points, 3))
+    query[: spheres // 7] = centers[: spheres // 7][: len(query)]  # sphere centres
+    result = closest_points(query, surfaces)
+    best, group, index, inside = brute_force(query, surfaces)
+    assert np.array_equal(np.abs(result.distance), best)
+    assert np.array_equal(result.group, group)
+    assert np.array_equal(result.index, index)
+    assert np.array_equal(result.inside, inside)
+    duplicate = (result.group == 0) & (result.index % 7 == 1)
+    assert not duplicate.any()
+
+
+def test_ties_between_groups_go_to_the_earlier_group(each_backend):
+    sphere_group = SphereGroup([[0.0, 0.0, 0.0]], [1.0])
+    same = EllipsoidGroup(np.eye(4)[np.newaxis])
+    result = closest_points([[0.0, 0.0, 3.0]], SceneSurfaces(spheres=sphere_group, ellipsoids=same))
+    assert result.group[0] == 0 and result.distance[0] == 2.0 and result.inside[0] == 0
+
+
+# --- numpy and native bit for bit ----------------------------------------------------------
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_numpy_and_native_give_the_same_bits(seed):
+    rng = np.random.default_rng(seed)
+    count = int(rng.integers(2000, 6000))
+    centers = rng.uniform(-20, 20, (count, 3)) * rng.uniform(0.01, 1.0)
+    radii = rng.uniform(0.01, 2.0, count)
+    matrices = np.tile(np.eye(4), (4, 1, 1))
+    matrices[:, :3, :3] = rng.normal(size=(4, 3, 3))
+    matrices[0, :3, :3] = np.diag([3.0, 2.0, 1.0])  # axis-aligned: axes, planes, centre
+    matrices[:, :3, 3] = rng.uniform(-10, 10, (4, 3))
+    quadrics = QuadricGroup([ellipsoid(1.0, 2.0, 0.5).transformed(np.diag([2.0, 1, 1, 1]))])
+    surfaces = SceneSurfaces(
+        spheres=SphereGroup(centers, radii),
+        ellipsoids=EllipsoidGroup(matrices),
+        extra=(quadrics,),
+    )
+    points = np.concatenate(
+        [
+            rng.uniform(-25, 25, (3000, 3)),
+            centers[:50],
+            centers[:50] + radii[:50, None] * unit_vectors(rng, 50),
+            matrices[:, :3, 3],
+            matrices[0, :3, 3] + np.array([[3.0, 0, 0], [0, 1.5, 0], [0, 0, 0.5], [1, 1, 0]]),
+        ]
+    )
+    reference = on_backend("numpy", closest_points, points, surfaces)
+    for threads in (1, 2):
+        assert_same_bits(reference, on_backend("native", closest_points, points, surfaces, threads))
+
+
+# --- surfaces, shapes and bad input -------------------------------------------------------
+
+
+def test_sphere_and_ellipsoid_quadrics_are_ellipsoids(each_backend):
+    points = np.random.default_rng(4).uniform(-3, 3, (200, 3))
+    as_quadrics = SceneSurfaces(extra=(QuadricGroup([sphere(1.5), ellipsoid(2.0, 1.0, 0.5)]),))
+    matrices = np.array([np.diag([1.5, 1.5, 1.5, 1.0]), np.diag([2.0, 1.0, 0.5, 1.0])])
+    as_ellipsoids = SceneSurfaces(ellipsoids=EllipsoidGroup(matrices))
+    a, b = closest_points(points, as_quadrics), closest_points(points, as_ellipsoids)
+    for field in ("distance", "point", "normal", "index", "inside"):
+        assert np.array_equal(getattr(a, field), getattr(b, field)), field
+    assert np.all(a.group == 2) and np.all(b.group == 1)
+
+
+def test_a_single_point_gives_scalars(each_backend):
+    result = closest_points_spheres(
+        [0.0, 0.0, 5.0], [[0.0, 0.0, 0.0], [0.0, 0.0, 10.0]], [1.0, 2.0]
+    )
+    assert result.distance.shape == () and result.point.shape == (3,)
+    assert (result.index, result.distance) == (1, 3.0)
+
+
+def test_no_points_give_empty_results(each_backend):
+    result = closest_points_spheres(np.zeros((0, 3)), [0.0, 0.0, 0.0], 1.0)
+    assert result.distance.shape == (0,) and result.point.shape == (0, 3)
+
+
+@pytest.mark.parametrize(
+    ("make", "error", "match"),
+    [
+        (
+            lambda: closest_points_spheres([[np.nan, 0, 0]], [0, 0, 0], 1.0),
+            NonFiniteInputError,
+            "non-finite",
+        ),
+        (
+            lambda: closest_points_spheres([[np.inf, 0, 0]], [0, 0, 0], 1.0),
+            NonFiniteInputError,
+            "non-finite",
+        ),
+        (
+            lambda: closest_points([[0, 0, 0]], SceneSurfaces()),
+            InsufficientInputError,
+            "no surface",
+        ),
+        (
+            lambda: closest_points_spheres([[0, 0, 0]], [0, 0, 0], 0.0),
+            DegenerateGeometryError,
+            "radius",
+        ),
+        (
+            lambda: closest_points(
+                [[0, 0, 0]], SceneSurfaces(ellipsoids=EllipsoidGroup(np.diag([1.0, 0, 1, 1])[None]))
+            ),
+            DegenerateGeometryError,
+            "singular",
+        ),
+        (
+            lambda: closest_points(
+                [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([cylinder(1.0)]),))
+            ),
+            UnsupportedSurfaceError,
+            "cylinder",
+        ),
+        (
+            lambda: closest_points(
+                [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([sphere(1.0, (-0.5, 0.5))]),))
+            ),
+            UnsupportedSurfaceError,
+            "clipped",
+        ),
+    ],
+)
+def test_bad_input_is_a_clear_error(each_backend, make, error, match):
+    with pytest.raises(error, match=match):
+        make()
+
+
+def test_c_entry_points_check_sizes_and_pointers():
+    library = native.load()
+    null = ctypes.POINTER(ctypes.c_double)()
+    no_index = ctypes.POINTER(ctypes.c_int64)()
+    no_inside = ctypes.POINTER(ctypes.c_int32)()
+    outputs = (null, null, null, no_index, no_inside)
+    assert library.cg_bvh_closest(None, 1, null, *outputs, 1) == -2
+    assert library.cg_ellipsoids_closest(1, null, 0, null, *outputs, 1) == -1
+    assert library.cg_ellipsoids_closest(-1, null, 1, null, *outputs, 1) == -1
+    assert library.cg_ellipsoids_closest(1, null, 1, null, *outputs, 1) == -2
