@@ -74,6 +74,7 @@ def nearest_root(a: float, b: float, c: float) -> float:
 @pytest.mark.parametrize("name", DEMO_MODULES)
 def test_demo_file_is_small_and_opens_ready(name):
     path = DEMO_DIR / demo(name).BLEND
+    assert path.exists(), f"{path.name} is not committed: make demo-update writes it"
     assert path.stat().st_size < MAX_BLEND_BYTES
     open_demo(name)
     text = bpy.data.texts["README"]
@@ -490,7 +491,8 @@ def test_make_demo_on_a_clean_clone_leaves_the_tree_clean(extension_zip, tmp_pat
     blends = {path.name for path in written if path.suffix == ".blend"}
     assert blends == {demo(name).BLEND for name in DEMO_MODULES}
     pictures = {path.name: path for path in written if path.suffix == ".png"}
-    assert pictures and set(pictures) <= {path.name for path in IMAGE_DIR.glob("*.png")}
+    uncommitted = set(pictures) - {path.name for path in IMAGE_DIR.glob("*.png")}
+    assert pictures and not uncommitted, f"{uncommitted} not committed: run make demo-update"
     for name, path in pictures.items():
         data = path.read_bytes()
         assert not {kind for kind, _ in png_chunks(data)} & PNG_METADATA_CHUNKS, name
