@@ -9,8 +9,9 @@
 - A measured figure (a time, a size) on a page comes from ``bench/README.md``, where
   the benchmarks record their figures with machine and date, or carries its own date:
   each figure's numbers appear in ``bench/README.md``, or its paragraph gives the day it
-  was measured. CONTRIBUTING.md's rough durations (an environment's first build) are
-  the developers' and are not checked.
+  was measured; a figure citing ``bench/README.md`` with a date gives one of its days.
+  CONTRIBUTING.md's rough durations (an environment's first build) are the
+  developers' and are not checked.
 
 The operator options the pages name are checked in Blender, in
 ``tests/blender/test_docs_operators.py``.
@@ -87,14 +88,26 @@ def _figures(page) -> list[tuple[str, str]]:
 
 @pytest.mark.parametrize("page", PAGES, ids=page_name)
 def test_figures_come_from_the_benchmarks_or_carry_their_date(page):
+    figures = _figures(page)
     loose = [
         figure
-        for figure, paragraph in _figures(page)
+        for figure, paragraph in figures
         if not DATE.search(paragraph) and not _in_bench(figure)
     ]
     assert not loose, (
         f"{page_name(page)}: {loose} are neither in bench/README.md nor dated "
         "(give the figure with the day it was measured, or quote bench/README.md)"
+    )
+    # A figure that cites the benchmarks gives a day on which they measured.
+    cited = {
+        day
+        for _, paragraph in figures
+        if "bench/README.md" in paragraph
+        for day in DATE.findall(paragraph)
+    }
+    unknown = sorted(day for day in cited if day not in BENCH)
+    assert not unknown, (
+        f"{page_name(page)} cites bench/README.md for {unknown}, a day it has no figures of"
     )
 
 
