@@ -86,10 +86,12 @@ from .quaternion import (
     quat_to_euler,
     quat_to_matrix,
 )
+from .ray_scene import RaggedSceneHits, RayScene, SceneClosedError
 from .rays import RayHits, SphereRoots, prepare_interval, prepare_rays
 from .spheres import intersect_rays_spheres, sphere_roots
 from .surfaces import (
     EllipsoidGroup,
+    PointGroup,
     SceneHits,
     SceneSurfaces,
     SphereGroup,
@@ -115,10 +117,14 @@ __all__ = [
     "NonFiniteInputError",
     "PlaneFit",
     "PlaneLineFit",
+    "PointGroup",
     "PointQuery",
     "Quadric",
     "QuadricGroup",
+    "RaggedSceneHits",
     "RayHits",
+    "RayScene",
+    "SceneClosedError",
     "SceneHits",
     "SceneSurfaces",
     "SphereFit",
