@@ -591,8 +591,10 @@ def _merge_pairs(best: _Nearest, rows, local, element, distance, point, normal) 
     best.index[target] = element[winner]
 
 
-def _sphere_nearest(points, group: SphereGroup, threads, use_native: bool) -> _Nearest:
+def _sphere_nearest(points, group: SphereGroup, threads, use_native: bool, bvh=None) -> _Nearest:
     if use_native:
+        if bvh is not None:  # built once with a ray scene
+            return _Nearest(*bvh.closest(points, threads))
         bvh = native.SphereBVH(group.centers, group.radii)
         try:
             return _Nearest(*bvh.closest(points, threads))
@@ -637,15 +639,19 @@ def quadric_ellipsoid_matrices(group: QuadricGroup) -> np.ndarray:
     return np.array(matrices).reshape(-1, 4, 4)
 
 
-def _group_searches(surfaces: SceneSurfaces):
+def _group_searches(surfaces: SceneSurfaces, bvhs):
     """``(group position, search(points, threads, native))`` for every non-empty group,
-    each checked before any search runs."""
+    each checked before any search runs; ``bvhs`` maps group positions to native BVHs
+    built ahead."""
     searches = []
     for position, group in enumerate(surfaces.groups):
         if not len(group):
             continue
         if isinstance(group, SphereGroup):
-            searches.append((position, lambda p, t, n, g=group: _sphere_nearest(p, g, t, n)))
+            bvh = bvhs.get(position)
+            searches.append(
+                (position, lambda p, t, n, g=group, b=bvh: _sphere_nearest(p, g, t, n, b))
+            )
             continue
         if isinstance(group, EllipsoidGroup):
             frames = EllipsoidFrames.from_matrices(group.matrices)
@@ -687,11 +693,17 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     UnsupportedSurfaceError
         A cylinder, cone, paraboloid, hyperboloid or clipped quadric among ``surfaces``.
     """
+    return closest_points_built(points, surfaces, threads, {})
+
+
+def closest_points_built(points, surfaces: SceneSurfaces, threads, bvhs) -> PointQuery:
+    """:func:`closest_points` with native BVHs built ahead (``bvhs``: group position →
+    :class:`.native.SphereBVH` over that group's spheres), as a ray scene holds them."""
     points, single = as_float_array(points, "query points")
     points = np.ascontiguousarray(points)
     threads = native.thread_count(threads)
     use_native = backend() == "native"
-    searches = _group_searches(surfaces)
+    searches = _group_searches(surfaces, bvhs)
     count = len(points)
     result = PointQuery(
         distance=np.full(count, np.inf),

@@ -7,11 +7,13 @@
 :class:`RayScene` takes the surfaces of a :class:`.surfaces.SceneSurfaces` (spheres,
 ellipsoids, quadrics, the points of point clouds, and any other surface group), copies
 their arrays into read-only arrays of its own and, when the native backend runs, builds a
-BVH over each group of spheres once. Its queries take batches of rays:
+BVH over each group of spheres once. Its queries take batches of rays (or points):
 
 - :meth:`RayScene.intersect`: the nearest hit (a :class:`.surfaces.SceneHits`);
 - :meth:`RayScene.occluded`: whether anything is hit (Embree's ``rtcOccluded``);
-- :meth:`RayScene.all_hits`: every hit, sorted by ``t`` (a :class:`RaggedSceneHits`).
+- :meth:`RayScene.all_hits`: every hit, sorted by ``t`` (a :class:`RaggedSceneHits`);
+- :meth:`RayScene.closest_points`, :meth:`RayScene.signed_distance` and
+  :meth:`RayScene.contains`: the nearest surface of points (:mod:`.point_queries`).
 
 The one-shot functions of the core (:func:`.spheres.intersect_rays_spheres`,
 :func:`.queries.occluded_rays_spheres`, :func:`.queries.all_hits_rays_spheres`,
@@ -41,6 +43,7 @@ from . import native
 from .accel import ALL_PAIRS_SPHERES, SphereGrid
 from .backend import backend
 from .errors import GeometryError
+from .point_queries import PointQuery, closest_points_built
 from .quadrics import QuadricGroup
 from .queries import (
     SceneAllHits,
@@ -401,6 +404,33 @@ class RayScene:
             return self._all_hits(origins, directions, t_min, t_max, max_hits, threads)
 
     # --- the queries on validated arrays (the one-shot functions call these) ----------
+
+    def closest_points(self, points, threads=None) -> PointQuery:
+        """The nearest surface of each point: signed distance, closest point, normal and
+        how many closed surfaces hold it, as :func:`.point_queries.closest_points`
+        gives them (the same bits), through the scene's BVHs.
+
+        Raises like :func:`.point_queries.closest_points` (NaN points, a shape the point
+        queries do not handle, no surface) and :class:`SceneClosedError`.
+        """
+        with self._open():
+            bvhs = {
+                position: built.bvh
+                for position, built in enumerate(self._groups)
+                if built.bvh is not None and backend() == "native"
+            }
+            return closest_points_built(points, self._surfaces, threads, bvhs)
+
+    def signed_distance(self, points, threads=None):
+        """``(N,)`` float64 (a float for one point): the distance to the nearest surface,
+        negative inside it (:meth:`closest_points`' ``distance``)."""
+        return self.closest_points(points, threads).distance
+
+    def contains(self, points, threads=None):
+        """``(N,)`` bool (a bool for one point): whether a closed surface of the scene
+        holds the point strictly inside (Open3D's occupancy)."""
+        inside = self.closest_points(points, threads).inside > 0
+        return bool(inside) if np.ndim(inside) == 0 else inside
 
     def _intersect(self, origins, directions, t_min, t_max, threads, labels=True) -> SceneHits:
         """:meth:`intersect` of ``(N, 3)`` rays and ``(N,)`` bounds validated already;

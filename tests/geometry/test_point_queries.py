@@ -31,11 +31,24 @@ from addon.geometry.point_queries import (
     sphere_pairs,
 )
 from addon.geometry.quadrics import QuadricGroup, cylinder, ellipsoid, sphere
+from addon.geometry.ray_scene import RayScene, SceneClosedError
 from addon.geometry.surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
 
 mpmath.mp.dps = 50
 ULPS = 4
 FIELDS = ("distance", "point", "normal", "group", "index", "owner", "element", "inside")
+
+
+@pytest.fixture(params=["numpy", "native"])
+def each_backend(request):
+    """numpy and native: the point queries have one native code path on every
+    instruction set (the 4-wide tree), so the ISA variants of the rays' fixture would
+    repeat the same test."""
+    if request.param == "native" and native.load() is None:
+        pytest.fail(f"the native library is not built: {native.load_error()} (run make native)")
+    previous = set_backend(request.param)
+    yield request.param
+    set_backend(previous)
 
 
 def ulps_off(value, reference) -> float:
@@ -420,3 +433,22 @@ def test_c_entry_points_check_sizes_and_pointers():
     assert library.cg_ellipsoids_closest(1, null, 0, null, *outputs, 1) == -1
     assert library.cg_ellipsoids_closest(-1, null, 1, null, *outputs, 1) == -1
     assert library.cg_ellipsoids_closest(1, null, 1, null, *outputs, 1) == -2
+
+
+def test_a_ray_scene_answers_point_queries_with_the_same_bits(each_backend):
+    rng = np.random.default_rng(21)
+    matrices = np.tile(np.eye(4), (2, 1, 1))
+    matrices[:, :3, :3] = rng.normal(size=(2, 3, 3))
+    surfaces = SceneSurfaces(
+        spheres=SphereGroup(rng.uniform(-9, 9, (600, 3)), rng.uniform(0.1, 1.0, 600)),
+        ellipsoids=EllipsoidGroup(matrices),
+    )
+    points = rng.uniform(-10, 10, (800, 3))
+    expected = closest_points(points, surfaces)
+    with RayScene(surfaces) as scene:
+        assert_same_bits(scene.closest_points(points), expected)
+        assert np.array_equal(scene.signed_distance(points), expected.distance)
+        assert np.array_equal(scene.contains(points), expected.inside > 0)
+        assert scene.contains(surfaces.spheres.centers[0]) is True
+    with pytest.raises(SceneClosedError, match="closed"):
+        scene.closest_points(points)
