@@ -42,6 +42,12 @@ from .line_fit import (
     fit_line_in_plane,
     line_mesh_arrays,
 )
+from .point_queries import (
+    PointQuery,
+    UnsupportedSurfaceError,
+    closest_points,
+    closest_points_spheres,
+)
 from .quadric_mesh import SurfaceMesh, tessellate_quadric
 from .quadrics import (
     Quadric,
@@ -80,10 +86,12 @@ from .quaternion import (
     quat_to_euler,
     quat_to_matrix,
 )
+from .ray_scene import RaggedSceneHits, RayScene, SceneClosedError
 from .rays import RayHits, SphereRoots, prepare_interval, prepare_rays
 from .spheres import intersect_rays_spheres, sphere_roots
 from .surfaces import (
     EllipsoidGroup,
+    PointGroup,
     SceneHits,
     SceneSurfaces,
     SphereGroup,
@@ -109,15 +117,21 @@ __all__ = [
     "NonFiniteInputError",
     "PlaneFit",
     "PlaneLineFit",
+    "PointGroup",
+    "PointQuery",
     "Quadric",
     "QuadricGroup",
+    "RaggedSceneHits",
     "RayHits",
+    "RayScene",
+    "SceneClosedError",
     "SceneHits",
     "SceneSurfaces",
     "SphereFit",
     "SphereGroup",
     "SphereRoots",
     "SurfaceMesh",
+    "UnsupportedSurfaceError",
     "axis_angle_compatible",
     "axis_angle_filter",
     "backend",
@@ -128,6 +142,8 @@ __all__ = [
     "camera_rays",
     "canonical_quadric",
     "cast_scene",
+    "closest_points",
+    "closest_points_spheres",
     "cone",
     "cylinder",
     "ellipsoid",

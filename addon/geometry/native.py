@@ -32,6 +32,7 @@ from .native_library import library_candidates, platform_tag
 
 ABI_VERSION = 1
 QUADRIC_DOUBLES = 36
+ELLIPSOID_DOUBLES = 15
 # Below this many ray/sphere pairs (or this many spheres) brute force beats building a BVH.
 BRUTE_FORCE_PAIRS = 1 << 14
 BRUTE_FORCE_SPHERES = 4
@@ -41,6 +42,8 @@ _int64_p = ctypes.POINTER(ctypes.c_int64)
 _uint8_p = ctypes.POINTER(ctypes.c_uint8)
 _i64, _i32 = ctypes.c_int64, ctypes.c_int32
 _RAYS = [_i64, _double_p, _double_p, _double_p, _double_p]
+# distance, point, normal, index and inside count of point queries
+_CLOSEST_OUT = [_double_p, _double_p, _double_p, _int64_p, ctypes.POINTER(ctypes.c_int32)]
 _SIGNATURES = {
     "cg_abi_version": (_i32, []),
     "cg_processor_count": (_i32, []),
@@ -70,6 +73,8 @@ _SIGNATURES = {
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
+    "cg_bvh_closest": (_i32, [ctypes.c_void_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
+    "cg_ellipsoids_closest": (_i32, [_i64, _double_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
     "cg_spheres_all_hits_count": (
         _i32,
         [ctypes.c_void_p, *_RAYS, _i64, _double_p, _double_p, _i64, _int64_p, _i32],
@@ -123,6 +128,34 @@ _ERRORS = {
     -1: "an array size is out of range",
     -2: "a required array is missing",
     -3: "out of memory",
+    -4: "the CPU lacks the instruction set",
+}
+# The instruction-set variants (``CG_ISA_*`` of cg_geometry.h, in that order), the CPU
+# features each needs (``CG_CPU_*`` bits), and the variable that forces one.
+ISAS = ("baseline", "avx2", "avx512")
+ISA_ENV = "CG_GEOMETRY_ISA"
+_CPU_FEATURES = {
+    "AVX (with the system's YMM state)": 1 << 1,
+    "AVX2": 1 << 2,
+    "BMI2": 1 << 3,
+    "AVX-512F (with the system's ZMM state)": 1 << 4,
+    "AVX-512VL": 1 << 5,
+    "AVX-512BW": 1 << 6,
+    "AVX-512DQ": 1 << 7,
+    "POPCNT": 1 << 8,
+}
+_ISA_NEEDS = {
+    "baseline": (),
+    "avx2": ("AVX (with the system's YMM state)", "AVX2", "BMI2", "POPCNT"),
+}
+_ISA_NEEDS["avx512"] = (*_ISA_NEEDS["avx2"], *list(_CPU_FEATURES)[3:7])
+# Optional entry points: a library built before the ISA variants lacks them (it runs its
+# baseline kernels, and says so).
+_ISA_SIGNATURES = {
+    "cg_cpu_features": (_i32, []),
+    "cg_isa_supported": (_i32, [_i32]),
+    "cg_isa_select": (_i32, [_i32]),
+    "cg_isa_active": (_i32, []),
 }
 
 
@@ -150,8 +183,48 @@ def _loaded():
         if version != ABI_VERSION:
             reasons.append(f"{path}: ABI version {version}, this add-on needs {ABI_VERSION}")
             continue
+        _bind_isa(library)
+        requested = os.environ.get(ISA_ENV, "").strip().lower()
+        if requested:
+            try:
+                _select_isa(library, requested)
+            except (ValueError, NativeError) as error:
+                return None, f"{ISA_ENV}={requested}: {error}"
         return library, None
     return None, f"no native library for {platform_tag()} ({'; '.join(reasons)})"
+
+
+def _bind_isa(library) -> None:
+    for name, (result, arguments) in _ISA_SIGNATURES.items():
+        function = getattr(library, name, None)
+        if function is None:
+            return
+        function.restype, function.argtypes = result, arguments
+    library.has_isa_variants = True
+
+
+def _has_variants(library) -> bool:
+    return getattr(library, "has_isa_variants", False)
+
+
+def _missing_features(library, name: str) -> list[str]:
+    features = library.cg_cpu_features() if _has_variants(library) else 0
+    return [feature for feature in _ISA_NEEDS[name] if not features & _CPU_FEATURES[feature]]
+
+
+def _select_isa(library, name: str) -> None:
+    if name not in ISAS:
+        raise ValueError(f"the instruction set must be one of {', '.join(ISAS)}, not {name!r}")
+    if not _has_variants(library):
+        if name != "baseline":
+            raise NativeError(f"this native library ({platform_tag()}) has no {name} variant")
+        return
+    status = library.cg_isa_select(ISAS.index(name))
+    if status != 0:
+        missing = _missing_features(library, name)
+        if missing:
+            raise NativeError(f"this CPU cannot run {name}: it lacks {', '.join(missing)}")
+        raise NativeError(f"this native library ({platform_tag()}) has no {name} variant")
 
 
 def load():
@@ -162,6 +235,54 @@ def load():
 def load_error() -> str | None:
     """Why the library did not load (it names the platform), or ``None`` if it did."""
     return _loaded()[1]
+
+
+def isa() -> str:
+    """The instruction set the native kernels run on (``"baseline"``, ``"avx2"`` or
+    ``"avx512"``; a library built without the variants runs ``"baseline"``).
+
+    Raises
+    ------
+    NativeError
+        When the library is not loaded.
+    """
+    library = _library()
+    return ISAS[library.cg_isa_active()] if _has_variants(library) else "baseline"
+
+
+def isa_note() -> str:
+    """``isa()`` with, for a library without the variants, a word on why."""
+    name = isa()
+    return name if _has_variants(_library()) else f"{name}: this library has no ISA variants"
+
+
+def supported_isas() -> tuple[str, ...]:
+    """The instruction sets this CPU and library can run (``"baseline"`` always)."""
+    library = _library()
+    if not _has_variants(library):
+        return ("baseline",)
+    return tuple(name for code, name in enumerate(ISAS) if library.cg_isa_supported(code))
+
+
+def set_isa(name: str) -> str:
+    """Run the native kernels on ``name`` from now on (the whole process; every
+    instruction set gives the same bits); returns the previous one.
+
+    The start-up choice is the best one the CPU has, or the environment variable
+    ``CG_GEOMETRY_ISA``. Not to be called while other threads cast rays.
+
+    Raises
+    ------
+    ValueError
+        For a name not in :data:`ISAS`.
+    NativeError
+        When the library is not loaded, lacks the variant, or the CPU lacks a feature
+        the variant needs (the message names it).
+    """
+    library = _library()
+    previous = isa()
+    _select_isa(library, name)
+    return previous
 
 
 def _library():
@@ -323,6 +444,24 @@ class SphereBVH:
         )
         return t, index, normal, light, image
 
+    def closest(self, points, threads=None):
+        """The nearest sphere surface of each point ``(N, 3)``, as
+        :func:`.point_queries.closest_points` finds it: ``(distance, point, normal,
+        index, inside)`` (signed ``(N,)``, ``(N, 3)``, ``(N, 3)``, int64 ``(N,)``, int64
+        ``(N,)``)."""
+        count = len(_array(points, np.float64, (None, 3), "points"))
+        outputs = _closest_outputs(count)
+        _check(
+            _library().cg_bvh_closest(
+                self._handle,
+                count,
+                _pointer(points, _double_p),
+                *_closest_pointers(outputs),
+                thread_count(threads),
+            )
+        )
+        return _closest_results(outputs)
+
     def occluded(self, origins, directions, t_min, t_max, threads=None):
         """``(N,)`` bool: whether each ray hits any sphere with ``t_min <= t <= t_max``."""
         count, rays = _rays(origins, directions, t_min, t_max)
@@ -410,7 +549,7 @@ def occluded_rays_spheres(origins, directions, centers, radii, t_min, t_max, thr
 
 
 def all_hits_rays_spheres(
-    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None
+    origins, directions, centers, radii, t_min, t_max, max_hits=None, threads=None, bvh=None
 ):
     """Every hit of each ray, as :func:`.queries.all_hits_prepared` lists them, bit for bit.
 
@@ -420,6 +559,9 @@ def all_hits_rays_spheres(
         As for :func:`nearest_sphere_hits` (validated arrays).
     max_hits : int or None
         Keep at most this many hits per ray (the nearest); None keeps all.
+    bvh : SphereBVH or None
+        A BVH built over exactly these spheres (a ray scene's) to use instead of
+        building one for this call.
 
     Returns
     -------
@@ -448,7 +590,11 @@ def all_hits_rays_spheres(
     sphere_count, centers_p, radii_p = _spheres(centers, radii)
     threads = thread_count(threads)
     limit = -1 if max_hits is None else int(max_hits)
-    bvh = SphereBVH(centers, radii) if _uses_bvh(count, sphere_count) else None
+    if bvh is not None and bvh.count != sphere_count:
+        raise ValueError(f"the BVH holds {bvh.count} spheres, not {sphere_count}")
+    owned = bvh is None and _uses_bvh(count, sphere_count)
+    if owned:
+        bvh = SphereBVH(centers, radii)
     try:
         spheres = (bvh._handle if bvh else None, count, *rays, sphere_count, centers_p, radii_p)
         counts = np.empty(count, dtype=np.int64)
@@ -473,7 +619,7 @@ def all_hits_rays_spheres(
             )
         )
     finally:
-        if bvh:
+        if owned:
             bvh.close()
     return offsets, t, index, entering.view(bool)
 
@@ -524,3 +670,49 @@ def nearest_quadric_hits(origins, directions, packed, t_min, t_max, threads=None
         )
     )
     return t, index
+
+
+def _closest_outputs(count: int):
+    return (
+        np.empty(count),
+        np.empty((count, 3)),
+        np.empty((count, 3)),
+        np.empty(count, dtype=np.int64),
+        np.empty(count, dtype=np.int32),
+    )
+
+
+def _closest_pointers(outputs):
+    distance, point, normal, index, inside = outputs
+    return (
+        _pointer(distance, _double_p),
+        _pointer(point, _double_p),
+        _pointer(normal, _double_p),
+        _pointer(index, _int64_p),
+        _pointer(inside, ctypes.POINTER(ctypes.c_int32)),
+    )
+
+
+def _closest_results(outputs):
+    distance, point, normal, index, inside = outputs
+    return distance, point, normal, index, inside.astype(np.int64)
+
+
+def closest_ellipsoids(points, frames, threads=None):
+    """The nearest of ``frames (K, 15)`` ellipsoids (``EllipsoidFrames.packed``, K >= 1)
+    for each point ``(N, 3)``: as :meth:`SphereBVH.closest`."""
+    library = _library()
+    count = len(_array(points, np.float64, (None, 3), "points"))
+    ellipsoid_count = len(_array(frames, np.float64, (None, ELLIPSOID_DOUBLES), "frames"))
+    outputs = _closest_outputs(count)
+    _check(
+        library.cg_ellipsoids_closest(
+            count,
+            _pointer(points, _double_p),
+            ellipsoid_count,
+            _pointer(frames, _double_p),
+            *_closest_pointers(outputs),
+            thread_count(threads),
+        )
+    )
+    return _closest_results(outputs)
