@@ -3,8 +3,10 @@
 
 """Ray batches cast on a Dask cluster, in chunks, bit-identical to one process.
 
-The scene (:mod:`.scene_file`) is built once per worker, from arrays that reach each
-worker once. Rays come from memory-mapped ``.npy`` files or from ``dask.array``\\ s:
+The scene (:mod:`.scene_file`) is a :class:`addon.geometry.ray_scene.RayScene`, the
+result of a task: it reaches each worker that casts once, pickled as its arrays, and
+is built there once (a lost copy is made again from the arrays in the task). Rays
+come from memory-mapped ``.npy`` files or from ``dask.array``\\ s:
 
 - :func:`cast_files`: the workers memory-map the ray files and write their chunk's
   slice of every output ``.npy`` in place; only paths and ray ranges cross the network,
@@ -16,7 +18,7 @@ worker once. Rays come from memory-mapped ``.npy`` files or from ``dask.array``\
 
 Each ray is cast on its own (the core's kernels have no cross-ray state), so the
 chunks together equal one call of :func:`addon.geometry.cast_scene` on every ray, bit
-for bit. Rays a chunk cannot cast (NaN, a zero direction) end the run with an error
+for bit (and ``scene_occluded``, ``scene_all_hits`` for the other modes). Rays a chunk cannot cast (NaN, a zero direction) end the run with an error
 naming the ray range; such a chunk is not retried.
 """
 
@@ -32,7 +34,7 @@ from .cluster import retried_tasks
 from .errors import FarmInputError
 from .files import writable_folder
 from .progress import ProgressBar, Summary
-from .scene_file import build_surfaces, read_scene, scene_sha256
+from .scene_file import build_ray_scene, read_scene, scene_sha256
 
 # The outputs per mode: name -> (dtype, per-ray shape).
 FIELDS = {
@@ -44,27 +46,19 @@ FIELDS = {
         "normal": (np.float64, (3,)),
     },
     "occluded": {"occluded": (np.bool_, ())},
+    "counts": {"count": (np.int64, ())},
 }
 CHUNK = 1 << 20
-_surfaces: dict[str, object] = {}  # per worker process: scene hash -> built surfaces
 
 
-def _scene_surfaces(sha256: str, arrays: dict):
-    """The surfaces of the scene ``sha256`` in this process, built the first time."""
-    if sha256 not in _surfaces:
-        _surfaces.clear()
-        _surfaces[sha256] = build_surfaces(arrays)
-    return _surfaces[sha256]
-
-
-def cast_chunk(surfaces, origins, directions, mode: str, threads: int | None = None) -> dict:
-    """The fields of ``mode`` for one chunk of rays (arrays ``(n, 3)``)."""
-    from addon.geometry import cast_scene
-    from addon.geometry.queries import scene_occluded
-
+def cast_chunk(scene, origins, directions, mode: str, threads: int | None = None) -> dict:
+    """The fields of ``mode`` for one chunk of rays (arrays ``(n, 3)``) against the
+    :class:`~addon.geometry.ray_scene.RayScene` ``scene``."""
     if mode == "occluded":
-        return {"occluded": scene_occluded(surfaces, origins, directions)}
-    hits = cast_scene(surfaces, origins, directions, threads=threads)
+        return {"occluded": scene.occluded(origins, directions, threads=threads)}
+    if mode == "counts":
+        return {"count": scene.all_hits(origins, directions, threads=threads).counts()}
+    hits = scene.intersect(origins, directions, threads=threads)
     return {
         "t": hits.t,
         "index": hits.index,
@@ -74,7 +68,7 @@ def cast_chunk(surfaces, origins, directions, mode: str, threads: int | None = N
     }
 
 
-def check_chunk(surfaces, origins, directions, mode, threads, where: str, start: int) -> dict:
+def check_chunk(scene, origins, directions, mode, threads, where: str, start: int) -> dict:
     """:func:`cast_chunk` of rays ``start...``, or :class:`FarmInputError` naming ``where``
     and the ray range (and the first non-finite ray)."""
     stop = start + len(origins)
@@ -83,15 +77,17 @@ def check_chunk(surfaces, origins, directions, mode, threads, where: str, start:
         ray = start + int(np.argmin(finite))
         raise FarmInputError(f"{where}, rays {start}-{stop - 1}: ray {ray} is NaN or infinite")
     try:
-        return cast_chunk(surfaces, origins, directions, mode, threads)
+        return cast_chunk(scene, origins, directions, mode, threads)
     except (ValueError, ArithmeticError) as error:  # the geometry core's checks
         raise FarmInputError(f"{where}, rays {start}-{stop - 1}: {error}") from None
 
 
 def hit_count(fields: dict) -> int:
-    """Rays that hit (``nearest``) or are occluded (``occluded``)."""
+    """Rays that hit something (occluded, a nearest hit, at least one hit)."""
     if "occluded" in fields:
         return int(np.count_nonzero(fields["occluded"]))
+    if "count" in fields:
+        return int(np.count_nonzero(fields["count"]))
     return int(np.count_nonzero(fields["index"] >= 0))
 
 
@@ -139,16 +135,14 @@ class RayFiles:
         return np.ascontiguousarray(origins), np.ascontiguousarray(directions)
 
 
-def _file_task(scene_sha, arrays, rays: RayFiles, start, stop, mode, partials) -> dict:
-    """Cast rays ``start:stop`` of ``rays`` and write them into the ``partials`` files."""
+def _file_task(scene, rays: RayFiles, start, stop, mode, partials) -> dict:
+    """Cast rays ``start:stop`` of ``rays`` against the ray scene ``scene`` and write them
+    into the ``partials`` files."""
     worker = get_worker()
-    surfaces = _scene_surfaces(scene_sha, arrays)
     origins, directions = rays.slice(start, stop)
     threads = worker.state.nthreads
     try:
-        fields = check_chunk(
-            surfaces, origins, directions, mode, threads, f"rays {rays.path}", start
-        )
+        fields = check_chunk(scene, origins, directions, mode, threads, f"rays {rays.path}", start)
     except FarmInputError as error:  # returned, not raised: Dask must not retry it
         return {"input_error": str(error)}
     for name, values in fields.items():
@@ -157,10 +151,6 @@ def _file_task(scene_sha, arrays, rays: RayFiles, start, stop, mode, partials) -
         output.flush()
         del output
     return {"rays": stop - start, "hits": hit_count(fields), "worker": worker.address}
-
-
-def _scene_arrays(arrays: dict) -> dict:
-    return arrays
 
 
 @dataclass(frozen=True)
@@ -202,14 +192,13 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
         np.lib.format.open_memmap(partials[name], "w+", dtype, (rays.count, *shape)).flush()
     summary = Summary("rays", backend=backend_status())
     sha = scene_sha256(job.scene)
-    arrays = client.submit(_scene_arrays, job.scene, key=f"scene-{sha[:16]}")
+    scene = client.submit(build_ray_scene, job.scene, key=f"ray-scene-{sha[:16]}")
     run = uuid.uuid4().hex[:8]
     submitted = time.perf_counter()
     futures = [
         client.submit(
             _file_task,
-            sha,
-            arrays,
+            scene,
             rays,
             start,
             min(start + chunk, rays.count),
@@ -262,17 +251,14 @@ def cast_files(
     )
 
 
-def _block_task(scene_sha, arrays, mode, origins, directions, block_info=None) -> np.ndarray:
+def _block_task(scene, mode, origins, directions, block_info=None) -> np.ndarray:
     """One block of :func:`cast_dask`: a structured array of the fields of ``mode``."""
-    from distributed import get_worker
-
     start = block_info[None]["array-location"][0][0] if block_info else 0
     try:
         threads = get_worker().state.nthreads
     except ValueError:  # not on a worker (dask's local scheduler)
         threads = None
-    surfaces = _scene_surfaces(scene_sha, arrays)
-    fields = check_chunk(surfaces, origins, directions, mode, threads, "dask.array rays", start)
+    fields = check_chunk(scene, origins, directions, mode, threads, "dask.array rays", start)
     block = np.empty(len(origins), dtype=record_dtype(mode))
     for name, values in fields.items():
         block[name] = values
@@ -305,11 +291,12 @@ def cast_dask(scene: dict, origins, directions, mode: str = "nearest"):
     origins = origins.rechunk({1: 3})
     directions = directions.rechunk(origins.chunks)
     sha = scene_sha256(scene)
-    arrays = dask.delayed(scene, name=f"scene-{sha[:16]}", pure=True)
+    ray_scene = dask.delayed(build_ray_scene, pure=True)(
+        scene, dask_key_name=f"ray-scene-{sha[:16]}"
+    )
     return da.map_blocks(
         _block_task,
-        sha,
-        arrays,
+        ray_scene,
         mode,
         origins,
         directions,

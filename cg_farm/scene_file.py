@@ -16,7 +16,8 @@ The arrays (every one optional, at least one surface in all):
 A hit's ``group`` is the position of its kind in :data:`GROUPS` and its ``index`` the
 element within that kind's arrays. :func:`read_scene` checks names, shapes, dtypes and
 finiteness on the client, so a bad file is refused before any worker sees it; the
-workers build the surfaces (:func:`build_surfaces`) once each.
+workers get a :class:`addon.geometry.ray_scene.RayScene` of the surfaces
+(:func:`build_ray_scene`), built once per worker.
 """
 
 import hashlib
@@ -117,9 +118,10 @@ def build_surfaces(arrays: dict[str, np.ndarray]):
     order of :data:`GROUPS`."""
     from addon.geometry import EllipsoidGroup, SceneSurfaces, SphereGroup
     from addon.geometry.quadrics import Quadric, QuadricGroup
+    from addon.geometry.surfaces import PointGroup
 
-    def spheres(centers, radii):
-        return SphereGroup(arrays.get(centers, np.zeros((0, 3))), arrays.get(radii, np.zeros(0)))
+    def spheres(kind, centers, radii):
+        return kind(arrays.get(centers, np.zeros((0, 3))), arrays.get(radii, np.zeros(0)))
 
     forms = arrays.get("quadric_forms", np.zeros((0, 4, 4)))
     to_world = arrays.get("quadric_to_world", np.zeros((0, 4, 4)))
@@ -129,7 +131,15 @@ def build_surfaces(arrays: dict[str, np.ndarray]):
         for index, (form, matrix) in enumerate(zip(forms, to_world, strict=True))
     ]
     return SceneSurfaces(
-        spheres=spheres("sphere_centers", "sphere_radii"),
+        spheres=spheres(SphereGroup, "sphere_centers", "sphere_radii"),
         ellipsoids=EllipsoidGroup(arrays.get("ellipsoid_matrices", np.zeros((0, 4, 4)))),
-        extra=(spheres("point_positions", "point_radii"), QuadricGroup(quadrics)),
+        extra=(spheres(PointGroup, "point_positions", "point_radii"), QuadricGroup(quadrics)),
     )
+
+
+def build_ray_scene(arrays: dict[str, np.ndarray]):
+    """The :class:`addon.geometry.ray_scene.RayScene` of checked scene arrays: built
+    where it is made, and again where it is unpickled (once per worker)."""
+    from addon.geometry.ray_scene import RayScene
+
+    return RayScene(build_surfaces(arrays))

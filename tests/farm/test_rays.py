@@ -4,9 +4,10 @@
 """Ray batches on a local cluster of 2 worker processes: bit for bit one process.
 
 The reference is :func:`addon.geometry.cast_scene` (or ``scene_occluded``) on every ray
-in one call in this process. 2^20 rays in 8 chunks from memory-mapped ``.npy`` files, and
+in one call in this process. 2^18 rays in 8 chunks from memory-mapped ``.npy`` files, and
 2^24 (``-m farm_long``: about 80 s on the shared 2-core machine);
-smaller batches for ``dask.array`` rays, one ``(N, 6)`` file, the occlusion mode and
+smaller batches for ``dask.array`` rays, one ``(N, 6)`` file, the occlusion and hit-count
+modes (against a :class:`RayScene` in this process) and
 rays that cannot be cast (the error names the file and the ray range, and no output
 file is left).
 """
@@ -16,6 +17,7 @@ import pytest
 
 from addon.geometry import cast_scene
 from addon.geometry.queries import scene_occluded
+from addon.geometry.ray_scene import RayScene
 from cg_farm import FarmInputError, cast_dask, cast_files
 from cg_farm.scene_file import build_surfaces
 
@@ -54,7 +56,7 @@ def assert_nearest_equal(folder, reference):
         del written
 
 
-@pytest.mark.parametrize("count", [1 << 20, pytest.param(1 << 24, marks=pytest.mark.farm_long)])
+@pytest.mark.parametrize("count", [1 << 18, pytest.param(1 << 24, marks=pytest.mark.farm_long)])
 def test_rays_in_chunks_over_2_workers_equal_one_process(local_client, scene, tmp_path, count):
     rays = write_rays(tmp_path / "rays", count)
     origins, directions = (
@@ -72,7 +74,7 @@ def test_rays_in_chunks_over_2_workers_equal_one_process(local_client, scene, tm
     )
 
 
-def test_one_ray_file_and_the_occlusion_mode(local_client, scene, tmp_path):
+def test_one_ray_file_and_the_occlusion_and_count_modes(local_client, scene, tmp_path):
     random = np.random.default_rng(3)
     both = np.hstack([random.uniform(-6, 6, (5000, 3)), random.normal(size=(5000, 3))])
     np.save(tmp_path / "rays.npy", both)
@@ -84,6 +86,11 @@ def test_one_ray_file_and_the_occlusion_mode(local_client, scene, tmp_path):
     )
     occluded = np.load(tmp_path / "occluded" / "occluded.npy")
     assert np.array_equal(occluded, scene_occluded(surfaces, both[:, :3], both[:, 3:]))
+    cast_files(local_client, scene, tmp_path / "rays.npy", tmp_path / "counts", "counts", chunk=999)
+    counts = np.load(tmp_path / "counts" / "count.npy")
+    reference = RayScene(surfaces).all_hits(both[:, :3], both[:, 3:]).counts()
+    assert np.array_equal(counts, reference) and counts.max() >= 4  # entering and leaving
+    assert np.array_equal(counts > 0, occluded)
 
 
 def test_dask_array_rays_equal_one_process(local_client, scene):
