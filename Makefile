@@ -16,7 +16,10 @@ OLDEST      := $(firstword $(BLENDERS))
 TESTENV     := tools/testenv.sh
 RUN         := $(TESTENV) run $(OLDEST)
 PYTEST_ARGS ?=
-FUZZ_EXAMPLES ?= 500
+# Examples per fuzz test (tests marked fuzz): a fixed budget in every `make test` (about
+# half a minute per Blender), a large one in `make fuzz`.
+TEST_FUZZ_EXAMPLES ?= 200
+FUZZ_EXAMPLES ?= 2000
 # The Debian root the GUI tests run Blender in, made once per machine (tools/gui/).
 GUI_ROOT    ?= /var/cache/cg-geometry/debian-sid
 GUI_ENV     := CG_GEOMETRY_GUI_ROOT=$(GUI_ROOT)
@@ -49,7 +52,7 @@ test: build lint
 	@tools/gui/debian_root.sh $(GUI_ROOT) || echo "make test: no Debian root with Blender, the GUI tests will be skipped"
 	@status=0; gui=; for version in $(BLENDER); do \
 	    echo "== make test on $$($(TESTENV) describe $$version)"; \
-	    if $(GUI_ENV) $(TESTENV) run $$version -m pytest $(PYTEST_ARGS) $$gui; then passed="$$passed $$version"; \
+	    if $(GUI_ENV) CG_GEOMETRY_FUZZ_EXAMPLES=$(TEST_FUZZ_EXAMPLES) $(TESTENV) run $$version -m pytest $(PYTEST_ARGS) $$gui; then passed="$$passed $$version"; \
 	    else status=1; failed="$$failed $$version"; fi; \
 	    gui=--ignore=tests/gui; \
 	done; \

@@ -14,6 +14,10 @@
   SVDs), and the OpenBLAS 0.3.23 inside numpy 1.26 threads even those: on a loaded
   2-core machine a 4 x 4 ``np.linalg.inv`` took 40 times longer with its threads, and a
   run of 10,000 casts stalled. Set before numpy is first imported (Blender's included).
+- Hypothesis keeps its example database (failures found earlier, replayed first) and
+  its caches outside the work tree, in ``$CG_GEOMETRY_CACHE/hypothesis`` (default
+  ``~/.cache/cg-geometry/hypothesis``), so a test run leaves the checkout as it was.
+  The profile is derandomized: the same examples on every machine.
 """
 
 import os
@@ -27,6 +31,7 @@ import tempfile
 
 import pytest
 from hypothesis import settings
+from hypothesis.configuration import set_hypothesis_home_dir
 
 from helpers import ADDON_MODULE, EXTENSION_ID, EXTENSION_REPO
 
@@ -37,6 +42,12 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 USER_RESOURCES = tempfile.mkdtemp(prefix="cg_geometry_user_")
 os.environ["BLENDER_USER_RESOURCES"] = USER_RESOURCES
 
+CACHE = pathlib.Path(
+    os.environ.get("CG_GEOMETRY_CACHE")
+    or pathlib.Path(os.environ.get("XDG_CACHE_HOME") or pathlib.Path.home() / ".cache")
+    / "cg-geometry"
+)
+set_hypothesis_home_dir(CACHE / "hypothesis")
 settings.register_profile("cg_geometry", deadline=None, derandomize=True, max_examples=60)
 settings.load_profile("cg_geometry")
 

@@ -10,7 +10,8 @@ EXTENSION_ID = "cg_geometry"
 EXTENSION_REPO = "user_default"
 ADDON_MODULE = f"bl_ext.{EXTENSION_REPO}.{EXTENSION_ID}"
 
-# Examples per hypothesis-driven fuzz test: small in `make test`, large in `make fuzz`.
+# Examples per hypothesis-driven fuzz test: a fixed 200 in `make test`, 2000 in `make fuzz`
+# (both set CG_GEOMETRY_FUZZ_EXAMPLES), 25 in a targeted run without it.
 FUZZ_EXAMPLES = int(os.environ.get("CG_GEOMETRY_FUZZ_EXAMPLES", "25"))
 
 

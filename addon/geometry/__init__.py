@@ -91,9 +91,11 @@ from .surfaces import (
     hit_line_roots,
     split_sphere_matrices,
 )
+from .tolerances import ZERO_LENGTH, points_coincide
 
 __all__ = [
     "EULER_ORDERS",
+    "ZERO_LENGTH",
     "BackendUnavailableError",
     "BarycentricWeights",
     "CameraParameters",
@@ -147,6 +149,7 @@ __all__ = [
     "line_mesh_arrays",
     "native_available",
     "paraboloid",
+    "points_coincide",
     "polygon_weights",
     "polygon_weights_batch",
     "prepare_interval",

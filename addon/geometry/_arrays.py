@@ -6,6 +6,7 @@
 import numpy as np
 
 from .errors import DegenerateGeometryError, NonFiniteInputError
+from .tolerances import is_zero_length
 
 # Components of a direction equal in magnitude to within this relative tolerance count
 # as tied for the sign convention of canonical_sign.
@@ -18,7 +19,7 @@ def as_float_array(values, name: str, width: int = 3) -> tuple[np.ndarray, bool]
     Accepts ``(width,)`` (one element) or ``(N, width)``. Raises
     :class:`NonFiniteInputError` on NaN or infinity and ``ValueError`` on a wrong shape.
     """
-    array = np.asarray(values, dtype=np.float64)
+    array = real_array(values, name)
     single = array.ndim == 1
     if single:
         array = array[np.newaxis, :]
@@ -30,9 +31,17 @@ def as_float_array(values, name: str, width: int = 3) -> tuple[np.ndarray, bool]
     return array, single
 
 
+def real_array(values, name: str) -> np.ndarray:
+    """``values`` as a float64 array; complex values raise ``TypeError`` (numpy would drop
+    their imaginary parts with only a warning)."""
+    if np.iscomplexobj(values):
+        raise TypeError(f"{name} must be real numbers, not complex")
+    return np.asarray(values, dtype=np.float64)
+
+
 def as_float_vector(values, name: str) -> tuple[np.ndarray, bool]:
     """Return ``values`` as a float64 array of shape ``(N,)`` and whether it was a scalar."""
-    array = np.asarray(values, dtype=np.float64)
+    array = real_array(values, name)
     single = array.ndim == 0
     array = np.atleast_1d(array)
     if array.ndim != 1:
@@ -53,7 +62,7 @@ def require_finite(array: np.ndarray, name: str) -> None:
 def require_nonzero_rows(array: np.ndarray, name: str) -> np.ndarray:
     """Return the row norms of ``array``; raise :class:`DegenerateGeometryError` on a zero row."""
     norms = np.linalg.norm(array, axis=-1)
-    if np.any(norms == 0.0):
+    if np.any(is_zero_length(norms)):
         raise DegenerateGeometryError("{name} has zero length; give a non-zero vector", name=name)
     return norms
 

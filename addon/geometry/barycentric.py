@@ -27,9 +27,11 @@
 
 Tolerances:
 
-- A triangle has zero area when ``|m| <= DEGENERATE_RTOL · ℓ²`` (``ℓ`` its longest edge):
-  the sine of its smallest angle is below about ``1e-12``. A polygon likewise, with ``m``
-  its Newell area vector (for a triangle the same ``m``).
+- A triangle has zero area when its corners coincide (each within
+  :data:`.tolerances.ZERO_LENGTH` of their centroid, the rule of every fit) or when
+  ``|m| <= DEGENERATE_RTOL · ℓ²`` (``ℓ`` its longest edge): the sine of its smallest
+  angle is below about ``1e-12``. A polygon likewise, with ``m`` its Newell area vector
+  (for a triangle the same ``m``).
 - A point is inside a triangle when every weight is ``>= -tol`` (``INSIDE_TOLERANCE``
   unless given): a weight is the signed distance to the opposite edge divided by the
   triangle's height there, so ``tol`` is a fraction of the height. Inside a polygon means
@@ -44,6 +46,7 @@ import numpy as np
 
 from ._arrays import require_finite
 from .errors import DegenerateGeometryError, InsufficientInputError
+from .tolerances import points_coincide
 
 INSIDE_TOLERANCE = 1e-9
 DEGENERATE_RTOL = 1e-12
@@ -184,7 +187,9 @@ def barycentric_batch(points, a, b, c, tol: float = INSIDE_TOLERANCE) -> Barycen
     m = _cross(e1, e2)
     mm = _dot(m, m)
     longest = np.maximum(np.maximum(_dot(e1, e1), _dot(e2, e2)), _dot(c - b, c - b))
-    valid = np.sqrt(mm) > DEGENERATE_RTOL * longest
+    corners = np.stack((a, b, c), axis=-2)
+    coincident = points_coincide(corners - corners.mean(axis=-2, keepdims=True))
+    valid = (np.sqrt(mm) > DEGENERATE_RTOL * longest) & ~coincident
     with np.errstate(divide="ignore", invalid="ignore"):
         inverse = np.where(valid, 1.0 / mm, np.nan)
         beta = _dot(d, _cross(e2, m)) * inverse
@@ -259,7 +264,7 @@ def _polygon_planes(polygons: np.ndarray):
     area = np.sqrt(_dot(newell, newell))
     edges = following - centred
     longest = _dot(edges, edges).max(axis=1)
-    valid = area > DEGENERATE_RTOL * longest
+    valid = (area > DEGENERATE_RTOL * longest) & ~points_coincide(centred)
     with np.errstate(divide="ignore", invalid="ignore"):
         normal = newell / area[:, np.newaxis]
     # u: perpendicular to the normal and to the axis it is least aligned with.

@@ -21,6 +21,9 @@ three passes over the data reach rounding; points on the shape are exact to roun
 Each pass runs over blocks of the points that stay in the cache and reduces them to one
 small Gram matrix. Levenberg-Marquardt takes over where Newton's step fails.
 
+Points coincide when each lies within ``ZERO_LENGTH`` (1e-6) of their centroid
+(:mod:`.tolerances`, the one rule of the whole core); every fit refuses them.
+
 Every fit first centres the points in two steps (first point, then mean; see
 ``_arrays.centred``) and scales them by a power of two, so data far from the origin
 loses nothing and scaling adds no rounding.
@@ -47,6 +50,7 @@ from ._arrays import (
     require_finite_sums,
 )
 from .errors import DegenerateGeometryError, InsufficientInputError
+from .tolerances import points_coincide
 
 # Points whose RMS extent across the fitted line (plane, circle) or plane (sphere) is
 # below this fraction of their RMS extent along it do not determine the shape: float32
@@ -190,7 +194,8 @@ def fit_plane(points, robust: bool = False, threshold: float | None = None) -> P
     InsufficientInputError
         Fewer than 3 points.
     DegenerateGeometryError
-        Coincident or collinear points (no plane is determined).
+        Coincident points (each within ``ZERO_LENGTH`` of their centroid) or collinear
+        points (no plane is determined).
     NonFiniteInputError
         NaN or infinity in ``points``, or sums that overflow.
     """
@@ -222,7 +227,8 @@ def fit_circle(points, robust: bool = False, threshold: float | None = None) -> 
     InsufficientInputError
         Fewer than 3 points.
     DegenerateGeometryError
-        Coincident or collinear points.
+        Coincident points (each within ``ZERO_LENGTH`` of their centroid) or collinear
+        points.
     NonFiniteInputError
         NaN or infinity in ``points``, or sums that overflow.
     """
@@ -254,7 +260,8 @@ def fit_sphere(points, robust: bool = False, threshold: float | None = None) -> 
     InsufficientInputError
         Fewer than 4 points.
     DegenerateGeometryError
-        Coincident, collinear or coplanar points (no sphere is determined).
+        Coincident points (each within ``ZERO_LENGTH`` of their centroid), collinear or
+        coplanar points (no sphere is determined).
     NonFiniteInputError
         NaN or infinity in ``points``, or sums that overflow.
     """
@@ -300,9 +307,7 @@ class _Frame:
         with np.errstate(over="ignore", invalid="ignore"):
             scatter = deviations @ deviations.T
         require_finite_sums(scatter)
-        eigenvalues, eigenvectors = np.linalg.eigh(scatter)
-        self.eigenvalues = np.clip(eigenvalues[::-1], 0.0, None)
-        if not self.eigenvalues[0] > 0.0:
+        if points_coincide(deviations.T):
             raise DegenerateGeometryError(
                 MESSAGES[shape, "coincide"],
                 count=len(points),
@@ -310,6 +315,8 @@ class _Frame:
                 y=points[0, 1],
                 z=points[0, 2],
             )
+        eigenvalues, eigenvectors = np.linalg.eigh(scatter)
+        self.eigenvalues = np.clip(eigenvalues[::-1], 0.0, None)
         self.count = len(points)
         spread = np.sqrt(self.eigenvalues[0] / self.count)
         self.scale = float(np.ldexp(1.0, int(np.round(np.log2(spread)))))

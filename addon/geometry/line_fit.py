@@ -6,13 +6,16 @@
 Ordinary least squares (OLS) minimises the vertical residuals ``Σ (a xᵢ + b - yᵢ)²``;
 setting both partial derivatives to zero gives, from centred sums (references.md,
 "Least squares"): ``a = Sxy / Sxx`` and ``b = ȳ - a x̄`` with ``Sxx = Σ (xᵢ - x̄)²`` and
-``Sxy = Σ (xᵢ - x̄)(yᵢ - ȳ)``. It cannot represent a vertical line (``Sxx = 0``).
+``Sxy = Σ (xᵢ - x̄)(yᵢ - ȳ)``. It cannot represent a vertical line: all ``xᵢ`` equal, that is each within
+``ZERO_LENGTH`` of ``x̄`` (:mod:`.tolerances`: the rule for coincident points).
 
 Orthogonal (total) least squares minimises the perpendicular distances in 3D: the line
 passes through the centroid along the eigenvector of the largest eigenvalue of the
 scatter matrix ``Σ (pᵢ - p̄)(pᵢ - p̄)ᵀ`` (Pearson 1901; Golub & Van Loan, *Matrix
 Computations*, §6.3). The ratio ``λ₂ / λ₁`` of the two largest eigenvalues says how well
 the direction is defined: 0 for collinear points, 1 when no direction is preferred.
+Coincident points (each within ``ZERO_LENGTH`` = 1e-6 of the centroid, the core's one
+rule) define no line.
 
 Both fits centre the data before any product is formed, and centre it in two steps:
 first subtract the first point (exact for data far from the origin with a small spread,
@@ -34,6 +37,7 @@ from ._arrays import (
     require_finite_sums,
 )
 from .errors import DegenerateGeometryError, InsufficientInputError
+from .tolerances import is_zero_length, points_coincide
 
 # The coordinate planes for fit_line_in_plane: the axes playing x, y and the depth.
 PLANE_AXES = {"XY": (0, 1, 2), "XZ": (0, 2, 1), "YZ": (1, 2, 0)}
@@ -193,7 +197,8 @@ def fit_line_2d(x, y) -> LineFit2D:
     InsufficientInputError
         For fewer than 2 points.
     DegenerateGeometryError
-        When all x are equal (a vertical line: use :func:`fit_line_3d`).
+        When all x are equal, each within ``ZERO_LENGTH`` of their mean (a vertical
+        line: use :func:`fit_line_3d`).
     NonFiniteInputError
         For NaN or infinity (or sums that overflow).
     ValueError
@@ -208,7 +213,7 @@ def fit_line_2d(x, y) -> LineFit2D:
     with np.errstate(over="ignore", invalid="ignore"):
         sxx, sxy, syy = dx @ dx, dx @ dy, dy @ dy
     require_finite_sums(sxx, sxy, syy)
-    if sxx == 0.0:
+    if np.all(is_zero_length(np.abs(dx))):
         raise DegenerateGeometryError(
             "All {count} points have the same x = {x:.6g}: the line is vertical, which "
             "y = a x + b cannot represent; use the orthogonal fit instead",
@@ -254,7 +259,8 @@ def fit_line_3d(points) -> LineFit3D:
     InsufficientInputError
         For fewer than 2 points.
     DegenerateGeometryError
-        When all points coincide.
+        When all points coincide: each lies within ``ZERO_LENGTH`` (1e-6, see
+        :mod:`.tolerances`) of their centroid.
     NonFiniteInputError
         For NaN or infinity (or sums that overflow).
     """
@@ -264,9 +270,7 @@ def fit_line_3d(points) -> LineFit3D:
     with np.errstate(over="ignore", invalid="ignore"):
         scatter = deviations @ deviations.T
     require_finite_sums(scatter)
-    eigenvalues, eigenvectors = np.linalg.eigh(scatter)
-    eigenvalues = np.clip(eigenvalues[::-1], 0.0, None)
-    if not eigenvalues[0] > 0.0:
+    if points_coincide(deviations.T):
         raise DegenerateGeometryError(
             "All {count} points coincide at ({x:.6g}, {y:.6g}, {z:.6g}): a line needs at "
             "least 2 distinct points",
@@ -275,6 +279,8 @@ def fit_line_3d(points) -> LineFit3D:
             y=points[0, 1],
             z=points[0, 2],
         )
+    eigenvalues, eigenvectors = np.linalg.eigh(scatter)
+    eigenvalues = np.clip(eigenvalues[::-1], 0.0, None)
     direction = canonical_sign(eigenvectors[:, -1])
     t = direction @ deviations
     offsets = deviations - direction[:, np.newaxis] * t

@@ -62,7 +62,9 @@ from .rays import (
     nearest_in_blocks,
     prepare_interval,
     prepare_rays,
+    require_magnitudes,
 )
+from .tolerances import is_zero_length
 
 # |a| below this many rounding errors of its own computation counts as zero (linear case).
 LINEAR_TOLERANCE = 16.0 * np.finfo(np.float64).eps
@@ -534,13 +536,15 @@ class QuadricGroup:
 
 
 def _positive(value, name: str) -> float:
+    """A size: finite, longer than ``ZERO_LENGTH`` and at most ``LARGEST_MAGNITUDE``."""
     value = float(value)
     if not np.isfinite(value):
         raise NonFiniteInputError("{name} is not a finite number", name=name)
-    if value <= 0.0:
+    if is_zero_length(value):
         raise DegenerateGeometryError(
-            "{name} must be positive, not {value}", name=name, value=value
+            "{name} must be positive (greater than 1e-06), not {value}", name=name, value=value
         )
+    require_magnitudes(np.array(value), name)
     return value
 
 

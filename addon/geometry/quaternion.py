@@ -25,6 +25,7 @@ import numpy as np
 from ._angles import Angle, atan2_turns, stack, two_sum
 from ._arrays import as_float_array, as_float_vector, require_finite, require_nonzero_rows
 from .errors import DegenerateGeometryError, InsufficientInputError
+from .tolerances import is_zero_length
 
 EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
 _AXIS_INDEX = {"X": 0, "Y": 1, "Z": 2}
@@ -50,7 +51,7 @@ def _nonzero_quats(values, name: str) -> tuple[np.ndarray, np.ndarray, bool]:
     """The quaternions ``(N, 4)``, their norms ``(N,)`` and whether one was given."""
     quats, single = _quats(values, name)
     norms = np.linalg.norm(quats, axis=1)
-    if np.any(norms == 0.0):
+    if np.any(is_zero_length(norms)):
         raise DegenerateGeometryError(
             "{name} is a zero quaternion, which is no rotation; give a non-zero (w, x, y, z)",
             name=name,
@@ -130,7 +131,7 @@ def quat_inverse(q) -> np.ndarray:
     """``conj(q) / |q|²``, so that ``q q⁻¹ = 1``; a zero quaternion has no inverse."""
     q, single = _quats(q, "q")
     norm2 = np.einsum("ij,ij->i", q, q)
-    if np.any(norm2 == 0.0):
+    if np.any(is_zero_length(np.sqrt(norm2))):
         raise DegenerateGeometryError("{name} is a zero quaternion and has no inverse", name="q")
     return _out(q * np.array([1.0, -1.0, -1.0, -1.0]) / norm2[:, np.newaxis], single)
 

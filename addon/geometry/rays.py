@@ -22,6 +22,7 @@ import numpy as np
 
 from ._arrays import as_float_array
 from .errors import DegenerateGeometryError, NonFiniteInputError
+from .tolerances import is_zero_length, largest_magnitude, too_large
 
 # Ray/element pairs evaluated at once by the numpy kernels (bounds their temporary
 # memory to a few tens of MB).
@@ -147,23 +148,22 @@ def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
     NonFiniteInputError
         On NaN or infinity.
     DegenerateGeometryError
-        On a zero-length direction, or one so short or so long that its squared length
-        under- or overflows.
+        On a direction of zero length (at most :data:`.tolerances.ZERO_LENGTH`, so its
+        squared length never underflows).
+    NonFiniteInputError
+        Also on a value beyond :data:`.tolerances.LARGEST_MAGNITUDE` (1e75).
     ValueError
         On shapes that do not broadcast.
     """
     origins, single_origin = as_float_array(origins, "ray origin")
     directions, single_direction = as_float_array(directions, "ray direction")
-    with np.errstate(over="ignore", under="ignore"):
+    require_magnitudes(origins, "ray origin")
+    require_magnitudes(directions, "ray direction")
+    with np.errstate(under="ignore"):
         squared = np.einsum("ij,ij->i", directions, directions)
-    if np.any(squared == 0.0):
+    if np.any(is_zero_length(np.sqrt(squared))):
         raise DegenerateGeometryError(
-            "ray direction has zero length (or is too short to square in floating point); "
-            "give a non-zero vector"
-        )
-    if not np.all(np.isfinite(squared)):
-        raise DegenerateGeometryError(
-            "ray direction is too long to square in floating point; scale it down"
+            "ray direction has zero length (1e-06 or less); give a non-zero vector"
         )
     try:
         origins, directions = np.broadcast_arrays(origins, directions)
@@ -176,6 +176,18 @@ def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
         np.ascontiguousarray(directions),
         single_origin and single_direction,
     )
+
+
+def require_magnitudes(array: np.ndarray, name: str) -> None:
+    """Raise :class:`NonFiniteInputError` when a value of ``array`` is beyond
+    :data:`.tolerances.LARGEST_MAGNITUDE` (1e75), where the solvers' products overflow."""
+    if too_large(array):
+        raise NonFiniteInputError(
+            "{name} has a value of magnitude {value:.3g}, beyond 1e75, the largest the ray "
+            "solvers square without overflow; scale the scene down",
+            name=name,
+            value=largest_magnitude(array),
+        )
 
 
 def prepare_interval(t_min, t_max, count: int) -> tuple[np.ndarray, np.ndarray]:

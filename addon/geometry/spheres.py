@@ -27,7 +27,15 @@ from .accel import nearest_sphere_hits
 from .backend import backend
 from .errors import DegenerateGeometryError
 from .kernel import hits_from_nearest, pair_roots
-from .rays import TANGENT_TOLERANCE, RayHits, SphereRoots, prepare_interval, prepare_rays
+from .rays import (
+    TANGENT_TOLERANCE,
+    RayHits,
+    SphereRoots,
+    prepare_interval,
+    prepare_rays,
+    require_magnitudes,
+)
+from .tolerances import is_zero_length
 
 __all__ = [
     "TANGENT_TOLERANCE",
@@ -42,15 +50,18 @@ __all__ = [
 def prepare_spheres(centers, radii) -> tuple[np.ndarray, np.ndarray]:
     """Validate spheres: ``(M, 3)`` float64 centres and ``(M,)`` radii, broadcast.
 
-    Raises :class:`NonFiniteInputError` on NaN or infinity and
-    :class:`DegenerateGeometryError` on a zero or negative radius.
+    Raises :class:`NonFiniteInputError` on NaN or infinity or a value beyond
+    :data:`.tolerances.LARGEST_MAGNITUDE`, and :class:`DegenerateGeometryError` on a
+    radius of zero length (at most :data:`.tolerances.ZERO_LENGTH`) or a negative one.
     """
     centers, _ = as_float_array(centers, "sphere centre")
     radii, _ = as_float_vector(radii, "sphere radius")
-    bad = np.flatnonzero(radii <= 0.0)
+    require_magnitudes(centers, "sphere centre")
+    require_magnitudes(radii, "sphere radius")
+    bad = np.flatnonzero(is_zero_length(radii))
     if bad.size:
         raise DegenerateGeometryError(
-            "sphere {index} has radius {radius}; the radius must be greater than zero",
+            "sphere {index} has radius {radius}; the radius must be greater than 1e-06",
             index=int(bad[0]),
             radius=float(radii[bad[0]]),
         )

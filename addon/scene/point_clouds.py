@@ -13,7 +13,8 @@ The point clouds are those of the evaluated depsgraph: PointCloud objects, and p
 cloud geometry that other objects' modifiers make (a Geometry Nodes "Mesh to Points" on
 a mesh) or instance. The owner named for a point is the object the geometry comes from
 (the point cloud object, or the object whose modifiers made the points). Points with a
-radius of zero or less are no sphere and are left out; a point cloud without points is
+radius of zero length (at most ``ZERO_LENGTH``, 1e-6: the core's rule) or less are no
+sphere and are left out; a point cloud without points is
 skipped; a NaN or infinite position or radius is an error that names the object.
 """
 
@@ -22,6 +23,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..geometry.surfaces import SphereGroup
+from ..geometry.tolerances import is_zero_length
 from .arrays import matrix_array, transform_points
 from .errors import SceneInputError
 from .points import is_result_object
@@ -99,7 +101,7 @@ def point_cloud_spheres(context, selected_only: bool = False, first_owner: int =
         world_centers, world_radii = world_spheres(
             matrix_array(instance.matrix_world), positions, point_radii, owner.name
         )
-        kept = np.flatnonzero(world_radii > 0.0)
+        kept = np.flatnonzero(~is_zero_length(world_radii))
         centers.append(world_centers[kept])
         radii.append(world_radii[kept])
         elements.append(kept)

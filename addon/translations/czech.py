@@ -232,15 +232,15 @@ RAY_CASTING = {
         "„{source}“ nemá osu −Z, podél které by šlo vrhat (nulové měřítko v Z); dejte mu "
         "nenulové měřítko, nebo zadejte směr paprsku",
     # The core's checks.
-    "ray direction has zero length (or is too short to square in floating point); give a "
-    "non-zero vector":
-        "směr paprsku má nulovou délku (nebo je příliš krátký na umocnění v plovoucí "
-        "čárce); zadejte nenulový vektor",
-    "ray direction is too long to square in floating point; scale it down":
-        "směr paprsku je příliš dlouhý na umocnění v plovoucí čárce; zmenšete ho",
+    "ray direction has zero length (1e-06 or less); give a non-zero vector":
+        "směr paprsku má nulovou délku (1e-06 nebo méně); zadejte nenulový vektor",
+    "{name} has a value of magnitude {value:.3g}, beyond 1e75, the largest the ray solvers "
+    "square without overflow; scale the scene down":
+        "„{name}“ má hodnotu velikosti {value:.3g}, větší než 1e75, největší, kterou řešiče "
+        "paprsků umocní bez přetečení; zmenšete scénu",
     "{name} is NaN; give a number or infinity": "„{name}“ je NaN; zadejte číslo nebo nekonečno",
-    "sphere {index} has radius {radius}; the radius must be greater than zero":
-        "koule {index} má poloměr {radius}; poloměr musí být větší než nula",
+    "sphere {index} has radius {radius}; the radius must be greater than 1e-06":
+        "koule {index} má poloměr {radius}; poloměr musí být větší než 1e-06",
     "transform {index} is not affine (its bottom row is not 0, 0, 0, 1)":
         "transformace {index} není afinní (její poslední řádek není 0, 0, 0, 1)",
     "transform {index} is singular (a zero scale on some axis); give every axis a non-zero "
@@ -327,7 +327,8 @@ QUADRICS = {
         "neomezená kvadrika potřebuje pro převod na síť rozsah výšky",
     "the height range contains no part of the surface": "v rozsahu výšky neleží žádná část plochy",
     "{name} is not a finite number": "„{name}“ není konečné číslo",
-    "{name} must be positive, not {value}": "„{name}“ musí být kladné, ne {value}",
+    "{name} must be positive (greater than 1e-06), not {value}":
+        "„{name}“ musí být kladné (větší než 1e-06), ne {value}",
     "the height range is empty: z min ({z_min}) must be below z max ({z_max})":
         "rozsah výšky je prázdný: z min ({z_min}) musí být menší než z max ({z_max})",
     "the quadric's matrix describes no surface (no x, y, z terms)":

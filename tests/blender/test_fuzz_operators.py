@@ -26,6 +26,7 @@ fuzz``, from ``CG_GEOMETRY_FUZZ_EXAMPLES``); the profile is derandomized (fixed 
 """
 
 import math
+import re
 from importlib import import_module
 
 import bpy
@@ -57,6 +58,12 @@ fuzz_settings = settings(
 
 def core():
     return import_module(f"{ADDON_MODULE}.addon.geometry")
+
+
+@pytest.fixture(autouse=True, scope="module")
+def on_the_native_backend():
+    """The operators are fuzzed as users run them: on the native backend."""
+    assert core().backend_status().startswith("native ("), core().backend_status()
 
 
 # --- strategies -----------------------------------------------------------------------------
@@ -120,6 +127,16 @@ def fresh_scene():
 
 def world(obj) -> np.ndarray:
     return np.array(obj.matrix_world, dtype=np.float64)
+
+
+def coincide(points) -> bool:
+    """The core's rule, from its definition: every point within ``ZERO_LENGTH`` of the
+    centroid. Sets within a relative 1e-6 of the threshold (where the rounding of the
+    world transform decides) are left out."""
+    largest = np.linalg.norm(points - points.mean(axis=0), axis=1).max()
+    zero = core().ZERO_LENGTH
+    assume(abs(largest - zero) > 1e-6 * zero)
+    return largest <= zero
 
 
 def f32(values) -> np.ndarray:
@@ -285,6 +302,19 @@ def test_render_pixels_hit_the_nearest_surface(spheres, points, cloud_scale, vie
     selection=st.lists(st.booleans(), min_size=24, max_size=24),
     placed=placement(),
 )
+# Regression: two distinct float32 values, 1.2e-38 apart, are one point for every Blender
+# tool (closer than the smallest Merge by Distance): the fit refuses them as coincident.
+@example(
+    vertices=[(0.0, 0.0, 0.0), (0.0, 0.0, float(np.finfo(np.float32).tiny))],
+    selection=[True] * 24,
+    placed=({"location": (0, 0, 0), "rotation_euler": (0, 0, 0), "scale": (1, 1, 1)}, None),
+)
+# Two points 2.4e-6 apart: beyond the rule, so a line along z.
+@example(
+    vertices=[(0.0, 0.0, 1.0), (0.0, 0.0, 1.0000024)],
+    selection=[True] * 24,
+    placed=({"location": (0, 0, 0), "rotation_euler": (0, 0, 0), "scale": (1, 1, 1)}, None),
+)
 def test_fit_line_passes_through_the_centroid_along_the_principal_axis(vertices, selection, placed):
     fresh_scene()
     obj = mesh_object("Points", vertices=vertices, faces=())
@@ -299,14 +329,17 @@ def test_fit_line_passes_through_the_centroid_along_the_principal_axis(vertices,
     select([obj])
     bpy.ops.object.mode_set(mode="EDIT")
 
-    distinct = len(np.unique(f32(points).round(4), axis=0)) >= 2
-    if not distinct:
-        with pytest.raises(RuntimeError, match=r"Select at least 2 vertices|coincide"):
+    if len(points) < 2:
+        with pytest.raises(RuntimeError, match="Select at least 2 vertices"):
+            bpy.ops.cg_geometry.fit_line()
+        return
+    if coincide(points):
+        with pytest.raises(RuntimeError, match="coincide"):
             bpy.ops.cg_geometry.fit_line()
         return
     centred = points - points.mean(axis=0)
     singular = np.linalg.svd(centred, compute_uv=False)
-    assume(singular[0] > 1e-3 and singular[1] < 0.9 * singular[0])  # a defined direction
+    assume(singular[0] > 1e-6 and singular[1] < 0.9 * singular[0])  # a defined direction
     assert bpy.ops.cg_geometry.fit_line() == {"FINISHED"}
     props = bpy.context.scene.cg_geometry.line_fit
     point, axis = np.array(props.point), np.array(props.direction)
@@ -317,6 +350,75 @@ def test_fit_line_passes_through_the_centroid_along_the_principal_axis(vertices,
     principal = np.linalg.svd(centred)[2][0]
     assert abs(principal @ axis) == pytest.approx(1.0, abs=1e-5)
     assert props.point_count == len(points)
+
+
+# --- fit_plane, fit_circle, fit_sphere --------------------------------------------------------
+
+FEWEST_POINTS = {"plane": 3, "circle": 3, "sphere": 4}
+
+
+def shape_points(shape, count, size, centre, rng):
+    """``count`` float32 vertices on a plane, a circle or a sphere of ``size`` (exactly
+    representable): sizes from below the rule for coincident points to a few units."""
+    if shape == "sphere":
+        unit = rng.normal(size=(count, 3))
+    else:
+        unit = np.column_stack((rng.normal(size=(count, 2)), np.zeros(count)))
+        if shape == "plane":
+            unit[:, :2] = rng.uniform(-1, 1, (count, 2))
+    if shape != "plane":
+        unit /= np.linalg.norm(unit, axis=1, keepdims=True)
+    return f32(np.asarray(centre) + size * unit)
+
+
+@fuzz_settings
+@given(
+    shape=st.sampled_from(sorted(FEWEST_POINTS)),
+    count=st.integers(1, 12),
+    size=st.sampled_from([1e-8, 3e-7, 6e-7, 2e-6, 1e-3]) | real(0.05, 3.0),
+    centre=vector(3.0),
+    seed=st.integers(0, 2**16),
+    placed=placement(),
+)
+def test_shape_fits_follow_the_rule_for_coincident_points_and_the_core(
+    shape, count, size, centre, seed, placed
+):
+    fresh_scene()
+    local = shape_points(shape, count, size, centre, np.random.default_rng(seed))
+    obj = mesh_object("Points", vertices=[tuple(v) for v in local], faces=())
+    place(obj, placed)
+    bpy.context.view_layer.update()
+    matrix = world(obj)
+    points = local @ matrix[:3, :3].T + matrix[:3, 3]
+    select([obj])
+    bpy.ops.object.mode_set(mode="EDIT")
+    bpy.ops.mesh.select_all(action="SELECT")
+    operator = getattr(bpy.ops.cg_geometry, f"fit_{shape}")
+    if count < FEWEST_POINTS[shape]:
+        with pytest.raises(RuntimeError, match=f"Select at least {FEWEST_POINTS[shape]}"):
+            operator()
+        return
+    if coincide(points):
+        with pytest.raises(RuntimeError, match="coincide"):
+            operator()
+        return
+    fit = getattr(core(), f"fit_{shape}")
+    try:
+        expected = fit(points)
+    except core().GeometryError as error:  # collinear or coplanar: the same refusal
+        with pytest.raises(RuntimeError, match=re.escape(str(error)[:40])):
+            operator()
+        return
+    assert operator() == {"FINISHED"}
+    props = bpy.context.scene.cg_geometry.fit
+    assert props.result_shape == shape.upper() and props.point_count == count
+    reach = 1e-5 * (1.0 + np.abs(points).max())
+    if shape == "plane":
+        np.testing.assert_allclose(props.centre, points.mean(axis=0), atol=reach)
+        assert abs(np.dot(props.normal, expected.normal)) == pytest.approx(1.0, abs=1e-4)
+    else:
+        np.testing.assert_allclose(props.centre, expected.centre, atol=reach + 1e-4 * size)
+        assert props.radius == pytest.approx(expected.radius, abs=reach + 1e-4 * size)
 
 
 # --- rotate_quaternion ------------------------------------------------------------------------

@@ -97,7 +97,7 @@ def test_benchmark_scenes_are_bit_identical():
     seed=st.integers(0, 2**32 - 1),
     rays=st.integers(1, 300),
     spheres=st.integers(1, 400),
-    scale=st.sampled_from([1e-6, 1.0, 1e6]),
+    scale=st.sampled_from([2e-5, 1.0, 1e6]),
     t_min=st.sampled_from([0.0, -np.inf, 0.5]),
 )
 def test_random_scenes_are_bit_identical(seed, rays, spheres, scale, t_min):
@@ -130,9 +130,10 @@ def test_rays_inside_spheres_and_grazing_rays():
 def test_huge_and_tiny_spheres_together():
     rng = np.random.default_rng(9)
     centers = np.vstack(
-        [rng.uniform(-1, 1, (500, 3)), [[0, 0, 1e6]], rng.uniform(-1e3, 1e3, (500, 3))]
+        [rng.uniform(-1, 1, (500, 3)), [[0, 0, 1e9]], rng.uniform(-1e3, 1e3, (500, 3))]
     )
-    radii = np.concatenate([rng.uniform(1e-9, 1e-6, 500), [9.9e5], rng.uniform(1e-3, 10, 500)])
+    # The smallest radii the rule for zero lengths leaves (just above 1e-6), beside 1e9.
+    radii = np.concatenate([rng.uniform(1.01e-6, 1e-5, 500), [9.9e8], rng.uniform(1e-3, 10, 500)])
     o, d = random_rays(rng, 5000, 2.0)
     d[::2] = centers[rng.integers(0, 500, 2500)] - o[::2]  # aimed at tiny spheres
     hits = assert_same_bits(intersect_rays_spheres, o, d, centers, radii)

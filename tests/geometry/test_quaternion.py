@@ -175,7 +175,7 @@ def test_product_is_associative(a, b, c):
 
 @pytest.mark.parametrize(
     ("axis", "angle"),
-    [([0, 0, 1], math.pi / 2), ([1, 1, 1], 2.0), ([-3, 0.2, 5], -7.5), ([1e-9, 0, 0], 0.3)],
+    [([0, 0, 1], math.pi / 2), ([1, 1, 1], 2.0), ([-3, 0.2, 5], -7.5), ([2e-6, 0, 0], 0.3)],
 )
 def test_axis_angle_matrix_matches_rodrigues(axis, angle):
     q = quat_from_axis_angle(axis, angle)

@@ -12,6 +12,7 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from addon.geometry import (
+    ZERO_LENGTH,
     DegenerateGeometryError,
     NonFiniteInputError,
     RayHits,
@@ -197,12 +198,17 @@ def test_bad_interval_and_shapes():
         intersect_rays_spheres([0, 0, 0], [0, 0, 1, 0], [0, 0, 5], 1)
 
 
-def test_directions_whose_squared_length_under_or_overflows():
-    with pytest.raises(DegenerateGeometryError, match="too short"):
-        intersect_rays_spheres([0, 0, 0], [1e-170, 0, 0], [5, 0, 0], 1.0)
-    with pytest.raises(DegenerateGeometryError, match="too long"):
+def test_directions_of_zero_length_by_the_rule_or_whose_square_overflows():
+    """A direction no longer than ZERO_LENGTH is zero (so its square never underflows)."""
+    for short in ([1e-170, 0, 0], [0, 0, -ZERO_LENGTH], [6e-7, 0, 3e-7]):
+        with pytest.raises(DegenerateGeometryError, match=r"zero length \(1e-06 or less\)"):
+            intersect_rays_spheres([0, 0, 0], short, [5, 0, 0], 1.0)
+    longer = np.nextafter(ZERO_LENGTH, 1.0)
+    t = intersect_rays_spheres([0, 0, 0], [longer, 0, 0], [5, 0, 0], 1.0).t
+    assert t == pytest.approx(4.0 / longer, rel=1e-15)
+    with pytest.raises(NonFiniteInputError, match="beyond 1e75"):
         intersect_rays_spheres([0, 0, 0], [1e200, 0, 0], [5, 0, 0], 1.0)
-    assert intersect_rays_spheres([0, 0, 0], [1e150, 0, 0], [5, 0, 0], 1.0).t == 4e-150
+    assert intersect_rays_spheres([0, 0, 0], [2.0**249, 0, 0], [5, 0, 0], 1.0).t == 4 / 2.0**249
 
 
 def test_zero_radius_message_names_the_sphere():
