@@ -861,6 +861,11 @@ typedef struct {
 void cg_bvh_nearest_run(const cg_bvh *bvh, const cg_offset *offsets, int64_t count,
                         const double *origins, const double *directions, const double *t_min,
                         const double *t_max, double *t_out, int64_t *index_out) {
+    const cg_bvh8_kernels *wide = cg_bvh8_for(bvh);
+    if (wide && !offsets) { /* single rays, the 8-wide traversal inlined in its loop */
+        wide->nearest_run(bvh, count, origins, directions, t_min, t_max, t_out, index_out);
+        return;
+    }
     for (int64_t i = 0; i < count; ++i) {
         if (offsets && i + PACKET <= count) {
             /* rays from one origin: PACKET together when their directions are close */
@@ -916,6 +921,12 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
 
 static void occluded_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
+    const cg_bvh8_kernels *wide = cg_bvh8_for(job->bvh);
+    if (wide) {
+        wide->occluded_run(job->bvh, begin, end, job->order, job->origins, job->directions,
+                           job->t_min, job->t_max, job->occluded_out);
+        return;
+    }
     for (int64_t at = begin; at < end; ++at) {
         int64_t i = job->order ? job->order[at] : at;
         job->occluded_out[i] = (uint8_t)cg_bvh_trace_any(

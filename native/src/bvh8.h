@@ -24,6 +24,14 @@ typedef struct {
                double t_max);
     void (*visit)(const cg_bvh *bvh, const double *o, const double *d, double t_min,
                   double t_max, cg_leaf_fn visit, void *context);
+    /* Nearest hits of `count` rays, as cg_bvh_nearest_run without shared-origin terms. */
+    void (*nearest_run)(const cg_bvh *bvh, int64_t count, const double *origins,
+                        const double *directions, const double *t_min, const double *t_max,
+                        double *t_out, int64_t *index_out);
+    /* Any hit of the rays [begin, end), each taken through order[] unless it is NULL. */
+    void (*occluded_run)(const cg_bvh *bvh, int64_t begin, int64_t end, const int32_t *order,
+                         const double *origins, const double *directions, const double *t_min,
+                         const double *t_max, uint8_t *occluded_out);
 } cg_bvh8_kernels;
 
 /* The traversals of the ISA in use for bvh, or NULL (baseline ISA, or no 8-wide tree). */

@@ -28,7 +28,17 @@
 #error "bvh8_kernel.h is compiled through bvh8_avx2.c or bvh8_avx512.c"
 #endif
 
+#ifndef SINGLE_SHORTCUT
+#define SINGLE_SHORTCUT 1
+#endif
 #define KERNEL_INLINE inline __attribute__((always_inline))
+#if defined(CG_PROFILE8) && !defined(BVH8_NO_PROF)
+_Atomic long long prof8[6];
+#define P8(i, n) (prof8[i] += (n))
+void cg_prof8(long long *out) { for (int i = 0; i < 6; ++i) { out[i] = prof8[i]; prof8[i] = 0; } }
+#else
+#define P8(i, n) ((void)0)
+#endif
 
 typedef struct {
     int near_plane[3], far_plane[3];
@@ -41,15 +51,41 @@ typedef struct {
 
 enum { MODE_NEAREST, MODE_ANY, MODE_VISIT };
 
+/* cg_slab_setup (slab.h) in the lanes of one vector, x, y, z (lane 3 idle): 1/d rounded
+ * to float (beyond the float range it becomes infinite, a rounding SLAB_WIDEN covers),
+ * the origin widened by the pad toward each plane and rounded outward as
+ * float_at_or_above / float_at_or_below do, the near plane chosen by the sign of 1/d. */
 static KERNEL_INLINE void ray8_setup(const double *o, const double *d, ray8 *ray) {
-    cg_slab_ray scalar;
-    cg_slab_setup(o, d, &scalar);
+    __m256d origin = _mm256_setr_pd(o[0], o[1], o[2], 0.0);
+    __m256d direction = _mm256_setr_pd(d[0], d[1], d[2], 1.0);
+    __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+    __m256d size = _mm256_and_pd(origin, magnitude);
+    double largest = fmax(fmax(size[0], size[1]), size[2]);
+    __m256d pad = _mm256_set1_pd(CG_BOX_PAD * largest);
+    __m256d inverse = _mm256_div_pd(_mm256_set1_pd(1.0), direction);
+    __m256d above = _mm256_add_pd(origin, pad), below = _mm256_sub_pd(origin, pad);
+    __m256d step = _mm256_set1_pd(1.1920928955078125e-07), tiny = _mm256_set1_pd(1e-38);
+    above = _mm256_add_pd(_mm256_add_pd(above, _mm256_mul_pd(_mm256_and_pd(above, magnitude), step)), tiny);
+    below = _mm256_sub_pd(_mm256_sub_pd(below, _mm256_mul_pd(_mm256_and_pd(below, magnitude), step)), tiny);
+    above = _mm256_max_pd(above, _mm256_set1_pd(-FLT_MAX));
+    below = _mm256_min_pd(below, _mm256_set1_pd(FLT_MAX));
+    __m128 inverse_f = _mm256_cvtpd_ps(inverse);
+    __m128 above_f = _mm256_cvtpd_ps(above), below_f = _mm256_cvtpd_ps(below);
+    __m128 negative = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(inverse_f), 31));
+    __m128 near = _mm_blendv_ps(above_f, below_f, negative);
+    __m128 far = _mm_blendv_ps(below_f, above_f, negative);
+    unsigned signs = (unsigned)_mm_movemask_ps(inverse_f);
+    float near_lanes[4], far_lanes[4], inverse_lanes[4];
+    _mm_storeu_ps(near_lanes, near);
+    _mm_storeu_ps(far_lanes, far);
+    _mm_storeu_ps(inverse_lanes, inverse_f);
     for (int k = 0; k < 3; ++k) {
-        ray->near_plane[k] = scalar.near_plane[k];
-        ray->far_plane[k] = scalar.far_plane[k];
-        ray->near_origin[k] = _mm256_set1_ps(scalar.near_origin[k]);
-        ray->far_origin[k] = _mm256_set1_ps(scalar.far_origin[k]);
-        ray->inverse[k] = _mm256_set1_ps(scalar.inverse[k]);
+        int is_negative = signs >> k & 1;
+        ray->near_plane[k] = k + 3 * is_negative;
+        ray->far_plane[k] = k + 3 - 3 * is_negative;
+        ray->near_origin[k] = _mm256_set1_ps(near_lanes[k]);
+        ray->far_origin[k] = _mm256_set1_ps(far_lanes[k]);
+        ray->inverse[k] = _mm256_set1_ps(inverse_lanes[k]);
     }
 }
 
@@ -81,13 +117,12 @@ static KERNEL_INLINE unsigned slab8(const cg_node8 *node, const ray8 *ray, __m25
         entry = _mm256_max_ps(_mm256_mul_ps(near, ray->inverse[k]), entry);
         exit = _mm256_min_ps(_mm256_mul_ps(far, ray->inverse[k]), exit);
     }
-    __m256 magnitude = _mm256_castsi256_ps(_mm256_set1_epi32(0x7FFFFFFF));
-    __m256 largest = _mm256_set1_ps(FLT_MAX);
-    __m256 entry_size = _mm256_min_ps(_mm256_and_ps(entry, magnitude), largest);
-    __m256 exit_size = _mm256_min_ps(_mm256_and_ps(exit, magnitude), largest);
-    entry = _mm256_sub_ps(_mm256_sub_ps(entry, _mm256_mul_ps(entry_size, _mm256_set1_ps(SLAB_WIDEN))),
+    /* moved toward -inf (+inf) by SLAB_WIDEN of their size: the smaller (larger) of
+     * x (1 - w) and x (1 + w), whatever the sign of x; infinities stay */
+    __m256 down = _mm256_set1_ps(1.0f - SLAB_WIDEN), up = _mm256_set1_ps(1.0f + SLAB_WIDEN);
+    entry = _mm256_sub_ps(_mm256_min_ps(_mm256_mul_ps(entry, down), _mm256_mul_ps(entry, up)),
                           _mm256_set1_ps(SLAB_ABSOLUTE));
-    exit = _mm256_add_ps(_mm256_add_ps(exit, _mm256_mul_ps(exit_size, _mm256_set1_ps(SLAB_WIDEN))),
+    exit = _mm256_add_ps(_mm256_max_ps(_mm256_mul_ps(exit, down), _mm256_mul_ps(exit, up)),
                          _mm256_set1_ps(SLAB_ABSOLUTE));
     entry = _mm256_max_ps(entry, t_min);
     exit = _mm256_min_ps(exit, t_limit);
@@ -180,6 +215,7 @@ static KERNEL_INLINE int leaf8(const leaf_ray *ray, int64_t first, int64_t count
         unsigned lanes = left >= 4 ? 0xFu : (1u << left) - 1u;
         unsigned keep = may_hit4(&bvh->spheres[group], ray->o_lanes, ray->d_lanes, ray->a_lanes) &
                         lanes;
+        P8(2, __builtin_popcount(lanes)); P8(3, __builtin_popcount(keep));
         for (; keep; keep &= keep - 1) {
             int64_t s = group + __builtin_ctz(keep);
             const cg_sphere *sphere = &bvh->spheres[s];
@@ -207,9 +243,9 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                      {_mm256_set1_pd(o[0]), _mm256_set1_pd(o[1]), _mm256_set1_pd(o[2])},
                      {_mm256_set1_pd(d[0]), _mm256_set1_pd(d[1]), _mm256_set1_pd(d[2])},
                      _mm256_set1_pd(a)};
-    __m256 t_low = _mm256_set1_ps(round_down(t_min));
+    __m256 t_low = _mm256_set1_ps(float_at_or_below(t_min));
     double limit = mode == MODE_NEAREST && *best_t < t_max ? *best_t : t_max;
-    float limit_up = round_up(limit);
+    float limit_up = float_at_or_above(limit);
     __m256 limit_lanes = _mm256_set1_ps(limit_up);
     /* a waiting child is dropped when its key, less its slot bits, exceeds the limit's */
     int32_t limit_key = sortable_one(limit_up) | 7;
@@ -222,6 +258,7 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
     for (;;) {
         if (node & CG_LEAF) {
             int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
+            P8(1, 1);
             if (mode == MODE_VISIT) {
                 int stop = visit(context, first, count);
                 if (stop) return stop;
@@ -235,15 +272,17 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
             }
         } else {
             const cg_node8 *inner = &bvh->nodes8[node];
+            P8(0, 1);
             __m256 entry, meets;
             unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
             if (mask) {
-                if (!(mask & (mask - 1))) { /* one child: no order, no stack */
+                if (SINGLE_SHORTCUT && !(mask & (mask - 1))) { /* one child: no order, no stack */
                     node = inner->child[__builtin_ctz(mask)];
                     continue;
                 }
                 __m256i children = _mm256_load_si256((const __m256i *)inner->child);
                 int count = __builtin_popcount(mask);
+                P8(4, 1); P8(5, count);
                 __m256i hit = _mm256_castps_si256(meets);
                 __m256i keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)), slots);
                 keys = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), keys, hit);
@@ -286,4 +325,29 @@ static void visit8(const cg_bvh *bvh, const double *o, const double *d, double t
     traverse8(bvh, o, d, t_min, t_max, NULL, NULL, NULL, visit, context, MODE_VISIT);
 }
 
-const cg_bvh8_kernels BVH8_VARIANT = {trace_nearest8, trace_any8, visit8};
+static void nearest_run8(const cg_bvh *bvh, int64_t count, const double *origins,
+                         const double *directions, const double *t_min, const double *t_max,
+                         double *t_out, int64_t *index_out) {
+    for (int64_t i = 0; i < count; ++i) {
+        t_out[i] = INFINITY;
+        index_out[i] = -1;
+        traverse8(bvh, origins + 3 * i, directions + 3 * i, t_min[i], t_max[i], NULL, &t_out[i],
+                  &index_out[i], NULL, NULL, MODE_NEAREST);
+    }
+}
+
+static void occluded_run8(const cg_bvh *bvh, int64_t begin, int64_t end, const int32_t *order,
+                          const double *origins, const double *directions, const double *t_min,
+                          const double *t_max, uint8_t *occluded_out) {
+    for (int64_t at = begin; at < end; ++at) {
+        int64_t i = order ? order[at] : at;
+        double best_t = INFINITY;
+        int64_t best_index = -1;
+        occluded_out[i] = (uint8_t)traverse8(bvh, origins + 3 * i, directions + 3 * i, t_min[i],
+                                             t_max[i], NULL, &best_t, &best_index, NULL, NULL,
+                                             MODE_ANY);
+    }
+}
+
+const cg_bvh8_kernels BVH8_VARIANT = {trace_nearest8, trace_any8, visit8, nearest_run8,
+                                      occluded_run8};
