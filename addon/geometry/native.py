@@ -263,8 +263,9 @@ def set_isa(name: str) -> str:
     """Run the native kernels on ``name`` from now on (the whole process; every
     instruction set gives the same bits); returns the previous one.
 
-    The start-up choice is the best one the CPU has, or the environment variable
-    ``CG_GEOMETRY_ISA``. Not to be called while other threads cast rays.
+    The start-up choice is AVX2 where the CPU has it (AVX-512, the same traversal
+    compiled for it, measured no faster), else the baseline, or the one the environment
+    variable ``CG_GEOMETRY_ISA`` names. Not to be called while other threads cast rays.
 
     Raises
     ------

@@ -59,9 +59,10 @@ CG_API int32_t cg_processor_count(void);
 /* --- instruction sets ------------------------------------------------------------- */
 
 /* The kernels' instruction-set variants, all in one library: the baseline (x86-64 SSE2,
- * arm64 NEON) everywhere; on x86-64 also AVX2 (8-wide BVH traversal) and AVX-512. The
- * best one the CPU has is chosen on first use, from CPUID and the operating system's
- * saved register state (XGETBV); every variant gives the same bits. */
+ * arm64 NEON) everywhere; on x86-64 also AVX2 (8-wide BVH traversal) and AVX-512 (the
+ * same traversal compiled for AVX-512). AVX2 is chosen on first use where CPUID and the
+ * operating system's saved register state (XGETBV) allow it, else the baseline;
+ * AVX-512 runs only when selected. Every variant gives the same bits. */
 #define CG_ISA_BASELINE 0
 #define CG_ISA_AVX2 1
 #define CG_ISA_AVX512 2

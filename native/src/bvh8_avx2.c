@@ -13,7 +13,6 @@
 #include "slab.h"
 
 #define BVH8_VARIANT cg_bvh8_avx2
-__attribute__((visibility("default"))) void cg_prof8(long long *out);
 #pragma clang attribute push(__attribute__((target("avx,avx2,bmi,bmi2,popcnt,lzcnt"))), apply_to = function)
 #include "bvh8_kernel.h"
 #pragma clang attribute pop

@@ -13,7 +13,6 @@
 #include "slab.h"
 
 #define BVH8_VARIANT cg_bvh8_avx512
-#define BVH8_NO_PROF
 #pragma clang attribute push(__attribute__((target("avx,avx2,bmi,bmi2,popcnt,lzcnt,avx512f,avx512vl,avx512bw,avx512dq"))), apply_to = function)
 #include "bvh8_kernel.h"
 #pragma clang attribute pop

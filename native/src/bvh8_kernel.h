@@ -28,17 +28,7 @@
 #error "bvh8_kernel.h is compiled through bvh8_avx2.c or bvh8_avx512.c"
 #endif
 
-#ifndef SINGLE_SHORTCUT
-#define SINGLE_SHORTCUT 1
-#endif
 #define KERNEL_INLINE inline __attribute__((always_inline))
-#if defined(CG_PROFILE8) && !defined(BVH8_NO_PROF)
-_Atomic long long prof8[6];
-#define P8(i, n) (prof8[i] += (n))
-void cg_prof8(long long *out) { for (int i = 0; i < 6; ++i) { out[i] = prof8[i]; prof8[i] = 0; } }
-#else
-#define P8(i, n) ((void)0)
-#endif
 
 typedef struct {
     int near_plane[3], far_plane[3];
@@ -185,6 +175,16 @@ static KERNEL_INLINE unsigned may_hit4(const cg_sphere *spheres, const __m256d *
     return ~(unsigned)_mm256_movemask_pd(_mm256_and_pd(finite, below)) & 0xFu;
 }
 
+/* Starts loading a child: the four cache lines of a node, or a leaf's first spheres. */
+static KERNEL_INLINE void prefetch8(const cg_bvh *bvh, uint32_t child) {
+    if (child & CG_LEAF) {
+        _mm_prefetch((const char *)&bvh->spheres[(child & ~CG_LEAF) >> 3], _MM_HINT_T0);
+        return;
+    }
+    const char *node = (const char *)&bvh->nodes8[child];
+    for (int line = 0; line < 4; ++line) _mm_prefetch(node + 64 * line, _MM_HINT_T0);
+}
+
 typedef struct {
     const cg_bvh *bvh;
     const double *o, *d;
@@ -215,7 +215,6 @@ static KERNEL_INLINE int leaf8(const leaf_ray *ray, int64_t first, int64_t count
         unsigned lanes = left >= 4 ? 0xFu : (1u << left) - 1u;
         unsigned keep = may_hit4(&bvh->spheres[group], ray->o_lanes, ray->d_lanes, ray->a_lanes) &
                         lanes;
-        P8(2, __builtin_popcount(lanes)); P8(3, __builtin_popcount(keep));
         for (; keep; keep &= keep - 1) {
             int64_t s = group + __builtin_ctz(keep);
             const cg_sphere *sphere = &bvh->spheres[s];
@@ -258,7 +257,6 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
     for (;;) {
         if (node & CG_LEAF) {
             int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
-            P8(1, 1);
             if (mode == MODE_VISIT) {
                 int stop = visit(context, first, count);
                 if (stop) return stop;
@@ -272,17 +270,15 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
             }
         } else {
             const cg_node8 *inner = &bvh->nodes8[node];
-            P8(0, 1);
             __m256 entry, meets;
             unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
             if (mask) {
-                if (SINGLE_SHORTCUT && !(mask & (mask - 1))) { /* one child: no order, no stack */
+                if (!(mask & (mask - 1))) { /* one child: no order, no stack */
                     node = inner->child[__builtin_ctz(mask)];
                     continue;
                 }
                 __m256i children = _mm256_load_si256((const __m256i *)inner->child);
                 int count = __builtin_popcount(mask);
-                P8(4, 1); P8(5, count);
                 __m256i hit = _mm256_castps_si256(meets);
                 __m256i keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)), slots);
                 keys = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), keys, hit);
@@ -295,6 +291,8 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                                     _mm256_permutevar8x32_epi32(keys, reverse));
                 _mm256_storeu_si256((__m256i *)(stack_node + top),
                                     _mm256_permutevar8x32_epi32(nodes, reverse));
+                /* the waiting children load while the nearest one is visited */
+                for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
                 top += count - 1;
                 node = (uint32_t)_mm256_cvtsi256_si32(nodes);
                 continue;

@@ -73,16 +73,17 @@ int32_t cg_isa_supported(int32_t isa) {
     }
 }
 
-static int32_t best_isa(void) {
-    if (cg_isa_supported(CG_ISA_AVX512)) return CG_ISA_AVX512;
-    if (cg_isa_supported(CG_ISA_AVX2)) return CG_ISA_AVX2;
-    return CG_ISA_BASELINE;
+/* The default: AVX2 wherever it runs. The AVX-512 build of the same traversal measured
+ * no faster on an AMD EPYC (Zen 5) with AVX-512 (bench/README.md), so it runs only when
+ * asked for (CG_GEOMETRY_ISA=avx512, for tests and benchmarks). */
+static int32_t default_isa(void) {
+    return cg_isa_supported(CG_ISA_AVX2) ? CG_ISA_AVX2 : CG_ISA_BASELINE;
 }
 
 int32_t cg_isa_current(void) {
     int32_t isa = atomic_load_explicit(&isa_in_use, memory_order_relaxed);
     if (isa < 0) {
-        isa = best_isa();
+        isa = default_isa();
         atomic_store_explicit(&isa_in_use, isa, memory_order_relaxed);
     }
     return isa;

@@ -19,8 +19,8 @@
 #define CG_HAVE_X86_VARIANTS 0
 #endif
 
-/* The ISA the kernels run on now (CG_ISA_*): the best one this CPU and library have,
- * until cg_isa_select forces another. */
+/* The ISA the kernels run on now (CG_ISA_*): AVX2 where the CPU has it, else the
+ * baseline, until cg_isa_select forces another. */
 int32_t cg_isa_current(void);
 
 #endif

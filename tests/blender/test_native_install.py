@@ -39,5 +39,6 @@ def test_the_installed_extension_loads_the_wheels_library(installed_addon):
     assert native.load_error() is None
     assert pathlib.Path(native.load()._name) == library
     assert backend.backend() == "native"
-    status = f"native ({native_build.this_platform()}, {native.supported_isas()[-1]})"
+    isa = "avx2" if "avx2" in native.supported_isas() else "baseline"
+    status = f"native ({native_build.this_platform()}, {isa})"
     assert backend.backend_status() == status

@@ -296,7 +296,7 @@ def cpu_flags() -> set[str]:
     )
 
 
-def test_the_best_instruction_set_runs_and_the_environment_forces_one():
+def test_avx2_runs_where_the_cpu_has_it_and_the_environment_forces_another():
     if native.platform_tag() != "linux-x64":
         pytest.skip("the variants are x86-64; this test reads /proc/cpuinfo")
     flags = cpu_flags()
@@ -307,7 +307,8 @@ def test_the_best_instruction_set_runs_and_the_environment_forces_one():
             can.append("avx512")
     assert native.supported_isas() == tuple(can)
     code = "import addon.geometry as g; print(g.native.isa()); print(g.backend_status())"
-    assert run_python(code).stdout.split("\n")[0] == can[-1]
+    default = "avx2" if "avx2" in can else "baseline"  # AVX-512 only when asked for
+    assert run_python(code).stdout.split("\n")[0] == default
     for isa in can:
         done = run_python(code, CG_GEOMETRY_ISA=isa)
         assert done.stdout.splitlines() == [isa, f"native ({native.platform_tag()}, {isa})"]

@@ -164,13 +164,14 @@ def test_linux_x64_library_matches_numpy(tmp_path, libraries, reference_file, ca
     assert_all_passed(completed, len(cases))
 
 
-def test_the_check_program_runs_the_best_isa_by_default(tmp_path, libraries, reference_file):
+def test_the_check_program_runs_avx2_by_default_where_it_can(tmp_path, libraries, reference_file):
     program, environment = host_check(tmp_path, libraries)
     environment.pop("CG_GEOMETRY_ISA", None)
     completed = subprocess.run(
         [program, reference_file], capture_output=True, text=True, env=environment
     )
-    assert completed.stdout.splitlines()[0] == f"isa: {host_isas()[-1]}"
+    default = "avx2" if "avx2" in host_isas() else "baseline"  # AVX-512 only when asked
+    assert completed.stdout.splitlines()[0] == f"isa: {default}"
 
 
 def test_a_cpu_without_avx_runs_the_baseline_under_qemu(tmp_path, libraries, reference_file, cases):
