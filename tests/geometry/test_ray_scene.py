@@ -15,7 +15,9 @@
 import math
 import pickle
 import threading
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from multiprocessing import get_context
 
 import mpmath
 import numpy as np
@@ -295,6 +297,21 @@ def test_a_pickled_scene_gives_the_same_bits(each_backend):
         scene.all_hits(origins[:100], directions[:100]),
         (*ALL_HIT_FIELDS, "point", "normal"),
     )
+
+
+@pytest.fixture(scope="module")
+def worker_process():
+    """One worker process, started afresh (spawn: no state inherited from this one)."""
+    with ProcessPoolExecutor(max_workers=1, mp_context=get_context("spawn")) as pool:
+        yield pool
+
+
+def test_a_scene_sent_to_a_worker_process_gives_the_same_bits(each_backend, worker_process):
+    scene = RayScene(mixed_surfaces())
+    origins, directions = rays(32, 3000)
+    # The bound method pickles the scene; the worker loads it, builds its BVH and casts.
+    remote = worker_process.submit(scene.intersect, origins, directions).result(timeout=120)
+    assert_same_bits(remote, scene.intersect(origins, directions), HIT_FIELDS)
 
 
 def test_the_scene_owns_read_only_copies_and_counts_its_bytes(each_backend):
