@@ -6,8 +6,9 @@
 
 :class:`RayScene` takes the surfaces of a :class:`.surfaces.SceneSurfaces` (spheres,
 ellipsoids, quadrics, the points of point clouds, and any other surface group), copies
-their arrays into read-only arrays of its own and, when the native backend runs, builds a
-BVH over each group of spheres once. Its queries take batches of rays (or points):
+their arrays into read-only arrays of its own and builds a structure over each group of
+spheres once: a BVH on the native backend, a uniform grid on numpy. Its queries take
+batches of rays (or points):
 
 - :meth:`RayScene.intersect`: the nearest hit (a :class:`.surfaces.SceneHits`);
 - :meth:`RayScene.occluded`: whether anything is hit (Embree's ``rtcOccluded``);
@@ -403,8 +404,6 @@ class RayScene:
         with self._open():
             return self._all_hits(origins, directions, t_min, t_max, max_hits, threads)
 
-    # --- the queries on validated arrays (the one-shot functions call these) ----------
-
     def closest_points(self, points, threads=None) -> PointQuery:
         """The nearest surface of each point: signed distance, closest point, normal and
         how many closed surfaces hold it, as :func:`.point_queries.closest_points`
@@ -431,6 +430,8 @@ class RayScene:
         holds the point strictly inside (Open3D's occupancy)."""
         inside = self.closest_points(points, threads).inside > 0
         return bool(inside) if np.ndim(inside) == 0 else inside
+
+    # --- the queries on validated arrays (the one-shot functions call these) ----------
 
     def _intersect(self, origins, directions, t_min, t_max, threads, labels=True) -> SceneHits:
         """:meth:`intersect` of ``(N, 3)`` rays and ``(N,)`` bounds validated already;
