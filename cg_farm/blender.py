@@ -26,7 +26,7 @@ from .errors import FarmInputError
 
 EXTENSION_REPO = "user_default"
 IMAGE_NAME = "CG Geometry Render"  # the image cg_geometry.render_surfaces writes
-_state = {"module": None}
+_state = {"module": None, "blend": None}
 
 
 def use_threads(threads: int) -> None:
@@ -70,15 +70,23 @@ def _error_text(error: Exception) -> str:
 
 
 def open_blend(path, name: str) -> None:
-    """Open the .blend at ``path`` (``name`` is how messages call it)."""
+    """Open the .blend at ``path`` (``name`` is how messages call it), unless it is the
+    file this process opened last and has not changed since: a worker rendering frame
+    after frame of one file opens it once, as a loop over the frames would."""
     import bpy
 
+    stat = os.stat(path)
+    opened = (str(path), stat.st_mtime_ns, stat.st_size)
+    if _state["blend"] == opened and bpy.data.filepath == str(path):
+        return
+    _state["blend"] = None
     try:
         bpy.ops.wm.open_mainfile(filepath=str(path), load_ui=False)
     except RuntimeError as error:
         raise FarmInputError(
             f"{name}: not a .blend file Blender can read ({_error_text(error)})"
         ) from None
+    _state["blend"] = opened
 
 
 def scene_info(path, name: str) -> dict:

@@ -7,6 +7,7 @@ python -m cg_farm.child ZIP THREADS REQUEST_FD REPLY_FD
 blender -b --factory-startup --python cg_farm/child.py -- ZIP THREADS REQUEST_FD REPLY_FD
 """
 
+import os
 import pathlib
 import sys
 
@@ -19,8 +20,11 @@ else:
 
 def main(argv: list[str]) -> None:
     zip_path, threads, request_fd, reply_fd = argv
-    with open(int(request_fd), "rb") as requests, open(int(reply_fd), "wb") as replies:
-        serve(zip_path, int(threads), requests, replies)
+    try:
+        with open(int(request_fd), "rb") as requests, open(int(reply_fd), "wb") as replies:
+            serve(zip_path, int(threads), requests, replies)
+    except BrokenPipeError:  # the worker is gone (killed, say): nobody to answer
+        os._exit(0)  # at once: not even the reply pipe's last flush at exit
 
 
 if __name__ == "__main__":

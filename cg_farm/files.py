@@ -5,7 +5,9 @@
 
 A process killed while writing leaves at most a ``.partial`` file beside the target,
 which the next run overwrites; the target itself is only ever the complete content
-(``os.replace`` is atomic within a folder).
+(``os.replace`` is atomic within a folder). Nothing is forced to the disk (no
+``fsync``): a crash of the whole machine can lose what its file system had not yet
+written, and the manifest's checksums find such a frame (``verify``, resume).
 """
 
 import hashlib
@@ -21,10 +23,7 @@ _BLOCK = 1 << 20
 def write_whole(path: pathlib.Path, data: bytes) -> None:
     """Write ``data`` to ``path`` through ``path.partial`` and a rename."""
     partial = path.with_name(path.name + PARTIAL)
-    with open(partial, "wb") as stream:
-        stream.write(data)
-        stream.flush()
-        os.fsync(stream.fileno())
+    partial.write_bytes(data)
     os.replace(partial, path)
 
 

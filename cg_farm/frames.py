@@ -257,6 +257,8 @@ def run_frames(
     try:
         for future in as_completed(futures):
             result = future.result()
+            summary.retried += retried_tasks(client, [future.key])
+            future.release()  # written: a worker lost later must not make it again
             rendered = _value(result)
             writer.write(rendered)
             summary.workers.add(result["worker"])
@@ -264,7 +266,6 @@ def run_frames(
             bar.advance(len(rendered))
             if on_chunk_done is not None:
                 on_chunk_done([frame for frame, _ in rendered])
-        summary.retried = retried_tasks(client, [future.key for future in futures])
     finally:
         bar.close()
         client.cancel(futures)

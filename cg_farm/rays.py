@@ -212,13 +212,14 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
     bar = ProgressBar(rays.count, "rays", progress_stream)
     finished = False
     try:
-        for _, result in as_completed(futures, with_results=True):
+        for future, result in as_completed(futures, with_results=True):
+            summary.retried += retried_tasks(client, [future.key])
+            future.release()  # written: a worker lost later must not cast it again
             if "input_error" in result:
                 raise FarmInputError(result["input_error"])
             summary.workers.add(result["worker"])
             summary.hits += result["hits"]
             bar.advance(result["rays"])
-        summary.retried = retried_tasks(client, [future.key for future in futures])
         finished = True
     finally:
         bar.close()
