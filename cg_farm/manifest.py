@@ -4,7 +4,9 @@
 """The manifest of a frame render: what each frame file was made from, and its checksum.
 
 ``cg_farm.json`` in the output folder, rewritten whole (:func:`.files.write_whole`)
-after every finished chunk::
+after every finished chunk, under a lock (``cg_farm.json.lock``, ``flock``) and merged
+with what is on disk then, so per-chunk commands of one render running at the same
+time on a farm (``python -m cg_farm chunk``) keep each other's entries::
 
     {"format": 1,
      "frames": {"7": {"file": "frame_0007.png", "sha256": "...", "bytes": 5012,
@@ -15,6 +17,7 @@ so a frame is *done* when its entry has the current scene hash and its file stil
 the recorded checksum; anything else is missing or stale and is rendered again.
 """
 
+import fcntl
 import json
 import pathlib
 
@@ -36,23 +39,31 @@ class Manifest:
     def __init__(self, folder: pathlib.Path):
         self.folder = pathlib.Path(folder)
         self.path = self.folder / NAME
-        self.frames: dict[int, dict] = {}
-        if self.path.exists():
-            try:
-                data = json.loads(self.path.read_text(encoding="utf-8"))
-                if data.get("format") != FORMAT:
-                    raise ValueError(f"format {data.get('format')!r}, not {FORMAT}")
-                self.frames = {int(key): entry for key, entry in data["frames"].items()}
-            except (ValueError, KeyError, TypeError, AttributeError) as error:
-                raise FarmInputError(f"{self.path}: not a cg_farm manifest ({error})") from None
+        self.frames = self._read()
+        self._recorded: dict[int, dict] = {}
+
+    def _read(self) -> dict[int, dict]:
+        if not self.path.exists():
+            return {}
+        try:
+            data = json.loads(self.path.read_text(encoding="utf-8"))
+            if data.get("format") != FORMAT:
+                raise ValueError(f"format {data.get('format')!r}, not {FORMAT}")
+            return {int(key): entry for key, entry in data["frames"].items()}
+        except (ValueError, KeyError, TypeError, AttributeError) as error:
+            raise FarmInputError(f"{self.path}: not a cg_farm manifest ({error})") from None
 
     def record(self, frame: int, entry: dict) -> None:
-        self.frames[frame] = entry
+        self.frames[frame] = self._recorded[frame] = entry
 
     def save(self) -> None:
-        frames = {str(frame): self.frames[frame] for frame in sorted(self.frames)}
-        text = json.dumps({"format": FORMAT, "frames": frames}, indent=1, sort_keys=True)
-        write_whole(self.path, text.encode("utf-8") + b"\n")
+        """Write the entries recorded so far over what the file holds now."""
+        with open(self.path.with_name(NAME + ".lock"), "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            self.frames = {**self._read(), **self._recorded}
+            frames = {str(frame): self.frames[frame] for frame in sorted(self.frames)}
+            text = json.dumps({"format": FORMAT, "frames": frames}, indent=1, sort_keys=True)
+            write_whole(self.path, text.encode("utf-8") + b"\n")
 
     def problem(self, frame: int, scene_hash: str | None = None) -> str | None:
         """Why ``frame`` is not done (``"missing"``, ``"stale"``, ``"changed"``), or None.

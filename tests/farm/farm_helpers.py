@@ -38,5 +38,6 @@ def make_scene(path: pathlib.Path, *options) -> pathlib.Path:
 
 
 def frame_bytes(folder: pathlib.Path) -> dict[str, bytes]:
-    """Every file of ``folder`` but the manifest, by name."""
-    return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.name != "cg_farm.json"}
+    """Every file of ``folder`` but the manifest and its lock, by name."""
+    manifest = ("cg_farm.json", "cg_farm.json.lock")
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir()) if p.name not in manifest}

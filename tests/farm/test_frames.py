@@ -19,6 +19,7 @@ from farm_helpers import FRAMES, frame_bytes, make_scene
 
 from cg_farm import FarmInputError, FrameSettings, render_on_cluster, verify
 from cg_farm.files import sha256_of_file
+from cg_farm.manifest import Manifest, frame_file_name
 
 
 def render(client, blend, output, zip_path, **options):
@@ -141,3 +142,22 @@ def test_a_worker_killed_mid_run_costs_only_its_chunk(
     # the nanny starts a new worker in its place, with its own Blender
     local_client.wait_for_workers(2, timeout=60)
     assert os.getpid() not in local_client.run(os.getpid).values()
+
+
+def test_manifests_of_chunk_commands_running_at_once_keep_each_others_frames(tmp_path):
+    first, second = Manifest(tmp_path), Manifest(tmp_path)  # both read an empty folder
+    for manifest, frames in ((first, (1, 2)), (second, (3,))):
+        for frame in frames:
+            (tmp_path / frame_file_name(frame)).write_bytes(b"%d" % frame)
+            entry = {
+                "file": frame_file_name(frame),
+                "sha256": sha256_of_file(tmp_path / frame_file_name(frame)),
+            }
+            manifest.record(frame, entry)
+    first.save()
+    second.save()
+    assert sorted(Manifest(tmp_path).frames) == [1, 2, 3]
+    assert verify(tmp_path) == {}
+    (tmp_path / "cg_farm.json").write_text('{"format": 99}')
+    with pytest.raises(FarmInputError, match="not a cg_farm manifest"):
+        Manifest(tmp_path)
