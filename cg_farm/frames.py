@@ -231,6 +231,7 @@ def run_frames(
         _in_blender, plugin.name, "scene_info", blend.name, blend.sha256, data, pure=False
     )
     info = _value(inspect.result())
+    inspect.release()
     check_in_scene(frames, info["frame_start"], info["frame_end"], blend.name)
     todo = [frame for frame in frames if manifest.problem(frame, job.scene) is not None]
     summary.skipped = len(frames) - len(todo)

@@ -34,7 +34,7 @@ from .cluster import retried_tasks
 from .errors import FarmInputError
 from .files import writable_folder
 from .progress import ProgressBar, Summary
-from .scene_file import build_ray_scene, read_scene, scene_sha256
+from .scene_file import build_ray_scene, check_scene, read_scene, scene_sha256
 
 # The outputs per mode: name -> (dtype, per-ray shape).
 FIELDS = {
@@ -172,7 +172,7 @@ def prepare_cast(scene, rays, output, mode: str = "nearest", chunk: int = CHUNK)
         raise FarmInputError(f"mode {mode!r}: one of {', '.join(FIELDS)}")
     if chunk < 1:
         raise FarmInputError(f"--chunk must be at least 1 ray, not {chunk}")
-    arrays = scene if isinstance(scene, dict) else read_scene(scene)
+    arrays = check_scene(scene) if isinstance(scene, dict) else read_scene(scene)
     rays = rays if isinstance(rays, RayFiles) else RayFiles(rays)
     return CastJob(arrays, rays, writable_folder(output), mode, chunk)
 
@@ -273,12 +273,13 @@ def record_dtype(mode: str) -> np.dtype:
 
 def cast_dask(scene: dict, origins, directions, mode: str = "nearest"):
     """Lazily cast ``dask.array`` rays ``origins`` and ``directions`` (N, 3) against the
-    checked ``scene`` arrays: a ``dask.array`` ``(N,)`` of :func:`record_dtype` records
+    ``scene`` arrays (name -> array, as in a scene file; checked here): a ``dask.array`` ``(N,)`` of :func:`record_dtype` records
     (``result["t"]``, ``result["normal"]`` ...), chunked as ``origins``. Computing it
     raises :class:`FarmInputError` for rays that cannot be cast, naming their range."""
     import dask
     import dask.array as da
 
+    scene = check_scene(scene)
     if mode not in FIELDS:
         raise FarmInputError(f"mode {mode!r}: one of {', '.join(FIELDS)}")
     origins, directions = da.asarray(origins), da.asarray(directions)

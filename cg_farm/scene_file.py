@@ -81,27 +81,31 @@ def read_scene(path) -> dict[str, np.ndarray]:
             raw = {name: archive[name] for name in archive.files}
     except (OSError, ValueError, EOFError) as error:
         raise FarmInputError(f"scene {file}: not a .npz file of arrays ({error})") from None
+    return check_scene(raw, f"scene {file}")
+
+
+def check_scene(raw: dict, where: str = "scene") -> dict[str, np.ndarray]:
+    """The scene arrays ``raw`` (name -> array, see the module docstring) checked and as
+    C-contiguous float64, or :class:`FarmInputError` naming ``where`` and the array."""
     unknown = sorted(set(raw) - set(SHAPES))
     if unknown:
-        raise FarmInputError(
-            f"scene {file}: unknown array {unknown[0]!r} (known: {', '.join(SHAPES)})"
-        )
-    arrays = {name: check_array(name, raw[name], SHAPES[name], f"scene {file}") for name in raw}
+        raise FarmInputError(f"{where}: unknown array {unknown[0]!r} (known: {', '.join(SHAPES)})")
+    arrays = {name: check_array(name, raw[name], SHAPES[name], where) for name in raw}
     for names in (*TOGETHER, ("quadric_forms", "quadric_z_ranges")):
         present = [name for name in names if name in arrays]
         if names[-1] == "quadric_z_ranges" and names[-1] not in arrays:
             continue
         if present and len(present) < len(names):
             missing = next(name for name in names if name not in arrays)
-            raise FarmInputError(f"scene {file}: {present[0]} needs {missing} too")
+            raise FarmInputError(f"{where}: {present[0]} needs {missing} too")
         if len({len(arrays[name]) for name in present}) > 1:
-            raise FarmInputError(f"scene {file}: {' and '.join(present)} differ in length")
+            raise FarmInputError(f"{where}: {' and '.join(present)} differ in length")
     if not any(len(array) for array in arrays.values()):
-        raise FarmInputError(f"scene {file}: no surface")
+        raise FarmInputError(f"{where}: no surface")
     try:
         build_surfaces(arrays)
     except (ValueError, ArithmeticError) as error:  # the geometry core's checks
-        raise FarmInputError(f"scene {file}: {error}") from None
+        raise FarmInputError(f"{where}: {error}") from None
     return arrays
 
 

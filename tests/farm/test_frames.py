@@ -13,6 +13,7 @@ done), and, last, a worker killed by its pid while frames are in flight.
 import json
 import os
 import signal
+import sys
 
 import pytest
 from farm_helpers import FRAMES, frame_bytes, make_scene
@@ -120,6 +121,30 @@ def test_frames_outside_the_scene_and_an_unreadable_blend(
     ):
         render_on_cluster(local_client, corrupt, [1], tmp_path, zip_path=extension_zip)
     assert not list(tmp_path.glob("frame_*"))
+
+
+def test_workers_can_run_a_blender_executable(
+    local_client, animated_blend, extension_zip, reference_frames, tmp_path
+):
+    """``--blender PATH``: the workers start PATH as Blender does it, ``-b
+    --factory-startup --python cg_farm/child.py -- ...``. No Blender executable is on the
+    test machine, so PATH is a stand-in that runs the script with this environment's
+    ``bpy`` module, as Blender's own Python would; what is checked is the command."""
+    shim = tmp_path / "blender"
+    shim.write_text(
+        "#!/bin/sh\n"
+        '[ "$1 $2 $3" = "-b --factory-startup --python" ] || exit 3\n'
+        f'script=$4; shift 4; exec "{sys.executable}" "$script" "$@"\n'
+    )
+    shim.chmod(0o755)
+    output = tmp_path / "out"
+    summary = render_on_cluster(
+        local_client, animated_blend, [1, 2], output, zip_path=extension_zip, executable=str(shim)
+    )
+    assert summary.count == 2
+    assert frame_bytes(output) == {
+        name: reference_frames[name] for name in ("frame_0001.png", "frame_0002.png")
+    }
 
 
 def test_a_worker_killed_mid_run_costs_only_its_chunk(
