@@ -145,10 +145,9 @@ def _file_task(scene, rays: RayFiles, start, stop, mode, partials) -> dict:
         fields = check_chunk(scene, origins, directions, mode, threads, f"rays {rays.path}", start)
     except FarmInputError as error:  # returned, not raised: Dask must not retry it
         return {"input_error": str(error)}
-    for name, values in fields.items():
+    for name, values in fields.items():  # through the page cache, no msync (as files.py)
         output = np.load(partials[name], mmap_mode="r+")
         output[start:stop] = values
-        output.flush()
         del output
     return {"rays": stop - start, "hits": hit_count(fields), "worker": worker.address}
 

@@ -6,11 +6,15 @@ processes on 127.0.0.1, as a user starts them on a farm.
 
 ``python -m cg_farm render --scheduler tcp://127.0.0.1:PORT`` renders the 8 frames bit
 for bit as one process does, and ``cast`` casts a ray batch as one process does; both
-print the dashboard's address, a progress bar and the summary. Every process is ended
-by the test, every wait is bounded.
+print the dashboard's address, a progress bar and the summary. Then a scheduler and a
+worker that speak TLS only (certificates made with ``openssl`` for 127.0.0.1): the
+command with the client's certificate casts through them, and one with a certificate
+of another CA is refused (status 2, within its timeout). Every process is ended by the
+test, every wait is bounded.
 """
 
 import os
+import shutil
 import socket
 import subprocess
 import sys
@@ -65,14 +69,19 @@ def scheduler_address():
         with Client(address, timeout=60) as client:
             client.wait_for_workers(2, timeout=120)
         yield address
-    finally:  # the workers first (each ends its Blender child), then the scheduler
-        for process in reversed(processes):
-            process.terminate()
-            try:
-                process.wait(timeout=30)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
+    finally:
+        stop(processes)
+
+
+def stop(processes: list[subprocess.Popen]) -> None:
+    """End the workers first (each ends its Blender child), then the scheduler."""
+    for process in reversed(processes):
+        process.terminate()
+        try:
+            process.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            process.kill()
+            process.wait()
 
 
 def test_frames_through_a_scheduler_and_two_worker_processes(
@@ -116,3 +125,63 @@ def test_rays_through_a_scheduler_and_two_worker_processes(scheduler_address, tm
         summary.startswith("50,000 rays in ")
         and f"{np.count_nonzero(reference.index >= 0):,} hit" in summary
     )
+
+
+def openssl(*args, cwd) -> None:
+    subprocess.run(
+        ["openssl", *map(str, args)], cwd=cwd, check=True, capture_output=True, timeout=60
+    )
+
+
+def self_signed(folder, name: str) -> None:
+    """``name.pem`` and ``name.key``: a self-signed certificate (a CA, or a stranger)."""
+    subject = f"/CN={name}"
+    openssl("req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", f"{name}.key",
+            "-out", f"{name}.pem", "-days", "1", "-subj", subject, cwd=folder)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def tls_files(tmp_path_factory):
+    """A CA and one certificate it signed for 127.0.0.1 (scheduler, worker and client)."""
+    if shutil.which("openssl") is None:
+        pytest.skip("no openssl to make the test certificates")
+    folder = tmp_path_factory.mktemp("tls")
+    self_signed(folder, "ca")
+    openssl("req", "-newkey", "rsa:2048", "-nodes", "-keyout", "node.key", "-out", "node.csr",
+            "-subj", "/CN=127.0.0.1", cwd=folder)  # fmt: skip
+    (folder / "san.cnf").write_text("subjectAltName=IP:127.0.0.1\n")
+    openssl("x509", "-req", "-in", "node.csr", "-CA", "ca.pem", "-CAkey", "ca.key",
+            "-CAcreateserial", "-out", "node.pem", "-days", "1", "-extfile", "san.cnf",
+            cwd=folder)  # fmt: skip
+    return folder
+
+
+def tls_options(folder, ca: str, name: str) -> list[str]:
+    return ["--tls-ca-file", f"{folder / ca}.pem", "--tls-cert", f"{folder / name}.pem",
+            "--tls-key", f"{folder / name}.key"]  # fmt: skip
+
+
+def test_rays_through_a_tls_scheduler(tls_files, tmp_path):
+    port = free_port()
+    address = f"tls://127.0.0.1:{port}"
+    tls = tls_options(tls_files, "ca", "node")
+    scheduler = ("scheduler", "--host", "127.0.0.1", "--port", str(port), "--protocol", "tls")
+    worker = ("worker", address, "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny")
+    processes = [start(*scheduler, "--no-dashboard", *tls)]
+    try:
+        processes.append(start(*worker, "--no-dashboard", *tls))
+        np.savez(tmp_path / "scene.npz", sphere_centers=[[0.0, 0.0, 5.0]], sphere_radii=[1.0])
+        np.save(tmp_path / "rays.npy", np.tile([0.0, 0.0, 0.0, 0.0, 0.0, 1.0], (1000, 1)))
+        cast = ("cast", tmp_path / "scene.npz", tmp_path / "rays.npy", "--output", tmp_path / "out",
+                "--scheduler", address)  # fmt: skip
+        completed = farm(*cast, "--timeout", "60", *tls)
+        assert completed.returncode == 0, completed.stderr
+        assert (np.load(tmp_path / "out" / "t.npy") == 4.0).all()
+        assert completed.stdout.strip().splitlines()[-1].startswith("1,000 rays in ")
+        # a client whose certificate the cluster's CA did not sign is turned away
+        self_signed(tmp_path, "stranger")
+        refused = farm(*cast, "--timeout", "3", *tls_options(tmp_path, "stranger", "stranger"))
+        assert refused.returncode == 2 and "Traceback" not in refused.stderr
+        assert f"cg_farm: error: scheduler {address} did not answer within 3 s" in refused.stderr
+    finally:
+        stop(processes)
