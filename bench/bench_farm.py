@@ -4,7 +4,7 @@
 """Benchmark: the farm (cg_farm) on local clusters of 1 and 2 workers of one thread.
 
     python bench/bench_farm.py [--frames 48] [--spheres 1000] [--size 960 540]
-                               [--rays 2^26] [--ray-spheres 100000] [--ray-chunk 2^20]
+                               [--rays 2^24] [--ray-spheres 100000] [--ray-chunk 2^20]
                                [--skip-frames] [--skip-rays]
 
 Frames: an animated scene of ``--spheres`` sphere Empties at ``--size``
@@ -23,7 +23,10 @@ spheres, directions uniform) from memory-mapped ``.npy`` files, nearest hits in 
 of ``--ray-chunk`` into ``.npy`` files, on 1 and 2 workers of 1 thread, against one
 ``RayScene.intersect`` call on every ray with 1 thread in this process (the plain
 call: the scene built, the rays read from the same files). Targets: 2 workers >= 1.8x
-one; one worker within 10 % of the plain call.
+one; one worker within 10 % of the plain call. The targets are stated for 2^26 rays
+(``--rays 2^26``: 3.2 GB of ray files, 4.8 GB of outputs per run, and the plain call
+holds all 4.8 GB of results in memory at once); ``make bench`` casts 2^24, which a
+shared 2-core machine with 24 GB runs in minutes.
 
 Two clocks: wall time, and the CPU time of this process and every process under it
 (scheduler, nannies, workers, their Blender children; psutil), which other jobs on a
@@ -228,7 +231,7 @@ def main() -> None:
     parser.add_argument("--frames", type=int, default=48)
     parser.add_argument("--spheres", type=int, default=1000)
     parser.add_argument("--size", type=int, nargs=2, default=(960, 540))
-    parser.add_argument("--rays", type=power_of_two, default=1 << 26)
+    parser.add_argument("--rays", type=power_of_two, default=1 << 24)
     parser.add_argument("--ray-spheres", type=int, default=100_000)
     parser.add_argument("--ray-chunk", type=power_of_two, default=1 << 20)
     parser.add_argument("--skip-frames", action="store_true")
