@@ -17,14 +17,20 @@ Implementations, in the same run, at one thread and at all cores (``os.cpu_count
 
 - CG Geometry native: ``addon.geometry.intersect_rays_spheres`` on the native backend
   (float64, exact, bit-identical to numpy) with ``threads=1`` and ``threads=N``, end to
-  end: validation, the BVH build inside the call, points and normals. Its BVH build
-  time and size are measured alone;
-- CG Geometry numpy: the same function on the numpy backend (one thread);
+  end: validation, the BVH build inside the call, points and normals;
+- ``RayScene``: the public scene (``RayScene.from_spheres``) built once (its build
+  timed alone, beside Embree's ``rtcCommitScene``), then ``intersect`` (t, index,
+  points, normals, owners) and, on incoherent rays, ``occluded``, on each instruction
+  set this CPU runs (``avx2``, the default, and ``baseline``, SSE2), 1 and N threads;
+- the native kernel alone (``native.SphereBVH.nearest``, the structure built
+  beforehand), as Embree's ``rtcIntersect1`` is timed, per instruction set; its build
+  time and bytes per sphere are measured alone;
+- CG Geometry numpy: ``intersect_rays_spheres`` on the numpy backend (one thread);
 - Embree native: Debian's Embree 3 (``libembree3-3``), ``RTC_GEOMETRY_TYPE_SPHERE_POINT``
-  (float32) through ``rtcIntersect1`` at 1 and N threads (device ``threads=N``, rays
-  split over N threads) and ``rtcIntersect16`` at one thread, looped in C by
-  ``bench/embree_shim.c`` (compiled here with gcc and called once through ctypes).
-  Installed with apt-get when missing, else skipped with the reason;
+  (float32) through ``rtcIntersect1`` and ``rtcOccluded1`` at 1 and N threads (device
+  ``threads=N``, rays split over N threads) and ``rtcIntersect16`` at one thread, looped
+  in C by ``bench/embree_shim.c`` (compiled here with gcc and called once through
+  ctypes). Installed with apt-get when missing, else skipped with the reason;
 - embreex: Embree 4 through the ``embreex`` package on the spheres tessellated as UV
   spheres (32 segments × 16 rings, 960 triangles each); scenes up to 1,000 spheres;
 - Blender's ``mathutils.bvhtree.BVHTree.ray_cast`` on the same tessellation, one Python
@@ -41,7 +47,7 @@ installed from a freshly built zip and the native library of ``native/build``.
 Times are the best of the repeats (wall time; with ``--cpu-time`` the one-thread rows,
 ours and Embree's, which run in the calling thread, are timed by that thread's CPU time,
 which other jobs on a shared machine disturb much less). Nothing is asserted: the
-script prints a table and the targets of issue 13 beside the measured values.
+script prints a table and the targets of issue 22 beside the measured values.
 """
 
 import os
@@ -62,7 +68,13 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 from benchlib import EXTENSION_MODULE, ROOT, start_blender_with_extension  # noqa: E402
 
-from addon.geometry import camera, intersect_rays_spheres, native, set_backend  # noqa: E402
+from addon.geometry import (  # noqa: E402
+    RayScene,
+    camera,
+    intersect_rays_spheres,
+    native,
+    set_backend,
+)
 from addon.geometry.native_library import library_candidates  # noqa: E402
 
 CAMERA_POSITION = np.array([0.0, -30.0, 0.0])
@@ -72,25 +84,49 @@ CORES = os.cpu_count() or 1
 
 NATIVE_1 = "CG Geometry native, 1 thread"
 NATIVE_N = f"CG Geometry native, {CORES} threads"
-KERNEL_1 = "  native kernel alone, 1 thread"
-KERNEL_N = f"  native kernel alone, {CORES} threads"
 NUMPY = "CG Geometry numpy, 1 thread"
 EMBREE_1 = "Embree 3 rtcIntersect1, 1 thread"
 EMBREE_N = f"Embree 3 rtcIntersect1, {CORES} threads"
 EMBREE_16 = "Embree 3 rtcIntersect16, 1 thread"
+EMBREE_OCCLUDED_1 = "Embree 3 rtcOccluded1, 1 thread"
+EMBREE_OCCLUDED_N = f"Embree 3 rtcOccluded1, {CORES} threads"
 EMBREEX = "embreex, UV-sphere triangles"
 BVHTREE = "Blender BVHTree.ray_cast loop"
+# The instruction sets measured side by side (those this CPU runs): the default first.
+ISAS = [isa for isa in ("avx2", "baseline") if native.load() and isa in native.supported_isas()]
 
-# Issue 13: (scene, rays) -> minimum ratio Embree time / native time, at one thread and
-# at all cores (each against Embree with as many threads).
+
+def scene_row(query: str, isa: str, threads: int) -> str:
+    """The row of ``RayScene.<query>`` (intersect, occluded) on ``isa`` at ``threads``."""
+    return f"RayScene.{query}, {isa}, {threads} thread{'s' if threads > 1 else ''}"
+
+
+def kernel_row(isa: str, threads: int) -> str:
+    return f"  native kernel alone, {isa}, {threads} thread{'s' if threads > 1 else ''}"
+
+
+# The Embree row each of ours is the ratio against: the same query, as many threads.
+def embree_row(name: str) -> str | None:
+    many = not name.endswith(" 1 thread")
+    if name.startswith("RayScene.occluded"):
+        return EMBREE_OCCLUDED_N if many else EMBREE_OCCLUDED_1
+    if name.startswith(("CG Geometry native", "RayScene.intersect", "  native kernel")):
+        return EMBREE_N if many else EMBREE_1
+    return None
+
+
+# Issue 22 (the 8-wide AVX2 traversal): (scene, rays, query) -> minimum ratio Embree
+# time / ours, one thread, through RayScene; "today" is the issue's figure before it.
 RATIO_TARGETS = {
-    ("1 sphere", "camera"): 3.0,
-    ("1,000 spheres", "camera"): 2.0,
-    ("1,000 spheres", "incoherent"): 1.0,
-    ("100,000 spheres", "incoherent"): 0.8,
-    ("1,000,000 points", "camera"): 1.0,
+    ("1,000 spheres", "incoherent", "intersect"): (1.3, "0.73×"),
+    ("100,000 spheres", "incoherent", "intersect"): (1.0, "0.68×"),
+    ("1,000,000 points", "incoherent", "intersect"): (1.0, "—"),
+    ("1,000 spheres", "incoherent", "occluded"): (1.3, "—"),
+    ("1 sphere", "camera", "intersect"): (6.6, "6.6× (kernel)"),
+    ("1,000 spheres", "camera", "intersect"): (2.8, "2.8× (kernel)"),
+    ("1,000,000 points", "camera", "intersect"): (1.2, "1.2× (kernel)"),
 }
-BUILD_TARGETS = {"100,000 spheres": 0.1, "1,000,000 points": 1.0}
+BUILD_TARGETS = {"100,000 spheres": 0.1, "1,000,000 points": 0.5}
 MEMORY_TARGET = 64.0  # bytes per sphere beyond the input arrays
 RENDER_TARGET = 0.2
 SCALING_TARGET = 1.8  # two threads against one, incoherent rays
@@ -222,26 +258,49 @@ def cg_geometry(origins, directions, centers, radii, repeats: int, backend: str,
     return {"seconds": seconds, "t": hits.t}
 
 
-def native_kernel(origins, directions, centers, radii, repeats: int, threads=1):
+def native_kernel(origins, directions, centers, radii, repeats: int, threads=1, isa=None):
     """The native kernel alone, as Embree is timed: rays prepared (float64, C order),
     the structure built beforehand (brute force for few spheres), ``t`` and ``index``."""
+    previous = native.set_isa(isa) if isa else None
     o = np.ascontiguousarray(np.broadcast_to(origins, directions.shape))
     d = np.ascontiguousarray(directions)
     t_min, t_max = np.zeros(len(d)), np.full(len(d), np.inf)
-    if len(radii) <= native.BRUTE_FORCE_SPHERES:
+    try:
+        if len(radii) <= native.BRUTE_FORCE_SPHERES:
+            seconds, (t, _) = best_time(
+                lambda: native.nearest_sphere_hits(o, d, centers, radii, t_min, t_max, threads),
+                repeats,
+                threads,
+            )
+            return {"seconds": seconds, "t": t}
+        build, bvh = best_time(lambda: native.SphereBVH(centers, radii), repeats)
+        shared = origins.ndim == 1
         seconds, (t, _) = best_time(
-            lambda: native.nearest_sphere_hits(o, d, centers, radii, t_min, t_max, threads),
-            repeats,
-            threads,
+            lambda: bvh.nearest(o, d, t_min, t_max, shared, threads), repeats, threads
         )
-        return {"seconds": seconds, "t": t}
-    build, bvh = best_time(lambda: native.SphereBVH(centers, radii), repeats)
-    shared = origins.ndim == 1
-    seconds, (t, _) = best_time(
-        lambda: bvh.nearest(o, d, t_min, t_max, shared, threads), repeats, threads
-    )
-    bvh.close()
-    return {"seconds": seconds, "build": build, "t": t}
+        bvh.close()
+        return {"seconds": seconds, "build": build, "t": t}
+    finally:
+        if previous:
+            native.set_isa(previous)
+
+
+def ray_scene(origins, directions, centers, radii, repeats: int, query: str, isa: str, threads):
+    """``RayScene.intersect`` (t, index, points, normals, owners) or ``RayScene.occluded``
+    on ``isa``, the scene built beforehand (its build timed alone, as Embree's
+    ``rtcCommitScene``); occluded rows give ``t`` 0 where occluded, inf elsewhere."""
+    previous = native.set_isa(isa)
+    try:
+        build, scene = best_time(lambda: RayScene.from_spheres(centers, radii), repeats)
+        call = getattr(scene, query)
+        seconds, result = best_time(
+            lambda: call(origins, directions, threads=threads), repeats, threads
+        )
+        scene.close()
+    finally:
+        native.set_isa(previous)
+    t = result.t if query == "intersect" else np.where(result, 0.0, np.inf)
+    return {"seconds": seconds, "build": build, "t": t, "occluded": query == "occluded"}
 
 
 def native_structure(centers, radii, repeats: int):
@@ -297,6 +356,11 @@ def embree_library(work: pathlib.Path):
         + [ctypes.c_void_p] * 2
         + [ctypes.c_uint, ctypes.c_int]
     )
+    shim.shim_occluded.argtypes = [ctypes.c_void_p] * 3 + [
+        ctypes.c_size_t,
+        ctypes.c_void_p,
+        ctypes.c_uint,
+    ]
     shim.shim_release.argtypes = [ctypes.c_void_p]
     # Create the devices now, so no build below pays for them.
     for threads in {1, CORES}:
@@ -304,12 +368,17 @@ def embree_library(work: pathlib.Path):
     return shim, None
 
 
-def embree_native(shim, origins, directions, centers, radii, repeats: int, threads=1, packet=1):
+def embree_native(
+    shim, origins, directions, centers, radii, repeats: int, threads=1, packet=1, occluded=False
+):
+    """Embree's build (``rtcCommitScene``, timed alone) and ``rtcIntersect1`` (packet 16:
+    ``rtcIntersect16``) or, with ``occluded``, ``rtcOccluded1`` over the rays."""
     spheres = np.ascontiguousarray(np.column_stack((centers, radii)), dtype=np.float32)
     o = np.ascontiguousarray(np.broadcast_to(origins, directions.shape), dtype=np.float32)
     d = np.ascontiguousarray(directions, dtype=np.float32)
     t = np.empty(len(d), dtype=np.float32)
     index = np.empty(len(d), dtype=np.int32)
+    hit = np.empty(len(d), dtype=np.uint8)
     builds = []
     for _ in range(repeats):
         start = time.perf_counter()
@@ -317,6 +386,17 @@ def embree_native(shim, origins, directions, centers, radii, repeats: int, threa
         builds.append(time.perf_counter() - start)
         if _ is not repeats - 1:
             shim.shim_release(scene)
+    if occluded:
+        seconds, _ = best_time(
+            lambda: shim.shim_occluded(
+                scene, o.ctypes.data, d.ctypes.data, len(d), hit.ctypes.data, threads
+            ),
+            repeats,
+            threads,
+        )
+        shim.shim_release(scene)
+        t = np.where(hit.astype(bool), 0.0, np.inf)
+        return {"seconds": seconds, "build": min(builds), "t": t, "occluded": True}
     seconds, _ = best_time(
         lambda: shim.shim_intersect(
             scene,
@@ -463,15 +543,27 @@ def render_benchmark(bpy, centers, radii, repeats: int):
 
 
 def implementations(
-    shim, bpy, scene_name, centers, radii, origins, directions, mesh, subset, repeats
+    shim, bpy, scene_name, ray_name, centers, radii, origins, directions, mesh, subset, repeats
 ):
     """Every implementation's result on one scene and ray set, in a fixed order."""
     results = {
         NATIVE_1: cg_geometry(origins, directions, centers, radii, repeats, "native", 1),
         NATIVE_N: cg_geometry(origins, directions, centers, radii, repeats, "native", CORES),
-        KERNEL_1: native_kernel(origins, directions, centers, radii, repeats, 1),
-        KERNEL_N: native_kernel(origins, directions, centers, radii, repeats, CORES),
     }
+    queries = ["intersect", "occluded"] if ray_name == "incoherent" else ["intersect"]
+    for query in queries:
+        for isa in ISAS:
+            for threads in (1, CORES):
+                results[scene_row(query, isa, threads)] = ray_scene(
+                    origins, directions, centers, radii, repeats, query, isa, threads
+                )
+    for isa in ISAS:
+        results[kernel_row(isa, 1)] = native_kernel(
+            origins, directions, centers, radii, repeats, 1, isa
+        )
+    results[kernel_row(ISAS[0], CORES)] = native_kernel(
+        origins, directions, centers, radii, repeats, CORES, ISAS[0]
+    )
     if len(radii) <= 100_000:  # numpy on a million points takes minutes: left out
         results[NUMPY] = cg_geometry(origins, directions, centers, radii, 1, "numpy")
     set_backend("native")
@@ -483,6 +575,11 @@ def implementations(
         results[EMBREE_16] = embree_native(
             shim, origins, directions, centers, radii, repeats, packet=16
         )
+        if "occluded" in queries:
+            for threads, name in ((1, EMBREE_OCCLUDED_1), (CORES, EMBREE_OCCLUDED_N)):
+                results[name] = embree_native(
+                    shim, origins, directions, centers, radii, repeats, threads, occluded=True
+                )
     if mesh is not None:
         results[EMBREEX] = embreex_tessellated(mesh, origins, directions, repeats)
         bvh_subset = subset[: 4096 if len(radii) == 1 else 2048]
@@ -531,6 +628,7 @@ def main(argv=None) -> int:
                 shim,
                 bpy,
                 scene_name,
+                ray_name,
                 centers,
                 radii,
                 origins,
@@ -543,6 +641,8 @@ def main(argv=None) -> int:
                 t = result["t"]
                 sub = t[subset] if len(t) == count else t
                 agreement, delta = exactness(sub, reference[: len(sub)])
+                if result.get("occluded"):  # hit or miss only: no t to compare
+                    delta = float("nan")
                 measured[(scene_name, ray_name, name)] = dict(
                     result, agreement=agreement, delta=delta
                 )
@@ -563,21 +663,25 @@ def print_table(rows, measured, embree_reason, ray_count):
     if embree_reason:
         print(f"Embree native: skipped ({embree_reason}); no ratios.")
     header = (
-        f"{'scene':<17} {'rays':<11} {'implementation':<36} {'build ms':>9} {'rays/s':>9} "
+        f"{'scene':<17} {'rays':<11} {'implementation':<40} {'build ms':>9} {'rays/s':>9} "
         f"{'× Embree':>9} {'agree %':>8} {'max |Δt|':>9} {'checked':>7}"
     )
     print(header)
     print("-" * len(header))
     for scene_name, ray_name, name, result, agreement, delta, checked in rows:
-        many = name in (NATIVE_N, KERNEL_N)
-        baseline = measured.get((scene_name, ray_name, EMBREE_N if many else EMBREE_1))
+        theirs = embree_row(name)
+        baseline = measured.get((scene_name, ray_name, theirs)) if theirs else None
         ratio = f"{baseline['seconds'] / result['seconds']:9.3f}" if baseline else f"{'':>9}"
         build = f"{result['build'] * 1e3:9.1f}" if "build" in result else f"{'':>9}"
+        delta = f"{'—':>9}" if np.isnan(delta) else f"{delta:9.1e}"
         print(
-            f"{scene_name:<17} {ray_name:<11} {name:<36} {build} "
-            f"{ray_count / result['seconds']:9.3g} {ratio} {agreement:8.3f} {delta:9.1e} {checked:7d}"
+            f"{scene_name:<17} {ray_name:<11} {name:<40} {build} "
+            f"{ray_count / result['seconds']:9.3g} {ratio} {agreement:8.3f} {delta} {checked:7d}"
         )
-    print(f"(× Embree: the native row at {CORES} threads is against Embree at {CORES} threads)")
+    print(
+        "(× Embree: against Embree's same query, rtcIntersect1 or rtcOccluded1, on as many"
+        " threads; build ms: RayScene's build beside Embree's rtcCommitScene)"
+    )
 
 
 def ratio(measured, scene_name, ray_name, ours, theirs):
@@ -594,51 +698,61 @@ def shown(value, unit="×"):
 
 def print_targets(measured, structures, render, all_scenes):
     print()
-    print("Targets of issue 13 (ratio = Embree time / native time, same run):")
+    print("Targets of issue 22 (ratio = Embree time / ours, same run, one thread unless said):")
     print(
-        "  end to end: intersect_rays_spheres (validation, build, points and normals);"
-        " kernel: the traversal alone, as Embree's rtcIntersect1 is timed"
+        "  RayScene: the public scene built once, its query timed (intersect: t, index,"
+        " points, normals, owners); kernel: the traversal alone, as rtcIntersect1 is timed;"
+        f" {CORES} threads against Embree on {CORES} threads"
     )
+    columns = [(scene_row, isa, 1) for isa in ISAS] + [(scene_row, ISAS[0], CORES)]
+    heads = [f"{isa}, {threads}" for _, isa, threads in columns]
     print(
-        f"  {'case':<36} {'target':>8} {'1 thread':>10} {f'{CORES} threads':>10}"
-        f" {'kernel, 1':>10} {f'kernel, {CORES}':>10}"
+        f"  {'case':<46} {'today':>14} {'target':>7} "
+        + " ".join(f"{head:>12}" for head in heads)
+        + f" {'kernel ' + ISAS[0]:>13}"
     )
-    for (scene_name, ray_name), target in RATIO_TARGETS.items():
-        values = [
-            ratio(measured, scene_name, ray_name, ours, theirs)
-            for ours, theirs in (
-                (NATIVE_1, EMBREE_1),
-                (NATIVE_N, EMBREE_N),
-                (KERNEL_1, EMBREE_1),
-                (KERNEL_N, EMBREE_N),
-            )
-        ]
+    for (scene_name, ray_name, query), (target, today) in RATIO_TARGETS.items():
+        values = []
+        for _, isa, threads in columns:
+            ours = scene_row(query, isa, threads)
+            values.append(ratio(measured, scene_name, ray_name, ours, embree_row(ours)))
+        if query == "intersect":
+            values.append(ratio(measured, scene_name, ray_name, kernel_row(ISAS[0], 1), EMBREE_1))
+        else:
+            values.append(None)
+        case = f"{scene_name}, {ray_name}, {query}"
         print(
-            f"  {scene_name + ', ' + ray_name:<36} {'≥ ' + str(target) + '×':>8} "
-            + " ".join(f"{shown(value):>10}" for value in values)
+            f"  {case:<46} {today:>14} {'≥ ' + str(target) + '×':>7} "
+            + " ".join(f"{shown(value):>12}" for value in values[:-1])
+            + f" {shown(values[-1]):>13}"
         )
     for scene_name, limit in BUILD_TARGETS.items():
         count = len(all_scenes[scene_name][1])
         build = structures[scene_name][0]
+        scene = measured.get((scene_name, "incoherent", scene_row("intersect", ISAS[0], 1)))
         embree = measured.get((scene_name, "incoherent", EMBREE_1))
-        embree_text = f" (Embree {embree['build']:.3f} s)" if embree else ""
-        print(f"  build, {count:,} spheres: ≤ {limit} s  measured {build:.3f} s{embree_text}")
+        embree_text = f", Embree rtcCommitScene {embree['build']:.3f} s" if embree else ""
+        print(
+            f"  build, {count:,} spheres: ≤ {limit} s  measured {build:.3f} s"
+            f" (RayScene {scene['build']:.3f} s{embree_text})"
+        )
     sizes = ", ".join(f"{name}: {size:.0f}" for name, (_, size) in structures.items())
     print(f"  memory: ≤ {MEMORY_TARGET:.0f} bytes per sphere  measured {sizes}")
     for scene_name in ("1,000 spheres", "100,000 spheres", "1,000,000 points"):
         if ONE_THREAD_CLOCK["clock"] is not time.perf_counter:
             print(f"  {CORES} threads / 1 thread: not measured with --cpu-time (two clocks)")
             break
-        scaling = ratio(measured, scene_name, "incoherent", KERNEL_N, KERNEL_1)
+        scaling = ratio(
+            measured, scene_name, "incoherent", kernel_row(ISAS[0], CORES), kernel_row(ISAS[0], 1)
+        )
         print(
             f"  {CORES} threads / 1 thread, {scene_name}, incoherent: ≥ {SCALING_TARGET}×  "
             f"measured {shown(scaling)}"
         )
-    native_rows = [
-        v for k, v in measured.items() if k[2] in (NATIVE_1, NATIVE_N, KERNEL_1, KERNEL_N, NUMPY)
-    ]
+    ours = (NATIVE_1, NATIVE_N, NUMPY, "RayScene.", "  native kernel")
+    native_rows = [v for k, v in measured.items() if k[2].startswith(ours)]
     worst_agreement = min(v["agreement"] for v in native_rows)
-    worst_delta = max(v["delta"] for v in native_rows)
+    worst_delta = max(v["delta"] for v in native_rows if not v.get("occluded"))
     print(
         f"  exactness: 100 % agreement, max |Δt| ≤ {EXACT_T_TARGET:g}  "
         f"measured {worst_agreement:.3f} %, {worst_delta:.1e}"

@@ -8,7 +8,8 @@
  * Compiled at benchmark time (gcc -O2 -shared) and called through ctypes, so the loop
  * over rays runs in C and the benchmark measures Embree, not ctypes. A device is made
  * per thread count ("threads=N", used by the build); tracing splits the rays over N
- * POSIX threads, each calling rtcIntersect1 (or rtcIntersect16 on packets of 16).
+ * POSIX threads, each calling rtcIntersect1 (or rtcIntersect16 on packets of 16, or
+ * rtcOccluded1).
  */
 #include <embree3/rtcore.h>
 #include <math.h>
@@ -53,6 +54,7 @@ typedef struct {
     size_t begin, end;
     float *t;
     int *index;
+    unsigned char *occluded;
 } job;
 
 static void trace1(job *work)
@@ -115,7 +117,31 @@ static void trace16(job *work)
     }
 }
 
+static void occluded1(job *work)
+{
+    struct RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    for (size_t i = work->begin; i < work->end; ++i) {
+        struct RTCRay ray;
+        ray.org_x = work->origins[3 * i];
+        ray.org_y = work->origins[3 * i + 1];
+        ray.org_z = work->origins[3 * i + 2];
+        ray.dir_x = work->directions[3 * i];
+        ray.dir_y = work->directions[3 * i + 1];
+        ray.dir_z = work->directions[3 * i + 2];
+        ray.tnear = 0.0f;
+        ray.tfar = INFINITY;
+        ray.time = 0.0f;
+        ray.mask = 0xFFFFFFFFu;
+        ray.id = (unsigned int)i;
+        ray.flags = 0;
+        rtcOccluded1(work->scene, &context, &ray);
+        work->occluded[i] = ray.tfar == -INFINITY; /* Embree's mark of an occluded ray */
+    }
+}
+
 static void *run1(void *argument) { trace1(argument); return NULL; }
+static void *run_occluded(void *argument) { occluded1(argument); return NULL; }
 static void *run16(void *argument) { trace16(argument); return NULL; }
 
 /* Nearest hit of each ray (origins, directions: count x 3 floats) with tnear = 0,
@@ -133,11 +159,33 @@ void shim_intersect(RTCScene scene, const float *origins, const float *direction
     for (unsigned int k = 0; k < threads; ++k) {
         size_t begin = k * share < count ? k * share : count;
         size_t end = begin + share < count ? begin + share : count;
-        jobs[k] = (job){scene, origins, directions, begin, end, t, index};
+        jobs[k] = (job){scene, origins, directions, begin, end, t, index, NULL};
     }
     for (unsigned int k = 1; k < threads; ++k)
         pthread_create(&handles[k], NULL, packet == 16 ? run16 : run1, &jobs[k]);
     (packet == 16 ? run16 : run1)(&jobs[0]);
+    for (unsigned int k = 1; k < threads; ++k)
+        pthread_join(handles[k], NULL);
+}
+
+/* Whether each ray (tnear = 0, tfar = infinity) hits a sphere, through rtcOccluded1 on
+ * `threads` threads: occluded[i] = 1 or 0. */
+void shim_occluded(RTCScene scene, const float *origins, const float *directions,
+                   size_t count, unsigned char *occluded, unsigned int threads)
+{
+    job jobs[MAX_DEVICES];
+    pthread_t handles[MAX_DEVICES];
+    if (threads < 1 || threads >= MAX_DEVICES)
+        threads = 1;
+    size_t share = (count + threads - 1) / threads;
+    for (unsigned int k = 0; k < threads; ++k) {
+        size_t begin = k * share < count ? k * share : count;
+        size_t end = begin + share < count ? begin + share : count;
+        jobs[k] = (job){scene, origins, directions, begin, end, NULL, NULL, occluded};
+    }
+    for (unsigned int k = 1; k < threads; ++k)
+        pthread_create(&handles[k], NULL, run_occluded, &jobs[k]);
+    occluded1(&jobs[0]);
     for (unsigned int k = 1; k < threads; ++k)
         pthread_join(handles[k], NULL);
 }
