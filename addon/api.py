@@ -36,7 +36,9 @@ state a function reports what it found (for example "No face is selected").
   :class:`Coloring`;
 - :func:`add_quadric` (``cg_geometry.add_quadric``) the new Empty, and
   :func:`quadrics_to_meshes` (``cg_geometry.quadric_to_mesh``, on
-  :func:`selected_quadrics` or any quadric Empties) the new mesh objects.
+  :func:`selected_quadrics` or any quadric Empties) the new mesh objects;
+- :func:`ray_scene` (no operator: what ``cast_ray`` casts against, built once) a
+  :class:`SceneRays`, whose ``scene`` casts batch after batch of rays.
 
 ``render_surfaces`` renders at once and also saves a PNG when given ``filepath``; unlike
 the operator it leaves ``scene.cg_geometry.render`` (the panel's record) alone. The
@@ -67,6 +69,7 @@ from .scene.rotation import (
     rotate_objects,
 )
 from .scene.rotation_keys import ContinuityResult, make_quaternions_continuous
+from .scene.surfaces import SceneRays, ray_scene
 
 __all__ = [
     "USER_ERRORS",
@@ -83,6 +86,7 @@ __all__ = [
     "RenderResult",
     "RotateResult",
     "SceneInputError",
+    "SceneRays",
     "Weights",
     "add_quadric",
     "animate_rotation",
@@ -96,6 +100,7 @@ __all__ = [
     "interpolate_at_point",
     "make_quaternions_continuous",
     "quadrics_to_meshes",
+    "ray_scene",
     "render_surfaces",
     "rotate_objects",
     "selected_quadrics",

@@ -15,11 +15,14 @@ and the points of the evaluated point clouds (see :mod:`.point_clouds`) as one m
 after the quadrics.
 """
 
+from typing import NamedTuple
+
 import numpy as np
 from bpy.app.translations import pgettext_iface
 
 from ..geometry.affine import singular_transforms
 from ..geometry.quadrics import QuadricGroup
+from ..geometry.ray_scene import RayScene
 from ..geometry.surfaces import SceneSurfaces
 from .arrays import matrix_array
 from .collections import add_empty
@@ -113,6 +116,21 @@ def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces,
     extra = (quadrics, points) if len(points) else (quadrics,)
     surfaces = SceneSurfaces.from_sphere_matrices(matrices, extra=extra)
     return surfaces, objects + quadric_objects + cloud_objects
+
+
+class SceneRays(NamedTuple):
+    """The scene's analytic surfaces built once for casting (:func:`ray_scene`)."""
+
+    scene: RayScene  # its hits' ``owner`` indexes ``objects``
+    objects: list  # the sphere Empties, quadric Empties and point cloud objects
+
+
+def ray_scene(context, selected_only: bool = False) -> SceneRays:
+    """A :class:`..geometry.ray_scene.RayScene` of the surfaces :func:`scene_surfaces`
+    finds, with their owner objects. The scene holds copies: changing the Blender scene
+    afterwards does not change it. Raises as :func:`scene_surfaces`."""
+    surfaces, objects = scene_surfaces(context, selected_only)
+    return SceneRays(RayScene(surfaces), objects)
 
 
 def _ray_frame(context) -> tuple[np.ndarray, str]:

@@ -1003,6 +1003,10 @@ RAY_QUERIES = {
         "přímé světlo potřebuje alespoň jedno slunce nebo bodové světlo",
     "max_hits is {value}; give a whole number of hits >= 0, or None for all":
         "max_hits je {value}; zadejte celý počet zásahů >= 0, nebo None pro všechny",
+    "the ray scene is closed; build a new RayScene to cast more rays":
+        "scéna paprsků je zavřená; pro další paprsky vytvořte novou RayScene",
+    "the ray scene is closed; a closed scene cannot be pickled":
+        "scéna paprsků je zavřená; zavřenou scénu nelze serializovat (pickle)",
     "the ambient occlusion distance is {distance}; give a positive distance":
         "vzdálenost okolního zastínění je {distance}; zadejte kladnou vzdálenost",
 }
