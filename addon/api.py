@@ -51,6 +51,7 @@ from .scene.barycentric import (
     barycentric_weights,
     interpolate_at_point,
 )
+from .scene.closest_points import ClosestPoints, closest_points_from_objects
 from .scene.errors import USER_ERRORS, GeometryError, SceneInputError
 from .scene.fits import FitResult, fit_shape
 from .scene.line_fit import LineFitResult, fit_line
@@ -71,6 +72,7 @@ from .scene.rotation_keys import ContinuityResult, make_quaternions_continuous
 __all__ = [
     "USER_ERRORS",
     "AnimationResult",
+    "ClosestPoints",
     "Coloring",
     "ContinuityResult",
     "ConvertResult",
@@ -90,6 +92,7 @@ __all__ = [
     "barycentric_weights",
     "cast_ray",
     "cast_rays_from_mesh",
+    "closest_points_from_objects",
     "convert_rotation_mode",
     "fit_line",
     "fit_shape",

@@ -11,9 +11,29 @@ first); this module gathers them under the two root groups. A package rather tha
 
 import bpy
 
-from . import barycentric, fit, line_fit, mesh_rays, quadric, quaternion, ray, render
+from . import (
+    barycentric,
+    closest_points,
+    fit,
+    line_fit,
+    mesh_rays,
+    quadric,
+    quaternion,
+    ray,
+    render,
+)
 
-FEATURE_MODULES = (ray, mesh_rays, render, barycentric, quaternion, line_fit, fit, quadric)
+FEATURE_MODULES = (
+    ray,
+    mesh_rays,
+    closest_points,
+    render,
+    barycentric,
+    quaternion,
+    line_fit,
+    fit,
+    quadric,
+)
 
 
 class CGGeometrySceneProps(bpy.types.PropertyGroup):
@@ -21,6 +41,7 @@ class CGGeometrySceneProps(bpy.types.PropertyGroup):
 
     ray: bpy.props.PointerProperty(type=ray.CGGeometryRayProps)
     mesh_rays: bpy.props.PointerProperty(type=mesh_rays.CGGeometryMeshRaysProps)
+    closest_points: bpy.props.PointerProperty(type=closest_points.CGGeometryClosestPointsProps)
     render: bpy.props.PointerProperty(type=render.CGGeometryRenderProps)
     barycentric: bpy.props.PointerProperty(type=barycentric.CGGeometryBarycentricProps)
     quaternion: bpy.props.PointerProperty(type=quaternion.CGGeometryQuaternionProps)

@@ -50,6 +50,7 @@ OPERATOR_LABELS = {
     "Fit Sphere": "Proložit kouli",
     "Make Quaternions Continuous": "Spojité kvaterniony",
     "Cast Rays from Mesh": "Vrhnout paprsky ze sítě",
+    "Closest Points from Mesh": "Nejbližší body ze sítě",
     # Operator buttons with a text of their own (Blender looks it up in this context).
     "Add Quadric": "Přidat kvadriku",
     "To Mesh": "Na síť",
@@ -1006,6 +1007,84 @@ RAY_QUERIES = {
         "vzdálenost okolního zastínění je {distance}; zadejte kladnou vzdálenost",
 }
 
+# The closest points (ops/closest_points.py, scene/closest_points.py, geometry/point_queries.py).
+CLOSEST_POINTS = {
+    # Panel, settings and results.
+    "Closest Points": "Nejbližší body",
+    "Signed distances from the selected meshes and point clouds to the analytic surfaces.":
+        "Znaménkové vzdálenosti vybraných sítí a mračen bodů od analytických ploch.",
+    "Measure the signed distance from every vertex or face centre of the selected meshes "
+    "(and every point of the selected point clouds) to the nearest analytic surface, and "
+    "store it as attributes (cg_distance, cg_closest_point, cg_closest_normal, "
+    "cg_closest_index, cg_inside)":
+        "Změřit znaménkovou vzdálenost každého vrcholu nebo středu stěny vybraných sítí (a "
+        "každého bodu vybraných mračen bodů) od nejbližší analytické plochy a uložit ji jako "
+        "atributy (cg_distance, cg_closest_point, cg_closest_normal, cg_closest_index, "
+        "cg_inside)",
+    "Measure from every vertex; the attributes go on the point domain":
+        "Měřit z každého vrcholu; atributy patří doméně bodů",
+    "Measure from every face centre; the attributes go on the face domain":
+        "Měřit ze středu každé stěny; atributy patří doméně stěn",
+    "Which elements of the meshes are measured and carry the attributes (a point cloud's "
+    "points always are)":
+        "Které prvky sítí se měří a nesou atributy (body mračna bodů vždy)",
+    "The first object measured": "První měřený objekt",
+    "Objects measured": "Měřené objekty",
+    "Elements": "Prvky",
+    "Elements measured": "Měřené prvky",
+    "Elements inside a closed surface": "Prvky uvnitř uzavřené plochy",
+    "Smallest Distance": "Nejmenší vzdálenost",
+    "The smallest signed distance": "Nejmenší znaménková vzdálenost",
+    "Largest Distance": "Největší vzdálenost",
+    "The largest signed distance": "Největší znaménková vzdálenost",
+    "Last Query": "Poslední měření",
+    # Reports and errors.
+    "Select a mesh or a point cloud": "Vyberte síť nebo mračno bodů",
+    "Measured {elements} elements of {count} object(s) ({domain}) in {seconds:.2f} s: "
+    "{inside} inside, distances {nearest:.4g} to {farthest:.4g}; see the attributes "
+    "cg_distance, cg_closest_point, cg_closest_normal, cg_closest_index, cg_inside":
+        "Změřeno prvků: {elements} z objektů: {count} ({domain}) za {seconds:.2f} s: uvnitř "
+        "{inside}, vzdálenosti od {nearest:.4g} do {farthest:.4g}; viz atributy "
+        "cg_distance, cg_closest_point, cg_closest_normal, cg_closest_index, cg_inside",
+    "Select a mesh or a point cloud: the distances are measured from its vertices, face "
+    "centres or points":
+        "Vyberte síť nebo mračno bodů: vzdálenosti se měří z jejich vrcholů, středů stěn "
+        "nebo bodů",
+    '"{name}" is neither a mesh nor a point cloud, so it has no points to measure from':
+        "„{name}“ není síť ani mračno bodů, takže nemá body, ze kterých by se měřilo",
+    'The data of "{name}" is linked from a library, so no attribute can be written on it; '
+    "make it local first":
+        "Data objektu „{name}“ jsou připojena z knihovny, takže do nich nelze zapsat "
+        "atributy; nejprve je zlokalizujte",
+    '"{name}" is in Edit Mode: switch to Object Mode first, so its edits are in the data '
+    "that is measured":
+        "„{name}“ je v editačním režimu: nejprve přepněte do objektového režimu, aby měřená "
+        "data obsahovala jeho úpravy",
+    'The mesh "{name}" has no vertices to measure from':
+        "Síť „{name}“ nemá vrcholy, ze kterých by se měřilo",
+    'The mesh "{name}" has no faces to measure from':
+        "Síť „{name}“ nemá stěny, ze kterých by se měřilo",
+    'The point cloud "{name}" has no points to measure from':
+        "Mračno bodů „{name}“ nemá body, ze kterých by se měřilo",
+    '"{name}" has a non-finite position (NaN or infinity, or beyond the range of numbers) '
+    "at element {index}; fix its geometry":
+        "„{name}“ má v prvku {index} polohu s NaN nebo nekonečnem (nebo mimo rozsah čísel); "
+        "opravte jeho geometrii",
+    "No analytic surface to measure to besides the objects measured: add a sphere Empty, a "
+    "quadric or a point cloud":
+        "Kromě měřených objektů tu není žádná analytická plocha, ke které by se měřilo: "
+        "přidejte kulový Empty, kvadriku nebo mračno bodů",
+    # The core's checks.
+    "closest points are computed on spheres and ellipsoids only, not on the {shape} "
+    "quadric {index}{clipped}":
+        "nejbližší body se počítají jen na koulích a elipsoidech, ne na kvadrice {index} "
+        "({shape}){clipped}",
+    "closest points are not computed on surfaces of kind {kind}":
+        "nejbližší body se na plochách druhu {kind} nepočítají",
+    "there is no surface to measure the distance to":
+        "není tu žádná plocha, ke které by se měřila vzdálenost",
+}
+
 # The ray casting backend (native kernels or numpy).
 BACKEND = {
     "Backend": "Výpočet",
@@ -1021,6 +1100,7 @@ MESSAGES = {
     **COMMON,
     **RAY_CASTING,
     **MESH_RAYS,
+    **CLOSEST_POINTS,
     **RAY_QUERIES,
     **QUADRICS,
     **RENDER,
