@@ -619,6 +619,11 @@ def _ellipsoid_nearest(points, frames: EllipsoidFrames, threads, use_native: boo
     )
 
 
+def handles_quadric(quadric) -> bool:
+    """Whether the point queries handle ``quadric``: an unclipped sphere or ellipsoid."""
+    return quadric.shape in ("SPHERE", "ELLIPSOID") and quadric.z_range is None
+
+
 def quadric_ellipsoid_matrices(group: QuadricGroup) -> np.ndarray:
     """``(K, 4, 4)``: each quadric of ``group`` as the unit sphere under a matrix.
 
@@ -627,13 +632,18 @@ def quadric_ellipsoid_matrices(group: QuadricGroup) -> np.ndarray:
     """
     matrices = []
     for index, quadric in enumerate(group.quadrics):
-        if quadric.shape not in ("SPHERE", "ELLIPSOID") or quadric.z_range is not None:
+        if quadric.shape not in ("SPHERE", "ELLIPSOID"):
             raise UnsupportedSurfaceError(
                 "closest points are computed on spheres and ellipsoids only, not on the "
-                "{shape} quadric {index}{clipped}",
+                "{shape} quadric {index}",
                 shape=quadric.shape.lower().replace("_", " "),
                 index=index,
-                clipped=" (clipped)" if quadric.z_range is not None else "",
+            )
+        if quadric.z_range is not None:
+            raise UnsupportedSurfaceError(
+                "closest points are not computed on clipped quadrics (quadric {index}); "
+                "remove its height range",
+                index=index,
             )
         matrices.append(quadric.to_world @ np.diag([*quadric.semi_axes, 1.0]))
     return np.array(matrices).reshape(-1, 4, 4)

@@ -68,6 +68,15 @@ class CG_OT_closest_points_from_mesh(bpy.types.Operator):
             nearest=result.nearest,
             farthest=result.farthest,
         )
+        if result.skipped:
+            report(
+                self,
+                "WARNING",
+                "Left out {count} quadric(s) whose shape has no closest points here (only "
+                "spheres and unclipped ellipsoids have): {names}",
+                count=len(result.skipped),
+                names=", ".join(result.skipped),
+            )
         return {"FINISHED"}
 
 

@@ -20,7 +20,9 @@ and writes on that domain, in world space, for Geometry Nodes and shaders:
 - ``cg_closest_element`` (int): the point of a point cloud (0 for other surfaces);
 - ``cg_inside`` (boolean): whether any closed surface holds the element.
 
-An attribute of one of these names but of another type or domain is replaced.
+Quadrics of other shapes (cylinders, cones, paraboloids, hyperboloids) and clipped ones
+are left out, and the result names them. An attribute of one of these names but of
+another type or domain is replaced.
 Everything is computed before any data changes; objects in Edit Mode are refused (their
 edits are not in the mesh yet).
 """
@@ -30,7 +32,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..geometry.point_queries import closest_points
+from ..geometry.point_queries import closest_points, handles_quadric
 from ..geometry.quadrics import QuadricGroup
 from ..geometry.surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
 from .arrays import matrix_array, transform_points
@@ -54,7 +56,8 @@ KINDS = ("MESH", "POINTCLOUD")
 class ClosestPoints(NamedTuple):
     """What a query did: the objects measured, the domain, the elements measured, how
     many lie inside a closed surface, the smallest and largest signed distance, the
-    surfaces' objects (``cg_closest_index`` indexes them) and the time it took."""
+    surfaces' objects (``cg_closest_index`` indexes them), the quadrics left out (the
+    point queries do not handle their shape) and the time it took."""
 
     objects: tuple
     domain: str
@@ -63,6 +66,7 @@ class ClosestPoints(NamedTuple):
     nearest: float
     farthest: float
     surfaces: tuple
+    skipped: tuple
     seconds: float
 
 
@@ -146,9 +150,22 @@ def _world_positions(obj, domain: str) -> np.ndarray:
     return world
 
 
+def _unhandled_owners(surfaces: SceneSurfaces) -> list:
+    """The owners of the quadrics the point queries do not handle (cylinders, cones,
+    paraboloids, hyperboloids, clipped quadrics)."""
+    return [
+        int(owner)
+        for group in surfaces.extra
+        if isinstance(group, QuadricGroup)
+        for quadric, owner in zip(group.quadrics, group.owner, strict=True)
+        if not handles_quadric(quadric)
+    ]
+
+
 def _without_owners(surfaces: SceneSurfaces, owners) -> SceneSurfaces:
     """``surfaces`` without the elements whose owner is in ``owners`` (the objects
-    measured: a point cloud is not measured against its own points)."""
+    measured, as a point cloud is not measured against its own points; the quadrics the
+    point queries do not handle)."""
 
     def keep(group):
         mask = ~np.isin(group.owner, owners)
@@ -201,11 +218,13 @@ def closest_points_from_objects(context, objects=None, domain: str = "POINT") ->
     positions = [_world_positions(obj, domain) for obj in objects]
     surfaces, owners = scene_surfaces(context)
     measured = [row for row, owner in enumerate(owners) if owner in objects]
-    surfaces = _without_owners(surfaces, measured)
+    skipped = _unhandled_owners(surfaces)
+    surfaces = _without_owners(surfaces, measured + skipped)
     if not len(surfaces):
         raise SceneInputError(
-            "No analytic surface to measure to besides the objects measured: add a sphere "
-            "Empty, a quadric or a point cloud"
+            "No analytic surface to measure to besides the objects measured (closest points "
+            "are computed on spheres, ellipsoids and point clouds, not on other quadrics): "
+            "add a sphere Empty, an ellipsoid or a point cloud"
         )
     query = closest_points(np.concatenate(positions), surfaces)
     values = _values(query)
@@ -226,6 +245,7 @@ def closest_points_from_objects(context, objects=None, domain: str = "POINT") ->
         nearest=float(query.distance.min()),
         farthest=float(query.distance.max()),
         surfaces=tuple(names),
+        skipped=tuple(names[row] for row in skipped),
         seconds=time.perf_counter() - started,
     )
 

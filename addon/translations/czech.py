@@ -1031,6 +1031,8 @@ CLOSEST_POINTS = {
     "The first object measured": "První měřený objekt",
     "Objects measured": "Měřené objekty",
     "Elements": "Prvky",
+    "Objects": "Objekty",
+    "Inside": "Uvnitř",
     "Elements measured": "Měřené prvky",
     "Elements inside a closed surface": "Prvky uvnitř uzavřené plochy",
     "Smallest Distance": "Nejmenší vzdálenost",
@@ -1070,15 +1072,25 @@ CLOSEST_POINTS = {
     "at element {index}; fix its geometry":
         "„{name}“ má v prvku {index} polohu s NaN nebo nekonečnem (nebo mimo rozsah čísel); "
         "opravte jeho geometrii",
-    "No analytic surface to measure to besides the objects measured: add a sphere Empty, a "
-    "quadric or a point cloud":
-        "Kromě měřených objektů tu není žádná analytická plocha, ke které by se měřilo: "
-        "přidejte kulový Empty, kvadriku nebo mračno bodů",
+    "No analytic surface to measure to besides the objects measured (closest points are "
+    "computed on spheres, ellipsoids and point clouds, not on other quadrics): add a sphere "
+    "Empty, an ellipsoid or a point cloud":
+        "Kromě měřených objektů tu není žádná analytická plocha, ke které by se měřilo "
+        "(nejbližší body se počítají na koulích, elipsoidech a mračnech bodů, ne na jiných "
+        "kvadrikách): přidejte kulový Empty, elipsoid nebo mračno bodů",
+    "Left out {count} quadric(s) whose shape has no closest points here (only spheres and "
+    "unclipped ellipsoids have): {names}":
+        "Vynechané kvadriky (počet: {count}), jejichž tvar tu nejbližší body nemá (mají je "
+        "jen koule a neoříznuté elipsoidy): {names}",
     # The core's checks.
     "closest points are computed on spheres and ellipsoids only, not on the {shape} "
-    "quadric {index}{clipped}":
+    "quadric {index}":
         "nejbližší body se počítají jen na koulích a elipsoidech, ne na kvadrice {index} "
-        "({shape}){clipped}",
+        "({shape})",
+    "closest points are not computed on clipped quadrics (quadric {index}); remove its "
+    "height range":
+        "nejbližší body se na oříznutých kvadrikách nepočítají (kvadrika {index}); odstraňte "
+        "její rozsah výšky",
     "closest points are not computed on surfaces of kind {kind}":
         "nejbližší body se na plochách druhu {kind} nepočítají",
     "there is no surface to measure the distance to":

@@ -583,6 +583,53 @@ MESH_RAYS = {
     ],
 }
 
+SELECT_MEASURED = Poll("Select a mesh or a point cloud")
+# The standard scene's quadric is a cylinder, which has no closest points: left out, named.
+CYLINDER_LEFT_OUT = Done(r"Left out 1 quadric\(s\) whose shape has no closest points .*: Quadric")
+LINKED_DATA = Error(r'The data of "Lib Mesh" is linked from a library, so no attribute')
+SPHERE_ZERO_SCALE = Error(r'Sphere Empty "Sphere" has a zero scale on some axis')
+CLOSEST_POINTS = {
+    **{name: CYLINDER_LEFT_OUT for name in CASES},
+    **dict.fromkeys(
+        (
+            "nothing_selected",
+            "wrong_types",
+            "nan_quadric",
+            "no_camera",
+            "disabled_collection",
+            "hidden_collection",
+            "excluded_collection",
+        ),
+        SELECT_MEASURED,
+    ),
+    **dict.fromkeys(
+        (
+            "mesh_edit_mode",
+            "curve_edit_mode",
+            "nan_arguments_edit",
+            "nan_vertices",
+            "degenerate_faces",
+            "coincident_vertices",
+            "empty_mesh_edit",
+        ),
+        OBJECT_MODE,
+    ),
+    **dict.fromkeys(
+        ("linked_library", "linked_active_collection", "library_override", "linked_results"),
+        LINKED_DATA,
+    ),
+    # a zero scale on the measured mesh is no error (its points are points); on the sphere it is
+    "zero_scale_axis": SPHERE_ZERO_SCALE,
+    "zero_scale_parent": SPHERE_ZERO_SCALE,
+    "inf_scale": SPHERE_ZERO_SCALE,
+    "nan_location": MESH_NOT_FINITE,
+    "nan_rotation": MESH_NOT_FINITE,
+    "nan_other_object": Error(r'Sphere Empty "Sphere" has a non-finite transform'),
+    "empty_geometry": Error(r'The mesh "Empty Mesh" has no vertices to measure from'),
+    "nan_point_cloud": Error(r'"Points" has a non-finite position .* at element 1'),
+    "nan_radii": Error(r'Point cloud "Points" has a non-finite radius .* at point 1'),
+}
+
 MATRIX = {
     "add_analytic_sphere": ADD_SPHERE,
     "add_quadric": ADD_QUADRIC,
@@ -602,6 +649,7 @@ MATRIX = {
     "interpolate_at_point": INTERPOLATE,
     "quadric_to_mesh": QUADRIC_TO_MESH,
     "cast_rays_from_mesh": MESH_RAYS,
+    "closest_points_from_mesh": CLOSEST_POINTS,
 }
 # Operators that need a scene camera: every case but "no_camera" gets one.
 NEEDS_CAMERA = {"render_surfaces"}

@@ -145,6 +145,7 @@ def results_scene():
         bpy.ops.cg_geometry.cast_rays_from_mesh(
             along="FIXED", direction=(0, 0, -1), selected_only=False
         )
+        bpy.ops.cg_geometry.closest_points_from_mesh(domain="FACE")
         select([mesh, bpy.data.objects["Sphere"], bpy.data.objects["Quadric"]])
         bpy.ops.cg_geometry.fit_line(residual_edges=True)
         bpy.ops.cg_geometry.fit_plane()

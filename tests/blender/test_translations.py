@@ -71,6 +71,10 @@ ALLOWED_UNRESOLVED = {
         "a domain's enum item name, collected from RNA",
         (),
     ),
+    ("addon/ops/closest_points.py", "DOMAIN_NAMES[result.domain]"): (
+        "a domain's enum item name, collected from RNA",
+        (),
+    ),
 }
 
 

@@ -65,6 +65,10 @@ def _mesh_rays_first():
     bpy.ops.cg_geometry.cast_rays_from_mesh(domain="FACE", along="FIXED", direction=(1, 0, 0))
 
 
+def _closest_first():
+    bpy.ops.cg_geometry.closest_points_from_mesh(domain="FACE")
+
+
 STEPS = {
     "add_analytic_sphere": [Step("healthy_objects", {"radius": 2.0})],
     "add_quadric": [Step("healthy_objects", {"shape": "CONE"})],
@@ -104,6 +108,10 @@ STEPS = {
         Step("healthy_objects", {"selected_only": False}),
         Step("healthy_objects", {"domain": "FACE"}, _mesh_rays_first),  # replaces them
         Step("mesh_edit_mode", {"along": "FIXED", "direction": (0, 0, -1)}),
+    ],
+    "closest_points_from_mesh": [
+        Step("healthy_objects"),
+        Step("healthy_objects", {"domain": "POINT"}, _closest_first),  # replaces them
     ],
     "render_surfaces": [
         Step("healthy_objects", {"render_pass": "DEPTH"}, hostile_scenes.add_camera),
