@@ -589,7 +589,7 @@ CYLINDER_LEFT_OUT = Done(r"Left out 1 quadric\(s\) whose shape has no closest po
 LINKED_DATA = Error(r'The data of "Lib Mesh" is linked from a library, so no attribute')
 SPHERE_ZERO_SCALE = Error(r'Sphere Empty "Sphere" has a zero scale on some axis')
 CLOSEST_POINTS = {
-    **{name: CYLINDER_LEFT_OUT for name in CASES},
+    **dict.fromkeys(CASES, CYLINDER_LEFT_OUT),
     **dict.fromkeys(
         (
             "nothing_selected",
