@@ -451,7 +451,7 @@ class RayScene:
                 found = {}
                 if labels:
                     found = {
-                        "group": np.where(hits.index >= 0, position, -1),
+                        "group": _position_or_miss(hits.index, position),
                         "owner": np.append(group.owner, -1)[hits.index],
                         "element": np.append(group.element, -1)[hits.index],
                     }
@@ -472,15 +472,12 @@ class RayScene:
     def _occluded(self, origins, directions, t_min, t_max, threads) -> np.ndarray:
         """:meth:`occluded` of validated arrays: each group sees only the rays no earlier
         group occluded."""
-        occluded = np.zeros(len(origins), dtype=bool)
-        rays = None  # every ray, until a group occludes some
-        for built in self._groups:
-            if not len(built.group):
-                continue
-            if rays is None:
-                occluded = _group_occluded(built, origins, directions, t_min, t_max, threads)
-                rays = np.flatnonzero(~occluded)
-                continue
+        groups = [built for built in self._groups if len(built.group)]
+        if not groups:
+            return np.zeros(len(origins), dtype=bool)
+        occluded = _group_occluded(groups[0], origins, directions, t_min, t_max, threads)
+        rays = np.flatnonzero(~occluded) if len(groups) > 1 else None
+        for built in groups[1:]:
             if not rays.size:
                 break
             hit = _group_occluded(
@@ -538,6 +535,15 @@ class RayScene:
 
 
 # --- one group ---------------------------------------------------------------------------
+
+
+def _position_or_miss(index, position: int) -> np.ndarray:
+    """``(N,)`` int64: ``position`` where ``index >= 0``, -1 on a miss (in place, several
+    times faster than ``np.where`` with scalars on a million rays)."""
+    group = (index >= 0).astype(np.int64)
+    group *= position + 1
+    group -= 1
+    return group
 
 
 def _group_nearest(built: BuiltGroup, origins, directions, t_min, t_max, threads) -> RayHits:
