@@ -32,11 +32,13 @@ def as_float_array(values, name: str, width: int = 3) -> tuple[np.ndarray, bool]
 
 
 def real_array(values, name: str) -> np.ndarray:
-    """``values`` as a float64 array; complex values raise ``TypeError`` (numpy would drop
-    their imaginary parts with only a warning)."""
-    if np.iscomplexobj(values):
-        raise TypeError(f"{name} must be real numbers, not complex")
-    return np.asarray(values, dtype=np.float64)
+    """``values`` as a float64 array. Anything but booleans, integers and floats raises
+    ``TypeError``: numpy would drop a complex number's imaginary part with only a
+    warning, and convert strings and objects with an unclear message or not at all."""
+    array = np.asarray(values)
+    if array.dtype.kind not in "biuf":
+        raise TypeError(f"{name} must be real numbers (float64), not an array of {array.dtype}")
+    return array.astype(np.float64, copy=False)
 
 
 def as_float_vector(values, name: str) -> tuple[np.ndarray, bool]:

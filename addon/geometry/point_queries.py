@@ -60,7 +60,7 @@ from .backend import backend
 from .errors import GeometryError, InsufficientInputError
 from .kernel import offset_and_c, two_square, two_sum
 from .quadrics import QuadricGroup
-from .rays import PAIRS_PER_BLOCK
+from .rays import PAIRS_PER_BLOCK, require_magnitudes
 from .surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
 
 # The prefilter's slack: the plain |p - C| - r is within 4 ε (|p - C| + r) of the exact
@@ -687,7 +687,8 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     Raises
     ------
     NonFiniteInputError
-        NaN or infinity in ``points``.
+        NaN or infinity in ``points``, or a coordinate beyond
+        :data:`.tolerances.LARGEST_MAGNITUDE` (1e75), where the squares overflow.
     InsufficientInputError
         ``surfaces`` holds no surface.
     UnsupportedSurfaceError
@@ -700,6 +701,7 @@ def closest_points_built(points, surfaces: SceneSurfaces, threads, bvhs) -> Poin
     """:func:`closest_points` with native BVHs built ahead (``bvhs``: group position →
     :class:`.native.SphereBVH` over that group's spheres), as a ray scene holds them."""
     points, single = as_float_array(points, "query points")
+    require_magnitudes(points, "query points")
     points = np.ascontiguousarray(points)
     threads = native.thread_count(threads)
     use_native = backend() == "native"

@@ -152,15 +152,6 @@ def _nbytes(value, depth: int = 0) -> int:
     return 0
 
 
-def _real_array(values, name: str):
-    """``values`` as an array, refused unless its dtype is a real number type (a complex,
-    string or object array would be converted silently or with an unclear message)."""
-    array = np.asarray(values)
-    if array.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must be real numbers (float64), not an array of {array.dtype}")
-    return array
-
-
 class RayScene:
     """Analytic surfaces built once for many ray queries (see the module).
 
@@ -306,11 +297,7 @@ class RayScene:
 
     def _rays(self, origins, directions, t_min, t_max, threads):
         """The validated query: ``(origins, directions, t_min, t_max, threads, single)``."""
-        origins = _real_array(origins, "ray origin")
-        directions = _real_array(directions, "ray direction")
         origins, directions, single = prepare_rays(origins, directions)
-        t_min = _real_array(t_min, "t_min")
-        t_max = _real_array(t_max, "t_max")
         t_min, t_max = prepare_interval(t_min, t_max, len(origins))
         return origins, directions, t_min, t_max, native.thread_count(threads), single
 

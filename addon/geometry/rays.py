@@ -20,7 +20,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import as_float_array
+from ._arrays import as_float_array, real_array
 from .errors import DegenerateGeometryError, NonFiniteInputError
 from .tolerances import is_zero_length, largest_magnitude, too_large
 
@@ -217,7 +217,7 @@ def prepare_interval(t_min, t_max, count: int) -> tuple[np.ndarray, np.ndarray]:
     """
     bounds = []
     for value, name in ((t_min, "t_min"), (t_max, "t_max")):
-        array = np.asarray(value, dtype=np.float64)
+        array = real_array(value, name)
         if np.any(np.isnan(array)):
             raise NonFiniteInputError("{name} is NaN; give a number or infinity", name=name)
         try:

@@ -23,7 +23,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from addon import geometry
@@ -41,20 +41,22 @@ HOSTILE += [np.finfo(np.float64).max, np.finfo(np.float32).tiny, 1e-7, 1e154, 1e
 
 
 def values(plain_low=-4.0, plain_high=4.0):
-    """Mostly ordinary floats, often a hostile one."""
+    """Mostly ordinary floats, now and then a hostile one."""
     plain = st.floats(plain_low, plain_high, allow_nan=False, allow_infinity=False)
-    return st.one_of(plain, plain, st.sampled_from(HOSTILE))
+    return st.one_of(*[plain] * 8, st.sampled_from(HOSTILE))
 
 
 @st.composite
 def arrays(draw, rows, width, low=-4.0, high=4.0):
     """An ``(rows, width)`` array of hostile values in a hostile layout, dtype or shape."""
+    hostile = draw(st.sampled_from([False, False, True]))  # a third have hostile values
+    element = values(low, high) if hostile else values(low, high).filter(np.isfinite)
     data = np.array(
-        [[draw(values(low, high)) for _ in range(width)] for _ in range(rows)], dtype=np.float64
+        [[draw(element) for _ in range(width)] for _ in range(rows)], dtype=np.float64
     ).reshape(rows, width)
     layout = draw(
         st.sampled_from(
-            ["plain"] * 6
+            ["plain"] * 24
             + ["strided", "fortran", "float32", "int64", "bool", "complex", "object", "list"]
             + ["flat", "extra_axis", "narrow", "single"]
         )
@@ -118,6 +120,7 @@ def same_on_both_backends(call):
         finally:
             set_backend(previous)
     numpy_result, native_result = results["numpy"], results["native"]
+    event(f"{numpy_result[0]}: {numpy_result[1].__name__ if numpy_result[0] == 'error' else ''}")
     assert numpy_result[0] == native_result[0], results
     if numpy_result[0] == "error":
         assert numpy_result[1:] == native_result[1:]
@@ -176,7 +179,7 @@ def test_large_scenes_agree_on_the_accelerated_paths(data, spheres):
 def test_scene_casts_with_ellipsoids_agree_or_refuse_alike(data, rays, ellipsoids):
     matrices = np.tile(np.eye(4), (ellipsoids, 1, 1))
     for matrix in matrices:
-        matrix[:3, :] = np.asarray(data.draw(arrays(3, 4, -3.0, 3.0).filter(_plain)))
+        matrix[:3, :] = [[data.draw(values(-3.0, 3.0)) for _ in range(4)] for _ in range(3)]
     origins = data.draw(arrays(rays, 3, -6.0, 6.0))
     directions = data.draw(arrays(rays, 3, -1.0, 1.0))
 
@@ -185,10 +188,6 @@ def test_scene_casts_with_ellipsoids_agree_or_refuse_alike(data, rays, ellipsoid
         return geometry.cast_scene(surfaces, origins, directions)
 
     same_on_both_backends(cast)
-
-
-def _plain(array) -> bool:
-    return isinstance(array, np.ndarray) and array.shape == (3, 4) and array.dtype == np.float64
 
 
 @fuzz_settings
@@ -208,3 +207,34 @@ def test_quadric_casts_agree_or_refuse_alike(data, rays):
         return geometry.intersect_rays_quadrics(origins, directions, [quadric])
 
     same_on_both_backends(cast)
+
+
+@fuzz_settings
+@given(data=st.data(), rays=ray_counts, spheres=st.sampled_from([0, 1, 3, 40]))
+def test_ray_scenes_agree_with_the_one_shot_functions_or_refuse_alike(data, rays, spheres):
+    """A :class:`RayScene` of hostile spheres, queried with hostile rays and points: the
+    same error or bits on both backends, and the same bits as the one-shot functions."""
+    rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
+    centers = data.draw(arrays(spheres, 3)) if spheres < 40 else rng.uniform(-4, 4, (40, 3))
+    radii = data.draw(arrays(spheres, 1, 0.0, 2.0).map(np.ravel)) if spheres < 40 else 0.3
+    origins = data.draw(arrays(rays, 3, -6.0, 6.0))
+    directions = data.draw(arrays(rays, 3, -1.0, 1.0))
+    points = data.draw(arrays(rays, 3, -6.0, 6.0))
+
+    def query(method, *arguments):
+        def call():
+            with geometry.RayScene.from_spheres(centers, radii) as scene:
+                return getattr(scene, method)(*arguments)
+
+        return call
+
+    same_on_both_backends(query("intersect", origins, directions))
+    same_on_both_backends(query("occluded", origins, directions))
+    same_on_both_backends(query("all_hits", origins, directions))
+    same_on_both_backends(query("closest_points", points))
+    one_shot = outcome(lambda: geometry.intersect_rays_spheres(origins, directions, centers, radii))
+    scene = outcome(query("intersect", origins, directions))
+    assert one_shot[0] == scene[0]
+    if one_shot[0] == "value":
+        for field in ("t", "index", "point", "normal"):
+            assert bits(getattr(one_shot[1], field)) == bits(getattr(scene[1], field)), field
