@@ -36,7 +36,9 @@ state a function reports what it found (for example "No face is selected").
   :class:`Coloring`;
 - :func:`add_quadric` (``cg_geometry.add_quadric``) the new Empty, and
   :func:`quadrics_to_meshes` (``cg_geometry.quadric_to_mesh``, on
-  :func:`selected_quadrics` or any quadric Empties) the new mesh objects.
+  :func:`selected_quadrics` or any quadric Empties) the new mesh objects;
+- :func:`ray_scene` (no operator: what ``cast_ray`` casts against, built once) a
+  :class:`SceneRays`, whose ``scene`` casts batch after batch of rays.
 
 ``render_surfaces`` renders at once and also saves a PNG when given ``filepath``; unlike
 the operator it leaves ``scene.cg_geometry.render`` (the panel's record) alone. The
@@ -51,6 +53,7 @@ from .scene.barycentric import (
     barycentric_weights,
     interpolate_at_point,
 )
+from .scene.closest_points import ClosestPoints, closest_points_from_objects
 from .scene.errors import USER_ERRORS, GeometryError, SceneInputError
 from .scene.fits import FitResult, fit_shape
 from .scene.line_fit import LineFitResult, fit_line
@@ -67,10 +70,12 @@ from .scene.rotation import (
     rotate_objects,
 )
 from .scene.rotation_keys import ContinuityResult, make_quaternions_continuous
+from .scene.surfaces import SceneRays, ray_scene
 
 __all__ = [
     "USER_ERRORS",
     "AnimationResult",
+    "ClosestPoints",
     "Coloring",
     "ContinuityResult",
     "ConvertResult",
@@ -83,6 +88,7 @@ __all__ = [
     "RenderResult",
     "RotateResult",
     "SceneInputError",
+    "SceneRays",
     "Weights",
     "add_quadric",
     "animate_rotation",
@@ -90,12 +96,14 @@ __all__ = [
     "barycentric_weights",
     "cast_ray",
     "cast_rays_from_mesh",
+    "closest_points_from_objects",
     "convert_rotation_mode",
     "fit_line",
     "fit_shape",
     "interpolate_at_point",
     "make_quaternions_continuous",
     "quadrics_to_meshes",
+    "ray_scene",
     "render_surfaces",
     "rotate_objects",
     "selected_quadrics",
