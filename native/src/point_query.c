@@ -10,13 +10,11 @@
 #include <math.h>
 #include <stddef.h>
 #include <stdint.h>
-#include <stdlib.h>
 #include <string.h>
 
 #include "bvh.h"
 #include "cg_geometry.h"
 #include "parallel.h"
-#include "ray_order.h"
 #include "sphere_pair.h"
 
 /* Relative slack of every bound (PREFILTER_SLACK in point_queries.py): a box or bound is
@@ -28,6 +26,10 @@
 #define MAX_BISECTIONS 1074
 /* Newton steps polishing the bisected root (NEWTON_STEPS). */
 #define NEWTON_STEPS 2
+/* A point tries its predecessor's nearest sphere first when the two are closer than
+ * this many times (squared) the predecessor's distance: neighbours (a mesh's vertices)
+ * share their nearest sphere, random points do not. */
+#define SEED_REACH 4.0
 /* Points per block of the thread pool. */
 #define POINTS_PER_BLOCK 256
 
@@ -205,6 +207,19 @@ static int64_t nearest_candidate(const cg_bvh *bvh, const double *p, const spher
     return slot;
 }
 
+/* Starts loading what a child will need (its node, or its leaf's spheres): the children
+ * of a node are found together and visited soon after, so their loads overlap. */
+static inline void prefetch_child(const cg_bvh *bvh, uint32_t child) {
+    if (child & CG_LEAF) {
+        const cg_sphere *first = &bvh->spheres[(child & ~CG_LEAF) >> 3];
+        __builtin_prefetch(first);
+        __builtin_prefetch((const char *)first + 64);
+    } else {
+        __builtin_prefetch(&bvh->nodes[child]);
+        __builtin_prefetch((const char *)&bvh->nodes[child] + 64);
+    }
+}
+
 /* The children of a node whose box may hold a nearer sphere, ordered by their bound
  * (nearest last); returns how many. */
 static inline int near_children(const cg_node *node, const box_query *query, float limit,
@@ -248,6 +263,7 @@ static void search_spheres(const cg_bvh *bvh, const double *p, sphere_search *se
             int order[CG_BVH_WIDTH];
             const cg_node *node = &bvh->nodes[child];
             int kept = near_children(node, &query, limit, bounds, order);
+            for (int i = 0; i < kept; ++i) prefetch_child(bvh, node->child[order[i]]);
             for (int i = 0; i + 1 < kept; ++i) {
                 stack[top].child = node->child[order[i]];
                 stack[top++].bound2 = bounds[order[i]];
@@ -270,7 +286,6 @@ static void search_spheres(const cg_bvh *bvh, const double *p, sphere_search *se
 typedef struct {
     const cg_bvh *bvh;
     const double *points;
-    const int32_t *order; /* the order to query the points in (point_order), or NULL */
     double *distance_out, *point_out, *normal_out;
     int64_t *index_out;
     int32_t *inside_out;
@@ -279,48 +294,28 @@ typedef struct {
 static void sphere_block(void *context, int64_t begin, int64_t end) {
     const sphere_job *job = context;
     const cg_bvh *bvh = job->bvh;
-    int64_t previous = -1; /* the slot nearest to the point before: a tight first bound */
-    for (int64_t j = begin; j < end; ++j) {
-        int64_t i = job->order ? job->order[j] : j;
+    int64_t previous = -1; /* the sphere nearest to the point before, and how near */
+    double previous_distance = INFINITY;
+    for (int64_t i = begin; i < end; ++i) {
         const double *p = job->points + 3 * i;
         sphere_search search = {.upper = INFINITY, .count = 0, .inside = 0};
-        if (previous >= 0) try_sphere(bvh, previous, p, &search, 0);
+        if (previous >= 0) { /* a neighbour's sphere (mesh vertices come in order) */
+            const double *q = p - 3;
+            double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+            if ((dx * dx + dy * dy) + dz * dz <= SEED_REACH * previous_distance * previous_distance)
+                try_sphere(bvh, previous, p, &search, 0);
+        }
         search_spheres(bvh, p, &search);
         int64_t slot = nearest_candidate(bvh, p, &search);
-        previous = slot;
         int inside;
         sphere_pair(p, bvh->spheres[slot].center, bvh->spheres[slot].radius,
                     job->distance_out + i, &inside, job->point_out + 3 * i,
                     job->normal_out + 3 * i);
+        previous = slot;
+        previous_distance = fabs(job->distance_out[i]);
         job->index_out[i] = bvh->index[slot];
         job->inside_out[i] = search.inside;
     }
-}
-
-/* The points in an order along a Morton curve (cg_ray_order on the points mapped to the
- * cube [-1, 1]^3 as directions from one origin), so that each point's neighbour in the
- * order gives it a tight first bound and the same nodes stay in cache; NULL: as given. */
-static int32_t *point_order(int64_t n, const double *points, const cg_bvh *bvh) {
-    if (n < CG_ORDER_MIN_RAYS || n > INT32_MAX || bvh->sphere_count < CG_ORDER_MIN_SPHERES)
-        return NULL;
-    double low[3], high[3];
-    for (int k = 0; k < 3; ++k) low[k] = high[k] = points[k];
-    for (int64_t i = 1; i < n; ++i)
-        for (int k = 0; k < 3; ++k) {
-            double x = points[3 * i + k];
-            low[k] = x < low[k] ? x : low[k];
-            high[k] = x > high[k] ? x : high[k];
-        }
-    double *cube = malloc((size_t)n * 3 * sizeof *cube);
-    if (!cube) return NULL;
-    for (int64_t i = 0; i < n; ++i)
-        for (int k = 0; k < 3; ++k) {
-            double extent = high[k] - low[k];
-            cube[3 * i + k] = extent > 0.0 ? 2.0 * (points[3 * i + k] - low[k]) / extent - 1.0 : 0.0;
-        }
-    int32_t *order = cg_ray_order(n, points, cube, 1);
-    free(cube);
-    return order;
 }
 
 int32_t cg_bvh_closest(const cg_bvh *bvh, int64_t n, const double *points, double *distance_out,
@@ -331,17 +326,14 @@ int32_t cg_bvh_closest(const cg_bvh *bvh, int64_t n, const double *points, doubl
     if (n > 0 && (!points || !distance_out || !point_out || !normal_out || !index_out ||
                   !inside_out))
         return CG_ERR_NULL;
-    int32_t *order = point_order(n, points, bvh);
     sphere_job job = {.bvh = bvh,
                       .points = points,
-                      .order = order,
                       .distance_out = distance_out,
                       .point_out = point_out,
                       .normal_out = normal_out,
                       .index_out = index_out,
                       .inside_out = inside_out};
     cg_parallel_for(n, POINTS_PER_BLOCK, threads, sphere_block, &job);
-    free(order);
     return CG_OK;
 }
 
