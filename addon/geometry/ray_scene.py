@@ -153,15 +153,6 @@ def _nbytes(value, depth: int = 0) -> int:
     return 0
 
 
-def _real_array(values, name: str):
-    """``values`` as an array, refused unless its dtype is a real number type (a complex,
-    string or object array would be converted silently or with an unclear message)."""
-    array = np.asarray(values)
-    if array.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must be real numbers (float64), not an array of {array.dtype}")
-    return array
-
-
 class RayScene:
     """Analytic surfaces built once for many ray queries (see the module).
 
@@ -307,11 +298,7 @@ class RayScene:
 
     def _rays(self, origins, directions, t_min, t_max, threads):
         """The validated query: ``(origins, directions, t_min, t_max, threads, single)``."""
-        origins = _real_array(origins, "ray origin")
-        directions = _real_array(directions, "ray direction")
         origins, directions, single = prepare_rays(origins, directions)
-        t_min = _real_array(t_min, "t_min")
-        t_max = _real_array(t_max, "t_max")
         t_min, t_max = prepare_interval(t_min, t_max, len(origins))
         return origins, directions, t_min, t_max, native.thread_count(threads), single
 
@@ -451,7 +438,7 @@ class RayScene:
                 found = {}
                 if labels:
                     found = {
-                        "group": np.where(hits.index >= 0, position, -1),
+                        "group": _position_or_miss(hits.index, position),
                         "owner": np.append(group.owner, -1)[hits.index],
                         "element": np.append(group.element, -1)[hits.index],
                     }
@@ -472,15 +459,12 @@ class RayScene:
     def _occluded(self, origins, directions, t_min, t_max, threads) -> np.ndarray:
         """:meth:`occluded` of validated arrays: each group sees only the rays no earlier
         group occluded."""
-        occluded = np.zeros(len(origins), dtype=bool)
-        rays = None  # every ray, until a group occludes some
-        for built in self._groups:
-            if not len(built.group):
-                continue
-            if rays is None:
-                occluded = _group_occluded(built, origins, directions, t_min, t_max, threads)
-                rays = np.flatnonzero(~occluded)
-                continue
+        groups = [built for built in self._groups if len(built.group)]
+        if not groups:
+            return np.zeros(len(origins), dtype=bool)
+        occluded = _group_occluded(groups[0], origins, directions, t_min, t_max, threads)
+        rays = np.flatnonzero(~occluded) if len(groups) > 1 else None
+        for built in groups[1:]:
             if not rays.size:
                 break
             hit = _group_occluded(
@@ -538,6 +522,15 @@ class RayScene:
 
 
 # --- one group ---------------------------------------------------------------------------
+
+
+def _position_or_miss(index, position: int) -> np.ndarray:
+    """``(N,)`` int64: ``position`` where ``index >= 0``, -1 on a miss (in place, several
+    times faster than ``np.where`` with scalars on a million rays)."""
+    group = (index >= 0).astype(np.int64)
+    group *= position + 1
+    group -= 1
+    return group
 
 
 def _group_nearest(built: BuiltGroup, origins, directions, t_min, t_max, threads) -> RayHits:
