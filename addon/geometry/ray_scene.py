@@ -45,7 +45,7 @@ from .accel import ALL_PAIRS_SPHERES, SphereGrid
 from .backend import backend
 from .errors import GeometryError
 from .point_queries import PointQuery, closest_points_built
-from .quadrics import QuadricGroup
+from .quadrics import Quadric, QuadricGroup
 from .queries import (
     SceneAllHits,
     _check_max_hits,
@@ -116,7 +116,10 @@ def _owned(group):
     elif isinstance(group, EllipsoidGroup):
         group = EllipsoidGroup(*(np.array(a) for a in (group.matrices, group.owner, group.element)))
     elif isinstance(group, QuadricGroup):
-        group = QuadricGroup(group.quadrics, np.array(group.owner), np.array(group.element))
+        quadrics = [  # made again, so that their arrays are read-only after unpickling too
+            Quadric(q.form, q.to_world, q.z_range, q.shape, q.semi_axes) for q in group.quadrics
+        ]
+        group = QuadricGroup(quadrics, np.array(group.owner), np.array(group.element))
     else:
         return group
     for value in vars(group).values():

@@ -284,6 +284,10 @@ def test_a_pickled_scene_gives_the_same_bits(each_backend):
     loaded = pickle.loads(pickle.dumps(scene))
     assert loaded.nbytes == scene.nbytes
     assert type(loaded.surfaces.extra[1]) is PointGroup
+    quadric = loaded.surfaces.extra[0].quadrics[0]
+    arrays = [loaded.surfaces.ellipsoids.matrices, quadric.form, quadric.from_world]
+    arrays += [g.owner for g in loaded.surfaces.groups] + [loaded.surfaces.extra[1].centers]
+    assert not any(array.flags.writeable for array in arrays)
     origins, directions = rays(30, 2000)
     assert_same_bits(
         loaded.intersect(origins, directions), scene.intersect(origins, directions), HIT_FIELDS
