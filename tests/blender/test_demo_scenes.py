@@ -471,7 +471,14 @@ def test_make_demo_on_a_clean_clone_leaves_the_tree_clean(extension_zip, tmp_pat
     build`), the pictures carry no metadata and are the committed ones byte for byte,
     and `git status --porcelain` prints nothing."""
     clone = _fresh_clone(tmp_path / "clone")
-    environment = {**os.environ, "BLENDER_USER_RESOURCES": str(tmp_path / "user")}
+    # A make of its own (not one of the `make test` that may run this), and a throwaway
+    # user folder of its own for the extension it installs.
+    environment = {
+        name: value
+        for name, value in os.environ.items()
+        if name not in ("MAKEFLAGS", "MFLAGS", "MAKELEVEL", "MAKEOVERRIDES")
+    }
+    environment["BLENDER_USER_RESOURCES"] = str(tmp_path / "user")
     completed = subprocess.run(
         ["make", "--no-print-directory", "-o", "build", "demo", f"ZIP={extension_zip}"],
         cwd=clone,
