@@ -39,6 +39,7 @@ DEMO_MODULES = (
     "quadrics",
     "ray_point_cloud",
     "ray_queries",
+    "closest_points",
     "barycentric",
     "quaternion_slerp",
     "line_fit",

@@ -263,6 +263,31 @@ def test_ray_point_cloud_cast_hits_the_nearest_point():
     assert ray.t == pytest.approx(t[0], rel=1e-6)
 
 
+def test_closest_points_field_is_the_distance_to_the_nearest_sphere():
+    """As the README says: select Field and click Closest Points from Mesh; every vertex's
+    cg_distance is the smallest |p - C| - r over the cloud's spheres (brute force)."""
+    open_demo("closest_points")
+    field, samples = bpy.data.objects["Field"], bpy.data.objects["Samples"]
+    committed = np.array([a.value for a in field.data.attributes["cg_distance"].data])
+    for obj in bpy.context.view_layer.objects:
+        obj.select_set(obj == field)
+    assert bpy.ops.cg_geometry.closest_points_from_mesh() == {"FINISHED"}
+    data = field.data
+    distance = np.array([a.value for a in data.attributes["cg_distance"].data])
+    inside = np.array([a.value for a in data.attributes["cg_inside"].data])
+    element = np.array([a.value for a in data.attributes["cg_closest_element"].data])
+    assert np.array_equal(distance, committed)  # the file holds the same field
+    centres = np.array([tuple(samples.matrix_world @ p.co) for p in samples.data.points])
+    radii = np.array([a.value for a in samples.data.attributes["radius"].data])
+    vertices = np.array([tuple(field.matrix_world @ v.co) for v in data.vertices])
+    gaps = np.linalg.norm(vertices[:, None] - centres[None], axis=2) - radii[None]
+    nearest = np.argmin(np.abs(gaps), axis=1)
+    assert np.array_equal(element, nearest)
+    assert np.allclose(distance, gaps[np.arange(len(vertices)), nearest], atol=1e-6)
+    assert np.array_equal(inside, (gaps < 0).any(axis=1))
+    assert inside.any() and not inside.all()
+
+
 def test_ray_point_cloud_renders_the_exact_depth_from_the_camera():
     """The analytic render's depth against brute force through Blender's camera frame."""
     scene = open_demo("ray_point_cloud")
