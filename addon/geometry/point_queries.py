@@ -60,7 +60,7 @@ from .backend import backend
 from .errors import GeometryError, InsufficientInputError
 from .kernel import offset_and_c, two_square, two_sum
 from .quadrics import QuadricGroup
-from .rays import PAIRS_PER_BLOCK
+from .rays import PAIRS_PER_BLOCK, require_magnitudes
 from .surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
 
 # The prefilter's slack: the plain |p - C| - r is within 4 ε (|p - C| + r) of the exact
@@ -619,6 +619,11 @@ def _ellipsoid_nearest(points, frames: EllipsoidFrames, threads, use_native: boo
     )
 
 
+def handles_quadric(quadric) -> bool:
+    """Whether the point queries handle ``quadric``: an unclipped sphere or ellipsoid."""
+    return quadric.shape in ("SPHERE", "ELLIPSOID") and quadric.z_range is None
+
+
 def quadric_ellipsoid_matrices(group: QuadricGroup) -> np.ndarray:
     """``(K, 4, 4)``: each quadric of ``group`` as the unit sphere under a matrix.
 
@@ -627,13 +632,18 @@ def quadric_ellipsoid_matrices(group: QuadricGroup) -> np.ndarray:
     """
     matrices = []
     for index, quadric in enumerate(group.quadrics):
-        if quadric.shape not in ("SPHERE", "ELLIPSOID") or quadric.z_range is not None:
+        if quadric.shape not in ("SPHERE", "ELLIPSOID"):
             raise UnsupportedSurfaceError(
                 "closest points are computed on spheres and ellipsoids only, not on the "
-                "{shape} quadric {index}{clipped}",
+                "{shape} quadric {index}",
                 shape=quadric.shape.lower().replace("_", " "),
                 index=index,
-                clipped=" (clipped)" if quadric.z_range is not None else "",
+            )
+        if quadric.z_range is not None:
+            raise UnsupportedSurfaceError(
+                "closest points are not computed on clipped quadrics (quadric {index}); "
+                "remove its height range",
+                index=index,
             )
         matrices.append(quadric.to_world @ np.diag([*quadric.semi_axes, 1.0]))
     return np.array(matrices).reshape(-1, 4, 4)
@@ -687,7 +697,8 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     Raises
     ------
     NonFiniteInputError
-        NaN or infinity in ``points``.
+        NaN or infinity in ``points``, or a coordinate beyond
+        :data:`.tolerances.LARGEST_MAGNITUDE` (1e75), where the squares overflow.
     InsufficientInputError
         ``surfaces`` holds no surface.
     UnsupportedSurfaceError
@@ -700,6 +711,7 @@ def closest_points_built(points, surfaces: SceneSurfaces, threads, bvhs) -> Poin
     """:func:`closest_points` with native BVHs built ahead (``bvhs``: group position →
     :class:`.native.SphereBVH` over that group's spheres), as a ray scene holds them."""
     points, single = as_float_array(points, "query points")
+    require_magnitudes(points, "query points")
     points = np.ascontiguousarray(points)
     threads = native.thread_count(threads)
     use_native = backend() == "native"

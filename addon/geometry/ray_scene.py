@@ -45,7 +45,7 @@ from .accel import ALL_PAIRS_SPHERES, SphereGrid
 from .backend import backend
 from .errors import GeometryError
 from .point_queries import PointQuery, closest_points_built
-from .quadrics import QuadricGroup
+from .quadrics import Quadric, QuadricGroup
 from .queries import (
     SceneAllHits,
     _check_max_hits,
@@ -116,7 +116,10 @@ def _owned(group):
     elif isinstance(group, EllipsoidGroup):
         group = EllipsoidGroup(*(np.array(a) for a in (group.matrices, group.owner, group.element)))
     elif isinstance(group, QuadricGroup):
-        group = QuadricGroup(group.quadrics, np.array(group.owner), np.array(group.element))
+        quadrics = [  # made again, so that their arrays are read-only after unpickling too
+            Quadric(q.form, q.to_world, q.z_range, q.shape, q.semi_axes) for q in group.quadrics
+        ]
+        group = QuadricGroup(quadrics, np.array(group.owner), np.array(group.element))
     else:
         return group
     for value in vars(group).values():
@@ -151,15 +154,6 @@ def _nbytes(value, depth: int = 0) -> int:
     if hasattr(value, "__dict__"):
         return sum(_nbytes(item, depth + 1) for item in vars(value).values())
     return 0
-
-
-def _real_array(values, name: str):
-    """``values`` as an array, refused unless its dtype is a real number type (a complex,
-    string or object array would be converted silently or with an unclear message)."""
-    array = np.asarray(values)
-    if array.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must be real numbers (float64), not an array of {array.dtype}")
-    return array
 
 
 class RayScene:
@@ -307,11 +301,7 @@ class RayScene:
 
     def _rays(self, origins, directions, t_min, t_max, threads):
         """The validated query: ``(origins, directions, t_min, t_max, threads, single)``."""
-        origins = _real_array(origins, "ray origin")
-        directions = _real_array(directions, "ray direction")
         origins, directions, single = prepare_rays(origins, directions)
-        t_min = _real_array(t_min, "t_min")
-        t_max = _real_array(t_max, "t_max")
         t_min, t_max = prepare_interval(t_min, t_max, len(origins))
         return origins, directions, t_min, t_max, native.thread_count(threads), single
 
@@ -451,7 +441,7 @@ class RayScene:
                 found = {}
                 if labels:
                     found = {
-                        "group": np.where(hits.index >= 0, position, -1),
+                        "group": _position_or_miss(hits.index, position),
                         "owner": np.append(group.owner, -1)[hits.index],
                         "element": np.append(group.element, -1)[hits.index],
                     }
@@ -472,15 +462,12 @@ class RayScene:
     def _occluded(self, origins, directions, t_min, t_max, threads) -> np.ndarray:
         """:meth:`occluded` of validated arrays: each group sees only the rays no earlier
         group occluded."""
-        occluded = np.zeros(len(origins), dtype=bool)
-        rays = None  # every ray, until a group occludes some
-        for built in self._groups:
-            if not len(built.group):
-                continue
-            if rays is None:
-                occluded = _group_occluded(built, origins, directions, t_min, t_max, threads)
-                rays = np.flatnonzero(~occluded)
-                continue
+        groups = [built for built in self._groups if len(built.group)]
+        if not groups:
+            return np.zeros(len(origins), dtype=bool)
+        occluded = _group_occluded(groups[0], origins, directions, t_min, t_max, threads)
+        rays = np.flatnonzero(~occluded) if len(groups) > 1 else None
+        for built in groups[1:]:
             if not rays.size:
                 break
             hit = _group_occluded(
@@ -538,6 +525,15 @@ class RayScene:
 
 
 # --- one group ---------------------------------------------------------------------------
+
+
+def _position_or_miss(index, position: int) -> np.ndarray:
+    """``(N,)`` int64: ``position`` where ``index >= 0``, -1 on a miss (in place, several
+    times faster than ``np.where`` with scalars on a million rays)."""
+    group = (index >= 0).astype(np.int64)
+    group *= position + 1
+    group -= 1
+    return group
 
 
 def _group_nearest(built: BuiltGroup, origins, directions, t_min, t_max, threads) -> RayHits:
