@@ -32,20 +32,25 @@ def non_affine(matrices) -> np.ndarray:
     return np.any(matrices[:, 3] != _BOTTOM_ROW, axis=1)
 
 
-def singular_transforms(matrices) -> np.ndarray:
+def singular_transforms(matrices, shortest: float = 0.0) -> np.ndarray:
     """Which affine matrices have a (numerically) singular linear part.
 
     Parameters
     ----------
     matrices : (K, 4, 4) or (4, 4) float64, finite
+    shortest : float
+        Also singular: a smallest singular value at most this. The matrices of unit
+        spheres pass ``ZERO_LENGTH``: their semi-axes are those values, and a semi-axis
+        of zero length (:mod:`.tolerances`) leaves no surface.
 
     Returns
     -------
     (K,) bool: smallest singular value of ``A`` ``<= SINGULAR_TRANSFORM_TOLERANCE``
-    times its largest.
+    times its largest, or ``<= shortest``.
     """
     matrices = np.asarray(matrices, dtype=np.float64).reshape(-1, 4, 4)
     if not len(matrices):
         return np.zeros(0, dtype=bool)
     values = np.linalg.svd(matrices[:, :3, :3], compute_uv=False)
-    return values[:, -1] <= SINGULAR_TRANSFORM_TOLERANCE * values[:, 0]
+    smallest = values[:, -1]
+    return (smallest <= SINGULAR_TRANSFORM_TOLERANCE * values[:, 0]) | (smallest <= shortest)

@@ -64,7 +64,7 @@ from .rays import (
     prepare_rays,
     require_magnitudes,
 )
-from .tolerances import is_zero_length
+from .tolerances import ZERO_LENGTH, is_zero_length
 
 # |a| below this many rounding errors of its own computation counts as zero (linear case).
 LINEAR_TOLERANCE = 16.0 * np.finfo(np.float64).eps
@@ -562,9 +562,10 @@ def _semi_axes(a, b, c) -> tuple[float, float, float]:
 def _height_range(z_range) -> tuple[float, float]:
     z_min, z_max = (float(v) for v in z_range)
     require_finite(np.array([z_min, z_max]), "the height range")
-    if not z_min < z_max:
+    if not z_max - z_min > ZERO_LENGTH:
         raise DegenerateGeometryError(
-            "the height range is empty: z min ({z_min}) must be below z max ({z_max})",
+            "the height range is empty: z min ({z_min}) must be below z max ({z_max}) by "
+            "more than 1e-06",
             z_min=z_min,
             z_max=z_max,
         )

@@ -49,7 +49,7 @@ from typing import Protocol
 import numpy as np
 
 from . import native
-from ._arrays import require_finite
+from ._arrays import real_array, require_finite
 from .affine import non_affine, singular_transforms
 from .errors import DegenerateGeometryError
 from .kernel import pair_hit_t
@@ -60,8 +60,10 @@ from .rays import (
     nearest_in_blocks,
     prepare_interval,
     prepare_rays,
+    require_magnitudes,
 )
 from .spheres import intersect_prepared, prepare_spheres, sphere_hit_geometry, sphere_roots
+from .tolerances import ZERO_LENGTH
 
 # A linear part counts as a scaled rotation (the matrix maps the unit sphere to a sphere)
 # when AᵀA equals s² I to within this many rounding errors of s².
@@ -231,19 +233,21 @@ class EllipsoidGroup:
 def validate_affine_matrices(matrices) -> np.ndarray:
     """``matrices`` as ``(K, 4, 4)`` float64 affine, invertible transforms.
 
-    Raises :class:`NonFiniteInputError`, and :class:`DegenerateGeometryError` (with the
-    value ``index``) on a bottom row other than ``(0, 0, 0, 1)`` or a singular linear
-    part (see :func:`.affine.singular_transforms`).
+    Raises :class:`NonFiniteInputError` (also on an entry beyond 1e75), and
+    :class:`DegenerateGeometryError` (with the value ``index``) on a bottom row other than
+    ``(0, 0, 0, 1)`` or a singular linear part (see :func:`.affine.singular_transforms`),
+    one with a semi-axis of zero length (at most ``ZERO_LENGTH``) included.
     """
-    matrices = np.asarray(matrices, dtype=np.float64).reshape(-1, 4, 4)
+    matrices = real_array(matrices, "transform matrix").reshape(-1, 4, 4)
     require_finite(matrices, "transform matrix")
+    require_magnitudes(matrices, "transform matrix")
     not_affine = np.flatnonzero(non_affine(matrices))
     if not_affine.size:
         raise DegenerateGeometryError(
             "transform {index} is not affine (its bottom row is not 0, 0, 0, 1)",
             index=int(not_affine[0]),
         )
-    singular = np.flatnonzero(singular_transforms(matrices))
+    singular = np.flatnonzero(singular_transforms(matrices, shortest=ZERO_LENGTH))
     if singular.size:
         raise DegenerateGeometryError(
             "transform {index} is singular (a zero scale on some axis); "

@@ -24,6 +24,7 @@ from ..geometry.affine import singular_transforms
 from ..geometry.quadrics import QuadricGroup
 from ..geometry.ray_scene import RayScene
 from ..geometry.surfaces import SceneSurfaces
+from ..geometry.tolerances import ZERO_LENGTH
 from .arrays import matrix_array
 from .collections import add_empty
 from .errors import SceneInputError
@@ -102,7 +103,7 @@ def scene_surfaces(context, selected_only: bool = False) -> tuple[SceneSurfaces,
             "fix its location, rotation and scale (and its parents')",
             name=objects[non_finite[0]].name,
         )
-    singular = np.flatnonzero(singular_transforms(matrices))
+    singular = np.flatnonzero(singular_transforms(matrices, shortest=ZERO_LENGTH))
     if singular.size:
         raise SceneInputError(
             'Sphere Empty "{name}" has a zero scale on some axis (its world matrix is '

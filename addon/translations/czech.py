@@ -330,8 +330,10 @@ QUADRICS = {
     "{name} is not a finite number": "„{name}“ není konečné číslo",
     "{name} must be positive (greater than 1e-06), not {value}":
         "„{name}“ musí být kladné (větší než 1e-06), ne {value}",
-    "the height range is empty: z min ({z_min}) must be below z max ({z_max})":
-        "rozsah výšky je prázdný: z min ({z_min}) musí být menší než z max ({z_max})",
+    "the height range is empty: z min ({z_min}) must be below z max ({z_max}) by more "
+    "than 1e-06":
+        "rozsah výšky je prázdný: z min ({z_min}) musí být menší než z max ({z_max}) o více "
+        "než 1e-06",
     "the quadric's matrix describes no surface (no x, y, z terms)":
         "matice kvadriky nepopisuje žádnou plochu (chybí členy s x, y, z)",
     "{name} must be affine (last row 0, 0, 0, 1)":

@@ -209,6 +209,60 @@ def test_cast_ray_hits_the_nearest_surface_point(spheres, origin, ray):
     np.testing.assert_allclose(end[:3], point, atol=1e-4)
 
 
+# --- cast_rays_from_mesh ------------------------------------------------------------------------
+
+
+def float_attribute(mesh, name, dtype=np.float32):
+    values = np.empty(len(mesh.attributes[name].data), dtype=dtype)
+    mesh.attributes[name].data.foreach_get("value", values)
+    return values
+
+
+@fuzz_settings
+@given(
+    spheres=st.lists(st.tuples(placement(), real(0.3, 2.0)), min_size=1, max_size=4),
+    vertices=st.lists(vector(5.0), min_size=1, max_size=16),
+    placed=placement(),
+    ray=direction(),
+)
+def test_rays_from_mesh_find_the_nearest_surface_of_every_vertex(spheres, vertices, placed, ray):
+    fresh_scene()
+    objects = []
+    for index, (sphere_placed, size) in enumerate(spheres):
+        obj = sphere_empty(f"Sphere {index}", size=size)
+        place(obj, sphere_placed)
+        objects.append(obj)
+    mesh = mesh_object("Points", vertices=vertices, faces=())
+    place(mesh, placed)
+    bpy.context.view_layer.update()
+    select([mesh])
+    assert bpy.ops.cg_geometry.cast_rays_from_mesh(
+        along="FIXED", direction=ray, selected_only=False
+    ) == {"FINISHED"}
+    distance = float_attribute(mesh.data, "cg_hit_distance")
+    index = float_attribute(mesh.data, "cg_hit_index", np.int32)
+    names = list(mesh.data["cg_hit_objects"])
+    matrix = world(mesh)
+    origins = f32(vertices) @ matrix[:3, :3].T + matrix[:3, 3]
+    unit = f32(ray) / np.linalg.norm(f32(ray))
+    matrices = [world(obj) @ np.diag([obj.empty_display_size] * 3 + [1.0]) for obj in objects]
+    for row, origin in enumerate(origins):
+        nearest, nearest_name, clear = math.inf, None, True
+        for obj, sphere in zip(objects, matrices, strict=True):
+            roots, margin = ellipsoid_roots(sphere, origin, unit)
+            clear &= margin > 1e-6 and all(abs(t) > 1e-4 for t in roots)
+            for t in roots:
+                if 0.0 <= t < nearest:
+                    nearest, nearest_name = t, obj.name
+        if not clear:
+            continue  # within rounding of a tangent or of the surface: either answer holds
+        if nearest_name is None:
+            assert distance[row] == -1.0 and index[row] == -1
+        else:
+            assert distance[row] == pytest.approx(nearest, rel=1e-5, abs=1e-5)
+            assert names[index[row]] == nearest_name
+
+
 # --- render_surfaces -----------------------------------------------------------------------------
 
 
@@ -537,6 +591,45 @@ def test_convert_rotation_mode_keeps_every_world_matrix(placed, source, target, 
     np.testing.assert_allclose(world(obj), before, atol=1e-5 * (1.0 + np.abs(before).max()))
 
 
+# --- make_quaternions_continuous ----------------------------------------------------------------
+
+
+def unit_quaternion():
+    return st.tuples(*(real(-1.0, 1.0),) * 4).filter(lambda q: np.linalg.norm(q) > 0.2)
+
+
+def keyed_rotations(obj, frames):
+    scene = bpy.context.scene
+    rotations = []
+    for frame in frames:
+        scene.frame_set(frame)
+        rotations.append(np.array(obj.rotation_quaternion))
+    return np.array(rotations)
+
+
+@fuzz_settings
+@given(
+    rotations=st.lists(unit_quaternion(), min_size=1, max_size=8),
+    gaps=st.lists(st.integers(1, 9), min_size=8, max_size=8),
+)
+def test_continuous_quaternion_keys_keep_every_pose_and_one_hemisphere(rotations, gaps):
+    fresh_scene()
+    obj = link(bpy.data.objects.new("Spinner", None))
+    obj.rotation_mode = "QUATERNION"
+    frames = [int(frame) for frame in np.cumsum(gaps[: len(rotations)])]
+    for frame, q in zip(frames, rotations, strict=True):
+        obj.rotation_quaternion = q
+        obj.keyframe_insert("rotation_quaternion", frame=frame)
+    select([obj])
+    before = keyed_rotations(obj, frames)
+    assert bpy.ops.cg_geometry.make_quaternions_continuous() == {"FINISHED"}
+    after = keyed_rotations(obj, frames)
+    for old, new in zip(before, after, strict=True):  # each key is ± itself: the same pose
+        assert np.allclose(new, old, atol=1e-7) or np.allclose(new, -old, atol=1e-7)
+    assert np.all(np.sum(after[1:] * after[:-1], axis=1) >= -1e-7)  # one hemisphere
+    assert np.array_equal(after[0], before[0])  # the first key sets the hemisphere
+
+
 # --- barycentric ---------------------------------------------------------------------------------
 
 
@@ -571,6 +664,140 @@ def test_barycentric_weights_reproduce_the_projected_point(corners, placed, quer
     np.testing.assert_allclose(offset, (offset @ unit) * unit, atol=1e-4 * scale)  # a projection
     interpolated = matrix[:3, :3] @ np.array(props.value[:3]) + matrix[:3, 3]
     np.testing.assert_allclose(interpolated, projected, atol=1e-4 * scale)
+
+
+# --- barycentric_colors -------------------------------------------------------------------------
+
+PRIMARIES = {(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)}
+
+
+@fuzz_settings
+@given(
+    polygons=st.lists(
+        st.tuples(st.integers(3, 7), real(0.2, 2.0), real(0.0, 0.4), vector(3.0)),
+        min_size=1,
+        max_size=4,
+    ),
+    placed=placement(),
+    seed=st.integers(0, 2**16),
+)
+def test_barycentric_colors_give_every_triangle_red_green_and_blue(polygons, placed, seed):
+    """Each polygon is convex: a regular n-gon of a random size, its corners pushed
+    outwards by up to ``jitter`` of it, at a random offset."""
+    fresh_scene()
+    rng = np.random.default_rng(seed)
+    vertices, faces = [], []
+    for corners, size, jitter, offset in polygons:
+        angles = np.sort(rng.uniform(0, 2 * np.pi, corners)) if jitter else None
+        if angles is None or np.min(np.diff(np.append(angles, angles[0] + 2 * np.pi))) < 0.1:
+            angles = np.arange(corners) * 2 * np.pi / corners
+        ring = np.column_stack((np.cos(angles), np.sin(angles), np.zeros(corners))) * size
+        faces.append(tuple(range(len(vertices), len(vertices) + corners)))
+        vertices.extend(map(tuple, ring + offset))
+    obj = mesh_object("Polygons", vertices=vertices, faces=faces)
+    place(obj, placed)
+    bpy.context.view_layer.update()
+    edit_all([obj])
+    assert bpy.ops.cg_geometry.barycentric_colors(data_type="FLOAT_COLOR") == {"FINISHED"}
+    bpy.ops.object.mode_set(mode="OBJECT")
+    mesh = obj.data
+    colors = np.empty(len(mesh.loops) * 4, dtype=np.float32)
+    mesh.color_attributes["barycentric"].data.foreach_get("color", colors)
+    colors = colors.reshape(-1, 4)[:, :3]
+    mesh.calc_loop_triangles()
+    for triangle in mesh.loop_triangles:
+        assert {tuple(map(float, colors[loop])) for loop in triangle.loops} == PRIMARIES
+
+
+# --- add_analytic_sphere, add_quadric ----------------------------------------------------------
+
+# The sizes each shape uses: its radius, or some of its semi-axes.
+SIZES_USED = {
+    "SPHERE": ("radius",),
+    "CYLINDER": ("radius",),
+    "CONE": ("radius",),
+    "ELLIPSOID": ("a", "b", "c"),
+    "PARABOLOID": ("a", "b"),
+    "HYPERBOLOID_ONE_SHEET": ("a", "b", "c"),
+    "HYPERBOLOID_TWO_SHEETS": ("a", "b", "c"),
+}
+SIZE = st.sampled_from([0.0, 3e-7, 1e-6, 2e-6, 1e-3]) | real(0.01, 5.0)
+
+
+@fuzz_settings
+@given(radius=SIZE, location=vector(50.0), towards=direction())
+def test_added_spheres_are_where_asked_and_cast_rays_hit_them(radius, location, towards):
+    fresh_scene()
+    assert bpy.ops.cg_geometry.add_analytic_sphere(radius=radius, location=location) == {"FINISHED"}
+    obj = bpy.context.object
+    size = max(f32(radius), f32(1e-4))  # the option's minimum
+    assert obj.empty_display_type == "SPHERE" and obj.empty_display_size == f32(size)
+    np.testing.assert_array_equal(np.array(obj.location), f32(location))
+    # From 3 radii away, towards the centre: the ray enters 2 radii on.
+    d = f32(towards)
+    origin = f32(location) - 3.0 * size * d / np.linalg.norm(d)
+    with view3d_context():
+        assert bpy.ops.cg_geometry.cast_ray(origin=origin, direction=d) == {"FINISHED"}
+    ray = bpy.context.scene.cg_geometry.ray
+    assert ray.hit and ray.object_name == obj.name
+    assert ray.t * np.linalg.norm(d) == pytest.approx(2.0 * size, rel=1e-4, abs=1e-5)
+
+
+def surface_in_range(shape, radius, c, low, high, use_clip) -> bool:
+    """Whether any of the surface lies at heights ``low <= z <= high`` (where that is not
+    decided by rounding): a sphere within ``|z| <= r``, an ellipsoid ``|z| <= c``, the
+    paraboloid at ``z >= 0``, the sheets of the two-sheet hyperboloid at ``|z| >= c``."""
+    if shape in ("SPHERE", "ELLIPSOID"):
+        if not use_clip:
+            return True
+        top = radius if shape == "SPHERE" else c
+        assume(not np.isclose(low, top) and not np.isclose(high, -top))
+        return low < top and high > -top
+    if shape == "PARABOLOID":
+        assume(not np.isclose(high, 0.0))
+        return high > 0.0
+    if shape == "HYPERBOLOID_TWO_SHEETS":
+        assume(not np.isclose(low, -c) and not np.isclose(high, c))
+        return low < -c or high > c
+    return True
+
+
+@fuzz_settings
+@given(
+    shape=st.sampled_from(sorted(SIZES_USED)),
+    radius=SIZE,
+    axes=st.tuples(SIZE, SIZE, SIZE),
+    use_clip=st.booleans(),
+    z_range=st.tuples(real(-3, 3), real(-3, 3)),
+)
+def test_added_quadrics_hold_their_parameters_or_refuse_zero_sizes(
+    shape, radius, axes, use_clip, z_range
+):
+    fresh_scene()
+    options = {"radius": radius, "a": axes[0], "b": axes[1], "c": axes[2]}
+    zero = [name for name in SIZES_USED[shape] if f32(options[name]) <= core().ZERO_LENGTH]
+    # The height range clips, or shows an open shape; a closed one unclipped ignores it.
+    # A range no taller than ZERO_LENGTH is empty, by the rule for zero lengths.
+    uses_range = use_clip or shape not in ("SPHERE", "ELLIPSOID")
+    empty_range = uses_range and not f32(z_range[1]) - f32(z_range[0]) > core().ZERO_LENGTH
+    add = bpy.ops.cg_geometry.add_quadric
+    arguments = {"shape": shape, "radius": radius, "semi_axes": axes, "use_clip": use_clip}
+    arguments.update(z_min=z_range[0], z_max=z_range[1])
+    if zero or empty_range:
+        with pytest.raises(RuntimeError, match=r"must be positive|height range is empty"):
+            add(**arguments)
+        assert not bpy.data.objects  # nothing added
+        return
+    if not surface_in_range(shape, f32(radius), f32(axes[2]), *f32(z_range), use_clip):
+        with pytest.raises(RuntimeError, match="contains no part of the surface"):
+            add(**arguments)
+        return
+    assert add(**arguments) == {"FINISHED"}
+    settings_ = bpy.context.object.cg_geometry.quadric
+    assert settings_.shape == shape and settings_.use_clip == use_clip
+    assert settings_.radius == f32(radius)
+    np.testing.assert_array_equal(np.array(settings_.semi_axes), f32(axes))
+    assert (settings_.z_min, settings_.z_max) == tuple(f32(z_range))
 
 
 # --- quadric_to_mesh ----------------------------------------------------------------------------
