@@ -19,10 +19,22 @@ here in float64 (or with ``mathutils``) and against the pure core:
 - ``convert_rotation_mode``: the world matrices do not move;
 - ``barycentric_weights``/``interpolate_at_point``: the weights sum to 1 and reproduce
   the projected query point (also as the interpolated ``position`` attribute);
-- ``quadric_to_mesh``: every vertex lies on the quadric, inside its height range.
+- ``quadric_to_mesh``: every vertex lies on the quadric, inside its height range;
+- ``cast_rays_from_mesh``: every vertex's hit is the nearest root over the surfaces;
+- ``closest_points_from_mesh``: every vertex's signed distance is ``|p - c| - r`` to
+  the nearest sphere, which it names, and ``cg_inside`` says whether one holds it;
+- ``fit_plane``/``fit_circle``/``fit_sphere``: coincident points are refused by the
+  rule (``ZERO_LENGTH``), other sets fitted as the core fits them;
+- ``make_quaternions_continuous``: every key stays ± itself, in one hemisphere;
+- ``barycentric_colors``: every triangle has one red, one green and one blue corner;
+- ``add_analytic_sphere``/``add_quadric``: the object holds what was asked, or zero
+  sizes and empty height ranges are refused.
 
-Budget: ``helpers.FUZZ_EXAMPLES`` examples per test (25 in ``make test``, 500 in ``make
-fuzz``, from ``CG_GEOMETRY_FUZZ_EXAMPLES``); the profile is derandomized (fixed seed).
+*Pick Ray* is modal (it waits for clicks in the viewport, which background Blender
+never sends): the GUI tests click it. The operators run on the native backend.
+
+Budget: ``helpers.FUZZ_EXAMPLES`` examples per test (200 in ``make test``, 2000 in
+``make fuzz``, from ``CG_GEOMETRY_FUZZ_EXAMPLES``); the profile is derandomized.
 """
 
 import math
@@ -261,6 +273,42 @@ def test_rays_from_mesh_find_the_nearest_surface_of_every_vertex(spheres, vertic
         else:
             assert distance[row] == pytest.approx(nearest, rel=1e-5, abs=1e-5)
             assert names[index[row]] == nearest_name
+
+
+# --- closest_points_from_mesh --------------------------------------------------------------------
+
+
+@fuzz_settings
+@given(
+    spheres=st.lists(st.tuples(vector(4.0), real(0.3, 2.0)), min_size=1, max_size=5),
+    vertices=st.lists(vector(6.0), min_size=1, max_size=16),
+    placed=placement(),
+)
+def test_closest_points_measure_the_nearest_sphere_of_every_vertex(spheres, vertices, placed):
+    """Sphere Empties of uniform size: the signed distance is ``|p - c| - r``, solved here."""
+    fresh_scene()
+    objects = [sphere_empty(f"Sphere {i}", location=c, size=r) for i, (c, r) in enumerate(spheres)]
+    mesh = mesh_object("Points", vertices=vertices, faces=())
+    place(mesh, placed)
+    bpy.context.view_layer.update()
+    select([mesh])
+    assert bpy.ops.cg_geometry.closest_points_from_mesh() == {"FINISHED"}
+    distance = float_attribute(mesh.data, "cg_distance")
+    index = float_attribute(mesh.data, "cg_closest_index", np.int32)
+    inside = float_attribute(mesh.data, "cg_inside", bool)
+    names = list(mesh.data["cg_closest_objects"])
+    matrix = world(mesh)
+    points = f32(vertices) @ matrix[:3, :3].T + matrix[:3, 3]
+    centres = np.array([world(obj)[:3, 3] for obj in objects])
+    radii = f32([r for _, r in spheres])
+    signed = np.linalg.norm(points[:, None, :] - centres[None], axis=2) - radii
+    for row, distances in enumerate(signed):
+        order = np.argsort(np.abs(distances))
+        assert distance[row] == pytest.approx(distances[order[0]], rel=1e-5, abs=1e-5)
+        if len(order) == 1 or abs(distances[order[1]]) - abs(distances[order[0]]) > 1e-5:
+            assert names[index[row]] == objects[order[0]].name  # not a near tie
+        if np.all(np.abs(distances) > 1e-5):
+            assert inside[row] == bool(np.any(distances < 0))
 
 
 # --- render_surfaces -----------------------------------------------------------------------------
