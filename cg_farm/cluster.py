@@ -13,6 +13,7 @@ settings when they are given; a scheduler that does not answer within the timeou
 import contextlib
 import os
 import pathlib
+import uuid
 from dataclasses import dataclass
 
 from .errors import FarmInputError
@@ -106,12 +107,20 @@ def dashboard(client) -> str | None:
     return link or None
 
 
-def retried_tasks(client, keys) -> int:
-    """How many times the tasks ``keys`` were rerun after their worker was lost (the
-    scheduler counts them as *suspicious*); 0 where the scheduler forgot them."""
+def retried_tasks(client, prefix: str) -> int:
+    """How many times the tasks of the key prefix ``prefix`` (a run's own, see
+    :func:`run_prefix`) were rerun after their worker was lost: the scheduler counts them
+    as *suspicious* per prefix, and keeps the count after the tasks are forgotten."""
 
-    def count(dask_scheduler, keys):
-        tasks = dask_scheduler.tasks
-        return sum(tasks[key].suspicious for key in keys if key in tasks)
+    def count(dask_scheduler, prefix):
+        task_prefix = dask_scheduler.task_prefixes.get(prefix)
+        return task_prefix.suspicious if task_prefix is not None else 0
 
-    return int(client.run_on_scheduler(count, keys=list(keys)))
+    return int(client.run_on_scheduler(count, prefix=prefix))
+
+
+def run_prefix(kind: str) -> str:
+    """A key prefix of one run's tasks (``cg_farm_frames_1a2b3c4d``), for keys
+    ``PREFIX-N-...``: Dask groups tasks by their key up to the first ``-`` word that is a
+    number or hex (``dask.utils.key_split``), so no word of the prefix may be one."""
+    return f"cg_farm_{kind}_{uuid.uuid4().hex[:8]}"

@@ -19,13 +19,12 @@ import hashlib
 import json
 import pathlib
 import time
-import uuid
 from dataclasses import asdict, dataclass
 
 from distributed import WorkerPlugin, as_completed, get_worker
 
 from . import blender
-from .cluster import retried_tasks
+from .cluster import retried_tasks, run_prefix
 from .errors import FarmInputError
 from .extension_zip import check_zip
 from .files import readable_file, sha256_of_bytes, writable_folder, write_whole
@@ -238,7 +237,7 @@ def run_frames(
 
     writer = FrameWriter(job.folder, manifest, job.scene, settings)
     bar = ProgressBar(len(todo), "frames", progress_stream)
-    run = uuid.uuid4().hex[:8]
+    prefix = run_prefix("frames")
     submitted = time.perf_counter()
     futures = [
         client.submit(
@@ -250,7 +249,7 @@ def run_frames(
             data,
             part,
             asdict(settings),
-            key=f"render-frames-{part[0]}-{part[-1]}-{run}",
+            key=f"{prefix}-{part[0]}-{part[-1]}",
             retries=retries,
         )
         for part in chunks(todo, job.chunk)
@@ -258,7 +257,6 @@ def run_frames(
     try:
         for future in as_completed(futures):
             result = future.result()
-            summary.retried += retried_tasks(client, [future.key])
             future.release()  # written: a worker lost later must not make it again
             rendered = _value(result)
             writer.write(rendered)
@@ -267,6 +265,7 @@ def run_frames(
             bar.advance(len(rendered))
             if on_chunk_done is not None:
                 on_chunk_done([frame for frame, _ in rendered])
+        summary.retried = retried_tasks(client, prefix)
     finally:
         bar.close()
         client.cancel(futures)

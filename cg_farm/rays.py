@@ -24,13 +24,12 @@ naming the ray range; such a chunk is not retried.
 
 import pathlib
 import time
-import uuid
 from dataclasses import dataclass
 
 import numpy as np
 from distributed import as_completed, get_worker
 
-from .cluster import retried_tasks
+from .cluster import retried_tasks, run_prefix
 from .errors import FarmInputError
 from .files import writable_folder
 from .progress import ProgressBar, Summary
@@ -192,7 +191,7 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
     summary = Summary("rays", backend=backend_status())
     sha = scene_sha256(job.scene)
     scene = client.submit(build_ray_scene, job.scene, key=f"ray-scene-{sha[:16]}")
-    run = uuid.uuid4().hex[:8]
+    prefix = run_prefix("rays")
     submitted = time.perf_counter()
     futures = [
         client.submit(
@@ -203,7 +202,7 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
             min(start + chunk, rays.count),
             mode,
             {name: str(path) for name, path in partials.items()},
-            key=f"cast-rays-{start}-{run}",
+            key=f"{prefix}-{start}",
             retries=retries,
         )
         for start in range(0, rays.count, chunk)
@@ -212,13 +211,13 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
     finished = False
     try:
         for future, result in as_completed(futures, with_results=True):
-            summary.retried += retried_tasks(client, [future.key])
             future.release()  # written: a worker lost later must not cast it again
             if "input_error" in result:
                 raise FarmInputError(result["input_error"])
             summary.workers.add(result["worker"])
             summary.hits += result["hits"]
             bar.advance(result["rays"])
+        summary.retried = retried_tasks(client, prefix)
         finished = True
     finally:
         bar.close()

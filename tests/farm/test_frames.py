@@ -19,6 +19,7 @@ import pytest
 from farm_helpers import FRAMES, frame_bytes, make_scene
 
 from cg_farm import FarmInputError, FrameSettings, render_on_cluster, verify
+from cg_farm.cluster import run_prefix
 from cg_farm.files import sha256_of_file
 from cg_farm.manifest import Manifest, frame_file_name
 
@@ -186,3 +187,11 @@ def test_manifests_of_chunk_commands_running_at_once_keep_each_others_frames(tmp
     (tmp_path / "cg_farm.json").write_text('{"format": 99}')
     with pytest.raises(FarmInputError, match="not a cg_farm manifest"):
         Manifest(tmp_path)
+
+
+def test_a_run_prefix_is_what_dask_groups_the_run_s_tasks_by():
+    from dask.utils import key_split
+
+    prefixes = {run_prefix("frames") for _ in range(20)}
+    assert len(prefixes) == 20
+    assert all(key_split(f"{prefix}-12-12") == prefix for prefix in prefixes)
