@@ -5,7 +5,7 @@
 
 The reference is :func:`addon.geometry.cast_scene` (or ``scene_occluded``) on every ray
 in one call in this process. 2^18 rays in 8 chunks from memory-mapped ``.npy`` files, and
-2^24 (``-m farm_long``: about 80 s on the shared 2-core machine);
+2^24 (``-m farm_long``: 80-130 s on the shared 2-core machine);
 smaller batches for ``dask.array`` rays, one ``(N, 6)`` file, the occlusion and hit-count
 modes (against a :class:`RayScene` in this process) and
 rays that cannot be cast (the error names the file and the ray range, and no output
