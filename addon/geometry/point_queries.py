@@ -4,7 +4,7 @@
 """Point queries on analytic surfaces: the closest point, the signed distance, inside.
 
 For each query point ``p`` and the surfaces of a :class:`.surfaces.SceneSurfaces`
-(spheres, point-cloud points, ellipsoids, sphere and ellipsoid quadrics),
+(spheres, point-cloud points, ellipsoids, sphere, ellipsoid and cylinder quadrics),
 :func:`closest_points` finds the *nearest surface* (the smallest unsigned distance
 from ``p`` to the surface itself, not to the solid; ties go to the earlier group, then
 to the lowest index, as the rays' ties do) and gives, as a :class:`PointQuery`:
@@ -37,9 +37,15 @@ How each distance is computed, and how exact it is:
   ``1e-8`` semi-axes of the surface the evaluation of the root's function (whose terms
   are rounded once) bounds the error to a few ulps of the semi-axes instead.
 
-Other quadrics (cylinders, cones, paraboloids, hyperboloids) and clipped quadrics are
-not handled: :func:`closest_points` raises :class:`UnsupportedSurfaceError` naming the
-shape.
+- Cylinders (cylinder quadrics, clipped or not, kept circular by a similarity
+  transform): the radial distance ``(u² + v² - R²) / (√(u² + v²) + R)`` in the
+  cylinder's frame, the numerator in twice the working precision; beyond the clip range
+  the nearest point is on the rim. An open surface: the distance is never negative.
+  Every pair is tested, in numpy on both backends (quadric Empties are few).
+
+Other quadrics (cones, paraboloids, hyperboloids, cylinders scaled unevenly or sheared)
+and clipped spheres and ellipsoids are not handled: :func:`closest_points` raises
+:class:`UnsupportedSurfaceError` naming the shape.
 
 Backends: the native library (:mod:`.native`) walks the rays' 4-wide BVH over the
 spheres, nearest box first, and prunes every box farther than the nearest surface
@@ -61,7 +67,7 @@ from .errors import GeometryError, InsufficientInputError
 from .kernel import offset_and_c, two_square, two_sum
 from .quadrics import QuadricGroup
 from .rays import PAIRS_PER_BLOCK, require_magnitudes
-from .surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
+from .surfaces import SCALED_ROTATION_TOLERANCE, EllipsoidGroup, SceneSurfaces, SphereGroup
 
 # The prefilter's slack: the plain |p - C| - r is within 4 ε (|p - C| + r) of the exact
 # distance; pairs are kept while their plain distance is within this relative slack of
@@ -85,8 +91,8 @@ _NO_INDEX = np.iinfo(np.int64).max
 
 
 class UnsupportedSurfaceError(GeometryError):
-    """A surface the point queries do not handle (a cylinder, cone, paraboloid,
-    hyperboloid or a clipped quadric)."""
+    """A surface the point queries do not handle (a cone, paraboloid, hyperboloid, an
+    elliptic cylinder, a clipped sphere or ellipsoid)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -619,34 +625,190 @@ def _ellipsoid_nearest(points, frames: EllipsoidFrames, threads, use_native: boo
     )
 
 
-def handles_quadric(quadric) -> bool:
-    """Whether the point queries handle ``quadric``: an unclipped sphere or ellipsoid."""
-    return quadric.shape in ("SPHERE", "ELLIPSOID") and quadric.z_range is None
+# --- cylinders ---------------------------------------------------------------------------
 
 
-def quadric_ellipsoid_matrices(group: QuadricGroup) -> np.ndarray:
-    """``(K, 4, 4)``: each quadric of ``group`` as the unit sphere under a matrix.
+@dataclass(frozen=True, eq=False)
+class CylinderFrames:
+    """Circular cylinders in world units: ``rotation`` ``(K, 3, 3)`` (world → local, its
+    last row the axis), ``center`` ``(K, 3)``, ``radius`` ``(K,)`` and the clip range
+    ``z_low``, ``z_high`` ``(K,)`` along the axis from the centre (``∓inf`` unclipped)."""
 
-    Raises :class:`UnsupportedSurfaceError` for a quadric other than an unclipped sphere
-    or ellipsoid (the point queries handle no other).
+    rotation: np.ndarray
+    center: np.ndarray
+    radius: np.ndarray
+    z_low: np.ndarray
+    z_high: np.ndarray
+
+    def __len__(self) -> int:
+        return len(self.radius)
+
+
+def similarity_scale(matrix) -> float | None:
+    """``s`` when the linear part of the affine ``matrix`` is ``s`` times an orthogonal
+    matrix (to :data:`.surfaces.SCALED_ROTATION_TOLERANCE`), else None: a cylinder under
+    it stays circular."""
+    linear = np.asarray(matrix)[:3, :3]
+    gram = linear.T @ linear
+    scale = float(np.sqrt(np.median(np.diag(gram))))
+    deviation = float(np.max(np.abs(gram - scale**2 * np.eye(3))))
+    return scale if deviation <= SCALED_ROTATION_TOLERANCE * scale**2 else None
+
+
+def cylinder_frames(quadrics) -> CylinderFrames:
+    """The world cylinders of cylinder quadrics under similarity transforms."""
+    rotations, centers, radii, lows, highs = [], [], [], [], []
+    for quadric in quadrics:
+        scale = similarity_scale(quadric.to_world)
+        rotations.append(quadric.to_world[:3, :3].T / scale)
+        centers.append(quadric.to_world[:3, 3])
+        radii.append(scale * quadric.semi_axes[0])
+        low, high = quadric.z_range if quadric.z_range is not None else (-np.inf, np.inf)
+        lows.append(scale * low)
+        highs.append(scale * high)
+    return CylinderFrames(
+        *(np.array(values).reshape(shape) for values, shape in (
+            (rotations, (-1, 3, 3)), (centers, (-1, 3)), (radii, -1), (lows, -1), (highs, -1)
+        ))
+    )  # fmt: skip
+
+
+def cylinder_pairs(points, rotation, center, radius, z_low, z_high):
+    """Distance, closest point and outward normal of point/cylinder pairs (``(P, ...)``
+    arrays as :class:`CylinderFrames` holds them).
+
+    In the cylinder's frame ``(u, v, w)`` (``w`` along the axis), the radial distance
+    ``√(u² + v²) - R`` is ``(u² + v² - R²) / (√(u² + v²) + R)`` with the numerator in
+    twice the working precision (no cancellation near the surface); beyond the clip range
+    the nearest point is on the rim, ``√(radial² + (w - w_clip)²)`` away. A cylinder is
+    an open surface: the distance is never negative and no point is inside.
     """
-    matrices = []
+    local, _ = _local(points, rotation, center)
+    planar = np.stack([local[0], local[1], np.zeros_like(local[0])], axis=-1)
+    _, c = offset_and_c(planar, np.zeros(3), radius)
+    length = np.sqrt(local[0] * local[0] + local[1] * local[1])
+    radial = c / (length + radius)
+    clipped = np.minimum(np.maximum(local[2], z_low), z_high)
+    gap = local[2] - clipped
+    distance = np.where(gap == 0.0, np.abs(radial), np.sqrt(radial * radial + gap * gap))
+    on_axis = length == 0.0
+    safe = np.where(on_axis, 1.0, length)
+    direction = [np.where(on_axis, 1.0, local[0] / safe), np.where(on_axis, 0.0, local[1] / safe)]
+
+    def to_world(vector):
+        return [
+            (rotation[:, 0, j] * vector[0] + rotation[:, 1, j] * vector[1])
+            + rotation[:, 2, j] * vector[2]
+            for j in range(3)
+        ]
+
+    surface = to_world([radius * direction[0], radius * direction[1], clipped])
+    point = [center[:, j] + surface[j] for j in range(3)]
+    normal = to_world([direction[0], direction[1], np.zeros_like(radial)])
+    return distance, point, normal, np.zeros(len(distance), dtype=bool)
+
+
+def _cylinder_nearest(points, frames: CylinderFrames) -> _Nearest:
+    """Every point against every cylinder (few: quadric Empties), in numpy on every
+    backend (the same bits by construction)."""
+
+    def bounds(rows, ids):
+        shape = (len(rows), len(ids))
+        return np.zeros(shape), np.full(shape, np.inf), np.zeros(shape, dtype=bool)
+
+    def exact(rows, ids):
+        distance, point, normal, inside = cylinder_pairs(
+            points[rows],
+            frames.rotation[ids],
+            frames.center[ids],
+            frames.radius[ids],
+            frames.z_low[ids],
+            frames.z_high[ids],
+        )
+        return distance, np.stack(point, axis=-1), np.stack(normal, axis=-1), inside
+
+    return _search_numpy(len(points), len(frames), bounds, exact)
+
+
+def _merge_nearest(first: _Nearest, second: _Nearest) -> _Nearest:
+    """Per point the nearer of two searches over one group (indices into that group; the
+    lower index on a tie), with both inside counts."""
+    a, b = np.abs(first.distance), np.abs(second.distance)
+    take = (b < a) | ((b == a) & (second.index >= 0) & (second.index < first.index))
+    pick = take[:, np.newaxis]
+    return _Nearest(
+        distance=np.where(take, second.distance, first.distance),
+        point=np.where(pick, second.point, first.point),
+        normal=np.where(pick, second.normal, first.normal),
+        index=np.where(take, second.index, first.index),
+        inside=first.inside + second.inside,
+    )
+
+
+def _remapped(nearest: _Nearest, indices) -> _Nearest:
+    """``nearest`` over a subset of a group, its indices mapped to the group's."""
+    index = np.where(nearest.index >= 0, np.append(indices, -1)[nearest.index], -1)
+    return _Nearest(nearest.distance, nearest.point, nearest.normal, index, nearest.inside)
+
+
+def handles_quadric(quadric) -> bool:
+    """Whether the point queries handle ``quadric``: an unclipped sphere or ellipsoid, or a
+    cylinder (clipped or not) that a similarity transform keeps circular."""
+    if quadric.shape in ("SPHERE", "ELLIPSOID"):
+        return quadric.z_range is None
+    return quadric.shape == "CYLINDER" and similarity_scale(quadric.to_world) is not None
+
+
+def _require_handled(index: int, quadric) -> None:
+    if quadric.shape in ("SPHERE", "ELLIPSOID") and quadric.z_range is not None:
+        raise UnsupportedSurfaceError(
+            "closest points are not computed on clipped spheres and ellipsoids (quadric "
+            "{index}); remove its height range",
+            index=index,
+        )
+    if quadric.shape == "CYLINDER" and not handles_quadric(quadric):
+        raise UnsupportedSurfaceError(
+            "closest points are computed on circular cylinders only: quadric {index} is "
+            "scaled unevenly or sheared",
+            index=index,
+        )
+    if quadric.shape not in ("SPHERE", "ELLIPSOID", "CYLINDER"):
+        raise UnsupportedSurfaceError(
+            "closest points are computed on spheres, ellipsoids and cylinders only, not on "
+            "the {shape} quadric {index}",
+            shape=quadric.shape.lower().replace("_", " "),
+            index=index,
+        )
+
+
+def _quadric_search(group: QuadricGroup):
+    """The search over a group of quadrics: its spheres and ellipsoids as ellipsoids, its
+    cylinders as cylinders, merged by quadric index. Raises
+    :class:`UnsupportedSurfaceError` for a quadric not handled."""
     for index, quadric in enumerate(group.quadrics):
-        if quadric.shape not in ("SPHERE", "ELLIPSOID"):
-            raise UnsupportedSurfaceError(
-                "closest points are computed on spheres and ellipsoids only, not on the "
-                "{shape} quadric {index}",
-                shape=quadric.shape.lower().replace("_", " "),
-                index=index,
+        _require_handled(index, quadric)
+    round_ones = np.array([q.shape != "CYLINDER" for q in group.quadrics])
+    ellipsoids = np.flatnonzero(round_ones)
+    cylinders = np.flatnonzero(~round_ones)
+    frames = EllipsoidFrames.from_matrices(
+        [
+            group.quadrics[i].to_world @ np.diag([*group.quadrics[i].semi_axes, 1.0])
+            for i in ellipsoids
+        ]
+    )
+    tubes = cylinder_frames([group.quadrics[i] for i in cylinders])
+
+    def search(points, threads, use_native):
+        parts = []
+        if len(ellipsoids):
+            parts.append(
+                _remapped(_ellipsoid_nearest(points, frames, threads, use_native), ellipsoids)
             )
-        if quadric.z_range is not None:
-            raise UnsupportedSurfaceError(
-                "closest points are not computed on clipped quadrics (quadric {index}); "
-                "remove its height range",
-                index=index,
-            )
-        matrices.append(quadric.to_world @ np.diag([*quadric.semi_axes, 1.0]))
-    return np.array(matrices).reshape(-1, 4, 4)
+        if len(cylinders):
+            parts.append(_remapped(_cylinder_nearest(points, tubes), cylinders))
+        return parts[0] if len(parts) == 1 else _merge_nearest(*parts)
+
+    return search
 
 
 def _group_searches(surfaces: SceneSurfaces, bvhs):
@@ -663,10 +825,11 @@ def _group_searches(surfaces: SceneSurfaces, bvhs):
                 (position, lambda p, t, n, g=group, b=bvh: _sphere_nearest(p, g, t, n, b))
             )
             continue
+        if isinstance(group, QuadricGroup):
+            searches.append((position, _quadric_search(group)))
+            continue
         if isinstance(group, EllipsoidGroup):
             frames = EllipsoidFrames.from_matrices(group.matrices)
-        elif isinstance(group, QuadricGroup):
-            frames = EllipsoidFrames.from_matrices(quadric_ellipsoid_matrices(group))
         else:
             raise UnsupportedSurfaceError(
                 "closest points are not computed on surfaces of kind {kind}", kind=group.kind
@@ -685,7 +848,8 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     points : (3,) or (N, 3) array_like
         The query points (world space).
     surfaces : SceneSurfaces
-        Spheres, point clouds, ellipsoids and unclipped sphere or ellipsoid quadrics.
+        Spheres, point clouds, ellipsoids, unclipped sphere or ellipsoid quadrics and
+        circular cylinder quadrics.
     threads : int or None
         Threads of the native backend (default every core); numpy ignores it.
 
@@ -702,7 +866,8 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     InsufficientInputError
         ``surfaces`` holds no surface.
     UnsupportedSurfaceError
-        A cylinder, cone, paraboloid, hyperboloid or clipped quadric among ``surfaces``.
+        A cone, paraboloid, hyperboloid, elliptic cylinder or clipped sphere or ellipsoid
+        among ``surfaces``.
     """
     return closest_points_built(points, surfaces, threads, {})
 

@@ -212,7 +212,7 @@ def test_refusals_leave_the_mesh_alone():
     select([grid])
     with pytest.raises(RuntimeError, match="No visible sphere Empty or quadric"):
         bpy.ops.cg_geometry.closest_points_from_mesh()
-    quadric_empty("Tube", shape="CYLINDER")
+    quadric_empty("Funnel", shape="CONE")
     select([grid])
     with pytest.raises(RuntimeError, match="not on other quadrics"):
         bpy.ops.cg_geometry.closest_points_from_mesh()

@@ -30,7 +30,7 @@ from addon.geometry.point_queries import (
     ellipsoid_pairs,
     sphere_pairs,
 )
-from addon.geometry.quadrics import QuadricGroup, cylinder, ellipsoid, sphere
+from addon.geometry.quadrics import QuadricGroup, cone, cylinder, ellipsoid, sphere
 from addon.geometry.ray_scene import RayScene, SceneClosedError
 from addon.geometry.surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
 
@@ -403,18 +403,26 @@ def test_no_points_give_empty_results(each_backend):
             "singular",
         ),
         (
+            lambda: closest_points([[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([cone(1.0)]),))),
+            UnsupportedSurfaceError,
+            "not on the cone quadric 0",
+        ),
+        (
             lambda: closest_points(
-                [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([cylinder(1.0)]),))
+                [[0, 0, 0]],
+                SceneSurfaces(
+                    extra=(QuadricGroup([cylinder(1.0).transformed(np.diag([2.0, 1, 1, 1]))]),)
+                ),
             ),
             UnsupportedSurfaceError,
-            "cylinder",
+            "circular cylinders only: quadric 0 is scaled unevenly",
         ),
         (
             lambda: closest_points(
                 [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([sphere(1.0, (-0.5, 0.5))]),))
             ),
             UnsupportedSurfaceError,
-            "clipped",
+            "clipped spheres and ellipsoids",
         ),
     ],
 )
@@ -452,3 +460,53 @@ def test_a_ray_scene_answers_point_queries_with_the_same_bits(each_backend):
         assert scene.contains(surfaces.spheres.centers[0]) is True
     with pytest.raises(SceneClosedError, match="closed"):
         scene.closest_points(points)
+
+
+# --- cylinders -----------------------------------------------------------------------------
+
+# A cylinder whose axis is world x (a scaled permutation: exact), centre (1.5, -0.5, 0.25).
+CYLINDER_MATRIX = np.array([[0, 0, 2.0, 1.5], [2.0, 0, 0, -0.5], [0, 2.0, 0, 0.25], [0, 0, 0, 1.0]])
+
+
+def cylinder_reference(point, clip):
+    """Distance from ``point`` to the cylinder of radius 1.5 about the line y = -0.5,
+    z = 0.25 (``clip``: its x range from the centre, or None), at 50 digits."""
+    x, y, z = (mpmath.mpf(float(v)) for v in point)
+    along, radial = x - mpmath.mpf(1.5), mpmath.sqrt((y + 0.5) ** 2 + (z - 0.25) ** 2) - 1.5
+    if clip is None:
+        return abs(radial)
+    nearest = min(max(along, mpmath.mpf(clip[0])), mpmath.mpf(clip[1]))
+    return mpmath.sqrt(radial**2 + (along - nearest) ** 2)
+
+
+@pytest.mark.parametrize("height", [None, (-1.0, 0.5)])
+def test_cylinder_distances_are_within_4_ulp_of_50_digits(each_backend, height):
+    rng = np.random.default_rng(12)
+    surfaces = SceneSurfaces(
+        extra=(QuadricGroup([cylinder(0.75, height).transformed(CYLINDER_MATRIX)]),)
+    )
+    axis_points = np.array([[x, -0.5, 0.25] for x in (-3.0, 0.0, 1.5, 2.25, 4.0)])
+    near = np.array([[x, -0.5 + 1.5 * (1 + e), 0.25] for x in (0.0, 1.0) for e in (1e-12, -1e-9)])
+    points = np.concatenate([rng.uniform(-4, 4, (120, 3)), axis_points, near])
+    result = closest_points(points, surfaces)
+    clip = None if height is None else (2 * height[0], 2 * height[1])
+    worst = max(
+        ulps_off(d, cylinder_reference(p, clip))
+        for d, p in zip(result.distance, points, strict=True)
+    )
+    assert worst <= ULPS
+    assert not result.inside.any() and np.all(result.distance >= 0)  # an open surface
+    local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
+    assert np.allclose(np.hypot(local[0], local[1]), 0.75, atol=1e-14)
+    assert np.allclose(np.linalg.norm(result.normal, axis=1), 1.0)
+    assert np.allclose(result.normal[:, 0], 0.0, atol=1e-15)  # perpendicular to the axis
+
+
+def test_quadric_groups_mix_ellipsoids_and_cylinders_by_index(each_backend):
+    tube = cylinder(0.5).transformed(CYLINDER_MATRIX)  # radius 1 about y = -0.5, z = 0.25
+    ball = sphere(0.5).transformed(np.diag([1.0, 1, 1, 1]))
+    surfaces = SceneSurfaces(extra=(QuadricGroup([ball, tube]),))
+    result = closest_points([[0.0, 0.0, 0.1], [5.0, -0.5, 3.0]], surfaces)
+    assert result.index.tolist() == [0, 1]
+    assert result.distance.tolist() == [-0.4, 1.75]
+    assert result.inside.tolist() == [1, 0]
