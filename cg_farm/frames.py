@@ -231,6 +231,7 @@ def run_frames(
         _in_blender, plugin.name, "scene_info", blend.name, blend.sha256, data, pure=False
     )
     info = _value(inspect.result())
+    inspect.release()
     check_in_scene(frames, info["frame_start"], info["frame_end"], blend.name)
     todo = [frame for frame in frames if manifest.problem(frame, job.scene) is not None]
     summary.skipped = len(frames) - len(todo)
@@ -257,6 +258,8 @@ def run_frames(
     try:
         for future in as_completed(futures):
             result = future.result()
+            summary.retried += retried_tasks(client, [future.key])
+            future.release()  # written: a worker lost later must not make it again
             rendered = _value(result)
             writer.write(rendered)
             summary.workers.add(result["worker"])
@@ -264,7 +267,6 @@ def run_frames(
             bar.advance(len(rendered))
             if on_chunk_done is not None:
                 on_chunk_done([frame for frame, _ in rendered])
-        summary.retried = retried_tasks(client, [future.key for future in futures])
     finally:
         bar.close()
         client.cancel(futures)
