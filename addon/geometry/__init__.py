@@ -42,6 +42,12 @@ from .line_fit import (
     fit_line_in_plane,
     line_mesh_arrays,
 )
+from .point_queries import (
+    PointQuery,
+    UnsupportedSurfaceError,
+    closest_points,
+    closest_points_spheres,
+)
 from .quadric_mesh import SurfaceMesh, tessellate_quadric
 from .quadrics import (
     Quadric,
@@ -93,9 +99,11 @@ from .surfaces import (
     hit_line_roots,
     split_sphere_matrices,
 )
+from .tolerances import ZERO_LENGTH, points_coincide
 
 __all__ = [
     "EULER_ORDERS",
+    "ZERO_LENGTH",
     "BackendUnavailableError",
     "BarycentricWeights",
     "CameraParameters",
@@ -112,6 +120,7 @@ __all__ = [
     "PlaneFit",
     "PlaneLineFit",
     "PointGroup",
+    "PointQuery",
     "Quadric",
     "QuadricGroup",
     "RaggedSceneHits",
@@ -124,6 +133,7 @@ __all__ = [
     "SphereGroup",
     "SphereRoots",
     "SurfaceMesh",
+    "UnsupportedSurfaceError",
     "axis_angle_compatible",
     "axis_angle_filter",
     "backend",
@@ -134,6 +144,8 @@ __all__ = [
     "camera_rays",
     "canonical_quadric",
     "cast_scene",
+    "closest_points",
+    "closest_points_spheres",
     "cone",
     "cylinder",
     "ellipsoid",
@@ -153,6 +165,7 @@ __all__ = [
     "line_mesh_arrays",
     "native_available",
     "paraboloid",
+    "points_coincide",
     "polygon_weights",
     "polygon_weights_batch",
     "prepare_interval",

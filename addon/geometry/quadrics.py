@@ -62,7 +62,9 @@ from .rays import (
     nearest_in_blocks,
     prepare_interval,
     prepare_rays,
+    require_magnitudes,
 )
+from .tolerances import ZERO_LENGTH, is_zero_length
 
 # |a| below this many rounding errors of its own computation counts as zero (linear case).
 LINEAR_TOLERANCE = 16.0 * np.finfo(np.float64).eps
@@ -541,13 +543,15 @@ class QuadricGroup:
 
 
 def _positive(value, name: str) -> float:
+    """A size: finite, longer than ``ZERO_LENGTH`` and at most ``LARGEST_MAGNITUDE``."""
     value = float(value)
     if not np.isfinite(value):
         raise NonFiniteInputError("{name} is not a finite number", name=name)
-    if value <= 0.0:
+    if is_zero_length(value):
         raise DegenerateGeometryError(
-            "{name} must be positive, not {value}", name=name, value=value
+            "{name} must be positive (greater than 1e-06), not {value}", name=name, value=value
         )
+    require_magnitudes(np.array(value), name)
     return value
 
 
@@ -558,9 +562,10 @@ def _semi_axes(a, b, c) -> tuple[float, float, float]:
 def _height_range(z_range) -> tuple[float, float]:
     z_min, z_max = (float(v) for v in z_range)
     require_finite(np.array([z_min, z_max]), "the height range")
-    if not z_min < z_max:
+    if not z_max - z_min > ZERO_LENGTH:
         raise DegenerateGeometryError(
-            "the height range is empty: z min ({z_min}) must be below z max ({z_max})",
+            "the height range is empty: z min ({z_min}) must be below z max ({z_max}) by "
+            "more than 1e-06",
             z_min=z_min,
             z_max=z_max,
         )

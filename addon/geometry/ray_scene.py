@@ -6,12 +6,15 @@
 
 :class:`RayScene` takes the surfaces of a :class:`.surfaces.SceneSurfaces` (spheres,
 ellipsoids, quadrics, the points of point clouds, and any other surface group), copies
-their arrays into read-only arrays of its own and, when the native backend runs, builds a
-BVH over each group of spheres once. Its queries take batches of rays:
+their arrays into read-only arrays of its own and builds a structure over each group of
+spheres once: a BVH on the native backend, a uniform grid on numpy. Its queries take
+batches of rays (or points):
 
 - :meth:`RayScene.intersect`: the nearest hit (a :class:`.surfaces.SceneHits`);
 - :meth:`RayScene.occluded`: whether anything is hit (Embree's ``rtcOccluded``);
-- :meth:`RayScene.all_hits`: every hit, sorted by ``t`` (a :class:`RaggedSceneHits`).
+- :meth:`RayScene.all_hits`: every hit, sorted by ``t`` (a :class:`RaggedSceneHits`);
+- :meth:`RayScene.closest_points`, :meth:`RayScene.signed_distance` and
+  :meth:`RayScene.contains`: the nearest surface of points (:mod:`.point_queries`).
 
 The one-shot functions of the core (:func:`.spheres.intersect_rays_spheres`,
 :func:`.queries.occluded_rays_spheres`, :func:`.queries.all_hits_rays_spheres`,
@@ -38,9 +41,11 @@ from typing import NamedTuple
 import numpy as np
 
 from . import native
+from .accel import ALL_PAIRS_SPHERES, SphereGrid
 from .backend import backend
 from .errors import GeometryError
-from .quadrics import QuadricGroup
+from .point_queries import PointQuery, closest_points_built
+from .quadrics import Quadric, QuadricGroup
 from .queries import (
     SceneAllHits,
     _check_max_hits,
@@ -58,12 +63,14 @@ class SceneClosedError(GeometryError):
 
 
 class BuiltGroup(NamedTuple):
-    """One surface group of a scene and what was built for it: ``bvh``, a
-    :class:`.native.SphereBVH` over a group of spheres (None for other kinds, for few
-    spheres, on the numpy backend and in a one-shot scene)."""
+    """One surface group of a scene and what was built for it over a group of spheres:
+    ``bvh``, a :class:`.native.SphereBVH` (on the native backend), or ``grid``, an
+    :class:`.accel.SphereGrid` (on numpy). Both None for other kinds, for few spheres
+    and in a one-shot scene."""
 
     group: object
     bvh: object = None
+    grid: object = None
 
 
 class RaggedSceneHits(NamedTuple):
@@ -109,7 +116,10 @@ def _owned(group):
     elif isinstance(group, EllipsoidGroup):
         group = EllipsoidGroup(*(np.array(a) for a in (group.matrices, group.owner, group.element)))
     elif isinstance(group, QuadricGroup):
-        group = QuadricGroup(group.quadrics, np.array(group.owner), np.array(group.element))
+        quadrics = [  # made again, so that their arrays are read-only after unpickling too
+            Quadric(q.form, q.to_world, q.z_range, q.shape, q.semi_axes) for q in group.quadrics
+        ]
+        group = QuadricGroup(quadrics, np.array(group.owner), np.array(group.element))
     else:
         return group
     for value in vars(group).values():
@@ -118,16 +128,18 @@ def _owned(group):
     return group
 
 
-def _bvh_for(group):
-    """A native BVH over ``group`` when it is a group of spheres that one pays for and the
-    native backend runs, else None."""
-    if (
-        isinstance(group, SphereGroup)
-        and len(group) > native.BRUTE_FORCE_SPHERES
-        and backend() == "native"
-    ):
-        return native.SphereBVH(group.centers, group.radii)
-    return None
+def _built(group) -> BuiltGroup:
+    """``group`` with its structure for the backend that runs: a native BVH over more
+    than ``native.BRUTE_FORCE_SPHERES`` spheres, a numpy grid over more than
+    ``accel.ALL_PAIRS_SPHERES``; nothing for other kinds."""
+    if not isinstance(group, SphereGroup):
+        return BuiltGroup(group)
+    if backend() == "native":
+        if len(group) > native.BRUTE_FORCE_SPHERES:
+            return BuiltGroup(group, bvh=native.SphereBVH(group.centers, group.radii))
+    elif len(group) > ALL_PAIRS_SPHERES:
+        return BuiltGroup(group, grid=SphereGrid(group.centers, group.radii))
+    return BuiltGroup(group)
 
 
 def _nbytes(value, depth: int = 0) -> int:
@@ -142,15 +154,6 @@ def _nbytes(value, depth: int = 0) -> int:
     if hasattr(value, "__dict__"):
         return sum(_nbytes(item, depth + 1) for item in vars(value).values())
     return 0
-
-
-def _real_array(values, name: str):
-    """``values`` as an array, refused unless its dtype is a real number type (a complex,
-    string or object array would be converted silently or with an unclear message)."""
-    array = np.asarray(values)
-    if array.dtype.kind not in "biuf":
-        raise TypeError(f"{name} must be real numbers (float64), not an array of {array.dtype}")
-    return array
 
 
 class RayScene:
@@ -176,10 +179,11 @@ class RayScene:
 
     Notes
     -----
-    Structures are built for the backend that runs when the scene is built: a BVH per
-    group of more than ``native.BRUTE_FORCE_SPHERES`` spheres on the native backend,
-    nothing ahead on numpy. A scene built on numpy and queried on native (or the reverse)
-    still gives the same bits; it just builds nothing ahead.
+    Structures are built for the backend that runs when the scene is built, per group of
+    spheres: a BVH on the native backend (over more than ``native.BRUTE_FORCE_SPHERES``
+    spheres), a uniform grid (:class:`.accel.SphereGrid`, over more than
+    ``accel.ALL_PAIRS_SPHERES``) on numpy. A scene built on one backend and queried on
+    the other still gives the same bits; it builds what that backend needs per call.
     """
 
     def __init__(self, surfaces: SceneSurfaces):
@@ -218,7 +222,7 @@ class RayScene:
         built = []
         try:
             for group in surfaces.groups:
-                built.append(BuiltGroup(group, _bvh_for(group) if build else None))
+                built.append(_built(group) if build else BuiltGroup(group))
         except BaseException:
             for group in built:
                 if group.bvh is not None:
@@ -235,9 +239,12 @@ class RayScene:
 
     @property
     def nbytes(self) -> int:
-        """Bytes held by the scene: its surfaces' arrays plus its native structures."""
-        arrays = sum(_nbytes(group.group) for group in self._groups)
-        return arrays + sum(group.bvh.bytes for group in self._groups if group.bvh is not None)
+        """Bytes held by the scene: its surfaces' arrays and its structures (the native
+        BVHs until :meth:`close` frees them)."""
+        arrays = sum(_nbytes(built.group) + _nbytes(built.grid) for built in self._groups)
+        if self._closed:
+            return arrays
+        return arrays + sum(built.bvh.bytes for built in self._groups if built.bvh is not None)
 
     @property
     def closed(self) -> bool:
@@ -294,11 +301,7 @@ class RayScene:
 
     def _rays(self, origins, directions, t_min, t_max, threads):
         """The validated query: ``(origins, directions, t_min, t_max, threads, single)``."""
-        origins = _real_array(origins, "ray origin")
-        directions = _real_array(directions, "ray direction")
         origins, directions, single = prepare_rays(origins, directions)
-        t_min = _real_array(t_min, "t_min")
-        t_max = _real_array(t_max, "t_max")
         t_min, t_max = prepare_interval(t_min, t_max, len(origins))
         return origins, directions, t_min, t_max, native.thread_count(threads), single
 
@@ -391,10 +394,39 @@ class RayScene:
         with self._open():
             return self._all_hits(origins, directions, t_min, t_max, max_hits, threads)
 
+    def closest_points(self, points, threads=None) -> PointQuery:
+        """The nearest surface of each point: signed distance, closest point, normal and
+        how many closed surfaces hold it, as :func:`.point_queries.closest_points`
+        gives them (the same bits), through the scene's BVHs.
+
+        Raises like :func:`.point_queries.closest_points` (NaN points, a shape the point
+        queries do not handle, no surface) and :class:`SceneClosedError`.
+        """
+        with self._open():
+            bvhs = {
+                position: built.bvh
+                for position, built in enumerate(self._groups)
+                if built.bvh is not None and backend() == "native"
+            }
+            return closest_points_built(points, self._surfaces, threads, bvhs)
+
+    def signed_distance(self, points, threads=None):
+        """``(N,)`` float64 (a float for one point): the distance to the nearest surface,
+        negative inside it (:meth:`closest_points`' ``distance``)."""
+        return self.closest_points(points, threads).distance
+
+    def contains(self, points, threads=None):
+        """``(N,)`` bool (a bool for one point): whether a closed surface of the scene
+        holds the point strictly inside (Open3D's occupancy)."""
+        inside = self.closest_points(points, threads).inside > 0
+        return bool(inside) if np.ndim(inside) == 0 else inside
+
     # --- the queries on validated arrays (the one-shot functions call these) ----------
 
-    def _intersect(self, origins, directions, t_min, t_max, threads) -> SceneHits:
-        """:meth:`intersect` of ``(N, 3)`` rays and ``(N,)`` bounds validated already.
+    def _intersect(self, origins, directions, t_min, t_max, threads, labels=True) -> SceneHits:
+        """:meth:`intersect` of ``(N, 3)`` rays and ``(N,)`` bounds validated already;
+        ``labels=False`` leaves ``group``, ``owner`` and ``element`` None (a one-shot
+        function of one group has no use for them).
 
         Each group after the first only searches up to the nearest hit found so far; on
         equal ``t`` the earlier group wins."""
@@ -406,103 +438,109 @@ class RayScene:
             limit = t_max if best is None else np.minimum(t_max, best.t)
             hits = _group_nearest(built, origins, directions, t_min, limit, threads)
             if best is None:  # the first group's hits are the best so far, as they are
-                best = SceneHits(
-                    t=hits.t,
-                    index=hits.index,
-                    point=hits.point,
-                    normal=hits.normal,
-                    group=np.where(hits.index >= 0, position, -1),
-                    owner=np.append(group.owner, -1)[hits.index],
-                    element=np.append(group.element, -1)[hits.index],
-                )
+                found = {}
+                if labels:
+                    found = {
+                        "group": _position_or_miss(hits.index, position),
+                        "owner": np.append(group.owner, -1)[hits.index],
+                        "element": np.append(group.element, -1)[hits.index],
+                    }
+                best = SceneHits(**vars(hits), **found)
                 continue
             closer = np.flatnonzero(hits.t < best.t)
             chosen = hits.index[closer]
-            best.t[closer] = hits.t[closer]
-            best.index[closer] = chosen
-            best.point[closer] = hits.point[closer]
-            best.normal[closer] = hits.normal[closer]
-            best.group[closer] = position
-            best.owner[closer] = group.owner[chosen]
-            best.element[closer] = group.element[chosen]
-        return SceneHits.miss(len(origins)) if best is None else best
+            for name in ("t", "index", "point", "normal"):
+                getattr(best, name)[closer] = getattr(hits, name)[closer]
+            if labels:
+                best.group[closer] = position
+                best.owner[closer] = group.owner[chosen]
+                best.element[closer] = group.element[chosen]
+        if best is None:
+            return SceneHits.miss(len(origins))
+        return best
 
     def _occluded(self, origins, directions, t_min, t_max, threads) -> np.ndarray:
         """:meth:`occluded` of validated arrays: each group sees only the rays no earlier
         group occluded."""
-        occluded = np.zeros(len(origins), dtype=bool)
-        for built in self._groups:
-            if not len(built.group):
-                continue
-            rays = np.flatnonzero(~occluded)
+        groups = [built for built in self._groups if len(built.group)]
+        if not groups:
+            return np.zeros(len(origins), dtype=bool)
+        occluded = _group_occluded(groups[0], origins, directions, t_min, t_max, threads)
+        rays = np.flatnonzero(~occluded) if len(groups) > 1 else None
+        for built in groups[1:]:
             if not rays.size:
                 break
             hit = _group_occluded(
                 built, origins[rays], directions[rays], t_min[rays], t_max[rays], threads
             )
             occluded[rays[hit]] = True
+            rays = rays[~hit]
         return occluded
 
     def _all_hits(
-        self, origins, directions, t_min, t_max, max_hits, threads, geometry=True
+        self, origins, directions, t_min, t_max, max_hits, threads, details=True
     ) -> RaggedSceneHits:
-        """:meth:`all_hits` of validated arrays; ``geometry=False`` leaves ``point`` and
-        ``normal`` None (the one-shot sphere query has no use for them)."""
+        """:meth:`all_hits` of validated arrays; ``details=False`` leaves ``owner``,
+        ``element``, ``point`` and ``normal`` None (the one-shot sphere query has no use
+        for them)."""
         count = len(origins)
-        parts, starts, first = [], [], 0
-        for position, built in enumerate(self._groups):
-            starts.append(first)
-            first += len(built.group)
-            if not len(built.group):
-                continue
-            ray, t, index, entering = _group_all_hits(
-                built, origins, directions, t_min, t_max, max_hits, threads
-            )
-            parts.append((ray, t, index, entering, position))
+        sizes = [len(built.group) for built in self._groups]
+        parts = [
+            (position, _group_all_hits(built, origins, directions, t_min, t_max, max_hits, threads))
+            for position, built in enumerate(self._groups)
+            if sizes[position]
+        ]
         if len(parts) == 1:  # one group lists its hits in order already
-            ray, t, index, entering, position = parts[0]
+            position, (offsets, t, index, entering) = parts[0]
             group = np.full(len(t), position, dtype=np.int64)
-            offsets = np.zeros(count + 1, dtype=np.int64)
-            np.cumsum(np.bincount(ray, minlength=count), out=offsets[1:])
         else:
             # One index over all groups, in group order: sorting by it sorts by group, then
             # by the index within the group.
-            starts = np.array(starts, dtype=np.int64)
-            joined = [(ray, t, starts[g] + index, entering) for ray, t, index, entering, g in parts]
+            starts = np.cumsum([0, *sizes[:-1]], dtype=np.int64)
+            joined = [
+                (np.repeat(np.arange(count), hits.counts()), hits.t, starts[g] + hits.index,
+                 hits.entering)
+                for g, hits in parts
+            ]  # fmt: skip
             offsets, t, index, entering = _ragged(count, joined, max_hits)
-            group = np.searchsorted(starts, index, side="right") - 1
-            group = group.astype(np.int64)
-            index = index - starts[group] if len(index) else index
-        owner, element = (np.empty(len(t), dtype=np.int64) for _ in range(2))
-        point = normal = None
-        if geometry:
-            point, normal = np.empty((len(t), 3)), np.empty((len(t), 3))
+            group = np.searchsorted(starts, index, side="right").astype(np.int64) - 1
+            index = index - starts[group]
+        if not details:
+            return RaggedSceneHits(offsets, t, group, index, None, None, entering, None, None)
+        owner, element = np.empty(len(t), dtype=np.int64), np.empty(len(t), dtype=np.int64)
+        point, normal = np.empty((len(t), 3)), np.empty((len(t), 3))
         ray = np.repeat(np.arange(count), np.diff(offsets))
-        for position, built in enumerate(self._groups):
-            rows = np.flatnonzero(group == position)
-            if not rows.size:
-                continue
+        for position, _ in parts:
+            rows = slice(None) if len(parts) == 1 else np.flatnonzero(group == position)
             chosen = index[rows]
-            owner[rows] = built.group.owner[chosen]
-            element[rows] = built.group.element[chosen]
-            if geometry:
-                hits = _group_hits_at(
-                    built.group, origins[ray[rows]], directions[ray[rows]], t[rows], chosen,
-                    threads,
-                )  # fmt: skip
-                point[rows] = hits.point
-                normal[rows] = hits.normal
+            surface = self._groups[position].group
+            owner[rows] = surface.owner[chosen]
+            element[rows] = surface.element[chosen]
+            hits = _group_hits_at(
+                surface, origins[ray[rows]], directions[ray[rows]], t[rows], chosen, threads
+            )
+            point[rows] = hits.point
+            normal[rows] = hits.normal
         return RaggedSceneHits(offsets, t, group, index, owner, element, entering, point, normal)
 
 
 # --- one group ---------------------------------------------------------------------------
 
 
+def _position_or_miss(index, position: int) -> np.ndarray:
+    """``(N,)`` int64: ``position`` where ``index >= 0``, -1 on a miss (in place, several
+    times faster than ``np.where`` with scalars on a million rays)."""
+    group = (index >= 0).astype(np.int64)
+    group *= position + 1
+    group -= 1
+    return group
+
+
 def _group_nearest(built: BuiltGroup, origins, directions, t_min, t_max, threads) -> RayHits:
     group = built.group
     if isinstance(group, SphereGroup):
         return intersect_prepared(
-            origins, directions, group.centers, group.radii, t_min, t_max, threads, built.bvh
+            origins, directions, group.centers, group.radii, t_min, t_max, threads, *built[1:]
         )
     return group.intersect(origins, directions, t_min, t_max, threads)
 
@@ -511,21 +549,20 @@ def _group_occluded(built: BuiltGroup, origins, directions, t_min, t_max, thread
     group = built.group
     if isinstance(group, SphereGroup):
         return occluded_prepared(
-            origins, directions, group.centers, group.radii, t_min, t_max, threads, built.bvh
+            origins, directions, group.centers, group.radii, t_min, t_max, threads, *built[1:]
         )
     return group.intersect(origins, directions, t_min, t_max, threads).index >= 0
 
 
 def _group_all_hits(built: BuiltGroup, origins, directions, t_min, t_max, max_hits, threads):
-    """``(ray, t, index, entering)`` of every hit of the rays on one group, sorted by ray,
-    then ``t``, index and entry first."""
+    """The :class:`.queries.AllHits` of the rays on one group: sorted by ``t`` within
+    each ray, index and entry first on ties."""
     group = built.group
     if isinstance(group, SphereGroup):
-        hits = all_hits_prepared(
+        return all_hits_prepared(
             origins, directions, group.centers, group.radii, t_min, t_max, max_hits, threads,
             built.bvh,
         )  # fmt: skip
-        return np.repeat(np.arange(len(origins)), hits.counts()), *hits[1:]
     if isinstance(group, EllipsoidGroup):
         return _ellipsoid_all_hits(group, origins, directions, t_min, t_max, max_hits, threads)
     return _walk_all_hits(group, origins, directions, t_min, t_max, max_hits, threads)
@@ -552,7 +589,7 @@ def _ellipsoid_all_hits(group, origins, directions, t_min, t_max, max_hits, thre
         )  # fmt: skip
         pair = np.repeat(np.arange(len(hits.offsets) - 1), hits.counts())
         parts.append((start + pair // elements, hits.t, pair % elements, hits.entering))
-    return _ragged_columns(count, parts, max_hits)
+    return _ragged(count, parts, max_hits)
 
 
 def _walk_all_hits(group, origins, directions, t_min, t_max, max_hits, threads):
@@ -569,13 +606,7 @@ def _walk_all_hits(group, origins, directions, t_min, t_max, max_hits, threads):
         facing = np.einsum("ij,ij->i", hits.normal[hit], d[hit]) < 0.0
         parts.append((rays, t, hits.index[hit], facing))
         start = np.nextafter(t, np.inf)
-    return _ragged_columns(len(origins), parts, max_hits)
-
-
-def _ragged_columns(count, parts, max_hits):
-    """``(ray, t, index, entering)`` of ``parts`` sorted by ray, ``t``, index, entry first."""
-    offsets, t, index, entering = _ragged(count, parts, max_hits)
-    return np.repeat(np.arange(count), np.diff(offsets)), t, index, entering
+    return _ragged(len(origins), parts, max_hits)
 
 
 def _group_hits_at(group, origins, directions, t, index, threads) -> RayHits:

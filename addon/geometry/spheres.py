@@ -27,7 +27,15 @@ from .accel import nearest_sphere_hits
 from .backend import backend
 from .errors import DegenerateGeometryError
 from .kernel import hits_from_nearest, pair_roots
-from .rays import TANGENT_TOLERANCE, RayHits, SphereRoots, prepare_interval, prepare_rays
+from .rays import (
+    TANGENT_TOLERANCE,
+    RayHits,
+    SphereRoots,
+    prepare_interval,
+    prepare_rays,
+    require_magnitudes,
+)
+from .tolerances import is_zero_length
 
 __all__ = [
     "TANGENT_TOLERANCE",
@@ -43,15 +51,18 @@ __all__ = [
 def prepare_spheres(centers, radii) -> tuple[np.ndarray, np.ndarray]:
     """Validate spheres: ``(M, 3)`` float64 centres and ``(M,)`` radii, broadcast.
 
-    Raises :class:`NonFiniteInputError` on NaN or infinity and
-    :class:`DegenerateGeometryError` on a zero or negative radius.
+    Raises :class:`NonFiniteInputError` on NaN or infinity or a value beyond
+    :data:`.tolerances.LARGEST_MAGNITUDE`, and :class:`DegenerateGeometryError` on a
+    radius of zero length (at most :data:`.tolerances.ZERO_LENGTH`) or a negative one.
     """
     centers, _ = as_float_array(centers, "sphere centre")
     radii, _ = as_float_vector(radii, "sphere radius")
-    bad = np.flatnonzero(radii <= 0.0)
+    require_magnitudes(centers, "sphere centre")
+    require_magnitudes(radii, "sphere radius")
+    bad = np.flatnonzero(is_zero_length(radii))
     if bad.size:
         raise DegenerateGeometryError(
-            "sphere {index} has radius {radius}; the radius must be greater than zero",
+            "sphere {index} has radius {radius}; the radius must be greater than 1e-06",
             index=int(bad[0]),
             radius=float(radii[bad[0]]),
         )
@@ -92,13 +103,14 @@ def intersect_rays_spheres(
     spheres = SphereGroup(centers, radii)
     t_min, t_max = prepare_interval(t_min, t_max, len(origins))
     scene = RayScene._transient(SceneSurfaces(spheres=spheres))
-    hits = scene._intersect(origins, directions, t_min, t_max, native.thread_count(threads))
+    threads = native.thread_count(threads)
+    hits = scene._intersect(origins, directions, t_min, t_max, threads, labels=False)
     hits = RayHits(t=hits.t, index=hits.index, point=hits.point, normal=hits.normal)
     return hits.single() if single else hits
 
 
 def intersect_prepared(
-    origins, directions, centers, radii, t_min, t_max, threads=None, bvh=None
+    origins, directions, centers, radii, t_min, t_max, threads=None, bvh=None, grid=None
 ) -> RayHits:
     """:func:`intersect_rays_spheres` of inputs validated already.
 
@@ -112,6 +124,8 @@ def intersect_prepared(
         A BVH over exactly these spheres (a :class:`.ray_scene.RayScene`'s) for the
         native backend; without one the native backend picks brute force or builds a
         BVH for this call.
+    grid : accel.SphereGrid or None
+        The same for the numpy backend: a grid over exactly these spheres.
 
     Returns
     -------
@@ -125,7 +139,7 @@ def intersect_prepared(
         else:
             t, index = bvh.nearest(origins, directions, t_min, t_max, threads=threads)
     else:
-        t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max)
+        t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, grid)
     return sphere_hit_geometry(origins, directions, centers, t, index, threads)
 
 

@@ -15,12 +15,16 @@ and the points of the evaluated point clouds (see :mod:`.point_clouds`) as one m
 after the quadrics.
 """
 
+from typing import NamedTuple
+
 import numpy as np
 from bpy.app.translations import pgettext_iface
 
 from ..geometry.affine import singular_transforms
 from ..geometry.quadrics import QuadricGroup
+from ..geometry.ray_scene import RayScene
 from ..geometry.surfaces import SceneSurfaces
+from ..geometry.tolerances import ZERO_LENGTH
 from .arrays import matrix_array
 from .collections import add_empty
 from .errors import SceneInputError
@@ -103,7 +107,7 @@ def scene_surfaces(
             "fix its location, rotation and scale (and its parents')",
             name=objects[non_finite[0]].name,
         )
-    singular = np.flatnonzero(singular_transforms(matrices))
+    singular = np.flatnonzero(singular_transforms(matrices, shortest=ZERO_LENGTH))
     if singular.size:
         raise SceneInputError(
             'Sphere Empty "{name}" has a zero scale on some axis (its world matrix is '
@@ -117,6 +121,21 @@ def scene_surfaces(
     extra = (quadrics, points) if len(points) else (quadrics,)
     surfaces = SceneSurfaces.from_sphere_matrices(matrices, extra=extra)
     return surfaces, objects + quadric_objects + cloud_objects
+
+
+class SceneRays(NamedTuple):
+    """The scene's analytic surfaces built once for casting (:func:`ray_scene`)."""
+
+    scene: RayScene  # its hits' ``owner`` indexes ``objects``
+    objects: list  # the sphere Empties, quadric Empties and point cloud objects
+
+
+def ray_scene(context, selected_only: bool = False) -> SceneRays:
+    """A :class:`..geometry.ray_scene.RayScene` of the surfaces :func:`scene_surfaces`
+    finds, with their owner objects. The scene holds copies: changing the Blender scene
+    afterwards does not change it. Raises as :func:`scene_surfaces`."""
+    surfaces, objects = scene_surfaces(context, selected_only)
+    return SceneRays(RayScene(surfaces), objects)
 
 
 def _ray_frame(context) -> tuple[np.ndarray, str]:

@@ -59,9 +59,10 @@ CG_API int32_t cg_processor_count(void);
 /* --- instruction sets ------------------------------------------------------------- */
 
 /* The kernels' instruction-set variants, all in one library: the baseline (x86-64 SSE2,
- * arm64 NEON) everywhere; on x86-64 also AVX2 (8-wide BVH traversal) and AVX-512. The
- * best one the CPU has is chosen on first use, from CPUID and the operating system's
- * saved register state (XGETBV); every variant gives the same bits. */
+ * arm64 NEON) everywhere; on x86-64 also AVX2 (8-wide BVH traversal) and AVX-512 (the
+ * same traversal compiled for AVX-512). AVX2 is chosen on first use where CPUID and the
+ * operating system's saved register state (XGETBV) allow it, else the baseline;
+ * AVX-512 runs only when selected. Every variant gives the same bits. */
 #define CG_ISA_BASELINE 0
 #define CG_ISA_AVX2 1
 #define CG_ISA_AVX512 2
@@ -178,6 +179,26 @@ CG_API int32_t cg_spheres_all_hits_fill(const cg_bvh *bvh, int64_t n, const doub
                                         const int64_t *offsets, int64_t capacity,
                                         double *t_out, int64_t *index_out,
                                         uint8_t *entering_out, int32_t threads);
+
+/* --- point queries ------------------------------------------------------------------ */
+
+/* The nearest sphere surface of n points through the BVH (branch and bound, nearest box
+ * first), with the arithmetic of addon/geometry/point_queries.py: distance_out[n] (signed,
+ * negative inside), point_out[n*3] and normal_out[n*3] (the closest point and the unit
+ * outward normal), index_out[n] (the lowest index among equally near spheres) and
+ * inside_out[n] (how many spheres hold the point strictly inside). */
+CG_API int32_t cg_bvh_closest(const cg_bvh *bvh, int64_t n, const double *points,
+                              double *distance_out, double *point_out, double *normal_out,
+                              int64_t *index_out, int32_t *inside_out, int32_t threads);
+
+/* The same over k >= 1 ellipsoids, each CG_ELLIPSOID_DOUBLES doubles: the world -> local
+ * rotation (row-major 3x3, rows the principal directions), the centre, the semi-axes in
+ * descending order; Eberly's bisected root per pair, pairs behind a distance bound. */
+#define CG_ELLIPSOID_DOUBLES 15
+CG_API int32_t cg_ellipsoids_closest(int64_t n, const double *points, int64_t k,
+                                     const double *frames, double *distance_out,
+                                     double *point_out, double *normal_out, int64_t *index_out,
+                                     int32_t *inside_out, int32_t threads);
 
 /* --- a render of spheres ------------------------------------------------------------- */
 
