@@ -226,7 +226,7 @@ def test_the_built_in_pass_names_are_cycles_own(compat):
 def test_a_world_and_a_material_say_whether_they_render_their_nodes(compat):
     world, material = bpy.data.worlds.new("World"), bpy.data.materials.new("Material")
     for datablock in (world, material):
-        if bpy.types.World.bl_rna.properties["use_nodes"].is_deprecated:
+        if getattr(bpy.types.World.bl_rna.properties["use_nodes"], "is_deprecated", False):
             assert compat.uses_nodes(datablock)
         else:
             datablock.use_nodes = False
