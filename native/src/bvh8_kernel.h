@@ -8,15 +8,20 @@
  *
  * The design follows the published single-ray wide-BVH work, re-derived here (no code
  * copied): all eight slab tests of a node in one pass over eight float32 lanes (Áfra,
- * "Faster Incoherent Ray Traversal Using 8-Wide AVX Instructions", 2013), and a
- * front-to-back order without data-dependent branches: each child's entry t becomes a
- * sortable 32-bit key with its slot in the low 3 bits, a bitonic network sorts the
- * eight keys in one register, and the hit children are pushed with one unaligned store
- * (Fuetterling, Lojewski, Pfreundt and Ebert, "Accelerated Single Ray Tracing for Wide
- * Vector Units", HPG 2017). Leaves cull four spheres at once in float64 lanes with the
- * scalar cull's operations in the scalar order (so the same spheres survive), then run
- * the exact pair arithmetic of sphere_pair.h on the survivors: the results are those of
- * the 4-wide traversal and of numpy, bit for bit.
+ * "Faster Incoherent Ray Traversal Using 8-Wide AVX Instructions", 2013), and the
+ * order of the hit children computed without data-dependent branches, in the spirit of
+ * Fuetterling, Lojewski, Pfreundt and Ebert ("Accelerated Single Ray Tracing for Wide
+ * Vector Units", HPG 2017): each child's entry t becomes a sortable 32-bit key with its
+ * slot in the low 3 bits, the least key (three min steps over the lanes) names the
+ * child visited next, and the other hit children go onto the stack with their keys in
+ * one permute and one store each, their order from a table of the 256 masks. A full
+ * bitonic sort of the eight keys, pushing them far to near, measured 3-4 % slower than
+ * this nearest-first order (the keys still drop every waiting child beyond the nearest
+ * hit). Occlusion and every-hit queries keep no keys: any order serves them. Leaves
+ * cull four spheres at once in float64 lanes with the scalar cull's operations in the
+ * scalar order (so the same spheres survive), then run the exact pair arithmetic of
+ * sphere_pair.h on the survivors: the results are those of the 4-wide traversal and of
+ * numpy, bit for bit.
  *
  * Exactness of the slab test as in bvh.c: the boxes are the 4-wide tree's (padded,
  * rounded outward), the ray's origin is widened and rounded away from each plane, and
@@ -121,21 +126,30 @@ static KERNEL_INLINE unsigned slab8(const cg_node8 *node, const ray8 *ray, __m25
     return (unsigned)_mm256_movemask_ps(*meets_out);
 }
 
-/* One layer of the bitonic network: each lane against `partner`, the lanes of `take_max`
- * keeping the larger. */
-#define EXCHANGE(v, partner, take_max)                                                       \
-    _mm256_blend_epi32(_mm256_min_epi32(v, partner), _mm256_max_epi32(v, partner), take_max)
-
-/* The eight keys in ascending order (a bitonic sorting network, six layers). */
-static KERNEL_INLINE __m256i sort8(__m256i v) {
-    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1)), 0x66);
-    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(1, 0, 3, 2)), 0x3C);
-    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1)), 0x5A);
-    v = EXCHANGE(v, _mm256_permute2x128_si256(v, v, 1), 0xF0);
-    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(1, 0, 3, 2)), 0xCC);
-    v = EXCHANGE(v, _mm256_shuffle_epi32(v, _MM_SHUFFLE(2, 3, 0, 1)), 0xAA);
-    return v;
+/* The slot of the least of eight keys (the slot is in each key's low 3 bits): the
+ * minimum over the lanes in three steps, no branch. */
+static KERNEL_INLINE int nearest_slot(__m256i keys) {
+    __m256i least = _mm256_min_epi32(keys, _mm256_shuffle_epi32(keys, _MM_SHUFFLE(2, 3, 0, 1)));
+    least = _mm256_min_epi32(least, _mm256_shuffle_epi32(least, _MM_SHUFFLE(1, 0, 3, 2)));
+    least = _mm256_min_epi32(least, _mm256_permute2x128_si256(least, least, 1));
+    return _mm256_cvtsi256_si32(least) & 7;
 }
+
+/* The slots set in an 8-bit mask, in ascending order, 3 bits each (the k-th set slot
+ * at bits 3k..3k+2): a table of the 256 masks, made by the preprocessor. */
+#define POP8(x)                                                                              \
+    (((x) & 1) + ((x) >> 1 & 1) + ((x) >> 2 & 1) + ((x) >> 3 & 1) + ((x) >> 4 & 1) +        \
+     ((x) >> 5 & 1) + ((x) >> 6 & 1) + ((x) >> 7 & 1))
+#define PACK_SLOT(m, b) (((m) >> (b) & 1) ? (uint32_t)(b) << (3 * POP8((m) & ((1u << (b)) - 1))) : 0u)
+#define PACK(m)                                                                              \
+    (PACK_SLOT(m, 0) | PACK_SLOT(m, 1) | PACK_SLOT(m, 2) | PACK_SLOT(m, 3) | PACK_SLOT(m, 4) | \
+     PACK_SLOT(m, 5) | PACK_SLOT(m, 6) | PACK_SLOT(m, 7))
+#define PACK8(m)                                                                             \
+    PACK(m), PACK(m + 1), PACK(m + 2), PACK(m + 3), PACK(m + 4), PACK(m + 5), PACK(m + 6),    \
+        PACK(m + 7)
+#define PACK64(m) PACK8(m), PACK8(m + 8), PACK8(m + 16), PACK8(m + 24), PACK8(m + 32),        \
+                  PACK8(m + 40), PACK8(m + 48), PACK8(m + 56)
+static const uint32_t set_slots[256] = {PACK64(0u), PACK64(64u), PACK64(128u), PACK64(192u)};
 
 /* Four spheres of a leaf from `first` (the array has slack past its end) as lanes:
  * centre x, y, z and radius. */
@@ -250,6 +264,7 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
     int32_t limit_key = sortable_one(limit_up) | 7;
     const __m256i slots = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
     const __m256i slot_bits = _mm256_set1_epi32(7);
+    const __m256i slot_shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
     int32_t stack_key[STACK8_MAX];
     uint32_t stack_node[STACK8_MAX];
     int64_t top = 0;
@@ -277,29 +292,36 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                     node = inner->child[__builtin_ctz(mask)];
                     continue;
                 }
+                /* two or more: the nearest goes next (for a nearest hit; else the first),
+                 * the others onto the stack in slot order, with their keys, in one store
+                 * each; no branch on how many */
                 __m256i children = _mm256_load_si256((const __m256i *)inner->child);
-                int count = __builtin_popcount(mask);
-                __m256i hit = _mm256_castps_si256(meets);
-                __m256i keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)), slots);
-                keys = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), keys, hit);
-                keys = sort8(keys);
-                __m256i nodes = _mm256_permutevar8x32_epi32(children, _mm256_and_si256(keys, slot_bits));
-                /* lanes count-1 .. 1 onto the stack (the nearest waiting one on top), lane 0
-                 * is visited next */
-                __m256i reverse = _mm256_sub_epi32(_mm256_set1_epi32(count - 1), slots);
-                _mm256_storeu_si256((__m256i *)(stack_key + top),
-                                    _mm256_permutevar8x32_epi32(keys, reverse));
+                int count = __builtin_popcount(mask), next = __builtin_ctz(mask);
+                __m256i keys = _mm256_setzero_si256();
+                if (mode == MODE_NEAREST) {
+                    keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)), slots);
+                    keys = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), keys,
+                                              _mm256_castps_si256(meets));
+                    next = nearest_slot(keys);
+                }
+                uint32_t others = set_slots[mask & ~(1u << next)];
+                __m256i order = _mm256_and_si256(
+                    _mm256_srlv_epi32(_mm256_set1_epi32((int)others), slot_shifts), slot_bits);
+                if (mode == MODE_NEAREST)
+                    _mm256_storeu_si256((__m256i *)(stack_key + top),
+                                        _mm256_permutevar8x32_epi32(keys, order));
                 _mm256_storeu_si256((__m256i *)(stack_node + top),
-                                    _mm256_permutevar8x32_epi32(nodes, reverse));
-                /* the waiting children load while the nearest one is visited */
+                                    _mm256_permutevar8x32_epi32(children, order));
+                /* the waiting children load while the next one is visited */
                 for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
                 top += count - 1;
-                node = (uint32_t)_mm256_cvtsi256_si32(nodes);
+                node = inner->child[next];
                 continue;
             }
         }
         /* the nearest waiting child that can still hold a hit within the limit */
-        while (top > 0 && stack_key[top - 1] > limit_key) --top;
+        /* (only a nearest-hit query moves its limit: the others keep every child) */
+        while (mode == MODE_NEAREST && top > 0 && stack_key[top - 1] > limit_key) --top;
         if (top == 0) return 0;
         node = stack_node[--top];
     }
