@@ -128,6 +128,39 @@ static int32_t quadrics_nearest(const array *in, array *out) {
                                OUT_Q(1), THREADS(5));
 }
 
+/* The inside counts (int32 in the library) as the int64 the reference holds. */
+static void widen(const int32_t *inside, int64_t n, array *out) {
+    for (int64_t i = 0; i < n; i++) OUT_Q(4)[i] = inside[i];
+}
+
+/* Point queries: in[0] = points, in[1], in[2] = centers, radii, in[3] = {threads}. */
+static int32_t bvh_closest(const array *in, array *out) {
+    int64_t n = in[0].count / 3;
+    cg_bvh *bvh = cg_bvh_build(in[2].count, D(1), D(2));
+    int32_t *inside = malloc(sizeof(int32_t) * (size_t)(n + 1));
+    int32_t status = bvh && inside ? CG_OK : CG_ERR_MEMORY;
+    if (status == CG_OK)
+        status = cg_bvh_closest(bvh, n, D(0), OUT_D(0), OUT_D(1), OUT_D(2), OUT_Q(3), inside,
+                                THREADS(3));
+    if (status == CG_OK) widen(inside, n, out);
+    free(inside);
+    cg_bvh_free(bvh);
+    return status;
+}
+
+/* in[0] = points, in[1] = frames (CG_ELLIPSOID_DOUBLES each), in[2] = {threads}. */
+static int32_t ellipsoids_closest(const array *in, array *out) {
+    int64_t n = in[0].count / 3;
+    int32_t *inside = malloc(sizeof(int32_t) * (size_t)(n + 1));
+    if (inside == NULL) return CG_ERR_MEMORY;
+    int32_t status = cg_ellipsoids_closest(n, D(0), in[1].count / CG_ELLIPSOID_DOUBLES, D(1),
+                                           OUT_D(0), OUT_D(1), OUT_D(2), OUT_Q(3), inside,
+                                           THREADS(2));
+    if (status == CG_OK) widen(inside, n, out);
+    free(inside);
+    return status;
+}
+
 typedef struct {
     const char *name;
     const char *inputs;  /* kinds of the input arrays */
@@ -144,6 +177,8 @@ static const entry_point ENTRY_POINTS[] = {
     {"quadrics_nearest", "dddddq", "dq", quadrics_nearest},
     {"spheres_all_hits", "ddddddq", "qdqb", spheres_all_hits},
     {"render_spheres", "dddddddq", "dqdd", render_spheres},
+    {"bvh_closest", "dddq", "dddqq", bvh_closest},
+    {"ellipsoids_closest", "ddq", "dddqq", ellipsoids_closest},
 };
 
 static size_t kind_size(char kind) {

@@ -8,8 +8,9 @@ reference gives for them (format in the C file's header comment). The scenes cov
 what the bit-identity promise is about: random rays and spheres, rays starting inside
 spheres, grazing rays, huge and tiny spheres together, camera rays from one origin
 (the BVH's shared-origin path), finite ``t`` intervals (every hit too, with and
-without the BVH and ``max_hits``), and every quadric shape,
-clipped and transformed, on one and on several threads.
+without the BVH and ``max_hits``), every quadric shape,
+clipped and transformed, and the point queries on spheres and ellipsoids, on one and on
+several threads.
 """
 
 import pathlib
@@ -22,6 +23,7 @@ from addon.geometry import (
     SceneSurfaces,
     SphereGroup,
     kernel,
+    point_queries,
     quadrics,
     queries,
     set_backend,
@@ -29,6 +31,7 @@ from addon.geometry import (
 from addon.geometry.camera import pixel_grid
 from addon.geometry.lighting import Light, packed_lights
 from addon.geometry.pixels import PixelCaster
+from addon.geometry.surfaces import EllipsoidGroup
 
 MAGIC = b"CGREF001"
 KINDS = {np.dtype(np.float64): b"d", np.dtype(np.int64): b"q", np.dtype(np.uint8): b"b"}
@@ -143,6 +146,40 @@ def reference_cases(threads: int) -> list[tuple[str, tuple]]:
     rays = (o, d, np.zeros(128), np.full(128, np.inf), packed)
     for count in (1, threads):
         cases.append(("quadrics_nearest", (*rays, _params(count), hits.t, hits.index)))
+    cases += point_query_cases(rng, threads)
+    return cases
+
+
+def point_query_cases(rng, threads: int) -> list[tuple[str, tuple]]:
+    """``bvh_closest`` and ``ellipsoids_closest`` cases: points around spheres (some at a
+    centre, some on a surface) and around ellipsoids (some on their axes and planes)."""
+    centers, radii = rng.uniform(-4, 4, (60, 3)), rng.uniform(0.2, 1.5, 60)
+    points = np.concatenate(
+        [
+            rng.uniform(-6, 6, (150, 3)),
+            centers[:5],
+            centers[5:10] + radii[5:10, None] * _unit(rng, 5),
+        ]
+    )
+    spheres = point_queries.closest_points_spheres(points, centers, radii)
+    matrices = np.tile(np.eye(4), (4, 1, 1))
+    matrices[:, :3, :3] = rng.normal(size=(4, 3, 3))
+    matrices[0, :3, :3] = np.diag([3.0, 2.0, 1.0])
+    matrices[:, :3, 3] = rng.uniform(-3, 3, (4, 3))
+    frames = point_queries.EllipsoidFrames.from_matrices(matrices)
+    axes = matrices[0, :3, 3] + np.array([[3.0, 0, 0], [0, 1.0, 0], [0, 0, 0.5], [1.0, 1.0, 0]])
+    around = np.concatenate([rng.uniform(-5, 5, (120, 3)), matrices[:, :3, 3], axes])
+    ellipsoids = point_queries.closest_points(
+        around, SceneSurfaces(ellipsoids=EllipsoidGroup(matrices))
+    )
+    cases = []
+    for count in (1, threads):
+        for name, inputs, result in (
+            ("bvh_closest", (points, centers, radii), spheres),
+            ("ellipsoids_closest", (around, frames.packed()), ellipsoids),
+        ):
+            outputs = (result.distance, result.point, result.normal, result.index, result.inside)
+            cases.append((name, (*inputs, _params(count), *outputs)))
     return cases
 
 

@@ -110,7 +110,8 @@ def host_check(tmp_path, libraries) -> tuple[pathlib.Path, dict]:
 
 
 def test_the_reference_cases_hit_and_miss(cases):
-    """The cases are not trivial: rays hit and miss spheres and quadrics, on every path."""
+    """The cases are not trivial: rays hit and miss spheres and quadrics, on every path;
+    query points lie inside and outside spheres and ellipsoids."""
     indices = {}
     for name, arrays in cases:
         if name in ("spheres_nearest_brute", "quadrics_nearest"):
@@ -129,7 +130,11 @@ def test_the_reference_cases_hit_and_miss(cases):
         "quadrics_nearest",
         "spheres_all_hits",
         "render_spheres",
+        "bvh_closest",
+        "ellipsoids_closest",
     }
+    inside = [arrays[-1] for name, arrays in cases if name.endswith("_closest")]
+    assert all(0 < np.count_nonzero(count) < len(count) for count in inside)
     every_hit = [arrays[-3] for name, arrays in cases if name == "spheres_all_hits"]
     assert sum(len(t) for t in every_hit) > 1000 and all(len(t) > 0 for t in every_hit)
 
