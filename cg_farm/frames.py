@@ -19,13 +19,12 @@ import hashlib
 import json
 import pathlib
 import time
-import uuid
 from dataclasses import asdict, dataclass
 
 from distributed import WorkerPlugin, as_completed, get_worker
 
 from . import blender
-from .cluster import retried_tasks
+from .cluster import retried_tasks, run_prefix
 from .errors import FarmInputError
 from .extension_zip import check_zip
 from .files import readable_file, sha256_of_bytes, writable_folder, write_whole
@@ -231,13 +230,14 @@ def run_frames(
         _in_blender, plugin.name, "scene_info", blend.name, blend.sha256, data, pure=False
     )
     info = _value(inspect.result())
+    inspect.release()
     check_in_scene(frames, info["frame_start"], info["frame_end"], blend.name)
     todo = [frame for frame in frames if manifest.problem(frame, job.scene) is not None]
     summary.skipped = len(frames) - len(todo)
 
     writer = FrameWriter(job.folder, manifest, job.scene, settings)
     bar = ProgressBar(len(todo), "frames", progress_stream)
-    run = uuid.uuid4().hex[:8]
+    prefix = run_prefix("frames")
     submitted = time.perf_counter()
     futures = [
         client.submit(
@@ -249,7 +249,7 @@ def run_frames(
             data,
             part,
             asdict(settings),
-            key=f"render-frames-{part[0]}-{part[-1]}-{run}",
+            key=f"{prefix}-{part[0]}-{part[-1]}",
             retries=retries,
         )
         for part in chunks(todo, job.chunk)
@@ -257,6 +257,7 @@ def run_frames(
     try:
         for future in as_completed(futures):
             result = future.result()
+            future.release()  # written: a worker lost later must not make it again
             rendered = _value(result)
             writer.write(rendered)
             summary.workers.add(result["worker"])
@@ -264,7 +265,7 @@ def run_frames(
             bar.advance(len(rendered))
             if on_chunk_done is not None:
                 on_chunk_done([frame for frame, _ in rendered])
-        summary.retried = retried_tasks(client, [future.key for future in futures])
+        summary.retried = retried_tasks(client, prefix)
     finally:
         bar.close()
         client.cancel(futures)

@@ -24,17 +24,16 @@ naming the ray range; such a chunk is not retried.
 
 import pathlib
 import time
-import uuid
 from dataclasses import dataclass
 
 import numpy as np
 from distributed import as_completed, get_worker
 
-from .cluster import retried_tasks
+from .cluster import retried_tasks, run_prefix
 from .errors import FarmInputError
 from .files import writable_folder
 from .progress import ProgressBar, Summary
-from .scene_file import build_ray_scene, read_scene, scene_sha256
+from .scene_file import build_ray_scene, check_scene, read_scene, scene_sha256
 
 # The outputs per mode: name -> (dtype, per-ray shape).
 FIELDS = {
@@ -145,10 +144,9 @@ def _file_task(scene, rays: RayFiles, start, stop, mode, partials) -> dict:
         fields = check_chunk(scene, origins, directions, mode, threads, f"rays {rays.path}", start)
     except FarmInputError as error:  # returned, not raised: Dask must not retry it
         return {"input_error": str(error)}
-    for name, values in fields.items():
+    for name, values in fields.items():  # through the page cache, no msync (as files.py)
         output = np.load(partials[name], mmap_mode="r+")
         output[start:stop] = values
-        output.flush()
         del output
     return {"rays": stop - start, "hits": hit_count(fields), "worker": worker.address}
 
@@ -172,7 +170,7 @@ def prepare_cast(scene, rays, output, mode: str = "nearest", chunk: int = CHUNK)
         raise FarmInputError(f"mode {mode!r}: one of {', '.join(FIELDS)}")
     if chunk < 1:
         raise FarmInputError(f"--chunk must be at least 1 ray, not {chunk}")
-    arrays = scene if isinstance(scene, dict) else read_scene(scene)
+    arrays = check_scene(scene) if isinstance(scene, dict) else read_scene(scene)
     rays = rays if isinstance(rays, RayFiles) else RayFiles(rays)
     return CastJob(arrays, rays, writable_folder(output), mode, chunk)
 
@@ -193,7 +191,7 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
     summary = Summary("rays", backend=backend_status())
     sha = scene_sha256(job.scene)
     scene = client.submit(build_ray_scene, job.scene, key=f"ray-scene-{sha[:16]}")
-    run = uuid.uuid4().hex[:8]
+    prefix = run_prefix("rays")
     submitted = time.perf_counter()
     futures = [
         client.submit(
@@ -204,7 +202,7 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
             min(start + chunk, rays.count),
             mode,
             {name: str(path) for name, path in partials.items()},
-            key=f"cast-rays-{start}-{run}",
+            key=f"{prefix}-{start}",
             retries=retries,
         )
         for start in range(0, rays.count, chunk)
@@ -212,13 +210,14 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
     bar = ProgressBar(rays.count, "rays", progress_stream)
     finished = False
     try:
-        for _, result in as_completed(futures, with_results=True):
+        for future, result in as_completed(futures, with_results=True):
+            future.release()  # written: a worker lost later must not cast it again
             if "input_error" in result:
                 raise FarmInputError(result["input_error"])
             summary.workers.add(result["worker"])
             summary.hits += result["hits"]
             bar.advance(result["rays"])
-        summary.retried = retried_tasks(client, [future.key for future in futures])
+        summary.retried = retried_tasks(client, prefix)
         finished = True
     finally:
         bar.close()
@@ -272,12 +271,13 @@ def record_dtype(mode: str) -> np.dtype:
 
 def cast_dask(scene: dict, origins, directions, mode: str = "nearest"):
     """Lazily cast ``dask.array`` rays ``origins`` and ``directions`` (N, 3) against the
-    checked ``scene`` arrays: a ``dask.array`` ``(N,)`` of :func:`record_dtype` records
+    ``scene`` arrays (name -> array, as in a scene file; checked here): a ``dask.array`` ``(N,)`` of :func:`record_dtype` records
     (``result["t"]``, ``result["normal"]`` ...), chunked as ``origins``. Computing it
     raises :class:`FarmInputError` for rays that cannot be cast, naming their range."""
     import dask
     import dask.array as da
 
+    scene = check_scene(scene)
     if mode not in FIELDS:
         raise FarmInputError(f"mode {mode!r}: one of {', '.join(FIELDS)}")
     origins, directions = da.asarray(origins), da.asarray(directions)
