@@ -96,3 +96,58 @@ def test_data_passes_match_cycles(tmp_path, orthographic):
     assert np.all(ours["Depth"][background] == theirs["Depth"][background])
     assert np.all(ours["Normal"][background] == theirs["Normal"][background])
     assert np.all(ours["Position"][background] == theirs["Position"][background])
+
+
+def principled(name, base_color):
+    """A Principled BSDF material of ``base_color`` without its specular layer (Specular
+    IOR Level 0), so Cycles renders it as the Lambertian surface the engine shades."""
+    material = bpy.data.materials.new(name)
+    if hasattr(material, "use_nodes") and not material.use_nodes:
+        material.use_nodes = True
+    bsdf = material.node_tree.nodes["Principled BSDF"]
+    bsdf.inputs["Base Color"].default_value = (*base_color, 1.0)
+    bsdf.inputs["Specular IOR Level"].default_value = 0.0
+    return material
+
+
+def test_combined_matches_cycles_direct_light_at_high_samples(tmp_path):
+    """A red and a grey point of a cloud and a sphere Empty's stand-in: sharp sun, no
+    bounces, black world. Cycles (64 samples) and the engine (16 samples) agree on the
+    pixels two pixels away from every silhouette (where the pixel filters differ)."""
+    scene = bpy.context.scene
+    mixed_scene()
+    scene.render.resolution_x, scene.render.resolution_y = 80, 60
+    cloud = bpy.data.objects["Cloud"]
+    cloud.data.materials.append(principled("Red", (0.8, 0.2, 0.1)))
+    for name in ("Ellipsoid", "Quadric", "Sphere"):
+        bpy.data.objects.remove(bpy.data.objects[name])
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.data.energy, sun.data.angle = 3.0, 0.0
+    sun.rotation_euler = (0.9, 0.3, 0.4)
+    scene.collection.objects.link(sun)
+    scene.world = None
+    scene.cg_geometry.render.samples = 16
+    enable_passes()
+    render_exr(tmp_path / "analytic.exr")
+    cycles_settings()
+    scene.cycles.samples = 64
+    scene.cycles.filter_width = 1.5
+    scene.cycles.max_bounces = 0
+    render_exr(tmp_path / "cycles.exr", engine="CYCLES")
+    ours, theirs = read_exr(tmp_path / "analytic.exr"), read_exr(tmp_path / "cycles.exr")
+    hit = ours["CG Surface Kind"][..., 0] > 0
+    inner = hit.copy()
+    for _ in range(2):
+        inner &= ~silhouette(np.where(inner, 1, -1))
+    difference = np.abs(ours["Combined"][..., :3] - theirs["Combined"][..., :3])[inner]
+    lit = ours["Combined"][..., :3][inner]
+    stats = {
+        "pixels": int(inner.sum()),
+        "mean difference": float(difference.mean()),
+        "max difference": float(difference.max()),
+        "mean value": float(lit.mean()),
+    }
+    print(f"Combined vs Cycles: {stats}")
+    assert inner.sum() > 80 and lit.max() > 0.3 and lit.min() < 0.05  # lit and dark
+    assert difference.mean() < 0.01 * max(lit.mean(), 0.1), stats
+    assert np.quantile(difference, 0.99) < 0.05, stats
