@@ -5,7 +5,10 @@
 
 Blender calls :meth:`CGAnalyticRenderEngine.render` for F12, Render Animation and the
 command line (``blender -b file.blend -E CG_ANALYTIC -f 1``); the job is
-:func:`..scene.frames.render_frame`. :meth:`update_render_passes` tells the Compositor
+:func:`..scene.frames.render_frame`. In the viewport's Rendered mode it calls
+``view_update`` (the scene changed) and ``view_draw`` (each redraw):
+:class:`..scene.viewport.ViewportRender` casts a step per redraw and
+:func:`.viewport.draw_frame` draws the last finished frame. :meth:`update_render_passes` tells the Compositor
 and the multilayer OpenEXR output which passes the view layer renders. Blender's own
 panels (output, format, dimensions, view layer passes, film) are shown for the engine
 by adding its id to their ``COMPAT_ENGINES``, as Blender's example engine does, and
@@ -15,7 +18,9 @@ taken away again on unregister.
 import bpy
 
 from ..scene.frames import registered_passes, render_frame
+from ..scene.viewport import ViewportRender
 from . import ui
+from .viewport import draw_frame
 
 ENGINE_ID = "CG_ANALYTIC"
 
@@ -31,6 +36,23 @@ class CGAnalyticRenderEngine(bpy.types.RenderEngine):
 
     def render(self, depsgraph):
         render_frame(self, depsgraph)
+
+    def view_update(self, context, depsgraph):
+        self._viewport().scene_changed()
+
+    def view_draw(self, context, depsgraph):
+        viewport = self._viewport()
+        viewport.follow(context.region, context.region_data, depsgraph)
+        viewport.advance()
+        if viewport.image is not None:
+            draw_frame(self, context, viewport.image)
+        if not viewport.finished:
+            self.tag_redraw()
+
+    def _viewport(self) -> ViewportRender:
+        if getattr(self, "viewport_render", None) is None:
+            self.viewport_render = ViewportRender()
+        return self.viewport_render
 
     def update_render_passes(self, scene=None, renderlayer=None):
         for name, channels, channel_ids, kind in registered_passes(renderlayer):

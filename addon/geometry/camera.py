@@ -467,3 +467,42 @@ def hit_positions(grid: PixelGrid, t) -> np.ndarray:
             + (scale * plane_y)[:, np.newaxis] * grid.rotation[:, 1]
             - depth[:, np.newaxis] * grid.rotation[:, 2]
         )
+
+
+def camera_from_projection(view_to_world, projection, resolution) -> CameraParameters:
+    """The :class:`CameraParameters` of a view given by OpenGL matrices (a 3D View's).
+
+    ``view_to_world`` ``(4, 4)`` is the inverse of the view matrix; ``projection``
+    ``(4, 4)`` the window (projection) matrix, perspective or orthographic, with any
+    off-centre frustum (a viewport's camera view, zoom and pan); ``resolution`` the
+    image size in pixels. On the plane at distance 1 (perspective), ``P₀₀ x - P₀₂ = ±1``
+    at the frustum's sides, so the view plane is centred at ``P₀₂ / P₀₀`` with half-width
+    ``1 / P₀₀``: a horizontally fitted 36 mm sensor with lens ``18 P₀₀`` and shift
+    ``P₀₂ / 2`` (``P₁₂ P₀₀ / (2 P₁₁)`` vertically). Orthographic: scale ``2 / P₀₀``,
+    shift ``-P₀₃ / 2`` (``-P₁₃ P₀₀ / (2 P₁₁)``). The clipping distances come from
+    ``P₂₂`` and ``P₂₃``; an orthographic near plane behind the eye (a viewport's) moves
+    the eye back to it.
+    """
+    matrix = np.array(view_to_world, dtype=np.float64).reshape(4, 4)
+    p = np.asarray(projection, dtype=np.float64).reshape(4, 4)
+    orthographic = p[3, 3] == 1.0
+    if orthographic:
+        near, far = (p[2, 3] + 1.0) / p[2, 2], (p[2, 3] - 1.0) / p[2, 2]
+        if near < 0.0:
+            matrix[:3, 3] -= near * matrix[:3, 2] / np.linalg.norm(matrix[:3, 2])
+            near, far = 0.0, far - near
+        shift = (-p[0, 3] / 2.0, -p[1, 3] * p[0, 0] / (2.0 * p[1, 1]))
+    else:
+        near, far = p[2, 3] / (p[2, 2] - 1.0), p[2, 3] / (p[2, 2] + 1.0)
+        shift = (p[0, 2] / 2.0, p[1, 2] * p[0, 0] / (2.0 * p[1, 1]))
+    return CameraParameters(
+        matrix=matrix,
+        resolution=(int(resolution[0]), int(resolution[1])),
+        orthographic=bool(orthographic),
+        lens=18.0 * p[0, 0],
+        ortho_scale=2.0 / p[0, 0],
+        sensor_width=36.0,
+        sensor_fit="HORIZONTAL",
+        shift=shift,
+        clip=(float(near), float(far)),
+    )

@@ -103,7 +103,9 @@ class RenderJob:
     """A render in steps: the scene is read up front, each step casts a run of pixels.
 
     Nothing is written to Blender data: :meth:`result` gives the finished render, and a
-    job that is dropped before it finishes leaves no trace. The pixels and the Shadow
+    job that is dropped before it finishes leaves no trace. ``camera``, a
+    :class:`~..geometry.camera.CameraParameters`, replaces the scene camera (the
+    viewport's view). The pixels and the Shadow
     pass's light come from a :class:`~..geometry.pixels.PixelCaster` (one native call
     per step for scenes of spheres on the native backend).
     """
@@ -116,10 +118,11 @@ class RenderJob:
         ao_samples: int = 16,
         ao_distance: float = 1.0,
         frame: FrameSettings | None = None,
+        camera=None,
     ):
         self.render_pass = render_pass
         self.frame = frame
-        camera = camera_parameters(context)
+        camera = camera_parameters(context) if camera is None else camera
         self.surfaces, objects = scene_surfaces(context, required=frame is None)
         if frame is not None:  # a frame is lit by whatever lights there are, if any
             lights = scene_lights(context, required=False) or None

@@ -210,3 +210,49 @@ def test_false_colors_are_saturated_and_distinct_for_neighbouring_keys():
     np.testing.assert_allclose(colors.max(axis=1), 1.0)
     np.testing.assert_allclose(colors.min(axis=1), 0.0, atol=1e-12)
     assert np.min(np.linalg.norm(np.diff(colors, axis=0), axis=1)) > 0.3
+
+
+@pytest.mark.parametrize("orthographic", [False, True])
+def test_camera_from_projection_has_the_frustum_of_its_matrix(orthographic):
+    """An off-centre OpenGL frustum (glFrustum / glOrtho, hand-built) gives a view plane
+    with its sides, and its clipping planes."""
+    from addon.geometry.camera import camera_from_projection, view_plane
+
+    left, right, bottom, top, near, far = -0.3, 0.5, -0.2, 0.25, 0.1, 100.0
+    width, height = 160, 90  # (right - left) : (top - bottom) = 16 : 9
+    if orthographic:
+        projection = np.array(
+            [
+                [2 / (right - left), 0, 0, -(right + left) / (right - left)],
+                [0, 2 / (top - bottom), 0, -(top + bottom) / (top - bottom)],
+                [0, 0, -2 / (far - near), -(far + near) / (far - near)],
+                [0, 0, 0, 1],
+            ]
+        )
+        expected = (left, right, bottom, top)
+    else:
+        projection = np.array(
+            [
+                [2 * near / (right - left), 0, (right + left) / (right - left), 0],
+                [0, 2 * near / (top - bottom), (top + bottom) / (top - bottom), 0],
+                [0, 0, -(far + near) / (far - near), -2 * far * near / (far - near)],
+                [0, 0, -1, 0],
+            ]
+        )
+        expected = (left / near, right / near, bottom / near, top / near)
+    camera = camera_from_projection(np.eye(4), projection, (width, height))
+    np.testing.assert_allclose(view_plane(camera), expected, rtol=1e-12)
+    np.testing.assert_allclose(camera.clip, (near, far), rtol=1e-12)
+
+
+def test_an_orthographic_view_clipping_behind_its_eye_moves_the_eye_back():
+    """A viewport's orthographic view clips from -far/2: the camera moves back to the
+    near plane and clips from 0, so the same lines are cast over the same span."""
+    from addon.geometry.camera import camera_from_projection
+
+    near, far = -50.0, 50.0
+    projection = np.diag([0.5, 0.5, -2 / (far - near), 1.0])
+    projection[2, 3] = -(far + near) / (far - near)
+    camera = camera_from_projection(np.eye(4), projection, (10, 10))
+    np.testing.assert_allclose(camera.matrix[:3, 3], (0.0, 0.0, 50.0))
+    np.testing.assert_allclose(camera.clip, (0.0, 100.0))

@@ -1,0 +1,134 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""The engine's viewport frames (Rendered mode) in the background window's 3D View.
+
+The ``bpy`` module has a window with a 3D View but no GPU, so what is checked here is
+the frame job: its rays against Blender's own unprojection
+(``bpy_extras.view3d_utils``), the quarter-resolution frame before the full one, the
+step size, and the full frame against an F12 render of the same view. Drawing it is
+checked in the real window (``tests/gui``).
+"""
+
+import math
+
+import bpy
+import numpy as np
+from bpy_extras import view3d_utils
+from engine_scenes import (
+    add_camera,
+    add_sphere,
+    addon_module,
+    mixed_scene,
+    read_exr,
+    render_exr,
+)
+
+from helpers import view3d_override_args
+
+
+def view():
+    args = view3d_override_args()
+    return args["region"], args["area"].spaces.active
+
+
+def test_viewport_rays_are_blenders_unprojection():
+    """The startup 3D View's perspective view (its matrices as its last redraw left them:
+    without a GPU they cannot be recomputed here; orthographic and off-centre
+    projections are checked against hand-built frustums in tests/geometry)."""
+    mixed_scene()
+    region, space = view()
+    rv3d = space.region_3d
+    camera = addon_module("geometry.camera")
+    params = camera.camera_from_projection(
+        np.linalg.inv(np.array(rv3d.view_matrix)),
+        np.array(rv3d.window_matrix),
+        (region.width, region.height),
+    )
+    rays = camera.camera_rays(params)
+    rng = np.random.default_rng(1)
+    for x, y in rng.integers(0, (region.width, region.height), size=(20, 2)):
+        pixel = (x + 0.5, y + 0.5)
+        expected = np.array(view3d_utils.region_2d_to_vector_3d(region, rv3d, pixel))
+        # view3d_utils unprojects in float32 a point just past the near plane (0.01)
+        # and subtracts the eye, 9 units away: ~1e-4 of cancellation
+        np.testing.assert_allclose(rays.directions[y * region.width + x], expected, atol=5e-4)
+        origin = np.array(view3d_utils.region_2d_to_origin_3d(region, rv3d, pixel))
+        np.testing.assert_allclose(rays.origins, origin, atol=1e-5)
+
+
+def spheres_scene():
+    """Sphere Empties only (the native backend's one-call render) and a sun."""
+    add_camera()
+    for k in range(12):
+        add_sphere(f"Sphere {k}", (1.5 * (k % 4) - 2.25, 1.2 * (k // 4), 0.8 * (k % 3)), 0.6)
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.rotation_euler = (0.9, 0.3, 0.4)
+    bpy.context.scene.collection.objects.link(sun)
+
+
+def test_the_quarter_frame_comes_first_and_every_redraw_casts_one_step():
+    spheres_scene()
+    bpy.context.scene.cg_geometry.render.samples = 2
+    region, space = view()
+    viewport = addon_module("scene.viewport")
+    frames = viewport.ViewportRender()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    frames.follow(region, space.region_3d, depsgraph)
+    sizes = [(job.caster.width, job.caster.height) for job in frames.jobs]
+    quarter = (region.width // 4, region.height // 4)
+    assert sizes == [quarter, (region.width, region.height)]
+    shapes, redraws = [], 0
+    while not frames.finished:
+        done = frames.jobs[0].done
+        frames.advance()
+        redraws += 1
+        if frames.jobs:
+            assert frames.jobs[0].done - done <= viewport.RAYS_PER_STEP or done == 0
+        if frames.image is not None and (not shapes or shapes[-1] != frames.image.shape):
+            shapes.append(frames.image.shape)
+    assert shapes == [(*quarter[::-1], 4), (region.height, region.width, 4)]
+    samples = bpy.context.scene.cg_geometry.render.samples
+    steps = math.ceil(quarter[0] * quarter[1] / viewport.RAYS_PER_STEP) + math.ceil(
+        region.width * region.height / (viewport.RAYS_PER_STEP // samples)
+    )
+    assert redraws == steps
+    # the same view again: nothing to do; a changed scene starts over (a moved view
+    # too: the view matrices are part of the key, but only a redraw moves them)
+    frames.follow(region, space.region_3d, depsgraph)
+    assert frames.finished
+    frames.scene_changed()
+    frames.follow(region, space.region_3d, depsgraph)
+    assert len(frames.jobs) == 2
+
+
+def test_the_viewport_frame_is_the_f12_render_of_the_same_view(tmp_path):
+    """A camera set up like the viewport (the viewport's 72 mm sensor is a 36 mm one at
+    half the lens), the scene at the region's size."""
+    spheres_scene()
+    camera = bpy.context.scene.camera
+    region, space = view()
+    rv3d = space.region_3d
+    # the camera where the startup view is (its matrices are what the view draws with)
+    camera.matrix_world = rv3d.view_matrix.inverted()
+    camera.data.lens = space.lens / 2.0
+    camera.data.sensor_fit = "HORIZONTAL"
+    camera.data.clip_start, camera.data.clip_end = space.clip_start, space.clip_end
+    scene = bpy.context.scene
+    scene.render.resolution_x, scene.render.resolution_y = region.width, region.height
+    scene.cg_geometry.render.samples = 1
+    frames = addon_module("scene.viewport").ViewportRender()
+    frames.follow(region, rv3d, bpy.context.evaluated_depsgraph_get())
+    while not frames.finished:
+        frames.advance()
+    render_exr(tmp_path / "f12.exr")
+    f12 = read_exr(tmp_path / "f12.exr")["Combined"]
+    # lit pixels (the world is black): where a sphere faces the sun
+    hit_viewport = frames.image[..., :3].max(axis=-1) > 0
+    hit_f12 = f12[..., :3].max(axis=-1) > 0
+    agreement = np.mean(hit_viewport == hit_f12)
+    print(f"viewport vs F12: {agreement:.5f} of {hit_f12.size} pixels agree")
+    assert hit_f12.mean() > 0.01 and agreement >= 0.999
+    # the same colours, but for silhouette pixels the two camera models round apart
+    close = np.all(np.abs(frames.image - f12) <= 1e-3, axis=-1)
+    assert close.mean() >= 0.9995
