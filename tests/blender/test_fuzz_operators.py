@@ -519,8 +519,11 @@ def test_shape_fits_follow_the_rule_for_coincident_points_and_the_core(
         np.testing.assert_allclose(props.centre, points.mean(axis=0), atol=reach)
         assert abs(np.dot(props.normal, expected.normal)) == pytest.approx(1.0, abs=1e-4)
     else:
-        np.testing.assert_allclose(props.centre, expected.centre, atol=reach + 1e-4 * size)
-        assert props.radius == pytest.approx(expected.radius, abs=reach + 1e-4 * size)
+        # Nearly flat points fit a huge sphere (radius 4e4 from 7 points on a squashed
+        # unit sphere): its float32 properties round to 6e-8 of their size.
+        reach += 1e-4 * size
+        np.testing.assert_allclose(props.centre, expected.centre, rtol=1e-6, atol=reach)
+        assert props.radius == pytest.approx(expected.radius, rel=1e-6, abs=reach)
 
 
 # --- rotate_quaternion ------------------------------------------------------------------------
@@ -610,7 +613,10 @@ def test_slerp_keys_follow_mathutils_slerp(start, end, frame_start, length):
     bag = obj.animation_data.action.layers[0].strips[0].channelbags[0]
     curves = [bag.fcurves.find("rotation_quaternion", index=i) for i in range(4)]
     for frame in range(frame_start, frame_end + 1):
-        expected = q0.slerp(q1, (frame - frame_start) / length)  # shortest path
+        # Shortest path. mathutils' slerp of ends within about 1.6° of each other
+        # interpolates linearly without normalising (Blender's interp_qt_qtqt), which
+        # shortens the quaternion by up to 2e-5: normalised, it is the rotation.
+        expected = q0.slerp(q1, (frame - frame_start) / length).normalized()
         keyed = Quaternion([curve.evaluate(frame) for curve in curves])
         assert abs(keyed.normalized().dot(expected)) == pytest.approx(1.0, abs=1e-5)
 
@@ -640,10 +646,6 @@ def test_convert_rotation_mode_keeps_every_world_matrix(placed, source, target, 
 
 
 # --- make_quaternions_continuous ----------------------------------------------------------------
-
-
-def unit_quaternion():
-    return st.tuples(*(real(-1.0, 1.0),) * 4).filter(lambda q: np.linalg.norm(q) > 0.2)
 
 
 def keyed_rotations(obj, frames):
