@@ -4,7 +4,7 @@
 """Point queries on analytic surfaces: the closest point, the signed distance, inside.
 
 For each query point ``p`` and the surfaces of a :class:`.surfaces.SceneSurfaces`
-(spheres, point-cloud points, ellipsoids, sphere, ellipsoid and cylinder quadrics),
+(spheres, point-cloud points, ellipsoids, sphere, ellipsoid, cylinder and cone quadrics),
 :func:`closest_points` finds the *nearest surface* (the smallest unsigned distance
 from ``p`` to the surface itself, not to the solid; ties go to the earlier group, then
 to the lowest index, as the rays' ties do) and gives, as a :class:`PointQuery`:
@@ -37,15 +37,17 @@ How each distance is computed, and how exact it is:
   ``1e-8`` semi-axes of the surface the evaluation of the root's function (whose terms
   are rounded once) bounds the error to a few ulps of the semi-axes instead.
 
-- Cylinders (cylinder quadrics, clipped or not, kept circular by a similarity
-  transform): the radial distance ``(u² + v² - R²) / (√(u² + v²) + R)`` in the
-  cylinder's frame, the numerator in twice the working precision; beyond the clip range
-  the nearest point is on the rim. An open surface: the distance is never negative.
+- Cylinders and cones (quadrics, clipped or not, kept circular by a similarity
+  transform): closed forms in their frames. A cylinder's radial distance is
+  ``(u² + v² - R²) / (√(u² + v²) + R)``; a cone's distance to its generator
+  ``(u² + v² - (a w)²) / ((√(u² + v²) + a |w|) √(1 + a²))``; both numerators in twice
+  the working precision. Beyond the clip range the nearest point is on a rim (or the
+  cone's apex). Open surfaces: the distance is never negative, no point is inside.
   Every pair is tested, in numpy on both backends (quadric Empties are few).
 
-Other quadrics (cones, paraboloids, hyperboloids, cylinders scaled unevenly or sheared)
-and clipped spheres and ellipsoids are not handled: :func:`closest_points` raises
-:class:`UnsupportedSurfaceError` naming the shape.
+Other quadrics (paraboloids, hyperboloids, cylinders and cones scaled unevenly or
+sheared) and clipped spheres and ellipsoids are not handled: :func:`closest_points`
+raises :class:`UnsupportedSurfaceError` naming the shape.
 
 Backends: the native library (:mod:`.native`) walks the rays' 4-wide BVH over the
 spheres, nearest box first, and prunes every box farther than the nearest surface
@@ -91,8 +93,8 @@ _NO_INDEX = np.iinfo(np.int64).max
 
 
 class UnsupportedSurfaceError(GeometryError):
-    """A surface the point queries do not handle (a cone, paraboloid, hyperboloid, an
-    elliptic cylinder, a clipped sphere or ellipsoid)."""
+    """A surface the point queries do not handle (a paraboloid, a hyperboloid, an
+    elliptic cylinder or cone, a clipped sphere or ellipsoid)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -629,25 +631,26 @@ def _ellipsoid_nearest(points, frames: EllipsoidFrames, threads, use_native: boo
 
 
 @dataclass(frozen=True, eq=False)
-class CylinderFrames:
-    """Circular cylinders in world units: ``rotation`` ``(K, 3, 3)`` (world → local, its
-    last row the axis), ``center`` ``(K, 3)``, ``radius`` ``(K,)`` and the clip range
-    ``z_low``, ``z_high`` ``(K,)`` along the axis from the centre (``∓inf`` unclipped)."""
+class AxialFrames:
+    """Quadrics of revolution in world units: ``rotation`` ``(K, 3, 3)`` (world → local,
+    its last row the axis), ``center`` ``(K, 3)``, ``size`` ``(K,)`` (a cylinder's
+    radius; a cone's slope, the radius at unit height) and the clip range ``z_low``,
+    ``z_high`` ``(K,)`` along the axis from the centre (``∓inf`` unclipped)."""
 
     rotation: np.ndarray
     center: np.ndarray
-    radius: np.ndarray
+    size: np.ndarray
     z_low: np.ndarray
     z_high: np.ndarray
 
     def __len__(self) -> int:
-        return len(self.radius)
+        return len(self.size)
 
 
 def similarity_scale(matrix) -> float | None:
     """``s`` when the linear part of the affine ``matrix`` is ``s`` times an orthogonal
-    matrix (to :data:`.surfaces.SCALED_ROTATION_TOLERANCE`), else None: a cylinder under
-    it stays circular."""
+    matrix (to :data:`.surfaces.SCALED_ROTATION_TOLERANCE`), else None: a cylinder or
+    cone under it stays circular."""
     linear = np.asarray(matrix)[:3, :3]
     gram = linear.T @ linear
     scale = float(np.sqrt(np.median(np.diag(gram))))
@@ -655,27 +658,47 @@ def similarity_scale(matrix) -> float | None:
     return scale if deviation <= SCALED_ROTATION_TOLERANCE * scale**2 else None
 
 
-def cylinder_frames(quadrics) -> CylinderFrames:
-    """The world cylinders of cylinder quadrics under similarity transforms."""
-    rotations, centers, radii, lows, highs = [], [], [], [], []
+def axial_frames(quadrics) -> AxialFrames:
+    """The world frames of cylinder or cone quadrics under similarity transforms (a
+    cylinder's radius scales with the transform, a cone's slope does not)."""
+    rotations, centers, sizes, lows, highs = [], [], [], [], []
     for quadric in quadrics:
         scale = similarity_scale(quadric.to_world)
         rotations.append(quadric.to_world[:3, :3].T / scale)
         centers.append(quadric.to_world[:3, 3])
-        radii.append(scale * quadric.semi_axes[0])
+        sizes.append(quadric.semi_axes[0] * (scale if quadric.shape == "CYLINDER" else 1.0))
         low, high = quadric.z_range if quadric.z_range is not None else (-np.inf, np.inf)
         lows.append(scale * low)
         highs.append(scale * high)
-    return CylinderFrames(
+    return AxialFrames(
         *(np.array(values).reshape(shape) for values, shape in (
-            (rotations, (-1, 3, 3)), (centers, (-1, 3)), (radii, -1), (lows, -1), (highs, -1)
+            (rotations, (-1, 3, 3)), (centers, (-1, 3)), (sizes, -1), (lows, -1), (highs, -1)
         ))
     )  # fmt: skip
 
 
+def _axial_to_world(rotation, vector):
+    """``Rᵀ v`` per component, in a fixed order."""
+    return [
+        (rotation[:, 0, j] * vector[0] + rotation[:, 1, j] * vector[1])
+        + rotation[:, 2, j] * vector[2]
+        for j in range(3)
+    ]
+
+
+def _radial_direction(local):
+    """The unit radial direction ``(u, v) / √(u² + v²)`` (``(1, 0)`` on the axis) and
+    ``√(u² + v²)``."""
+    length = np.sqrt(local[0] * local[0] + local[1] * local[1])
+    on_axis = length == 0.0
+    safe = np.where(on_axis, 1.0, length)
+    direction = [np.where(on_axis, 1.0, local[0] / safe), np.where(on_axis, 0.0, local[1] / safe)]
+    return direction, length
+
+
 def cylinder_pairs(points, rotation, center, radius, z_low, z_high):
     """Distance, closest point and outward normal of point/cylinder pairs (``(P, ...)``
-    arrays as :class:`CylinderFrames` holds them).
+    arrays as :class:`AxialFrames` holds them, ``radius`` its ``size``).
 
     In the cylinder's frame ``(u, v, w)`` (``w`` along the axis), the radial distance
     ``√(u² + v²) - R`` is ``(u² + v² - R²) / (√(u² + v²) + R)`` with the numerator in
@@ -686,42 +709,94 @@ def cylinder_pairs(points, rotation, center, radius, z_low, z_high):
     local, _ = _local(points, rotation, center)
     planar = np.stack([local[0], local[1], np.zeros_like(local[0])], axis=-1)
     _, c = offset_and_c(planar, np.zeros(3), radius)
-    length = np.sqrt(local[0] * local[0] + local[1] * local[1])
+    direction, length = _radial_direction(local)
     radial = c / (length + radius)
     clipped = np.minimum(np.maximum(local[2], z_low), z_high)
     gap = local[2] - clipped
     distance = np.where(gap == 0.0, np.abs(radial), np.sqrt(radial * radial + gap * gap))
-    on_axis = length == 0.0
-    safe = np.where(on_axis, 1.0, length)
-    direction = [np.where(on_axis, 1.0, local[0] / safe), np.where(on_axis, 0.0, local[1] / safe)]
-
-    def to_world(vector):
-        return [
-            (rotation[:, 0, j] * vector[0] + rotation[:, 1, j] * vector[1])
-            + rotation[:, 2, j] * vector[2]
-            for j in range(3)
-        ]
-
-    surface = to_world([radius * direction[0], radius * direction[1], clipped])
+    surface = _axial_to_world(rotation, [radius * direction[0], radius * direction[1], clipped])
     point = [center[:, j] + surface[j] for j in range(3)]
-    normal = to_world([direction[0], direction[1], np.zeros_like(radial)])
+    normal = _axial_to_world(rotation, [direction[0], direction[1], np.zeros_like(radial)])
     return distance, point, normal, np.zeros(len(distance), dtype=bool)
 
 
-def _cylinder_nearest(points, frames: CylinderFrames) -> _Nearest:
-    """Every point against every cylinder (few: quadric Empties), in numpy on every
-    backend (the same bits by construction)."""
+def _nappe(rho, w, slope, length, sign, z_low, z_high):
+    """The point nearest to ``(rho, w)`` on one nappe of the cone ``rho = slope |w|``
+    (``sign`` +1 above the apex, -1 below), within the clip range: ``(rho_c, w_c)``,
+    whether it lies inside the generator (not at the apex or a rim), and whether the clip
+    range leaves any of the nappe."""
+    low = np.where(sign > 0, np.maximum(z_low, 0.0), -np.minimum(z_high, 0.0)) * length
+    high = np.where(sign > 0, z_high, -z_low) * length
+    along = (slope * rho + sign * w) / length  # the projection onto the generator
+    t = np.minimum(np.maximum(along, low), high)
+    interior = (t == along) & (t > 0.0)
+    return t * (slope / length), sign * t / length, interior, low <= high
+
+
+def cone_pairs(points, rotation, center, slope, z_low, z_high):
+    """Distance, closest point and outward normal of point/cone pairs (``(P, ...)``
+    arrays as :class:`AxialFrames` holds them; ``slope`` the radius at unit height).
+
+    The double cone ``√(u² + v²) = slope |w|`` in its frame: in the half-plane of
+    ``(ρ, w)`` each nappe is a ray from the apex along ``(slope, ±1)``; the nearest point
+    is the projection onto the nearer ray, clamped to the clip range (then at a rim, or
+    the apex). Off the rims and the apex the distance is ``|ρ - slope |w|| / √(1 +
+    slope²)``, as ``(u² + v² - (slope w)²) / ((ρ + slope |w|) √(1 + slope²))`` with
+    ``slope |w|`` exact (two doubles) and the numerator in twice the working precision,
+    so no digit is lost near the surface. An open surface: the distance is never
+    negative and no point is inside.
+    """
+    local, _ = _local(points, rotation, center)
+    direction, rho = _radial_direction(local)
+    w = local[2]
+    length = np.sqrt(1.0 + slope * slope)
+    planar = np.stack([local[0], local[1], np.zeros_like(w)], axis=-1)
+    upper, lower = _two_product(slope, np.abs(w))  # slope |w| = upper + lower exactly
+    _, c = offset_and_c(planar, np.zeros(3), upper)
+    numerator = c - (2.0 * upper * lower + lower * lower)  # u² + v² - (slope w)²
+    choice = None
+    for sign in (1.0, -1.0):
+        rho_c, w_c, interior, exists = _nappe(rho, w, slope, length, sign, z_low, z_high)
+        with np.errstate(divide="ignore", invalid="ignore"):  # 0 / 0 at the apex: unused
+            across = np.where(
+                sign * w >= 0.0,
+                np.abs(numerator) / ((rho + upper) * length),
+                (rho + upper) / length,  # the other nappe's side: a sum, no cancellation
+            )
+        d_rho, d_w = rho - rho_c, w - w_c
+        distance = np.where(interior, across, np.sqrt(d_rho * d_rho + d_w * d_w))
+        # outward (away from the axis) normal of the nappe, in the half-plane
+        candidate = (np.where(exists, distance, np.inf), rho_c, w_c, 1.0 / length,
+                     -sign * slope / length)  # fmt: skip
+        if choice is None:
+            choice = candidate
+            continue
+        nearer = candidate[0] < choice[0]
+        choice = tuple(np.where(nearer, a, b) for a, b in zip(candidate, choice, strict=True))
+    distance, rho_c, w_c, normal_rho, normal_w = choice
+    surface = _axial_to_world(rotation, [rho_c * direction[0], rho_c * direction[1], w_c])
+    point = [center[:, j] + surface[j] for j in range(3)]
+    normal = _axial_to_world(
+        rotation, [normal_rho * direction[0], normal_rho * direction[1], normal_w]
+    )
+    return distance, point, normal, np.zeros(len(distance), dtype=bool)
+
+
+def _axial_nearest(points, frames: AxialFrames, pairs) -> _Nearest:
+    """Every point against every cylinder or cone (few: quadric Empties) through
+    ``pairs`` (:func:`cylinder_pairs` or :func:`cone_pairs`), in numpy on every backend
+    (the same bits by construction)."""
 
     def bounds(rows, ids):
         shape = (len(rows), len(ids))
         return np.zeros(shape), np.full(shape, np.inf), np.zeros(shape, dtype=bool)
 
     def exact(rows, ids):
-        distance, point, normal, inside = cylinder_pairs(
+        distance, point, normal, inside = pairs(
             points[rows],
             frames.rotation[ids],
             frames.center[ids],
-            frames.radius[ids],
+            frames.size[ids],
             frames.z_low[ids],
             frames.z_high[ids],
         )
@@ -751,12 +826,15 @@ def _remapped(nearest: _Nearest, indices) -> _Nearest:
     return _Nearest(nearest.distance, nearest.point, nearest.normal, index, nearest.inside)
 
 
+AXIAL_SHAPES = {"CYLINDER": cylinder_pairs, "CONE": cone_pairs}
+
+
 def handles_quadric(quadric) -> bool:
     """Whether the point queries handle ``quadric``: an unclipped sphere or ellipsoid, or a
-    cylinder (clipped or not) that a similarity transform keeps circular."""
+    cylinder or cone (clipped or not) that a similarity transform keeps circular."""
     if quadric.shape in ("SPHERE", "ELLIPSOID"):
         return quadric.z_range is None
-    return quadric.shape == "CYLINDER" and similarity_scale(quadric.to_world) is not None
+    return quadric.shape in AXIAL_SHAPES and similarity_scale(quadric.to_world) is not None
 
 
 def _require_handled(index: int, quadric) -> None:
@@ -766,16 +844,16 @@ def _require_handled(index: int, quadric) -> None:
             "{index}); remove its height range",
             index=index,
         )
-    if quadric.shape == "CYLINDER" and not handles_quadric(quadric):
+    if quadric.shape in AXIAL_SHAPES and not handles_quadric(quadric):
         raise UnsupportedSurfaceError(
-            "closest points are computed on circular cylinders only: quadric {index} is "
-            "scaled unevenly or sheared",
+            "closest points are computed on circular cylinders and cones only: quadric "
+            "{index} is scaled unevenly or sheared",
             index=index,
         )
-    if quadric.shape not in ("SPHERE", "ELLIPSOID", "CYLINDER"):
+    if quadric.shape not in ("SPHERE", "ELLIPSOID", *AXIAL_SHAPES):
         raise UnsupportedSurfaceError(
-            "closest points are computed on spheres, ellipsoids and cylinders only, not on "
-            "the {shape} quadric {index}",
+            "closest points are computed on spheres, ellipsoids, cylinders and cones only, "
+            "not on the {shape} quadric {index}",
             shape=quadric.shape.lower().replace("_", " "),
             index=index,
         )
@@ -783,20 +861,23 @@ def _require_handled(index: int, quadric) -> None:
 
 def _quadric_search(group: QuadricGroup):
     """The search over a group of quadrics: its spheres and ellipsoids as ellipsoids, its
-    cylinders as cylinders, merged by quadric index. Raises
+    cylinders and cones in their frames, merged by quadric index. Raises
     :class:`UnsupportedSurfaceError` for a quadric not handled."""
     for index, quadric in enumerate(group.quadrics):
         _require_handled(index, quadric)
-    round_ones = np.array([q.shape != "CYLINDER" for q in group.quadrics])
-    ellipsoids = np.flatnonzero(round_ones)
-    cylinders = np.flatnonzero(~round_ones)
+    shapes = np.array([quadric.shape for quadric in group.quadrics])
+    ellipsoids = np.flatnonzero(~np.isin(shapes, list(AXIAL_SHAPES)))
     frames = EllipsoidFrames.from_matrices(
         [
             group.quadrics[i].to_world @ np.diag([*group.quadrics[i].semi_axes, 1.0])
             for i in ellipsoids
         ]
     )
-    tubes = cylinder_frames([group.quadrics[i] for i in cylinders])
+    axial = [
+        (members, axial_frames([group.quadrics[i] for i in members]), pairs)
+        for shape, pairs in AXIAL_SHAPES.items()
+        if len(members := np.flatnonzero(shapes == shape))
+    ]
 
     def search(points, threads, use_native):
         parts = []
@@ -804,9 +885,12 @@ def _quadric_search(group: QuadricGroup):
             parts.append(
                 _remapped(_ellipsoid_nearest(points, frames, threads, use_native), ellipsoids)
             )
-        if len(cylinders):
-            parts.append(_remapped(_cylinder_nearest(points, tubes), cylinders))
-        return parts[0] if len(parts) == 1 else _merge_nearest(*parts)
+        for members, shape_frames, pairs in axial:
+            parts.append(_remapped(_axial_nearest(points, shape_frames, pairs), members))
+        nearest = parts[0]
+        for part in parts[1:]:
+            nearest = _merge_nearest(nearest, part)
+        return nearest
 
     return search
 
@@ -849,7 +933,7 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
         The query points (world space).
     surfaces : SceneSurfaces
         Spheres, point clouds, ellipsoids, unclipped sphere or ellipsoid quadrics and
-        circular cylinder quadrics.
+        circular cylinder and cone quadrics.
     threads : int or None
         Threads of the native backend (default every core); numpy ignores it.
 
@@ -866,8 +950,8 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     InsufficientInputError
         ``surfaces`` holds no surface.
     UnsupportedSurfaceError
-        A cone, paraboloid, hyperboloid, elliptic cylinder or clipped sphere or ellipsoid
-        among ``surfaces``.
+        A paraboloid, hyperboloid, elliptic cylinder or cone, or a clipped sphere or
+        ellipsoid among ``surfaces``.
     """
     return closest_points_built(points, surfaces, threads, {})
 

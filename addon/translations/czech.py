@@ -1080,28 +1080,29 @@ CLOSEST_POINTS = {
         "„{name}“ má v prvku {index} polohu s NaN nebo nekonečnem (nebo mimo rozsah čísel); "
         "opravte jeho geometrii",
     "No analytic surface to measure to besides the objects measured (closest points are "
-    "computed on spheres, ellipsoids, circular cylinders and point clouds, not on other "
-    "quadrics): add a sphere Empty, an ellipsoid or a point cloud":
+    "computed on spheres, ellipsoids, circular cylinders and cones and point clouds, not "
+    "on other quadrics): add a sphere Empty, an ellipsoid or a point cloud":
         "Kromě měřených objektů tu není žádná analytická plocha, ke které by se měřilo "
-        "(nejbližší body se počítají na koulích, elipsoidech, kruhových válcích a mračnech "
-        "bodů, ne na jiných kvadrikách): přidejte kulový Empty, elipsoid nebo mračno bodů",
+        "(nejbližší body se počítají na koulích, elipsoidech, kruhových válcích a kuželech "
+        "a na mračnech bodů, ne na jiných kvadrikách): přidejte kulový Empty, elipsoid nebo "
+        "mračno bodů",
     "Left out {count} quadric(s) whose shape has no closest points here (only spheres, "
-    "unclipped ellipsoids and circular cylinders have): {names}":
+    "unclipped ellipsoids, circular cylinders and cones have): {names}":
         "Vynechané kvadriky (počet: {count}), jejichž tvar tu nejbližší body nemá (mají je "
-        "jen koule, neoříznuté elipsoidy a kruhové válce): {names}",
+        "jen koule, neoříznuté elipsoidy, kruhové válce a kužely): {names}",
     # The core's checks.
-    "closest points are computed on spheres, ellipsoids and cylinders only, not on the "
-    "{shape} quadric {index}":
-        "nejbližší body se počítají jen na koulích, elipsoidech a válcích, ne na kvadrice "
-        "{index} ({shape})",
+    "closest points are computed on spheres, ellipsoids, cylinders and cones only, not on "
+    "the {shape} quadric {index}":
+        "nejbližší body se počítají jen na koulích, elipsoidech, válcích a kuželech, ne na "
+        "kvadrice {index} ({shape})",
     "closest points are not computed on clipped spheres and ellipsoids (quadric {index}); "
     "remove its height range":
         "nejbližší body se na oříznutých koulích a elipsoidech nepočítají (kvadrika {index}); "
         "odstraňte její rozsah výšky",
-    "closest points are computed on circular cylinders only: quadric {index} is scaled "
-    "unevenly or sheared":
-        "nejbližší body se počítají jen na kruhových válcích: kvadrika {index} má nestejné "
-        "měřítko nebo zkosení",
+    "closest points are computed on circular cylinders and cones only: quadric {index} is "
+    "scaled unevenly or sheared":
+        "nejbližší body se počítají jen na kruhových válcích a kuželech: kvadrika {index} má "
+        "nestejné měřítko nebo zkosení",
     "closest points are not computed on surfaces of kind {kind}":
         "nejbližší body se na plochách druhu {kind} nepočítají",
     "there is no surface to measure the distance to":

@@ -212,7 +212,7 @@ def test_refusals_leave_the_mesh_alone():
     select([grid])
     with pytest.raises(RuntimeError, match="No visible sphere Empty or quadric"):
         bpy.ops.cg_geometry.closest_points_from_mesh()
-    quadric_empty("Funnel", shape="CONE")
+    quadric_empty("Bowl", shape="PARABOLOID")
     select([grid])
     with pytest.raises(RuntimeError, match="not on other quadrics"):
         bpy.ops.cg_geometry.closest_points_from_mesh()

@@ -30,7 +30,7 @@ from addon.geometry.point_queries import (
     ellipsoid_pairs,
     sphere_pairs,
 )
-from addon.geometry.quadrics import QuadricGroup, cone, cylinder, ellipsoid, sphere
+from addon.geometry.quadrics import QuadricGroup, cone, cylinder, ellipsoid, paraboloid, sphere
 from addon.geometry.ray_scene import RayScene, SceneClosedError
 from addon.geometry.surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
 
@@ -403,9 +403,11 @@ def test_no_points_give_empty_results(each_backend):
             "singular",
         ),
         (
-            lambda: closest_points([[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([cone(1.0)]),))),
+            lambda: closest_points(
+                [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([paraboloid(1.0)]),))
+            ),
             UnsupportedSurfaceError,
-            "not on the cone quadric 0",
+            "not on the paraboloid quadric 0",
         ),
         (
             lambda: closest_points(
@@ -415,7 +417,7 @@ def test_no_points_give_empty_results(each_backend):
                 ),
             ),
             UnsupportedSurfaceError,
-            "circular cylinders only: quadric 0 is scaled unevenly",
+            "circular cylinders and cones only: quadric 0 is scaled unevenly",
         ),
         (
             lambda: closest_points(
@@ -510,3 +512,45 @@ def test_quadric_groups_mix_ellipsoids_and_cylinders_by_index(each_backend):
     assert result.index.tolist() == [0, 1]
     assert result.distance.tolist() == [-0.4, 1.75]
     assert result.inside.tolist() == [1, 0]
+
+
+def cone_reference(point, slope, clip):
+    """Distance from ``point`` to the double cone of ``slope`` about the line y = -0.5,
+    z = 0.25 with its apex at x = 1.5 (``clip``: its x range from the apex, or None), at
+    50 digits: the nearer nappe's ray, the projection clamped to the clip range."""
+    x, y, z = (mpmath.mpf(float(v)) for v in point)
+    w, rho = x - mpmath.mpf(1.5), mpmath.sqrt((y + 0.5) ** 2 + (z - 0.25) ** 2)
+    a = mpmath.mpf(slope)
+    length = mpmath.sqrt(1 + a * a)
+    low, high = (-mpmath.inf, mpmath.inf) if clip is None else map(mpmath.mpf, clip)
+    best = mpmath.inf
+    for sign, (t_low, t_high) in ((1, (max(low, 0), high)), (-1, (-min(high, 0), -low))):
+        if t_low > t_high:
+            continue
+        t = min(max((a * rho + sign * w) / length, t_low * length), t_high * length)
+        best = min(best, mpmath.sqrt((rho - t * a / length) ** 2 + (w - sign * t / length) ** 2))
+    return best
+
+
+@pytest.mark.parametrize("height", [None, (-1.0, 0.5), (0.25, 1.0)])
+def test_cone_distances_are_within_4_ulp_of_50_digits(each_backend, height):
+    rng = np.random.default_rng(13)
+    slope = 0.75
+    surfaces = SceneSurfaces(
+        extra=(QuadricGroup([cone(slope, height).transformed(CYLINDER_MATRIX)]),)
+    )
+    # on the upper nappe at w = 2 (radius 1.5), a hair off it; the apex; the axis
+    near = np.array([[3.5, -0.5 + 1.5 * (1 + e), 0.25] for e in (1e-12, -1e-12, 1e-8, -1e-6)])
+    special = np.array([[1.5, -0.5, 0.25], [1.5, 3.0, 0.25], [-1.0, -0.5, 0.25]])
+    points = np.concatenate([rng.uniform(-4, 4, (120, 3)), near, special])
+    result = closest_points(points, surfaces)
+    clip = None if height is None else (2 * height[0], 2 * height[1])
+    worst = max(
+        ulps_off(d, cone_reference(p, slope, clip))
+        for d, p in zip(result.distance, points, strict=True)
+    )
+    assert worst <= ULPS
+    assert not result.inside.any() and np.all(result.distance >= 0)
+    local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
+    assert np.allclose(np.hypot(local[0], local[1]), slope * np.abs(local[2]), atol=1e-14)
+    assert np.allclose(np.linalg.norm(result.normal, axis=1), 1.0)
