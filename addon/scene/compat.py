@@ -10,6 +10,15 @@ number) and falls back on the older spelling.
 - F-Curve creation in an action's channelbag: 5.0 added ``group_name`` to
   ``ActionChannelbagFCurves.new()``; 4.5 creates the curve outside any group, so it is
   put in the (found or new) group afterwards.
+- Multilayer OpenEXR output: 5.0 made it a media type of its own
+  (``image_settings.media_type = 'MULTI_LAYER_IMAGE'``); 4.5 spells it as a file format
+  (``file_format = 'OPEN_EXR_MULTILAYER'``).
+- Node-based materials and worlds: 5.0 made every material and world use its nodes
+  and deprecated ``use_nodes`` (reading it warns).
+- Render pass names: 5.0 renamed Cycles' (and every engine's) built-in passes
+  "IndexOB" to "Object Index" and "AO" to "Ambient Occlusion", in the release that
+  made media types; the media type stands for the rename (the names themselves exist
+  only once a render has run).
 """
 
 import bpy
@@ -31,3 +40,39 @@ def new_fcurve(bag, data_path: str, index: int, group_name: str):
     fcurve = bag.fcurves.new(data_path, index=index)
     fcurve.group = bag.groups.get(group_name) or bag.groups.new(group_name)
     return fcurve
+
+
+HAS_MEDIA_TYPE = "media_type" in bpy.types.ImageFormatSettings.bl_rna.properties
+
+
+def set_multilayer_exr(image_settings) -> None:
+    """Make ``image_settings`` (e.g. ``scene.render.image_settings``) write multilayer
+    OpenEXR files, every pass of every view layer in one file."""
+    if HAS_MEDIA_TYPE:
+        image_settings.media_type = "MULTI_LAYER_IMAGE"
+    image_settings.file_format = "OPEN_EXR_MULTILAYER"
+
+
+def is_multilayer_exr(image_settings) -> bool:
+    """Whether ``image_settings`` write multilayer OpenEXR files."""
+    if HAS_MEDIA_TYPE and image_settings.media_type != "MULTI_LAYER_IMAGE":
+        return False
+    return image_settings.file_format == "OPEN_EXR_MULTILAYER"
+
+
+# The built-in passes whose names differ (see the module); the others are the same.
+PASS_NAMES = {"IndexOB": "Object Index", "AO": "Ambient Occlusion"} if HAS_MEDIA_TYPE else {}
+
+
+def pass_name(name: str) -> str:
+    """The running Blender's name of the built-in pass 4.5 calls ``name``."""
+    return PASS_NAMES.get(name, name)
+
+
+def uses_nodes(datablock) -> bool:
+    """Whether a material or world renders through its node tree (always, where
+    ``use_nodes`` is deprecated)."""
+    prop = type(datablock).bl_rna.properties.get("use_nodes")
+    if prop is None or getattr(prop, "is_deprecated", False):
+        return True
+    return datablock.use_nodes
