@@ -4,7 +4,8 @@
 """Point queries on analytic surfaces: the closest point, the signed distance, inside.
 
 For each query point ``p`` and the surfaces of a :class:`.surfaces.SceneSurfaces`
-(spheres, point-cloud points, ellipsoids, sphere, ellipsoid, cylinder and cone quadrics),
+(spheres, point-cloud points, ellipsoids, and sphere, ellipsoid, cylinder, cone and
+paraboloid quadrics),
 :func:`closest_points` finds the *nearest surface* (the smallest unsigned distance
 from ``p`` to the surface itself, not to the solid; ties go to the earlier group, then
 to the lowest index, as the rays' ties do) and gives, as a :class:`PointQuery`:
@@ -37,17 +38,20 @@ How each distance is computed, and how exact it is:
   ``1e-8`` semi-axes of the surface the evaluation of the root's function (whose terms
   are rounded once) bounds the error to a few ulps of the semi-axes instead.
 
-- Cylinders and cones (quadrics, clipped or not, kept circular by a similarity
-  transform): closed forms in their frames. A cylinder's radial distance is
+- Cylinders, cones and paraboloids of revolution (quadrics, clipped or not, kept
+  circular by a similarity transform): in their frames. The cylinder and the cone have
+  closed forms. A cylinder's radial distance is
   ``(u² + v² - R²) / (√(u² + v²) + R)``; a cone's distance to its generator
   ``(u² + v² - (a w)²) / ((√(u² + v²) + a |w|) √(1 + a²))``; both numerators in twice
-  the working precision. Beyond the clip range the nearest point is on a rim (or the
-  cone's apex). Open surfaces: the distance is never negative, no point is inside.
-  Every pair is tested, in numpy on both backends (quadric Empties are few).
+  the working precision. The paraboloid's nearest point is the one sign change of a
+  cubic, bracketed and bisected (:func:`paraboloid_pairs`), exact to a few ulps of the
+  coordinates. Beyond the clip range the nearest point is on a rim (or the cone's apex).
+  Open surfaces: the distance is never negative, no point is inside. Every pair is
+  tested, in numpy on both backends (quadric Empties are few).
 
-Other quadrics (paraboloids, hyperboloids, cylinders and cones scaled unevenly or
-sheared) and clipped spheres and ellipsoids are not handled: :func:`closest_points`
-raises :class:`UnsupportedSurfaceError` naming the shape.
+Other quadrics (hyperboloids; elliptic cylinders, cones and paraboloids) and clipped
+spheres and ellipsoids are not handled: :func:`closest_points` raises
+:class:`UnsupportedSurfaceError` naming the shape.
 
 Backends: the native library (:mod:`.native`) walks the rays' 4-wide BVH over the
 spheres, nearest box first, and prunes every box farther than the nearest surface
@@ -93,8 +97,8 @@ _NO_INDEX = np.iinfo(np.int64).max
 
 
 class UnsupportedSurfaceError(GeometryError):
-    """A surface the point queries do not handle (a paraboloid, a hyperboloid, an
-    elliptic cylinder or cone, a clipped sphere or ellipsoid)."""
+    """A surface the point queries do not handle (a hyperboloid, an elliptic cylinder,
+    cone or paraboloid, a clipped sphere or ellipsoid)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -666,7 +670,8 @@ def axial_frames(quadrics) -> AxialFrames:
         scale = similarity_scale(quadric.to_world)
         rotations.append(quadric.to_world[:3, :3].T / scale)
         centers.append(quadric.to_world[:3, 3])
-        sizes.append(quadric.semi_axes[0] * (scale if quadric.shape == "CYLINDER" else 1.0))
+        a = quadric.semi_axes[0]
+        sizes.append({"CYLINDER": scale * a, "CONE": a, "PARABOLOID": scale * a * a}[quadric.shape])
         low, high = quadric.z_range if quadric.z_range is not None else (-np.inf, np.inf)
         lows.append(scale * low)
         highs.append(scale * high)
@@ -782,6 +787,64 @@ def cone_pairs(points, rotation, center, slope, z_low, z_high):
     return distance, point, normal, np.zeros(len(distance), dtype=bool)
 
 
+def _bisect_cubic(rho0, w0, k, high):
+    """The root of ``g(ρ) = 2ρ³/k² + ρ (1 - 2 w0 / k) - ρ0`` in ``[0, high]`` (its one
+    sign change on ρ > 0), bisected until the midpoint is an end of the bracket."""
+    low, high = np.zeros_like(rho0), high.copy()
+    active = np.flatnonzero(high > low)
+    for _ in range(MAX_BISECTIONS):
+        if not active.size:
+            break
+        a, b = low[active], high[active]
+        middle = 0.5 * (a + b)
+        moving = (middle != a) & (middle != b)
+        active, middle = active[moving], middle[moving]
+        r, w, kk = middle, w0[active], k[active]
+        g = (2.0 * r * r * r) / (kk * kk) + r * (1.0 - 2.0 * w / kk) - rho0[active]
+        above = g > 0.0
+        high[active[above]] = middle[above]
+        low[active[~above]] = middle[~above]
+    return 0.5 * (low + high)
+
+
+def paraboloid_pairs(points, rotation, center, k, z_low, z_high):
+    """Distance, closest point and outward normal of point/paraboloid pairs (``(P, ...)``
+    arrays as :class:`AxialFrames` holds them; ``k`` the ``a²`` of ``w = ρ² / a²`` in
+    world units).
+
+    In the half-plane ``(ρ, w)`` the squared distance to ``(r, r²/k)`` has one minimum on
+    ``r ≥ 0``: where ``g(r) = 2r³/k² + r (1 - 2 w0/k) - ρ0`` changes sign, bracketed by
+    ``[0, max(ρ0, √(k w0))]`` and bisected to the last bit; on the axis the closed form
+    (the vertex, or ``r = k √((2 w0/k - 1) / 2)`` above the focus' height). The clip range
+    clamps ``r`` (the distance along the parabola is unimodal). Exact to a few ulps of the
+    coordinates: near the surface the distance is a difference of nearly equal
+    coordinates, so its relative error grows as it shrinks. An open surface.
+    """
+    local, _ = _local(points, rotation, center)
+    direction, rho0 = _radial_direction(local)
+    w0 = local[2]
+    high = np.maximum(rho0, np.sqrt(k * np.maximum(w0, 0.0)))
+    on_axis = rho0 == 0.0
+    lifted = np.where(on_axis & (w0 > 0.5 * k), 2.0 * w0 / k - 1.0, 0.0)
+    r = np.where(on_axis, k * np.sqrt(0.5 * lifted), _bisect_cubic(rho0, w0, k, high))
+    with np.errstate(invalid="ignore"):  # no part of the surface in the clip range: inf
+        r_low = np.sqrt(k * np.maximum(z_low, 0.0))
+        r_high = np.sqrt(k * z_high)
+    exists = z_high >= 0.0
+    r = np.minimum(np.maximum(r, r_low), np.where(exists, r_high, r_low))
+    w = (r * r) / k
+    d_rho, d_w = r - rho0, w - w0
+    distance = np.where(exists, np.sqrt(d_rho * d_rho + d_w * d_w), np.inf)
+    slope = 2.0 * r / k  # outward normal ∝ (2r/k, -1): away from the inside above it
+    length = np.sqrt(slope * slope + 1.0)
+    surface = _axial_to_world(rotation, [r * direction[0], r * direction[1], w])
+    point = [center[:, j] + surface[j] for j in range(3)]
+    normal = _axial_to_world(
+        rotation, [slope / length * direction[0], slope / length * direction[1], -1.0 / length]
+    )
+    return distance, point, normal, np.zeros(len(distance), dtype=bool)
+
+
 def _axial_nearest(points, frames: AxialFrames, pairs) -> _Nearest:
     """Every point against every cylinder or cone (few: quadric Empties) through
     ``pairs`` (:func:`cylinder_pairs` or :func:`cone_pairs`), in numpy on every backend
@@ -826,7 +889,7 @@ def _remapped(nearest: _Nearest, indices) -> _Nearest:
     return _Nearest(nearest.distance, nearest.point, nearest.normal, index, nearest.inside)
 
 
-AXIAL_SHAPES = {"CYLINDER": cylinder_pairs, "CONE": cone_pairs}
+AXIAL_SHAPES = {"CYLINDER": cylinder_pairs, "CONE": cone_pairs, "PARABOLOID": paraboloid_pairs}
 
 
 def handles_quadric(quadric) -> bool:
@@ -834,7 +897,12 @@ def handles_quadric(quadric) -> bool:
     cylinder or cone (clipped or not) that a similarity transform keeps circular."""
     if quadric.shape in ("SPHERE", "ELLIPSOID"):
         return quadric.z_range is None
-    return quadric.shape in AXIAL_SHAPES and similarity_scale(quadric.to_world) is not None
+    circular = quadric.semi_axes[0] == quadric.semi_axes[1]
+    return (
+        quadric.shape in AXIAL_SHAPES
+        and circular
+        and similarity_scale(quadric.to_world) is not None
+    )
 
 
 def _require_handled(index: int, quadric) -> None:
@@ -846,14 +914,15 @@ def _require_handled(index: int, quadric) -> None:
         )
     if quadric.shape in AXIAL_SHAPES and not handles_quadric(quadric):
         raise UnsupportedSurfaceError(
-            "closest points are computed on circular cylinders and cones only: quadric "
-            "{index} is scaled unevenly or sheared",
+            "closest points are computed on circular cylinders, cones and paraboloids only: "
+            "quadric {index} is elliptic (its radii differ, or it is scaled unevenly or "
+            "sheared)",
             index=index,
         )
     if quadric.shape not in ("SPHERE", "ELLIPSOID", *AXIAL_SHAPES):
         raise UnsupportedSurfaceError(
-            "closest points are computed on spheres, ellipsoids, cylinders and cones only, "
-            "not on the {shape} quadric {index}",
+            "closest points are computed on spheres, ellipsoids, cylinders, cones and "
+            "paraboloids only, not on the {shape} quadric {index}",
             shape=quadric.shape.lower().replace("_", " "),
             index=index,
         )
@@ -933,7 +1002,7 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
         The query points (world space).
     surfaces : SceneSurfaces
         Spheres, point clouds, ellipsoids, unclipped sphere or ellipsoid quadrics and
-        circular cylinder and cone quadrics.
+        circular cylinder, cone and paraboloid quadrics.
     threads : int or None
         Threads of the native backend (default every core); numpy ignores it.
 
@@ -950,7 +1019,7 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     InsufficientInputError
         ``surfaces`` holds no surface.
     UnsupportedSurfaceError
-        A paraboloid, hyperboloid, elliptic cylinder or cone, or a clipped sphere or
+        A hyperboloid, an elliptic cylinder, cone or paraboloid, or a clipped sphere or
         ellipsoid among ``surfaces``.
     """
     return closest_points_built(points, surfaces, threads, {})

@@ -73,7 +73,8 @@ class CG_OT_closest_points_from_mesh(bpy.types.Operator):
                 self,
                 "WARNING",
                 "Left out {count} quadric(s) whose shape has no closest points here (only "
-                "spheres, unclipped ellipsoids, circular cylinders and cones have): {names}",
+                "spheres, unclipped ellipsoids, circular cylinders, cones and paraboloids have): "
+                "{names}",
                 count=len(result.skipped),
                 names=", ".join(result.skipped),
             )

@@ -20,8 +20,8 @@ and writes on that domain, in world space, for Geometry Nodes and shaders:
 - ``cg_closest_element`` (int): the point of a point cloud (0 for other surfaces);
 - ``cg_inside`` (boolean): whether any closed surface holds the element.
 
-Quadrics of other shapes (paraboloids, hyperboloids, cylinders and cones scaled
-unevenly) and clipped spheres and ellipsoids are left out, and the result names them. An attribute of one of these names but of
+Quadrics of other shapes (hyperboloids; elliptic cylinders, cones and paraboloids) and
+clipped spheres and ellipsoids are left out, and the result names them. An attribute of one of these names but of
 another type or domain is replaced.
 Everything is computed before any data changes; objects in Edit Mode are refused (their
 edits are not in the mesh yet).
@@ -223,8 +223,9 @@ def closest_points_from_objects(context, objects=None, domain: str = "POINT") ->
     if not len(surfaces):
         raise SceneInputError(
             "No analytic surface to measure to besides the objects measured (closest points "
-            "are computed on spheres, ellipsoids, circular cylinders and cones and point "
-            "clouds, not on other quadrics): add a sphere Empty, an ellipsoid or a point cloud"
+            "are computed on spheres, ellipsoids, circular cylinders, cones and paraboloids "
+            "and point clouds, not on hyperboloids): add a sphere Empty, an ellipsoid or a "
+            "point cloud"
         )
     query = closest_points(np.concatenate(positions), surfaces)
     values = _values(query)

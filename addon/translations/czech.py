@@ -1080,29 +1080,29 @@ CLOSEST_POINTS = {
         "„{name}“ má v prvku {index} polohu s NaN nebo nekonečnem (nebo mimo rozsah čísel); "
         "opravte jeho geometrii",
     "No analytic surface to measure to besides the objects measured (closest points are "
-    "computed on spheres, ellipsoids, circular cylinders and cones and point clouds, not "
-    "on other quadrics): add a sphere Empty, an ellipsoid or a point cloud":
+    "computed on spheres, ellipsoids, circular cylinders, cones and paraboloids and point "
+    "clouds, not on hyperboloids): add a sphere Empty, an ellipsoid or a point cloud":
         "Kromě měřených objektů tu není žádná analytická plocha, ke které by se měřilo "
-        "(nejbližší body se počítají na koulích, elipsoidech, kruhových válcích a kuželech "
-        "a na mračnech bodů, ne na jiných kvadrikách): přidejte kulový Empty, elipsoid nebo "
-        "mračno bodů",
+        "(nejbližší body se počítají na koulích, elipsoidech, kruhových válcích, kuželech a "
+        "paraboloidech a na mračnech bodů, ne na hyperboloidech): přidejte kulový Empty, "
+        "elipsoid nebo mračno bodů",
     "Left out {count} quadric(s) whose shape has no closest points here (only spheres, "
-    "unclipped ellipsoids, circular cylinders and cones have): {names}":
+    "unclipped ellipsoids, circular cylinders, cones and paraboloids have): {names}":
         "Vynechané kvadriky (počet: {count}), jejichž tvar tu nejbližší body nemá (mají je "
-        "jen koule, neoříznuté elipsoidy, kruhové válce a kužely): {names}",
+        "jen koule, neoříznuté elipsoidy, kruhové válce, kužely a paraboloidy): {names}",
     # The core's checks.
-    "closest points are computed on spheres, ellipsoids, cylinders and cones only, not on "
-    "the {shape} quadric {index}":
-        "nejbližší body se počítají jen na koulích, elipsoidech, válcích a kuželech, ne na "
-        "kvadrice {index} ({shape})",
+    "closest points are computed on spheres, ellipsoids, cylinders, cones and paraboloids "
+    "only, not on the {shape} quadric {index}":
+        "nejbližší body se počítají jen na koulích, elipsoidech, válcích, kuželech a "
+        "paraboloidech, ne na kvadrice {index} ({shape})",
     "closest points are not computed on clipped spheres and ellipsoids (quadric {index}); "
     "remove its height range":
         "nejbližší body se na oříznutých koulích a elipsoidech nepočítají (kvadrika {index}); "
         "odstraňte její rozsah výšky",
-    "closest points are computed on circular cylinders and cones only: quadric {index} is "
-    "scaled unevenly or sheared":
-        "nejbližší body se počítají jen na kruhových válcích a kuželech: kvadrika {index} má "
-        "nestejné měřítko nebo zkosení",
+    "closest points are computed on circular cylinders, cones and paraboloids only: quadric "
+    "{index} is elliptic (its radii differ, or it is scaled unevenly or sheared)":
+        "nejbližší body se počítají jen na kruhových válcích, kuželech a paraboloidech: "
+        "kvadrika {index} je eliptická (má různé poloměry, nestejné měřítko nebo zkosení)",
     "closest points are not computed on surfaces of kind {kind}":
         "nejbližší body se na plochách druhu {kind} nepočítají",
     "there is no surface to measure the distance to":

@@ -212,9 +212,9 @@ def test_refusals_leave_the_mesh_alone():
     select([grid])
     with pytest.raises(RuntimeError, match="No visible sphere Empty or quadric"):
         bpy.ops.cg_geometry.closest_points_from_mesh()
-    quadric_empty("Bowl", shape="PARABOLOID")
+    quadric_empty("Waist", shape="HYPERBOLOID_ONE_SHEET")
     select([grid])
-    with pytest.raises(RuntimeError, match="not on other quadrics"):
+    with pytest.raises(RuntimeError, match="not on hyperboloids"):
         bpy.ops.cg_geometry.closest_points_from_mesh()
     assert "cg_distance" not in grid.data.attributes
     bpy.ops.object.mode_set(mode="EDIT")

@@ -11,6 +11,7 @@ native bit for bit; and the bad input.
 
 import ctypes
 import functools
+import itertools
 
 import mpmath
 import numpy as np
@@ -30,7 +31,15 @@ from addon.geometry.point_queries import (
     ellipsoid_pairs,
     sphere_pairs,
 )
-from addon.geometry.quadrics import QuadricGroup, cone, cylinder, ellipsoid, paraboloid, sphere
+from addon.geometry.quadrics import (
+    QuadricGroup,
+    cone,
+    cylinder,
+    ellipsoid,
+    hyperboloid_one_sheet,
+    paraboloid,
+    sphere,
+)
 from addon.geometry.ray_scene import RayScene, SceneClosedError
 from addon.geometry.surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
 
@@ -404,10 +413,11 @@ def test_no_points_give_empty_results(each_backend):
         ),
         (
             lambda: closest_points(
-                [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([paraboloid(1.0)]),))
+                [[0, 0, 0]],
+                SceneSurfaces(extra=(QuadricGroup([hyperboloid_one_sheet(1.0, 1.0, 2.0)]),)),
             ),
             UnsupportedSurfaceError,
-            "not on the paraboloid quadric 0",
+            "not on the hyperboloid one sheet quadric 0",
         ),
         (
             lambda: closest_points(
@@ -417,7 +427,7 @@ def test_no_points_give_empty_results(each_backend):
                 ),
             ),
             UnsupportedSurfaceError,
-            "circular cylinders and cones only: quadric 0 is scaled unevenly",
+            "circular cylinders, cones and paraboloids only: quadric 0 is elliptic",
         ),
         (
             lambda: closest_points(
@@ -554,3 +564,51 @@ def test_cone_distances_are_within_4_ulp_of_50_digits(each_backend, height):
     local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
     assert np.allclose(np.hypot(local[0], local[1]), slope * np.abs(local[2]), atol=1e-14)
     assert np.allclose(np.linalg.norm(result.normal, axis=1), 1.0)
+
+
+def paraboloid_reference(point, k, clip):
+    """Distance from ``point`` to the paraboloid ``w = ρ² / k`` about the line y = -0.5,
+    z = 0.25 with its vertex at x = 1.5 (``clip``: its x range, or None), at 50 digits:
+    the smallest over the ends of the range and every root of the cubic, found on a
+    fine grid and bisected."""
+    x, y, z = (mpmath.mpf(float(v)) for v in point)
+    w0, r0 = x - mpmath.mpf(1.5), mpmath.sqrt((y + 0.5) ** 2 + (z - 0.25) ** 2)
+    k = mpmath.mpf(k)
+    low, high = (0, mpmath.inf) if clip is None else (max(mpmath.mpf(clip[0]), 0), clip[1])
+    r_low, r_high = mpmath.sqrt(k * low), mpmath.sqrt(k * high)
+    top = min(r_high, max(r0, mpmath.sqrt(k * max(w0, 0))) + 1)
+
+    def slope(r):
+        return 2 * r**3 / k**2 + r * (1 - 2 * w0 / k) - r0
+
+    candidates = [r_low, top]
+    grid = [r_low + (top - r_low) * i / 200 for i in range(201)]
+    for a, b in itertools.pairwise(grid):
+        if slope(a) * slope(b) <= 0:
+            for _ in range(180):
+                middle = (a + b) / 2
+                a, b = (a, middle) if slope(a) * slope(middle) <= 0 else (middle, b)
+            candidates.append((a + b) / 2)
+    return min(mpmath.sqrt((r - r0) ** 2 + (r * r / k - w0) ** 2) for r in candidates)
+
+
+@pytest.mark.parametrize("height", [None, (0.25, 1.0)])
+def test_paraboloid_distances_agree_with_50_digits(each_backend, height):
+    """Within a few ulps of the distance away from the surface; near it, of the
+    coordinates (the bisected root is exact, the distance a difference of coordinates)."""
+    rng = np.random.default_rng(14)
+    quadric = paraboloid(0.75, None, height).transformed(CYLINDER_MATRIX)
+    surfaces = SceneSurfaces(extra=(QuadricGroup([quadric]),))
+    special = np.array([[1.5, -0.5, 0.25], [3.0, -0.5, 0.25], [1.0, -0.5, 0.25], [2.0, 1, 0.25]])
+    points = np.concatenate([rng.uniform(-4, 4, (80, 3)), special])
+    result = closest_points(points, surfaces)
+    clip = None if height is None else (2 * height[0], 2 * height[1])
+    k = 2 * 0.75**2  # a² in world units: the transform scales by 2
+    for distance, point in zip(result.distance, points, strict=True):
+        reference = paraboloid_reference(point, k, clip)
+        assert abs(mpmath.mpf(float(distance)) - reference) <= 8 * np.spacing(
+            float(reference)
+        ) + 16 * np.spacing(4.0)
+    local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
+    assert np.allclose((local[0] ** 2 + local[1] ** 2) / 0.75**2, local[2], atol=1e-14)
+    assert not result.inside.any()
