@@ -13,12 +13,15 @@ done), and, last, a worker killed by its pid while frames are in flight.
 import json
 import os
 import signal
+import sys
 
 import pytest
 from farm_helpers import FRAMES, frame_bytes, make_scene
 
 from cg_farm import FarmInputError, FrameSettings, render_on_cluster, verify
+from cg_farm.cluster import run_prefix
 from cg_farm.files import sha256_of_file
+from cg_farm.manifest import Manifest, frame_file_name
 
 
 def render(client, blend, output, zip_path, **options):
@@ -121,6 +124,30 @@ def test_frames_outside_the_scene_and_an_unreadable_blend(
     assert not list(tmp_path.glob("frame_*"))
 
 
+def test_workers_can_run_a_blender_executable(
+    local_client, animated_blend, extension_zip, reference_frames, tmp_path
+):
+    """``--blender PATH``: the workers start PATH as Blender does it, ``-b
+    --factory-startup --python cg_farm/child.py -- ...``. No Blender executable is on the
+    test machine, so PATH is a stand-in that runs the script with this environment's
+    ``bpy`` module, as Blender's own Python would; what is checked is the command."""
+    shim = tmp_path / "blender"
+    shim.write_text(
+        "#!/bin/sh\n"
+        '[ "$1 $2 $3" = "-b --factory-startup --python" ] || exit 3\n'
+        f'script=$4; shift 4; exec "{sys.executable}" "$script" "$@"\n'
+    )
+    shim.chmod(0o755)
+    output = tmp_path / "out"
+    summary = render_on_cluster(
+        local_client, animated_blend, [1, 2], output, zip_path=extension_zip, executable=str(shim)
+    )
+    assert summary.count == 2
+    assert frame_bytes(output) == {
+        name: reference_frames[name] for name in ("frame_0001.png", "frame_0002.png")
+    }
+
+
 def test_a_worker_killed_mid_run_costs_only_its_chunk(
     local_client, animated_blend, extension_zip, reference_frames, tmp_path
 ):
@@ -141,3 +168,30 @@ def test_a_worker_killed_mid_run_costs_only_its_chunk(
     # the nanny starts a new worker in its place, with its own Blender
     local_client.wait_for_workers(2, timeout=60)
     assert os.getpid() not in local_client.run(os.getpid).values()
+
+
+def test_manifests_of_chunk_commands_running_at_once_keep_each_others_frames(tmp_path):
+    first, second = Manifest(tmp_path), Manifest(tmp_path)  # both read an empty folder
+    for manifest, frames in ((first, (1, 2)), (second, (3,))):
+        for frame in frames:
+            (tmp_path / frame_file_name(frame)).write_bytes(b"%d" % frame)
+            entry = {
+                "file": frame_file_name(frame),
+                "sha256": sha256_of_file(tmp_path / frame_file_name(frame)),
+            }
+            manifest.record(frame, entry)
+    first.save()
+    second.save()
+    assert sorted(Manifest(tmp_path).frames) == [1, 2, 3]
+    assert verify(tmp_path) == {}
+    (tmp_path / "cg_farm.json").write_text('{"format": 99}')
+    with pytest.raises(FarmInputError, match="not a cg_farm manifest"):
+        Manifest(tmp_path)
+
+
+def test_a_run_prefix_is_what_dask_groups_the_run_s_tasks_by():
+    from dask.utils import key_split
+
+    prefixes = {run_prefix("frames") for _ in range(20)}
+    assert len(prefixes) == 20
+    assert all(key_split(f"{prefix}-12-12") == prefix for prefix in prefixes)

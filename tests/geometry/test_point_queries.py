@@ -11,6 +11,7 @@ native bit for bit; and the bad input.
 
 import ctypes
 import functools
+import itertools
 
 import mpmath
 import numpy as np
@@ -30,7 +31,15 @@ from addon.geometry.point_queries import (
     ellipsoid_pairs,
     sphere_pairs,
 )
-from addon.geometry.quadrics import QuadricGroup, cylinder, ellipsoid, sphere
+from addon.geometry.quadrics import (
+    QuadricGroup,
+    cone,
+    cylinder,
+    ellipsoid,
+    hyperboloid_one_sheet,
+    paraboloid,
+    sphere,
+)
 from addon.geometry.ray_scene import RayScene, SceneClosedError
 from addon.geometry.surfaces import EllipsoidGroup, SceneSurfaces, SphereGroup
 
@@ -404,17 +413,28 @@ def test_no_points_give_empty_results(each_backend):
         ),
         (
             lambda: closest_points(
-                [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([cylinder(1.0)]),))
+                [[0, 0, 0]],
+                SceneSurfaces(extra=(QuadricGroup([hyperboloid_one_sheet(1.0, 1.0, 2.0)]),)),
             ),
             UnsupportedSurfaceError,
-            "cylinder",
+            "not on the hyperboloid one sheet quadric 0",
+        ),
+        (
+            lambda: closest_points(
+                [[0, 0, 0]],
+                SceneSurfaces(
+                    extra=(QuadricGroup([cylinder(1.0).transformed(np.diag([2.0, 1, 1, 1]))]),)
+                ),
+            ),
+            UnsupportedSurfaceError,
+            "circular cylinders, cones and paraboloids only: quadric 0 is elliptic",
         ),
         (
             lambda: closest_points(
                 [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([sphere(1.0, (-0.5, 0.5))]),))
             ),
             UnsupportedSurfaceError,
-            "clipped",
+            "clipped spheres and ellipsoids",
         ),
     ],
 )
@@ -452,3 +472,143 @@ def test_a_ray_scene_answers_point_queries_with_the_same_bits(each_backend):
         assert scene.contains(surfaces.spheres.centers[0]) is True
     with pytest.raises(SceneClosedError, match="closed"):
         scene.closest_points(points)
+
+
+# --- cylinders -----------------------------------------------------------------------------
+
+# A cylinder whose axis is world x (a scaled permutation: exact), centre (1.5, -0.5, 0.25).
+CYLINDER_MATRIX = np.array([[0, 0, 2.0, 1.5], [2.0, 0, 0, -0.5], [0, 2.0, 0, 0.25], [0, 0, 0, 1.0]])
+
+
+def cylinder_reference(point, clip):
+    """Distance from ``point`` to the cylinder of radius 1.5 about the line y = -0.5,
+    z = 0.25 (``clip``: its x range from the centre, or None), at 50 digits."""
+    x, y, z = (mpmath.mpf(float(v)) for v in point)
+    along, radial = x - mpmath.mpf(1.5), mpmath.sqrt((y + 0.5) ** 2 + (z - 0.25) ** 2) - 1.5
+    if clip is None:
+        return abs(radial)
+    nearest = min(max(along, mpmath.mpf(clip[0])), mpmath.mpf(clip[1]))
+    return mpmath.sqrt(radial**2 + (along - nearest) ** 2)
+
+
+@pytest.mark.parametrize("height", [None, (-1.0, 0.5)])
+def test_cylinder_distances_are_within_4_ulp_of_50_digits(each_backend, height):
+    rng = np.random.default_rng(12)
+    surfaces = SceneSurfaces(
+        extra=(QuadricGroup([cylinder(0.75, height).transformed(CYLINDER_MATRIX)]),)
+    )
+    axis_points = np.array([[x, -0.5, 0.25] for x in (-3.0, 0.0, 1.5, 2.25, 4.0)])
+    near = np.array([[x, -0.5 + 1.5 * (1 + e), 0.25] for x in (0.0, 1.0) for e in (1e-12, -1e-9)])
+    points = np.concatenate([rng.uniform(-4, 4, (120, 3)), axis_points, near])
+    result = closest_points(points, surfaces)
+    clip = None if height is None else (2 * height[0], 2 * height[1])
+    worst = max(
+        ulps_off(d, cylinder_reference(p, clip))
+        for d, p in zip(result.distance, points, strict=True)
+    )
+    assert worst <= ULPS
+    assert not result.inside.any() and np.all(result.distance >= 0)  # an open surface
+    local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
+    assert np.allclose(np.hypot(local[0], local[1]), 0.75, atol=1e-14)
+    assert np.allclose(np.linalg.norm(result.normal, axis=1), 1.0)
+    assert np.allclose(result.normal[:, 0], 0.0, atol=1e-15)  # perpendicular to the axis
+
+
+def test_quadric_groups_mix_ellipsoids_and_cylinders_by_index(each_backend):
+    tube = cylinder(0.5).transformed(CYLINDER_MATRIX)  # radius 1 about y = -0.5, z = 0.25
+    ball = sphere(0.5).transformed(np.diag([1.0, 1, 1, 1]))
+    surfaces = SceneSurfaces(extra=(QuadricGroup([ball, tube]),))
+    result = closest_points([[0.0, 0.0, 0.1], [5.0, -0.5, 3.0]], surfaces)
+    assert result.index.tolist() == [0, 1]
+    assert result.distance.tolist() == [-0.4, 1.75]
+    assert result.inside.tolist() == [1, 0]
+
+
+def cone_reference(point, slope, clip):
+    """Distance from ``point`` to the double cone of ``slope`` about the line y = -0.5,
+    z = 0.25 with its apex at x = 1.5 (``clip``: its x range from the apex, or None), at
+    50 digits: the nearer nappe's ray, the projection clamped to the clip range."""
+    x, y, z = (mpmath.mpf(float(v)) for v in point)
+    w, rho = x - mpmath.mpf(1.5), mpmath.sqrt((y + 0.5) ** 2 + (z - 0.25) ** 2)
+    a = mpmath.mpf(slope)
+    length = mpmath.sqrt(1 + a * a)
+    low, high = (-mpmath.inf, mpmath.inf) if clip is None else map(mpmath.mpf, clip)
+    best = mpmath.inf
+    for sign, (t_low, t_high) in ((1, (max(low, 0), high)), (-1, (-min(high, 0), -low))):
+        if t_low > t_high:
+            continue
+        t = min(max((a * rho + sign * w) / length, t_low * length), t_high * length)
+        best = min(best, mpmath.sqrt((rho - t * a / length) ** 2 + (w - sign * t / length) ** 2))
+    return best
+
+
+@pytest.mark.parametrize("height", [None, (-1.0, 0.5), (0.25, 1.0)])
+def test_cone_distances_are_within_4_ulp_of_50_digits(each_backend, height):
+    rng = np.random.default_rng(13)
+    slope = 0.75
+    surfaces = SceneSurfaces(
+        extra=(QuadricGroup([cone(slope, height).transformed(CYLINDER_MATRIX)]),)
+    )
+    # on the upper nappe at w = 2 (radius 1.5), a hair off it; the apex; the axis
+    near = np.array([[3.5, -0.5 + 1.5 * (1 + e), 0.25] for e in (1e-12, -1e-12, 1e-8, -1e-6)])
+    special = np.array([[1.5, -0.5, 0.25], [1.5, 3.0, 0.25], [-1.0, -0.5, 0.25]])
+    points = np.concatenate([rng.uniform(-4, 4, (120, 3)), near, special])
+    result = closest_points(points, surfaces)
+    clip = None if height is None else (2 * height[0], 2 * height[1])
+    worst = max(
+        ulps_off(d, cone_reference(p, slope, clip))
+        for d, p in zip(result.distance, points, strict=True)
+    )
+    assert worst <= ULPS
+    assert not result.inside.any() and np.all(result.distance >= 0)
+    local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
+    assert np.allclose(np.hypot(local[0], local[1]), slope * np.abs(local[2]), atol=1e-14)
+    assert np.allclose(np.linalg.norm(result.normal, axis=1), 1.0)
+
+
+def paraboloid_reference(point, k, clip):
+    """Distance from ``point`` to the paraboloid ``w = ρ² / k`` about the line y = -0.5,
+    z = 0.25 with its vertex at x = 1.5 (``clip``: its x range, or None), at 50 digits:
+    the smallest over the ends of the range and every root of the cubic, found on a
+    fine grid and bisected."""
+    x, y, z = (mpmath.mpf(float(v)) for v in point)
+    w0, r0 = x - mpmath.mpf(1.5), mpmath.sqrt((y + 0.5) ** 2 + (z - 0.25) ** 2)
+    k = mpmath.mpf(k)
+    low, high = (0, mpmath.inf) if clip is None else (max(mpmath.mpf(clip[0]), 0), clip[1])
+    r_low, r_high = mpmath.sqrt(k * low), mpmath.sqrt(k * high)
+    top = min(r_high, max(r0, mpmath.sqrt(k * max(w0, 0))) + 1)
+
+    def slope(r):
+        return 2 * r**3 / k**2 + r * (1 - 2 * w0 / k) - r0
+
+    candidates = [r_low, top]
+    grid = [r_low + (top - r_low) * i / 200 for i in range(201)]
+    for a, b in itertools.pairwise(grid):
+        if slope(a) * slope(b) <= 0:
+            for _ in range(180):
+                middle = (a + b) / 2
+                a, b = (a, middle) if slope(a) * slope(middle) <= 0 else (middle, b)
+            candidates.append((a + b) / 2)
+    return min(mpmath.sqrt((r - r0) ** 2 + (r * r / k - w0) ** 2) for r in candidates)
+
+
+@pytest.mark.parametrize("height", [None, (0.25, 1.0)])
+def test_paraboloid_distances_agree_with_50_digits(each_backend, height):
+    """Within a few ulps of the distance away from the surface; near it, of the
+    coordinates (the bisected root is exact, the distance a difference of coordinates)."""
+    rng = np.random.default_rng(14)
+    quadric = paraboloid(0.75, None, height).transformed(CYLINDER_MATRIX)
+    surfaces = SceneSurfaces(extra=(QuadricGroup([quadric]),))
+    special = np.array([[1.5, -0.5, 0.25], [3.0, -0.5, 0.25], [1.0, -0.5, 0.25], [2.0, 1, 0.25]])
+    points = np.concatenate([rng.uniform(-4, 4, (80, 3)), special])
+    result = closest_points(points, surfaces)
+    clip = None if height is None else (2 * height[0], 2 * height[1])
+    k = 2 * 0.75**2  # a² in world units: the transform scales by 2
+    for distance, point in zip(result.distance, points, strict=True):
+        reference = paraboloid_reference(point, k, clip)
+        assert abs(mpmath.mpf(float(distance)) - reference) <= 8 * np.spacing(
+            float(reference)
+        ) + 16 * np.spacing(4.0)
+    local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
+    assert np.allclose((local[0] ** 2 + local[1] ** 2) / 0.75**2, local[2], atol=1e-14)
+    assert not result.inside.any()
