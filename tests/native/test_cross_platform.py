@@ -24,6 +24,7 @@ import os
 import pathlib
 import re
 import shutil
+import site
 import subprocess
 import sys
 
@@ -211,11 +212,13 @@ def test_the_loader_picks_the_baseline_on_a_cpu_without_avx2_under_qemu(librarie
         "    print(error)\n"
     )
     environment = {k: v for k, v in os.environ.items() if not k.startswith("CG_GEOMETRY_")}
+    # the interpreter under qemu may not find this environment's packages by itself
+    paths = [str(native_build.ROOT), *site.getsitepackages()]
     environment.update(
-        PYTHONPATH=str(native_build.ROOT), CG_GEOMETRY_NATIVE_LIB=str(libraries["linux-x64"])
+        PYTHONPATH=os.pathsep.join(paths), CG_GEOMETRY_NATIVE_LIB=str(libraries["linux-x64"])
     )
     completed = subprocess.run(
-        [qemu, "-cpu", "SandyBridge", os.path.realpath(sys.executable), "-c", code],
+        [qemu, "-cpu", "SandyBridge", sys.executable, "-c", code],
         capture_output=True,
         text=True,
         env=environment,
