@@ -37,9 +37,17 @@ class CGGeometryClosestPointsProps(bpy.types.PropertyGroup):
     object_name: bpy.props.StringProperty(name="Object", description="The first object measured")
     object_count: bpy.props.IntProperty(name="Objects", min=0, description="Objects measured")
     result_domain: domain_property()
-    elements: bpy.props.IntProperty(name="Elements", min=0, description="Elements measured")
+    elements: bpy.props.IntProperty(
+        name="Elements",
+        translation_context=contexts.ADDON,
+        min=0,
+        description="Elements measured",
+    )
     inside: bpy.props.IntProperty(
-        name="Inside", min=0, description="Elements inside a closed surface"
+        name="Inside",
+        translation_context=contexts.ADDON,
+        min=0,
+        description="Elements inside a closed surface",
     )
     nearest: bpy.props.FloatProperty(
         name="Smallest Distance", subtype="DISTANCE", description="The smallest signed distance"

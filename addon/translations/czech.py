@@ -90,6 +90,7 @@ ADDON_CONTEXT_MESSAGES = {
     "Ambient Occlusion": "Okolní zastínění",
     "Shadow": "Stíny",
     "Face Centres": "Středy stěn",
+    "Elements": "Prvky",
 }
 
 # Shared by several tools: poll messages, common words, input checks of the core.
@@ -1037,9 +1038,7 @@ CLOSEST_POINTS = {
         "Které prvky sítí se měří a nesou atributy (body mračna bodů vždy)",
     "The first object measured": "První měřený objekt",
     "Objects measured": "Měřené objekty",
-    "Elements": "Prvky",
     "Objects": "Objekty",
-    "Inside": "Uvnitř",
     "Elements measured": "Měřené prvky",
     "Elements inside a closed surface": "Prvky uvnitř uzavřené plochy",
     "Smallest Distance": "Nejmenší vzdálenost",
