@@ -8,10 +8,11 @@
                                [--skip-frames] [--skip-rays]
 
 Frames: an animated scene of ``--spheres`` sphere Empties at ``--size``
-(``tests/farm/animated_scene.py``), ``--frames`` frames rendered (Lambert, the add-on's
-``render_surfaces``) by a local cluster of 1 worker and of 2 workers, each of 1 thread,
-and by one process of 1 thread rendering them in a loop (the baseline: Blender, the
-extension and the file already loaded, no farm). Printed: the time from the first task
+(``tests/farm/animated_scene.py``), ``--frames`` frames rendered (the render engine CG
+Analytic with the scene's default settings, PNG) by a local cluster of 1 worker and of
+2 workers, each of 1 thread, and by one process of 1 thread rendering them in a loop
+(the baseline: Blender and the extension ready, the .blend opened in the loop, no
+farm). Printed: the time from the first task
 submitted to the last frame written (the cluster and each worker's Blender started
 before, by a first frame into another folder), the speed-up of 2 workers over 1 (target >= 1.7x),
 the farm's overhead per frame (1 worker's time per frame over the loop's, less 1:
@@ -62,7 +63,7 @@ from cg_farm import blender
 zip_path, blend, count = sys.argv[1], sys.argv[2], int(sys.argv[3])
 blender.use_threads(1)
 blender.install_extension(zip_path)
-settings = {"renderer": "render_surfaces", "render_pass": "LAMBERT"}
+settings = {"renderer": "engine", "render_pass": None}
 start, cpu = time.perf_counter(), time.process_time()  # the file is opened, as a farm's
 frames = blender.render_frames(blend, blend, list(range(1, count + 1)), settings)
 print(time.perf_counter() - start, time.process_time() - cpu)
@@ -148,7 +149,7 @@ def bench_frames(args, work: pathlib.Path, zip_path: pathlib.Path) -> None:
     loop_wall, loop_cpu = map(float, completed.stdout.strip().splitlines()[-1].split())
     import pickle
 
-    reference = dict(pickle.loads(loop_output.read_bytes()))
+    reference = {frame: data for frame, _, data in pickle.loads(loop_output.read_bytes())}
     count = args.frames
     print(f"  {'run':24s} {'wall':>8s} {'ms/frame':>9s} {'CPU':>8s} {'ms/frame':>9s}")
     print(

@@ -55,7 +55,8 @@ def render(
     output,
     *,
     zip_path=None,
-    render_pass: str = "LAMBERT",
+    renderer: str = "engine",
+    render_pass: str | None = None,
     chunk: int = 1,
     retries: int = 2,
     executable: str | None = None,
@@ -66,7 +67,10 @@ def render(
     progress_stream=None,
 ) -> Summary:
     """Render ``frames`` (``"1-250"`` or a list of ints) of the .blend ``blend`` into the
-    folder ``output`` as ``frame_NNNN.png`` with a manifest, skipping frames already done.
+    folder ``output`` as ``frame_NNNN.png`` (the scene's output format) with a manifest,
+    skipping frames already done. ``renderer``: ``engine`` (the render engine CG Analytic)
+    or ``render_surfaces`` (the operator, with ``render_pass``); see
+    :class:`FrameSettings`.
 
     ``zip_path``: the extension zip (default: this machine's from ``make build``);
     ``executable``: a Blender executable for the workers (default: the ``bpy`` module).
@@ -75,7 +79,7 @@ def render(
     :class:`FarmInputError` for bad input.
     """
     frame_list = parse_frames(frames) if isinstance(frames, str) else [int(f) for f in frames]
-    settings = FrameSettings(render_pass=render_pass)
+    settings = FrameSettings(renderer, render_pass)
     job = prepare_frames(blend, output, zip_path, settings, chunk, executable)
     with connect(scheduler, workers, threads_per_worker, tls) as client:
         return run_frames(client, job, frame_list, retries, progress_stream)

@@ -16,6 +16,7 @@ run prints the dashboard's address first and a summary at the end.
 import argparse
 import sys
 
+from .blender import RENDERERS
 from .cluster import CONNECT_TIMEOUT, TLSFiles, connect, dashboard
 from .errors import FarmInputError
 from .frame_range import parse_frames
@@ -69,7 +70,16 @@ def parser() -> argparse.ArgumentParser:
         command.add_argument(
             "--zip", help="the extension zip (default: this machine's from make build)"
         )
-        command.add_argument("--pass", dest="render_pass", default="LAMBERT", choices=RENDER_PASSES)
+        command.add_argument(
+            "--renderer",
+            choices=tuple(RENDERERS),
+            default="engine",
+            help="engine: the render engine CG Analytic, with the scene's render settings and"
+            " output format (default); render_surfaces: the operator, one pass, PNG",
+        )
+        command.add_argument(
+            "--pass", dest="render_pass", choices=RENDER_PASSES, help="render_surfaces' pass"
+        )
     render.add_argument("--chunk", type=int, default=1, help="frames per task (default 1)")
     render.add_argument(
         "--blender", metavar="PATH", help="a Blender executable for the workers (default: bpy)"
@@ -125,7 +135,7 @@ def run(args) -> int:
         )
         return 1 if problems else 0
     if args.command == "chunk":
-        settings = FrameSettings(render_pass=args.render_pass)
+        settings = FrameSettings(args.renderer, args.render_pass)
         summary = render_here(
             args.blend, parse_frames(args.frames), args.output, args.zip, settings
         )
@@ -134,7 +144,7 @@ def run(args) -> int:
     # the input is checked before any cluster starts
     if args.command == "render":
         frames = parse_frames(args.frames)
-        settings = FrameSettings(render_pass=args.render_pass)
+        settings = FrameSettings(args.renderer, args.render_pass)
         job = prepare_frames(args.blend, args.output, args.zip, settings, args.chunk, args.blender)
         _on_cluster(args, lambda client: run_frames(client, job, frames, args.retries))
         return 0

@@ -9,7 +9,8 @@ Deadline job would run), or as the Blender child process of a Dask worker
 main thread (opening a file on another one crashes it), and a worker runs its tasks on
 other threads. :func:`install_extension` installs the extension zip into a user folder
 of this process's own, once; :func:`render_frames` opens the .blend and renders frames
-with the renderer the settings name.
+with the renderer the settings name: the extension's render engine "CG Analytic" (the
+default), or its operator ``cg_geometry.render_surfaces``.
 
 The child's entry point is :mod:`.child`.
 """
@@ -26,6 +27,16 @@ from .errors import FarmInputError
 
 EXTENSION_REPO = "user_default"
 IMAGE_NAME = "CG Geometry Render"  # the image cg_geometry.render_surfaces writes
+ENGINE_ID = "CG_ANALYTIC"  # the extension's render engine
+# Blender's file metadata ("stamp") fields that change with the run, not the scene.
+UNREPEATABLE_METADATA = (
+    "use_stamp_date",
+    "use_stamp_time",
+    "use_stamp_render_time",
+    "use_stamp_memory",
+    "use_stamp_hostname",
+    "use_stamp_filename",
+)
 _state = {"module": None, "blend": None}
 
 
@@ -104,21 +115,44 @@ def scene_info(path, name: str) -> dict:
     }
 
 
-def render_with_operator(settings: dict) -> bytes:
+def render_with_engine(settings: dict) -> tuple[str, bytes]:
+    """One frame with the extension's render engine ("CG Analytic"), written by Blender
+    in the scene's output format (Output Properties: PNG, OpenEXR ...), as ``blender -b
+    FILE -E CG_ANALYTIC -f N`` would: ``(file extension, file bytes)``. The metadata
+    that differs from run to run (:data:`UNREPEATABLE_METADATA`) is left out, so that a
+    frame's file is the same whoever renders it, and its checksum means something."""
+    import bpy
+
+    render = bpy.context.scene.render
+    render.engine = ENGINE_ID
+    for name in UNREPEATABLE_METADATA:
+        setattr(render, name, False)
+    with tempfile.TemporaryDirectory(prefix="cg_farm_frame_") as folder:
+        render.filepath = os.path.join(folder, "frame")
+        render.use_file_extension = True
+        result = bpy.ops.render.render(write_still=True)
+        if result != {"FINISHED"}:
+            raise FarmInputError("the render was cancelled")
+        extension = render.file_extension
+        return extension, pathlib.Path(folder, "frame" + extension).read_bytes()
+
+
+def render_with_operator(settings: dict) -> tuple[str, bytes]:
     """One frame with ``cg_geometry.render_surfaces``: the PNG it packs into the image."""
     import bpy
 
     result = bpy.ops.cg_geometry.render_surfaces(render_pass=settings["render_pass"])
     if result != {"FINISHED"}:
         raise FarmInputError("the render was cancelled")
-    return bytes(bpy.data.images[IMAGE_NAME].packed_file.data)
+    return ".png", bytes(bpy.data.images[IMAGE_NAME].packed_file.data)
 
 
-RENDERERS = {"render_surfaces": render_with_operator}
+RENDERERS = {"engine": render_with_engine, "render_surfaces": render_with_operator}
 
 
-def render_frames(path, name: str, frames, settings: dict) -> list[tuple[int, bytes]]:
-    """Render ``frames`` of the .blend at ``path``: ``[(frame, PNG bytes), ...]``.
+def render_frames(path, name: str, frames, settings: dict) -> list[tuple[int, str, bytes]]:
+    """Render ``frames`` of the .blend at ``path``: ``[(frame, file extension, file
+    bytes), ...]`` (``.png`` ...).
 
     Raises :class:`FarmInputError` naming the file and frame when Blender cannot read
     the file or the scene cannot be rendered (no camera, no analytic surface ...)."""
@@ -131,7 +165,7 @@ def render_frames(path, name: str, frames, settings: dict) -> list[tuple[int, by
     for frame in frames:
         scene.frame_set(frame)
         try:
-            rendered.append((frame, renderer(settings)))
+            rendered.append((frame, *renderer(settings)))
         except RuntimeError as error:
             raise FarmInputError(f"{name}, frame {frame}: {_error_text(error)}") from None
     return rendered

@@ -6,7 +6,7 @@
 The client checks the input, sends the extension zip to every worker once (the worker
 plugin :class:`ExtensionPlugin` installs it in the worker's headless Blender) and the
 .blend's bytes once per worker that needs them, and submits one task per chunk of
-frames. A task returns the chunk's PNG files; the client writes each one under a
+frames. A task returns the chunk's frame files; the client writes each one under a
 temporary name and renames it (:func:`.files.write_whole`), and records it in the
 manifest (:mod:`.manifest`). A worker that dies costs its chunk: the scheduler runs it
 again on another worker, and since only the client writes, nothing is written twice or
@@ -40,15 +40,26 @@ RENDER_PASSES = ("LAMBERT", "DEPTH", "NORMAL", "INDEX", "SHADOW", "AMBIENT_OCCLU
 
 @dataclass(frozen=True)
 class FrameSettings:
-    """How frames are rendered: the renderer (``render_surfaces``: the add-on's operator)
-    and its pass. Part of the scene hash: a change renders every frame again."""
+    """How frames are rendered: the renderer, ``engine`` (the extension's render engine
+    "CG Analytic", with the scene's own render settings, passes and output format) or
+    ``render_surfaces`` (the extension's operator, with ``render_pass``, default
+    ``LAMBERT``; PNG). Part of the scene hash: a change renders every frame again."""
 
-    renderer: str = "render_surfaces"
-    render_pass: str = "LAMBERT"
+    renderer: str = "engine"
+    render_pass: str | None = None
 
     def __post_init__(self):
         if self.renderer not in blender.RENDERERS:
             raise FarmInputError(f"renderer {self.renderer!r}: one of {sorted(blender.RENDERERS)}")
+        if self.renderer == "engine":
+            if self.render_pass is not None:
+                raise FarmInputError(
+                    "--pass is for --renderer render_surfaces; the engine renders the"
+                    " passes of the scene's view layer"
+                )
+            return
+        if self.render_pass is None:
+            object.__setattr__(self, "render_pass", "LAMBERT")
         if self.render_pass not in RENDER_PASSES:
             raise FarmInputError(
                 f"render pass {self.render_pass!r}: one of {', '.join(RENDER_PASSES)}"
@@ -87,9 +98,9 @@ class FrameWriter:
         self.folder, self.manifest = folder, manifest
         self.scene, self.settings = scene, asdict(settings)
 
-    def write(self, rendered: list[tuple[int, bytes]]) -> None:
-        for frame, data in rendered:
-            name = frame_file_name(frame)
+    def write(self, rendered: list[tuple[int, str, bytes]]) -> None:
+        for frame, extension, data in rendered:
+            name = frame_file_name(frame, extension)
             write_whole(self.folder / name, data)
             self.manifest.record(
                 frame,
@@ -264,7 +275,7 @@ def run_frames(
             summary.count += len(rendered)
             bar.advance(len(rendered))
             if on_chunk_done is not None:
-                on_chunk_done([frame for frame, _ in rendered])
+                on_chunk_done([frame for frame, _, _ in rendered])
         summary.retried = retried_tasks(client, prefix)
     finally:
         bar.close()

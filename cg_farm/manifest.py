@@ -28,9 +28,10 @@ NAME = "cg_farm.json"
 FORMAT = 1
 
 
-def frame_file_name(frame: int) -> str:
+def frame_file_name(frame: int, extension: str = ".png") -> str:
     """``frame_0007.png`` (Blender's four-digit padding; a sign for negative frames)."""
-    return f"frame_{frame:04d}.png" if frame >= 0 else f"frame_-{-frame:04d}.png"
+    number = f"{frame:04d}" if frame >= 0 else f"-{-frame:04d}"
+    return f"frame_{number}{extension}"
 
 
 class Manifest:

@@ -4,13 +4,13 @@
 """Write an animated .blend of analytic spheres for the farm's tests and benchmark.
 
     python tests/farm/animated_scene.py OUT.blend [--spheres N] [--size W H] [--frames N]
-                                                  [--vanish-from FRAME]
+                                                  [--panoramic-from FRAME]
 
 Sphere Empties (what the add-on renders) in a seeded random cloud, a camera that moves
 along x over the frames and every tenth sphere keyframed, so each frame differs. With
-``--vanish-from``, every sphere is hidden from that frame on, so those frames have no
-surface to render (an input fault in the middle of a run). Pure ``bpy``: the scene
-needs no add-on to be made.
+``--panoramic-from``, a timeline marker makes a panoramic camera the scene's camera
+from that frame on, which the analytic render refuses (an input fault in the middle of
+a run). Pure ``bpy``: the scene needs no add-on to be made.
 """
 
 import argparse
@@ -19,7 +19,9 @@ import bpy
 import numpy as np
 
 
-def build(path: str, spheres: int = 12, size=(32, 24), frames: int = 8, vanish_from=None) -> None:
+def build(
+    path: str, spheres: int = 12, size=(32, 24), frames: int = 8, panoramic_from=None
+) -> None:
     bpy.ops.wm.read_homefile(use_empty=True)
     scene = bpy.context.scene
     scene.render.resolution_x, scene.render.resolution_y = size
@@ -38,11 +40,6 @@ def build(path: str, spheres: int = 12, size=(32, 24), frames: int = 8, vanish_f
             obj.keyframe_insert("location", frame=1)
             obj.location.z += 1.5
             obj.keyframe_insert("location", frame=frames)
-        if vanish_from is not None:
-            obj.hide_viewport = False
-            obj.keyframe_insert("hide_viewport", frame=vanish_from - 1)
-            obj.hide_viewport = True
-            obj.keyframe_insert("hide_viewport", frame=vanish_from)
     camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
     scene.collection.objects.link(camera)
     scene.camera = camera
@@ -50,6 +47,13 @@ def build(path: str, spheres: int = 12, size=(32, 24), frames: int = 8, vanish_f
     camera.keyframe_insert("location", frame=1)
     camera.location = (2.0, 0.0, 12.0)
     camera.keyframe_insert("location", frame=frames)
+    if panoramic_from is not None:
+        panoramic = bpy.data.objects.new("Panoramic", bpy.data.cameras.new("Panoramic"))
+        panoramic.data.type = "PANO"
+        panoramic.location = camera.location
+        scene.collection.objects.link(panoramic)
+        scene.timeline_markers.new("first", frame=1).camera = camera
+        scene.timeline_markers.new("panoramic", frame=panoramic_from).camera = panoramic
     bpy.ops.wm.save_as_mainfile(filepath=path)
 
 
@@ -59,9 +63,9 @@ def main() -> None:
     parser.add_argument("--spheres", type=int, default=12)
     parser.add_argument("--size", type=int, nargs=2, default=(32, 24))
     parser.add_argument("--frames", type=int, default=8)
-    parser.add_argument("--vanish-from", type=int)
+    parser.add_argument("--panoramic-from", type=int)
     args = parser.parse_args()
-    build(args.path, args.spheres, tuple(args.size), args.frames, args.vanish_from)
+    build(args.path, args.spheres, tuple(args.size), args.frames, args.panoramic_from)
 
 
 if __name__ == "__main__":

@@ -42,7 +42,7 @@ def test_two_workers_render_the_frames_of_one_process(
     for frame, entry in manifest["frames"].items():
         assert entry["file"] == f"frame_{int(frame):04d}.png"
         assert entry["sha256"] == sha256_of_file(tmp_path / entry["file"])
-        assert entry["settings"] == {"renderer": "render_surfaces", "render_pass": "LAMBERT"}
+        assert entry["settings"] == {"renderer": "engine", "render_pass": None}
     assert len({entry["scene"] for entry in manifest["frames"].values()}) == 1
     assert verify(tmp_path) == {}
 
@@ -86,7 +86,7 @@ def test_other_settings_make_every_frame_stale(
         animated_blend,
         tmp_path,
         extension_zip,
-        settings=FrameSettings(render_pass="DEPTH"),
+        settings=FrameSettings("render_surfaces", "DEPTH"),
     )
     assert (summary.count, summary.skipped) == (8, 0)
     assert all(frame_bytes(tmp_path)[name] != data for name, data in reference_frames.items())
@@ -95,9 +95,11 @@ def test_other_settings_make_every_frame_stale(
 def test_an_input_fault_mid_run_stops_it_and_keeps_the_frames_done(
     local_client, extension_zip, tmp_path
 ):
-    blend = make_scene(tmp_path / "vanishing.blend", "--vanish-from", "5")
+    blend = make_scene(tmp_path / "panoramic.blend", "--panoramic-from", "5")
     output = tmp_path / "out"
-    with pytest.raises(FarmInputError, match=r"vanishing\.blend, frame [5-8]: No visible sphere"):
+    with pytest.raises(
+        FarmInputError, match=r"panoramic\.blend, frame [5-8]: The camera .* panoramic"
+    ):
         render(local_client, blend, output, extension_zip)
     files = frame_bytes(output)
     assert files and not [name for name in files if name.endswith(".partial")]
