@@ -148,6 +148,7 @@ def test_bad_cluster_and_chunk_options(capsys, animated_blend, extension_zip, tm
         extension_zip,
     )
     refused(Ran(capsys, *render, "--chunk", "0"), "--chunk must be at least 1 frame, not 0")
+    refused(Ran(capsys, *render, "--pass", "DEPTH"), "--pass is for --renderer render_surfaces")
     refused(Ran(capsys, *render, "--workers", "0"), "--workers must be at least 1, not 0")
     refused(
         Ran(capsys, *render, "--scheduler", "tls://127.0.0.1:1"),
