@@ -213,7 +213,9 @@ def render_frame(engine, depsgraph, stop_requested=None) -> None:
     for render_pass in layer.passes:
         pixels = arrays.get(render_pass.name)
         if pixels is not None:
-            render_pass.rect = pixels
+            # in bulk: assigning ``rect`` converts the array element by element (0.3 s
+            # for 960 × 540 RGBA), foreach_set copies its buffer (0.3 ms)
+            render_pass.rect.foreach_set(pixels.ravel())
     engine.end_result(result)
     if cryptomatte_pass_names(view_layer):
         layer_name = f"{view_layer.name}.{CRYPTO_OBJECT}"

@@ -1,0 +1,173 @@
+# SPDX-License-Identifier: GPL-3.0-or-later
+# SPDX-FileCopyrightText: 2026 CG Geometry developers
+
+"""Benchmark: the "CG Analytic" render engine against Cycles, in the same run.
+
+    python bench/bench_render_engine.py [--size W H] [--spheres M] [--points P]
+                                        [--frames F] [--repeats R] [--no-cycles]
+
+Installs the freshly built extension into a headless Blender and times, end to end
+(``bpy.ops.render.render()``: scene read, casting, passes into Blender's render
+result), on the scene of ``bench_render_light.py`` (M random sphere Empties, a sun
+with shadows) with the Depth, Normal and Object Index passes on:
+
+- F12 at W × H with 1 and 4 samples per pixel, beside Cycles on the same spheres (a
+  point cloud of the same centres and radii, which Cycles renders as spheres) with
+  the same passes, no bounces, no denoising, 1 and 4 samples (targets: ≤ 0.3 s at 1
+  sample, ≥ 3× faster than Cycles at 1 and ≥ 4× at 4);
+- a cloud of P points at W × H, 1 sample (target ≤ 1.5 s);
+- the viewport's full frame at 960 × 540 (:class:`scene.viewport.ViewportRender`,
+  all its steps after the quarter frame, no drawing; target ≤ 50 ms);
+- an animation of F frames of the M spheres moving (keyed), 960 × 540, 1 sample,
+  per frame (target ≤ 0.15 s).
+
+Times are the best of the repeats, the median beside it (the machine may be shared);
+ratios are measured in this run.
+"""
+
+import argparse
+import importlib
+import statistics
+import sys
+import time
+
+from bench_render_light import build_scene
+from benchlib import EXTENSION_MODULE, interleaved_times, script_args, start_blender_with_extension
+
+ENGINE = "CG_ANALYTIC"
+
+
+def line(label: str, samples: list[float], target: float | None = None) -> None:
+    best, median = min(samples), statistics.median(samples)
+    ratio = f"   target/best = {target / best:5.2f}" if target else ""
+    print(f"  {label:<48s} {best * 1000:9.1f} ms (median {median * 1000:8.1f}){ratio}")
+
+
+def set_passes(bpy) -> None:
+    layer = bpy.context.view_layer
+    layer.use_pass_z = layer.use_pass_normal = layer.use_pass_object_index = True
+
+
+def cycles_point_cloud(bpy, np, centres, radii) -> None:
+    """The spheres as a point cloud, for Cycles (which does not render Empties)."""
+    mesh = bpy.data.meshes.new("Cloud")
+    mesh.from_pydata(centres.tolist(), [], [])
+    cloud = bpy.data.objects.new("Cloud", mesh)
+    bpy.context.scene.collection.objects.link(cloud)
+    bpy.context.view_layer.update()
+    for obj in bpy.context.view_layer.objects:
+        obj.select_set(obj is cloud)
+    bpy.context.view_layer.objects.active = cloud
+    bpy.ops.object.convert(target="POINTCLOUD")
+    cloud = bpy.context.view_layer.objects.active
+    cloud.data.attributes.new("radius", "FLOAT", "POINT").data.foreach_set(
+        "value", radii.astype(np.float32)
+    )
+    return cloud
+
+
+def f12(bpy, engine: str, samples: int):
+    def render():
+        scene = bpy.context.scene
+        scene.render.engine = engine
+        scene.cg_geometry.render.samples = samples
+        scene.cycles.samples = samples
+        bpy.ops.render.render()
+
+    return render
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--size", type=int, nargs=2, default=(1920, 1080))
+    parser.add_argument("--spheres", type=int, default=1000)
+    parser.add_argument("--points", type=int, default=1_000_000)
+    parser.add_argument("--frames", type=int, default=100)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--no-cycles", action="store_true")
+    args = parser.parse_args(script_args(argv))
+    bpy = start_blender_with_extension()
+    import numpy as np
+
+    build_scene(bpy, np, args.spheres, args.size)
+    set_passes(bpy)
+    scene = bpy.context.scene
+    cycles = scene.cycles
+    cycles.device, cycles.use_adaptive_sampling, cycles.use_denoising = "CPU", False, False
+    cycles.max_bounces = 0
+    rng = np.random.default_rng(1)
+    centres, radii = rng.uniform(-10, 10, (args.spheres, 3)), rng.uniform(0.1, 0.6, args.spheres)
+    print(
+        f"F12: {args.size[0]} x {args.size[1]}, {args.spheres:,} spheres, a sun, Z/Normal/IndexOB"
+    )
+    ours = interleaved_times(f12(bpy, ENGINE, 1), f12(bpy, ENGINE, 4), repeats=args.repeats)
+    line("CG Analytic, 1 sample", ours[0], 0.3)
+    line("CG Analytic, 4 samples", ours[1])
+    if not args.no_cycles:
+        cloud = cycles_point_cloud(bpy, np, centres, radii)
+        theirs = interleaved_times(
+            f12(bpy, "CYCLES", 1), f12(bpy, "CYCLES", 4), repeats=max(1, args.repeats - 1)
+        )
+        line("Cycles, 1 sample (the same spheres as points)", theirs[0])
+        line("Cycles, 4 samples", theirs[1])
+        print(
+            f"  Cycles / CG Analytic: {min(theirs[0]) / min(ours[0]):5.2f} at 1 sample "
+            f"(target 3), {min(theirs[1]) / min(ours[1]):5.2f} at 4 (target 4)"
+        )
+        bpy.data.objects.remove(cloud)
+
+    viewport = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.viewport")
+    camera_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.camera")
+    geometry_camera = importlib.import_module(f"{EXTENSION_MODULE}.addon.geometry.camera")
+    render_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.render")
+    view_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.view")
+    scene.cg_geometry.render.samples = 1
+
+    def viewport_frame():
+        params = camera_module.camera_parameters(bpy.context)
+        camera = geometry_camera.CameraParameters(**{**vars(params), "resolution": (960, 540)})
+        job = render_module.RenderJob(
+            view_module.DepsgraphView(bpy.context.evaluated_depsgraph_get()),
+            rays_per_step=viewport.RAYS_PER_STEP,
+            frame=render_module.FrameSettings(),
+            camera=camera,
+        )
+        longest = 0.0
+        while not job.finished:
+            started = time.perf_counter()
+            job.step()
+            longest = max(longest, time.perf_counter() - started)
+        job.result()
+        steps.append(longest)
+
+    steps = []
+    (frame_times,) = interleaved_times(viewport_frame, repeats=args.repeats)
+    line("viewport full frame 960 x 540, every step", frame_times, 0.05)
+    line("  its longest step (one redraw)", steps, 0.05)
+
+    empties = [obj for obj in scene.objects if obj.type == "EMPTY"]
+    for index, obj in enumerate(empties):
+        obj.keyframe_insert("location", frame=1)
+        obj.location.x += 0.02 * args.frames * (1 if index % 2 else -1)
+        obj.keyframe_insert("location", frame=args.frames)
+    scene.render.engine = ENGINE
+    scene.render.resolution_x, scene.render.resolution_y = 960, 540
+    started = time.perf_counter()
+    for frame in range(1, args.frames + 1):
+        scene.frame_set(frame)
+        bpy.ops.render.render()
+    per_frame = (time.perf_counter() - started) / args.frames
+    line(f"animation, {args.frames} frames 960 x 540, per frame", [per_frame], 0.15)
+
+    for obj in empties:
+        bpy.data.objects.remove(obj)
+    points = rng.uniform(-10, 10, (args.points, 3))
+    cycles_point_cloud(bpy, np, points, np.full(args.points, 0.02))
+    scene.render.resolution_x, scene.render.resolution_y = args.size
+    (cloud_times,) = interleaved_times(f12(bpy, ENGINE, 1), repeats=args.repeats)
+    line(f"{args.points:,}-point cloud, 1 sample", cloud_times, 1.5)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
