@@ -15,6 +15,10 @@ The material is the object's first material slot's (point clouds). An Empty has 
 material: a sphere Empty or quadric takes its Object Color (Object › Viewport Display)
 when it is not the default white, else the 0.8 grey.
 
+A point cloud's points take the point colour attribute of its evaluated geometry
+where it has one (a colour attribute on points: the active colour attribute, else the
+first), each point its own colour; the material's colour otherwise.
+
 The world's colour is the Color × Strength of the Background node that feeds the world
 output (the socket values), else the world's viewport colour; a scene without a world
 is black, as in Cycles.
@@ -79,3 +83,42 @@ def world_color(scene) -> np.ndarray:
             color = np.array(background.inputs["Color"].default_value[:3], dtype=np.float64)
             return color * float(background.inputs["Strength"].default_value)
     return np.array(world.color[:3], dtype=np.float64)
+
+
+COLOR_TYPES = ("FLOAT_COLOR", "BYTE_COLOR")
+
+
+def point_color_attribute(pointcloud):
+    """The point colour attribute of a PointCloud (see the module), or None."""
+    attributes = pointcloud.attributes
+    candidates = [a for a in attributes if a.domain == "POINT" and a.data_type in COLOR_TYPES]
+    active = getattr(attributes, "active_color", None)
+    if active is not None and active in candidates:
+        return active
+    return candidates[0] if candidates else None
+
+
+def point_colors(objects, depsgraph):
+    """Per-point colours of the point cloud owners: ``(offsets (K + 1,), colors (C, 3))``.
+
+    ``offsets[owner]`` is where the owner's points start in ``colors`` (-1: the owner
+    has none, and the last entry is -1 for a miss); a point's colour is
+    ``colors[offsets[owner] + point]``. None when no owner has point colours.
+    """
+    offsets = np.full(len(objects) + 1, -1, dtype=np.int64)
+    blocks, start = [], 0
+    for owner, obj in enumerate(objects):
+        if obj.type != "POINTCLOUD":
+            continue
+        data = obj.evaluated_get(depsgraph).data
+        attribute = point_color_attribute(data)
+        if attribute is None or not len(attribute.data):
+            continue
+        values = np.empty(len(attribute.data) * 4, dtype=np.float32)
+        attribute.data.foreach_get("color", values)
+        blocks.append(values.reshape(-1, 4)[:, :3].astype(np.float64))
+        offsets[owner] = start
+        start += len(blocks[-1])
+    if not blocks:
+        return None
+    return offsets, np.concatenate(blocks)

@@ -27,7 +27,7 @@ from ..geometry.lighting import ambient_occlusion
 from ..geometry.pixels import PixelCaster
 from ..geometry.shading import shade_combined
 from .camera import camera_parameters
-from .colors import surface_albedos, world_color
+from .colors import point_colors, surface_albedos, world_color
 from .lights import scene_lights
 from .png import png_bytes
 from .surfaces import scene_surfaces
@@ -159,6 +159,7 @@ class RenderJob:
             self.combined = np.zeros((count, 4))
             # per owner, and a last row for -1 (a miss)
             self.albedo = np.vstack([surface_albedos(objects), np.zeros(3)])
+            self.point_colors = point_colors(objects, context.evaluated_depsgraph_get())
             self.world = world_color(context.scene)
             self.transparent = bool(context.scene.render.film_transparent)
             self.jitters = pixel_samples(frame.samples)
@@ -245,10 +246,21 @@ class RenderJob:
                     else self._occlusion(rays, hits, sample + 1)
                 )
             hit = hits.owner >= 0
-            albedo = self.albedo.take(hits.owner, axis=0)
+            albedo = self._albedo(hits)
             self.combined[rays] += shade_combined(
                 albedo, hits.light, self.world, visibility, hit, self.transparent
             )
+
+    def _albedo(self, hits) -> np.ndarray:
+        """``(P, 3)`` the surface colour of each hit (0 on a miss): the owner's, or its
+        point's own (:func:`.colors.point_colors`)."""
+        albedo = self.albedo.take(hits.owner, axis=0)
+        if self.point_colors is not None:
+            offsets, colors = self.point_colors
+            start = offsets.take(hits.owner)
+            rows = np.flatnonzero((start >= 0) & hits.point_group)
+            albedo[rows] = colors[start[rows] + hits.element[rows]]
+        return albedo
 
     def result(self) -> RenderResult:
         """The finished render (every step done)."""

@@ -307,3 +307,42 @@ def test_a_point_cloud_without_radii_renders_with_cycles_default_radius(tmp_path
     hit = passes["CG Point Index"][..., 0] == 0
     assert hit.any()
     np.testing.assert_allclose(np.linalg.norm(passes["Position"][hit], axis=1), 0.01, rtol=1e-4)
+
+
+def test_surface_colours_under_a_white_world_are_the_albedos(tmp_path):
+    """A white world of radiance 1 and no lights: every hit shows its albedo, ρ · 1
+    (geometry/shading.py): a point colour attribute per point, a material's Principled
+    Base Color, a sphere Empty's Object Color, and Cycles' 0.8 grey."""
+    add_camera(size=(96, 48))
+    grey_world((1.0, 1.0, 1.0))
+    add_sphere("Grey", (-3.0, 0.0, 0.0), 0.8, pass_index=1)
+    coloured = add_sphere("Coloured", (-1.2, 0.0, 0.0), 0.8, pass_index=2)
+    coloured.color = (0.2, 0.5, 0.9, 1.0)
+    painted = add_point_cloud("Painted", [(0.6, 0.0, 0.0), (1.6, 0.0, 0.0)], [0.45, 0.45], 3)
+    paint = painted.data.attributes.new("Paint", "FLOAT_COLOR", "POINT")
+    paint.data.foreach_set("color", [0.9, 0.1, 0.1, 1.0, 0.1, 0.9, 0.1, 1.0])
+    plain = add_point_cloud("Plain", [(3.0, 0.0, 0.0)], [0.6], pass_index=4)
+    material = bpy.data.materials.new("Base")
+    if hasattr(material, "use_nodes") and not material.use_nodes:
+        material.use_nodes = True
+    material.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (
+        0.3, 0.6, 0.1, 1.0,
+    )  # fmt: skip
+    plain.data.materials.append(material)
+    enable_passes()
+    bpy.context.scene.cg_geometry.render.samples = 1
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    index, point = passes["IndexOB"][..., 0], passes["CG Point Index"][..., 0]
+    rgb = passes["Combined"][..., :3]
+    expected = {
+        (1, -1): (0.8, 0.8, 0.8),
+        (2, -1): (0.2, 0.5, 0.9),
+        (3, 0): (0.9, 0.1, 0.1),
+        (3, 1): (0.1, 0.9, 0.1),
+        (4, 0): (0.3, 0.6, 0.1),
+    }
+    for (obj, pt), colour in expected.items():
+        where = (index == obj) & (point == pt)
+        assert where.sum() > 20, (obj, pt)
+        np.testing.assert_allclose(rgb[where], np.broadcast_to(colour, rgb[where].shape), rtol=1e-6)
