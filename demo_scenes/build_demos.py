@@ -44,6 +44,7 @@ DEMO_MODULES = (
     "quaternion_slerp",
     "line_fit",
     "shape_fits",
+    "render_engine",
 )
 # Where the .blend files and the pictures go: by default, and with --committed.
 OUTPUT = (ROOT / "build" / "demo", ROOT / "build" / "demo" / "images")

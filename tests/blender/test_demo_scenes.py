@@ -530,3 +530,17 @@ def test_make_demo_on_a_clean_clone_leaves_the_tree_clean(extension_zip, tmp_pat
         assert not {kind for kind, _ in png_chunks(data)} & PNG_METADATA_CHUNKS, name
         assert data == (IMAGE_DIR / name).read_bytes(), f"{name} differs: run make demo-update"
     assert _git("status", "--porcelain", cwd=clone) == ""
+
+
+def test_render_engine_demo_renders_every_object_with_the_engine(tmp_path):
+    from engine_scenes import read_exr
+
+    open_demo("render_engine")
+    scene = bpy.context.scene
+    assert scene.render.engine == "CG_ANALYTIC"
+    scene.render.resolution_percentage = 20
+    scene.render.filepath = str(tmp_path / "frame.exr")
+    bpy.ops.render.render(write_still=True)
+    passes = read_exr(tmp_path / "frame.exr")
+    assert set(np.unique(passes["IndexOB"])) == {0.0, 1.0, 2.0, 3.0, 4.0}
+    assert "CryptoObject00" in passes and np.any(passes["CG Point Index"] >= 0)
