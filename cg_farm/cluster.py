@@ -20,6 +20,18 @@ from .errors import FarmInputError
 
 LOOPBACK = "127.0.0.1"
 CONNECT_TIMEOUT = 10.0
+SPAWN_ENVIRONMENT = "distributed.nanny.pre-spawn-environ"
+
+
+def _spawn_environment() -> dict:
+    """The environment a local worker process starts with: Dask's, without its
+    ``MALLOC_TRIM_THRESHOLD_``, which returns every large array of a chunk to the system
+    and faults it in again (the ray and frame workers allocate many)."""
+    import dask
+
+    environment = dict(dask.config.get(SPAWN_ENVIRONMENT, default={}) or {})
+    environment.pop("MALLOC_TRIM_THRESHOLD_", None)
+    return environment
 
 
 @dataclass(frozen=True)
@@ -59,6 +71,7 @@ def connect(
     """A ``distributed.Client``: to ``scheduler`` (``tcp://HOST:PORT`` or ``tls://``), or
     to a new local cluster of ``workers`` processes (default one per core) on 127.0.0.1,
     closed on exit."""
+    import dask
     from distributed import Client, LocalCluster
 
     if scheduler is None:
@@ -68,6 +81,7 @@ def connect(
         if count < 1:
             raise FarmInputError(f"--workers must be at least 1, not {count}")
         with (
+            dask.config.set({SPAWN_ENVIRONMENT: _spawn_environment()}),
             LocalCluster(
                 n_workers=count,
                 threads_per_worker=threads_per_worker,
