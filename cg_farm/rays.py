@@ -27,7 +27,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from distributed import as_completed, get_worker
+from distributed import as_completed, get_worker, wait
 
 from .cluster import retried_tasks, run_prefix
 from .errors import FarmInputError
@@ -191,6 +191,10 @@ def run_cast(client, job: CastJob, retries: int = 2, progress_stream=None) -> Su
     summary = Summary("rays", backend=backend_status())
     sha = scene_sha256(job.scene)
     scene = client.submit(build_ray_scene, job.scene, key=f"ray-scene-{sha[:16]}")
+    # on every worker before the chunks go out: the scheduler would otherwise keep the
+    # chunks near the one copy (a scene of 10^5 spheres is megabytes with its BVH)
+    wait(scene)
+    client.replicate([scene])
     prefix = run_prefix("rays")
     submitted = time.perf_counter()
     futures = [
