@@ -17,7 +17,9 @@
  * one permute and one store each, their order from a table of the 256 masks. A full
  * bitonic sort of the eight keys, pushing them far to near, measured 3-4 % slower than
  * this nearest-first order (the keys still drop every waiting child beyond the nearest
- * hit). Occlusion and every-hit queries keep no keys: any order serves them. Leaves
+ * hit). Occlusion and every-hit queries keep no keys: any order serves them. Hit
+ * children that are leaves are tested in the node's own step, so only inner children
+ * are stacked. Leaves
  * cull four spheres at once in float64 lanes with the scalar cull's operations in the
  * scalar order (so the same spheres survive), then run the exact pair arithmetic of
  * sphere_pair.h on the survivors: the results are those of the 4-wide traversal and of
@@ -287,6 +289,31 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
             const cg_node8 *inner = &bvh->nodes8[node];
             __m256 entry, meets;
             unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
+            /* the hit leaves are tested at once (their slots have the sign bit set),
+             * nearest or not: that spares the stack and the leaf-or-node branch for
+             * them; the inner children go on as below */
+            unsigned leaves = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
+                                  _mm256_load_si256((const __m256i *)inner->child))) &
+                              mask;
+            if (leaves) {
+                mask &= ~leaves;
+                for (; leaves; leaves &= leaves - 1) {
+                    uint32_t child = inner->child[__builtin_ctz(leaves)];
+                    int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
+                    if (mode == MODE_VISIT) {
+                        int stop = visit(context, first, count);
+                        if (stop) return stop;
+                    } else if (leaf8(&leaf, first, count, mode)) {
+                        return 1;
+                    }
+                }
+                if (mode == MODE_NEAREST && *best_t < limit) {
+                    limit = *best_t;
+                    limit_up = round_up(limit);
+                    limit_lanes = _mm256_set1_ps(limit_up);
+                    limit_key = sortable_one(limit_up) | 7;
+                }
+            }
             if (mask) {
                 if (!(mask & (mask - 1))) { /* one child: no order, no stack */
                     node = inner->child[__builtin_ctz(mask)];
@@ -300,8 +327,14 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                 __m256i keys = _mm256_setzero_si256();
                 if (mode == MODE_NEAREST) {
                     keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)), slots);
-                    keys = _mm256_blendv_epi8(_mm256_set1_epi32(INT32_MAX), keys,
-                                              _mm256_castps_si256(meets));
+                    /* misses and leaves (tested above; their slots have the sign bit)
+                     * get the largest key */
+                    __m256 not_inner = _mm256_or_ps(_mm256_xor_ps(meets, _mm256_castsi256_ps(
+                                                                              _mm256_set1_epi32(-1))),
+                                                    _mm256_castsi256_ps(children));
+                    keys = _mm256_castps_si256(_mm256_blendv_ps(
+                        _mm256_castsi256_ps(keys),
+                        _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)), not_inner));
                     next = nearest_slot(keys);
                 }
                 uint32_t others = set_slots[mask & ~(1u << next)];
