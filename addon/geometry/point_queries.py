@@ -4,8 +4,7 @@
 """Point queries on analytic surfaces: the closest point, the signed distance, inside.
 
 For each query point ``p`` and the surfaces of a :class:`.surfaces.SceneSurfaces`
-(spheres, point-cloud points, ellipsoids, and sphere, ellipsoid, cylinder, cone and
-paraboloid quadrics),
+(spheres, point-cloud points, ellipsoids, and quadrics of every canonical shape),
 :func:`closest_points` finds the *nearest surface* (the smallest unsigned distance
 from ``p`` to the surface itself, not to the solid; ties go to the earlier group, then
 to the lowest index, as the rays' ties do) and gives, as a :class:`PointQuery`:
@@ -38,20 +37,21 @@ How each distance is computed, and how exact it is:
   ``1e-8`` semi-axes of the surface the evaluation of the root's function (whose terms
   are rounded once) bounds the error to a few ulps of the semi-axes instead.
 
-- Cylinders, cones and paraboloids of revolution (quadrics, clipped or not, kept
-  circular by a similarity transform): in their frames. The cylinder and the cone have
-  closed forms. A cylinder's radial distance is
+- Cylinders, cones, paraboloids and hyperboloids of revolution (quadrics kept circular
+  by a similarity transform; the first three clipped or not): in their frames. The
+  cylinder and the cone have closed forms. A cylinder's radial distance is
   ``(u² + v² - R²) / (√(u² + v²) + R)``; a cone's distance to its generator
   ``(u² + v² - (a w)²) / ((√(u² + v²) + a |w|) √(1 + a²))``; both numerators in twice
   the working precision. The paraboloid's nearest point is the one sign change of a
-  cubic, bracketed and bisected (:func:`paraboloid_pairs`), exact to a few ulps of the
-  coordinates. Beyond the clip range the nearest point is on a rim (or the cone's apex).
+  cubic, bracketed and bisected (:func:`paraboloid_pairs`); a hyperboloid's the one root
+  of a monotone function in the point's quadrant (:func:`_hyperbola`), bracketed and
+  bisected; both exact to a few ulps of the coordinates. Beyond the clip range the nearest point is on a rim (or the cone's apex).
   Open surfaces: the distance is never negative, no point is inside. Every pair is
   tested, in numpy on both backends (quadric Empties are few).
 
-Other quadrics (hyperboloids; elliptic cylinders, cones and paraboloids) and clipped
-spheres and ellipsoids are not handled: :func:`closest_points` raises
-:class:`UnsupportedSurfaceError` naming the shape.
+Elliptic quadrics (radii that differ, uneven scale or shear), general quadric forms and
+clipped spheres, ellipsoids and hyperboloids are not handled: :func:`closest_points`
+raises :class:`UnsupportedSurfaceError` saying which.
 
 Backends: the native library (:mod:`.native`) walks the rays' 4-wide BVH over the
 spheres, nearest box first, and prunes every box farther than the nearest surface
@@ -97,8 +97,8 @@ _NO_INDEX = np.iinfo(np.int64).max
 
 
 class UnsupportedSurfaceError(GeometryError):
-    """A surface the point queries do not handle (a hyperboloid, an elliptic cylinder,
-    cone or paraboloid, a clipped sphere or ellipsoid)."""
+    """A surface the point queries do not handle (an elliptic or general quadric, a
+    clipped sphere, ellipsoid or hyperboloid)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -670,14 +670,23 @@ def axial_frames(quadrics) -> AxialFrames:
         scale = similarity_scale(quadric.to_world)
         rotations.append(quadric.to_world[:3, :3].T / scale)
         centers.append(quadric.to_world[:3, 3])
-        a = quadric.semi_axes[0]
-        sizes.append({"CYLINDER": scale * a, "CONE": a, "PARABOLOID": scale * a * a}[quadric.shape])
+        a, _, c = quadric.semi_axes
+        sizes.append(
+            {
+                "CYLINDER": scale * a,
+                "CONE": a,
+                "PARABOLOID": scale * a * a,
+                "HYPERBOLOID_ONE_SHEET": (scale * a, scale * c),
+                "HYPERBOLOID_TWO_SHEETS": (scale * a, scale * c),
+            }[quadric.shape]
+        )
         low, high = quadric.z_range if quadric.z_range is not None else (-np.inf, np.inf)
         lows.append(scale * low)
         highs.append(scale * high)
     return AxialFrames(
         *(np.array(values).reshape(shape) for values, shape in (
-            (rotations, (-1, 3, 3)), (centers, (-1, 3)), (sizes, -1), (lows, -1), (highs, -1)
+            (rotations, (-1, 3, 3)), (centers, (-1, 3)), (sizes, np.shape(sizes)),
+            (lows, -1), (highs, -1)
         ))
     )  # fmt: skip
 
@@ -845,6 +854,109 @@ def paraboloid_pairs(points, rotation, center, k, z_low, z_high):
     return distance, point, normal, np.zeros(len(distance), dtype=bool)
 
 
+def _bisect_increasing(function, low, high):
+    """The root of the increasing ``function(t, rows)`` in ``(low, high)`` (arrays),
+    bisected until the midpoint is an end of the bracket or the function is zero; the
+    ends themselves are never evaluated."""
+    low, high = low.copy(), high.copy()
+    t = 0.5 * (low + high)
+    active = np.arange(len(low))
+    for _ in range(MAX_BISECTIONS):
+        if not active.size:
+            break
+        a, b = low[active], high[active]
+        middle = 0.5 * (a + b)
+        t[active] = middle
+        moving = np.flatnonzero((middle != a) & (middle != b))
+        active, middle = active[moving], middle[moving]
+        g = function(middle, active)
+        above, below = g > 0.0, g < 0.0
+        high[active[above]] = middle[above]
+        low[active[below]] = middle[below]
+        active = active[above | below]
+    return t
+
+
+def _hyperbola(p0, q0, big_p, big_q):
+    """The point of the branch ``p²/P² - q²/Q² = 1``, ``p > 0``, nearest to ``(p0, q0)``
+    with ``p0, q0 >= 0`` (1-D arrays): ``(p, q)`` and the distance.
+
+    It lies in the point's quadrant, where the Lagrange condition gives
+    ``p = p0 P² / (P² - t)``, ``q = q0 Q² / (Q² + t)`` and ``t`` is the one root in
+    ``(-Q², P²)`` of the increasing ``(P p0 / (P² - t))² - (Q q0 / (Q² + t))² - 1``,
+    bracketed and bisected. On the axes: ``q0 = 0`` gives the vertex ``(P, 0)`` or
+    ``t = -Q²``, the nearer; ``p0 = 0`` gives ``t = P²``.
+    """
+    pp, qq = big_p * big_p, big_q * big_q
+    general = (p0 > 0.0) & (q0 > 0.0)
+
+    def level(t, rows):
+        u = big_p[rows] * p0[rows] / (pp[rows] - t)
+        v = big_q[rows] * q0[rows] / (qq[rows] + t)
+        return (u * u - v * v) - 1.0
+
+    t = np.zeros_like(p0)
+    rows = np.flatnonzero(general)
+    if rows.size:
+        t[rows] = _bisect_increasing(lambda s, r: level(s, rows[r]), -qq[rows], pp[rows])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        p = np.where(general, p0 * pp / (pp - t), big_p)
+        q = np.where(general, q0 * qq / (qq + t), 0.0)
+        # q0 = 0: the vertex, or t = -Q² (p = p0 P² / (P² + Q²), q from the curve)
+        side_p = p0 * pp / (pp + qq)
+        side_q2 = qq * (side_p * side_p / pp - 1.0)
+        vertex = np.abs(p0 - big_p)
+        side = np.sqrt((side_p - p0) * (side_p - p0) + side_q2)
+        use_side = (q0 <= 0.0) & (side_q2 > 0.0) & (side < vertex)
+        p = np.where(use_side, side_p, p)
+        q = np.where(use_side, np.sqrt(np.maximum(side_q2, 0.0)), q)
+        # p0 = 0: t = P², q = q0 Q² / (Q² + P²), p from the curve
+        axis_q = q0 * qq / (qq + pp)
+        axis_p = big_p * np.sqrt(1.0 + axis_q * axis_q / qq)
+        on_axis = (p0 <= 0.0) & (q0 > 0.0)
+        p = np.where(on_axis, axis_p, p)
+        q = np.where(on_axis, axis_q, q)
+    d_p, d_q = p - p0, q - q0
+    return p, q, np.sqrt(d_p * d_p + d_q * d_q)
+
+
+def _hyperboloid_pairs(points, rotation, center, axes, two_sheets: bool):
+    """Distance, closest point and outward normal of point/hyperboloid pairs (unclipped,
+    of revolution: ``axes`` ``(P, 2)`` the world ``a`` and ``c``). One sheet:
+    ``ρ²/a² - w²/c² = 1``; two sheets: ``w²/c² - ρ²/a² = 1``, the same branch with ``ρ``
+    and ``w`` swapped. An open surface."""
+    local, _ = _local(points, rotation, center)
+    direction, rho = _radial_direction(local)
+    w = local[2]
+    a, c = axes[:, 0], axes[:, 1]
+    if two_sheets:
+        height, radial, distance = _hyperbola(np.abs(w), rho, c, a)
+    else:
+        radial, height, distance = _hyperbola(rho, np.abs(w), a, c)
+    # outward, the gradient of the form (negative inside): ∝ (ρ/a², -w/c²) for both
+    normal_rho, normal_w = radial / (a * a), -height / (c * c)
+    sign = np.where(w < 0.0, -1.0, 1.0)
+    height, normal_w = sign * height, sign * normal_w
+    length = np.sqrt(normal_rho * normal_rho + normal_w * normal_w)
+    surface = _axial_to_world(rotation, [radial * direction[0], radial * direction[1], height])
+    point = [center[:, j] + surface[j] for j in range(3)]
+    normal = _axial_to_world(
+        rotation,
+        [normal_rho / length * direction[0], normal_rho / length * direction[1], normal_w / length],
+    )
+    return distance, point, normal, np.zeros(len(distance), dtype=bool)
+
+
+def hyperboloid_one_sheet_pairs(points, rotation, center, size, z_low, z_high):
+    """:func:`_hyperboloid_pairs` of one sheet (``size`` ``(P, 2)``: ``a``, ``c``)."""
+    return _hyperboloid_pairs(points, rotation, center, size, two_sheets=False)
+
+
+def hyperboloid_two_sheets_pairs(points, rotation, center, size, z_low, z_high):
+    """:func:`_hyperboloid_pairs` of two sheets (``size`` ``(P, 2)``: ``a``, ``c``)."""
+    return _hyperboloid_pairs(points, rotation, center, size, two_sheets=True)
+
+
 def _axial_nearest(points, frames: AxialFrames, pairs) -> _Nearest:
     """Every point against every cylinder or cone (few: quadric Empties) through
     ``pairs`` (:func:`cylinder_pairs` or :func:`cone_pairs`), in numpy on every backend
@@ -889,14 +1001,24 @@ def _remapped(nearest: _Nearest, indices) -> _Nearest:
     return _Nearest(nearest.distance, nearest.point, nearest.normal, index, nearest.inside)
 
 
-AXIAL_SHAPES = {"CYLINDER": cylinder_pairs, "CONE": cone_pairs, "PARABOLOID": paraboloid_pairs}
+AXIAL_SHAPES = {
+    "CYLINDER": cylinder_pairs,
+    "CONE": cone_pairs,
+    "PARABOLOID": paraboloid_pairs,
+    "HYPERBOLOID_ONE_SHEET": hyperboloid_one_sheet_pairs,
+    "HYPERBOLOID_TWO_SHEETS": hyperboloid_two_sheets_pairs,
+}
+# Shapes whose clipped surfaces the point queries do not handle.
+UNCLIPPED_ONLY = ("SPHERE", "ELLIPSOID", "HYPERBOLOID_ONE_SHEET", "HYPERBOLOID_TWO_SHEETS")
 
 
 def handles_quadric(quadric) -> bool:
     """Whether the point queries handle ``quadric``: an unclipped sphere or ellipsoid, or a
     cylinder or cone (clipped or not) that a similarity transform keeps circular."""
+    if quadric.shape in UNCLIPPED_ONLY and quadric.z_range is not None:
+        return False
     if quadric.shape in ("SPHERE", "ELLIPSOID"):
-        return quadric.z_range is None
+        return True
     circular = quadric.semi_axes[0] == quadric.semi_axes[1]
     return (
         quadric.shape in AXIAL_SHAPES
@@ -906,24 +1028,22 @@ def handles_quadric(quadric) -> bool:
 
 
 def _require_handled(index: int, quadric) -> None:
-    if quadric.shape in ("SPHERE", "ELLIPSOID") and quadric.z_range is not None:
+    if quadric.shape in UNCLIPPED_ONLY and quadric.z_range is not None:
         raise UnsupportedSurfaceError(
-            "closest points are not computed on clipped spheres and ellipsoids (quadric "
-            "{index}); remove its height range",
+            "closest points are not computed on clipped spheres, ellipsoids and "
+            "hyperboloids (quadric {index}); remove its height range",
             index=index,
         )
     if quadric.shape in AXIAL_SHAPES and not handles_quadric(quadric):
         raise UnsupportedSurfaceError(
-            "closest points are computed on circular cylinders, cones and paraboloids only: "
-            "quadric {index} is elliptic (its radii differ, or it is scaled unevenly or "
-            "sheared)",
+            "closest points are computed on quadrics of revolution only: quadric {index} is "
+            "elliptic (its radii differ, or it is scaled unevenly or sheared)",
             index=index,
         )
     if quadric.shape not in ("SPHERE", "ELLIPSOID", *AXIAL_SHAPES):
         raise UnsupportedSurfaceError(
-            "closest points are computed on spheres, ellipsoids, cylinders, cones and "
-            "paraboloids only, not on the {shape} quadric {index}",
-            shape=quadric.shape.lower().replace("_", " "),
+            "closest points are not computed on general quadrics (quadric {index}): give it "
+            "one of the canonical shapes",
             index=index,
         )
 
@@ -1001,8 +1121,8 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     points : (3,) or (N, 3) array_like
         The query points (world space).
     surfaces : SceneSurfaces
-        Spheres, point clouds, ellipsoids, unclipped sphere or ellipsoid quadrics and
-        circular cylinder, cone and paraboloid quadrics.
+        Spheres, point clouds, ellipsoids and quadrics (see the module docstring for
+        which are handled).
     threads : int or None
         Threads of the native backend (default every core); numpy ignores it.
 
@@ -1019,8 +1139,8 @@ def closest_points(points, surfaces: SceneSurfaces, threads=None) -> PointQuery:
     InsufficientInputError
         ``surfaces`` holds no surface.
     UnsupportedSurfaceError
-        A hyperboloid, an elliptic cylinder, cone or paraboloid, or a clipped sphere or
-        ellipsoid among ``surfaces``.
+        An elliptic or general quadric, or a clipped sphere, ellipsoid or hyperboloid
+        among ``surfaces``.
     """
     return closest_points_built(points, surfaces, threads, {})
 

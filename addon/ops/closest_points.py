@@ -72,9 +72,8 @@ class CG_OT_closest_points_from_mesh(bpy.types.Operator):
             report(
                 self,
                 "WARNING",
-                "Left out {count} quadric(s) whose shape has no closest points here (only "
-                "spheres, unclipped ellipsoids, circular cylinders, cones and paraboloids have): "
-                "{names}",
+                "Left out {count} quadric(s) that have no closest points here (elliptic ones, "
+                "clipped spheres, ellipsoids and hyperboloids): {names}",
                 count=len(result.skipped),
                 names=", ".join(result.skipped),
             )

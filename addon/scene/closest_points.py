@@ -20,8 +20,8 @@ and writes on that domain, in world space, for Geometry Nodes and shaders:
 - ``cg_closest_element`` (int): the point of a point cloud (0 for other surfaces);
 - ``cg_inside`` (boolean): whether any closed surface holds the element.
 
-Quadrics of other shapes (hyperboloids; elliptic cylinders, cones and paraboloids) and
-clipped spheres and ellipsoids are left out, and the result names them. An attribute of one of these names but of
+Elliptic quadrics (radii that differ, uneven scale or shear) and clipped spheres,
+ellipsoids and hyperboloids are left out, and the result names them. An attribute of one of these names but of
 another type or domain is replaced.
 Everything is computed before any data changes; objects in Edit Mode are refused (their
 edits are not in the mesh yet).
@@ -222,10 +222,9 @@ def closest_points_from_objects(context, objects=None, domain: str = "POINT") ->
     surfaces = _without_owners(surfaces, measured + skipped)
     if not len(surfaces):
         raise SceneInputError(
-            "No analytic surface to measure to besides the objects measured (closest points "
-            "are computed on spheres, ellipsoids, circular cylinders, cones and paraboloids "
-            "and point clouds, not on hyperboloids): add a sphere Empty, an ellipsoid or a "
-            "point cloud"
+            "No analytic surface to measure to besides the objects measured (elliptic quadrics "
+            "and clipped spheres, ellipsoids and hyperboloids have no closest points here): "
+            "add a sphere Empty, a quadric or a point cloud"
         )
     query = closest_points(np.concatenate(positions), surfaces)
     values = _values(query)

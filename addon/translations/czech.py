@@ -1048,6 +1048,16 @@ CLOSEST_POINTS = {
     "Last Query": "Poslední měření",
     # Reports and errors.
     "Select a mesh or a point cloud": "Vyberte síť nebo mračno bodů",
+    "Left out {count} quadric(s) that have no closest points here (elliptic ones, clipped "
+    "spheres, ellipsoids and hyperboloids): {names}":
+        "Vynechané kvadriky (počet: {count}), které tu nejbližší body nemají (eliptické, "
+        "oříznuté koule, elipsoidy a hyperboloidy): {names}",
+    "No analytic surface to measure to besides the objects measured (elliptic quadrics and "
+    "clipped spheres, ellipsoids and hyperboloids have no closest points here): add a "
+    "sphere Empty, a quadric or a point cloud":
+        "Kromě měřených objektů tu není žádná analytická plocha, ke které by se měřilo "
+        "(eliptické kvadriky a oříznuté koule, elipsoidy a hyperboloidy tu nejbližší body "
+        "nemají): přidejte kulový Empty, kvadriku nebo mračno bodů",
     "Measured {elements} elements of {count} object(s) ({domain}) in {seconds:.2f} s: "
     "{inside} inside, distances {nearest:.4g} to {farthest:.4g}; see the attributes "
     "cg_distance, cg_closest_point, cg_closest_normal, cg_closest_index, cg_inside":
@@ -1078,30 +1088,19 @@ CLOSEST_POINTS = {
     "at element {index}; fix its geometry":
         "„{name}“ má v prvku {index} polohu s NaN nebo nekonečnem (nebo mimo rozsah čísel); "
         "opravte jeho geometrii",
-    "No analytic surface to measure to besides the objects measured (closest points are "
-    "computed on spheres, ellipsoids, circular cylinders, cones and paraboloids and point "
-    "clouds, not on hyperboloids): add a sphere Empty, an ellipsoid or a point cloud":
-        "Kromě měřených objektů tu není žádná analytická plocha, ke které by se měřilo "
-        "(nejbližší body se počítají na koulích, elipsoidech, kruhových válcích, kuželech a "
-        "paraboloidech a na mračnech bodů, ne na hyperboloidech): přidejte kulový Empty, "
-        "elipsoid nebo mračno bodů",
-    "Left out {count} quadric(s) whose shape has no closest points here (only spheres, "
-    "unclipped ellipsoids, circular cylinders, cones and paraboloids have): {names}":
-        "Vynechané kvadriky (počet: {count}), jejichž tvar tu nejbližší body nemá (mají je "
-        "jen koule, neoříznuté elipsoidy, kruhové válce, kužely a paraboloidy): {names}",
     # The core's checks.
-    "closest points are computed on spheres, ellipsoids, cylinders, cones and paraboloids "
-    "only, not on the {shape} quadric {index}":
-        "nejbližší body se počítají jen na koulích, elipsoidech, válcích, kuželech a "
-        "paraboloidech, ne na kvadrice {index} ({shape})",
-    "closest points are not computed on clipped spheres and ellipsoids (quadric {index}); "
-    "remove its height range":
-        "nejbližší body se na oříznutých koulích a elipsoidech nepočítají (kvadrika {index}); "
-        "odstraňte její rozsah výšky",
-    "closest points are computed on circular cylinders, cones and paraboloids only: quadric "
-    "{index} is elliptic (its radii differ, or it is scaled unevenly or sheared)":
-        "nejbližší body se počítají jen na kruhových válcích, kuželech a paraboloidech: "
-        "kvadrika {index} je eliptická (má různé poloměry, nestejné měřítko nebo zkosení)",
+    "closest points are not computed on general quadrics (quadric {index}): give it one of "
+    "the canonical shapes":
+        "nejbližší body se na obecných kvadrikách nepočítají (kvadrika {index}): dejte jí "
+        "jeden z kanonických tvarů",
+    "closest points are computed on quadrics of revolution only: quadric {index} is "
+    "elliptic (its radii differ, or it is scaled unevenly or sheared)":
+        "nejbližší body se počítají jen na rotačních kvadrikách: kvadrika {index} je "
+        "eliptická (má různé poloměry, nestejné měřítko nebo zkosení)",
+    "closest points are not computed on clipped spheres, ellipsoids and hyperboloids "
+    "(quadric {index}); remove its height range":
+        "nejbližší body se na oříznutých koulích, elipsoidech a hyperboloidech nepočítají "
+        "(kvadrika {index}); odstraňte její rozsah výšky",
     "closest points are not computed on surfaces of kind {kind}":
         "nejbližší body se na plochách druhu {kind} nepočítají",
     "there is no surface to measure the distance to":

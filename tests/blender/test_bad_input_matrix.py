@@ -585,7 +585,7 @@ MESH_RAYS = {
 
 SELECT_MEASURED = Poll("Select a mesh or a point cloud")
 # A cylinder scaled unevenly has no closest points here: it is left out, and named.
-CYLINDER_LEFT_OUT = Done(r"Left out 1 quadric\(s\) whose shape has no closest points .*: Quadric")
+CYLINDER_LEFT_OUT = Done(r"Left out 1 quadric\(s\) that have no closest points .*: Quadric")
 LINKED_DATA = Error(r'The data of "Lib Mesh" is linked from a library, so no attribute')
 SPHERE_ZERO_SCALE = Error(r'Sphere Empty "Sphere" has a zero scale on some axis')
 CLOSEST_POINTS = {

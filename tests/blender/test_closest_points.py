@@ -212,9 +212,9 @@ def test_refusals_leave_the_mesh_alone():
     select([grid])
     with pytest.raises(RuntimeError, match="No visible sphere Empty or quadric"):
         bpy.ops.cg_geometry.closest_points_from_mesh()
-    quadric_empty("Waist", shape="HYPERBOLOID_ONE_SHEET")
+    quadric_empty("Tube", shape="CYLINDER").scale = (1.0, 2.0, 1.0)  # elliptic
     select([grid])
-    with pytest.raises(RuntimeError, match="not on hyperboloids"):
+    with pytest.raises(RuntimeError, match="elliptic quadrics"):
         bpy.ops.cg_geometry.closest_points_from_mesh()
     assert "cg_distance" not in grid.data.attributes
     bpy.ops.object.mode_set(mode="EDIT")

@@ -37,6 +37,7 @@ from addon.geometry.quadrics import (
     cylinder,
     ellipsoid,
     hyperboloid_one_sheet,
+    hyperboloid_two_sheets,
     paraboloid,
     sphere,
 )
@@ -414,10 +415,12 @@ def test_no_points_give_empty_results(each_backend):
         (
             lambda: closest_points(
                 [[0, 0, 0]],
-                SceneSurfaces(extra=(QuadricGroup([hyperboloid_one_sheet(1.0, 1.0, 2.0)]),)),
+                SceneSurfaces(
+                    extra=(QuadricGroup([hyperboloid_one_sheet(1.0, 1.0, 2.0, (-1.0, 1.0))]),)
+                ),
             ),
             UnsupportedSurfaceError,
-            "not on the hyperboloid one sheet quadric 0",
+            "clipped spheres, ellipsoids and hyperboloids",
         ),
         (
             lambda: closest_points(
@@ -427,14 +430,14 @@ def test_no_points_give_empty_results(each_backend):
                 ),
             ),
             UnsupportedSurfaceError,
-            "circular cylinders, cones and paraboloids only: quadric 0 is elliptic",
+            "quadrics of revolution only: quadric 0 is elliptic",
         ),
         (
             lambda: closest_points(
                 [[0, 0, 0]], SceneSurfaces(extra=(QuadricGroup([sphere(1.0, (-0.5, 0.5))]),))
             ),
             UnsupportedSurfaceError,
-            "clipped spheres and ellipsoids",
+            "clipped spheres, ellipsoids and hyperboloids",
         ),
     ],
 )
@@ -612,3 +615,50 @@ def test_paraboloid_distances_agree_with_50_digits(each_backend, height):
     local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
     assert np.allclose((local[0] ** 2 + local[1] ** 2) / 0.75**2, local[2], atol=1e-14)
     assert not result.inside.any()
+
+
+def hyperboloid_reference(point, a, c, two_sheets):
+    """Distance from ``point`` to the hyperboloid of revolution of world semi-axes ``a``,
+    ``c`` about the line y = -0.5, z = 0.25 centred at x = 1.5, at 40 digits: the
+    branch parametrised by ``u`` (one sheet ``(a cosh u, ±c sinh u)``, two sheets
+    ``(a sinh u, ±c cosh u)`` in the half-plane), searched on a grid and refined by
+    ternary search around the best sample of each half."""
+    with mpmath.workdps(40):
+        x, y, z = (mpmath.mpf(float(v)) for v in point)
+        w, rho = x - mpmath.mpf(1.5), mpmath.sqrt((y + 0.5) ** 2 + (z - 0.25) ** 2)
+        best = mpmath.inf
+        for sign in (1, -1):
+
+            def gap(u, sign=sign):
+                if two_sheets:
+                    return (a * mpmath.sinh(u) - rho) ** 2 + (sign * c * mpmath.cosh(u) - w) ** 2
+                return (a * mpmath.cosh(u) - rho) ** 2 + (sign * c * mpmath.sinh(u) - w) ** 2
+
+            samples = [mpmath.mpf(i) / 25 for i in range(125)]
+            start = min(samples, key=gap)
+            low, high = max(start - mpmath.mpf(1) / 25, 0), start + mpmath.mpf(1) / 25
+            for _ in range(90):
+                one, two = low + (high - low) / 3, high - (high - low) / 3
+                low, high = (low, two) if gap(one) < gap(two) else (one, high)
+            best = min(best, mpmath.sqrt(gap((low + high) / 2)))
+        return best
+
+
+@pytest.mark.parametrize("two_sheets", [False, True])
+def test_hyperboloid_distances_agree_with_40_digits(each_backend, two_sheets):
+    """To a few ulps of the coordinates (a bisected root, the distance a difference)."""
+    rng = np.random.default_rng(15)
+    make = hyperboloid_two_sheets if two_sheets else hyperboloid_one_sheet
+    surfaces = SceneSurfaces(
+        extra=(QuadricGroup([make(0.75, 0.75, 1.25).transformed(CYLINDER_MATRIX)]),)
+    )
+    special = np.array([[1.5, -0.5, 0.25], [1.5, 3.0, 0.25], [4.0, -0.5, 0.25], [-2.0, -0.5, 0.25]])
+    points = np.concatenate([rng.uniform(-4, 4, (30, 3)), special])
+    result = closest_points(points, surfaces)
+    for distance, point in zip(result.distance, points, strict=True):
+        reference = hyperboloid_reference(point, 1.5, 2.5, two_sheets)
+        assert abs(mpmath.mpf(float(distance)) - reference) <= 16 * np.spacing(4.0)
+    local = np.linalg.solve(CYLINDER_MATRIX, np.c_[result.point, np.ones(len(points))].T)
+    level = (local[0] ** 2 + local[1] ** 2) / 0.75**2 - local[2] ** 2 / 1.25**2
+    assert np.allclose(level, -1.0 if two_sheets else 1.0, atol=1e-13)
+    assert np.allclose(np.linalg.norm(result.normal, axis=1), 1.0) and not result.inside.any()
