@@ -37,7 +37,7 @@ fuzz_settings = settings(
 CLEAR_ERRORS = (GeometryError, ValueError, TypeError)
 
 HOSTILE = [np.nan, np.inf, -np.inf, 0.0, -0.0, 5e-324, -1e-310, 1e-300, 1e300, -1e300]
-HOSTILE += [np.finfo(np.float64).max, np.finfo(np.float32).tiny, 1e-7, 1e154, 1e-154]
+HOSTILE += [float(np.finfo(np.float64).max), float(np.finfo(np.float32).tiny), 1e-7, 1e154, 1e-154]
 
 
 def values(plain_low=-4.0, plain_high=4.0):
