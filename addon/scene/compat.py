@@ -15,6 +15,10 @@ number) and falls back on the older spelling.
   (``file_format = 'OPEN_EXR_MULTILAYER'``).
 - Node-based materials and worlds: 5.0 made every material and world use its nodes
   and deprecated ``use_nodes`` (reading it warns).
+- The Compositor's node tree: 5.0 made it a node group of its own
+  (``scene.compositing_node_group``, its result through a Group Output); 4.5 has
+  ``scene.node_tree`` after ``scene.use_nodes = True``, its result through a Composite
+  node.
 - Render pass names: 5.0 renamed Cycles' (and every engine's) built-in passes
   "IndexOB" to "Object Index" and "AO" to "Ambient Occlusion", in the release that
   made media types; the media type stands for the rename (the names themselves exist
@@ -53,6 +57,14 @@ def set_multilayer_exr(image_settings) -> None:
     image_settings.file_format = "OPEN_EXR_MULTILAYER"
 
 
+def set_image_format(image_settings, file_format: str) -> None:
+    """Make ``image_settings`` write single images of ``file_format`` ("PNG",
+    "OPEN_EXR", ...; 5.x offers them under the media type "IMAGE" only)."""
+    if HAS_MEDIA_TYPE:
+        image_settings.media_type = "IMAGE"
+    image_settings.file_format = file_format
+
+
 def is_multilayer_exr(image_settings) -> bool:
     """Whether ``image_settings`` write multilayer OpenEXR files."""
     if HAS_MEDIA_TYPE and image_settings.media_type != "MULTI_LAYER_IMAGE":
@@ -76,3 +88,18 @@ def uses_nodes(datablock) -> bool:
     if prop is None or getattr(prop, "is_deprecated", False):
         return True
     return datablock.use_nodes
+
+
+def new_compositor_tree(scene):
+    """An empty compositor node tree for ``scene`` and the node whose first input is the
+    composited image: ``(tree, output node)``."""
+    if hasattr(scene, "compositing_node_group"):
+        tree = bpy.data.node_groups.new("Compositing", "CompositorNodeTree")
+        scene.compositing_node_group = tree
+        tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
+        return tree, tree.nodes.new("NodeGroupOutput")
+    scene.use_nodes = True
+    tree = scene.node_tree
+    for node in list(tree.nodes):
+        tree.nodes.remove(node)
+    return tree, tree.nodes.new("CompositorNodeComposite")

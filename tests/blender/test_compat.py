@@ -207,6 +207,9 @@ def test_multilayer_exr_is_set_with_this_blenders_spelling(compat, tmp_path):
     else:
         settings.file_format = "OPEN_EXR"
         assert not compat.is_multilayer_exr(settings)
+    compat.set_multilayer_exr(settings)
+    compat.set_image_format(settings, "PNG")
+    assert settings.file_format == "PNG" and not compat.is_multilayer_exr(settings)
 
 
 def test_the_built_in_pass_names_are_cycles_own(compat):

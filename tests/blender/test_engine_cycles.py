@@ -102,7 +102,7 @@ def principled(name, base_color):
     """A Principled BSDF material of ``base_color`` without its specular layer (Specular
     IOR Level 0), so Cycles renders it as the Lambertian surface the engine shades."""
     material = bpy.data.materials.new(name)
-    if hasattr(material, "use_nodes") and not material.use_nodes:
+    if material.node_tree is None:  # 4.5 makes the tree when asked; 5.x always has it
         material.use_nodes = True
     bsdf = material.node_tree.nodes["Principled BSDF"]
     bsdf.inputs["Base Color"].default_value = (*base_color, 1.0)

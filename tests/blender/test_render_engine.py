@@ -15,6 +15,7 @@ import math
 
 import bpy
 import numpy as np
+import OpenEXR
 import pytest
 from engine_scenes import (
     ENGINE,
@@ -323,7 +324,7 @@ def test_surface_colours_under_a_white_world_are_the_albedos(tmp_path):
     paint.data.foreach_set("color", [0.9, 0.1, 0.1, 1.0, 0.1, 0.9, 0.1, 1.0])
     plain = add_point_cloud("Plain", [(3.0, 0.0, 0.0)], [0.6], pass_index=4)
     material = bpy.data.materials.new("Base")
-    if hasattr(material, "use_nodes") and not material.use_nodes:
+    if not addon_module("scene.compat").uses_nodes(material):
         material.use_nodes = True
     material.node_tree.nodes["Principled BSDF"].inputs["Base Color"].default_value = (
         0.3, 0.6, 0.1, 1.0,
@@ -346,3 +347,32 @@ def test_surface_colours_under_a_white_world_are_the_albedos(tmp_path):
         where = (index == obj) & (point == pt)
         assert where.sum() > 20, (obj, pt)
         np.testing.assert_allclose(rgb[where], np.broadcast_to(colour, rgb[where].shape), rtol=1e-6)
+
+
+def test_the_cryptomatte_node_picks_one_objects_matte(tmp_path):
+    """Blender's own Cryptomatte node, on the engine's render: "Left" picked by name
+    (the node hashes it and looks the id up in the passes and the manifest) gives a
+    matte of 1 on Left's pixels and 0 on Right's and the background's."""
+    add_camera()
+    add_sphere("Left", (-1.5, 0.0, 0.0), 1.0, pass_index=1)
+    add_sphere("Right", (1.5, 0.0, 0.0), 1.0, pass_index=2)
+    enable_passes(cryptomatte=True)
+    render_exr(tmp_path / "passes.exr")
+    index = read_exr(tmp_path / "passes.exr")["IndexOB"][..., 0]
+    scene = bpy.context.scene
+    compat = addon_module("scene.compat")
+    tree, output = compat.new_compositor_tree(scene)
+    layers = tree.nodes.new("CompositorNodeRLayers")
+    node = tree.nodes.new("CompositorNodeCryptomatteV2")
+    node.source, node.scene = "RENDER", scene
+    node.matte_id = "Left"
+    tree.links.new(layers.outputs["Image"], node.inputs["Image"])
+    tree.links.new(node.outputs["Matte"], output.inputs[0])
+    compat.set_image_format(scene.render.image_settings, "OPEN_EXR")
+    scene.render.filepath = str(tmp_path / "matte.exr")
+    bpy.ops.render.render(write_still=True)
+    with OpenEXR.File(str(tmp_path / "matte.exr"), separate_channels=True) as exr:
+        matte = np.array(exr.parts[0].channels["R"].pixels)[::-1]
+    assert (index == 1).sum() > 100
+    np.testing.assert_array_equal(matte[index == 1], 1.0)
+    np.testing.assert_array_equal(matte[index != 1], 0.0)
