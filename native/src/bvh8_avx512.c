@@ -10,6 +10,7 @@
 #if defined(__x86_64__) || defined(_M_X64)
 #include <immintrin.h>
 
+#include "ray_order.h"
 #include "slab.h"
 
 #define BVH8_VARIANT cg_bvh8_avx512

@@ -17,9 +17,9 @@
  * one permute and one store each, their order from a table of the 256 masks. A full
  * bitonic sort of the eight keys, pushing them far to near, measured 3-4 % slower than
  * this nearest-first order (the keys still drop every waiting child beyond the nearest
- * hit). Occlusion and every-hit queries keep no keys: any order serves them. Hit
- * children that are leaves are tested in the node's own step, so only inner children
- * are stacked. Leaves
+ * hit). Occlusion and every-hit queries keep no keys: any order serves them. On trees
+ * that stay in cache, hit children that are leaves are tested in the node's own step,
+ * so only inner children are stacked. Leaves
  * cull four spheres at once in float64 lanes with the scalar cull's operations in the
  * scalar order (so the same spheres survive), then run the exact pair arithmetic of
  * sphere_pair.h on the survivors: the results are those of the 4-wide traversal and of
@@ -271,6 +271,8 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
     uint32_t stack_node[STACK8_MAX];
     int64_t top = 0;
     uint32_t node = 0;
+    unsigned leaves_now = bvh->sphere_count < CG_ORDER_MIN_SPHERES ? 0xFFu : 0u;
+    const __m256 leaves_lanes = _mm256_castsi256_ps(_mm256_set1_epi32(leaves_now ? -1 : 0));
     for (;;) {
         if (node & CG_LEAF) {
             int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
@@ -289,12 +291,13 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
             const cg_node8 *inner = &bvh->nodes8[node];
             __m256 entry, meets;
             unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
-            /* the hit leaves are tested at once (their slots have the sign bit set),
-             * nearest or not: that spares the stack and the leaf-or-node branch for
-             * them; the inner children go on as below */
+            /* on trees that stay in cache, the hit leaves are tested at once (their
+             * slots have the sign bit set), nearest or not: that spares the stack and
+             * the leaf-or-node branch for them; the inner children go on as below. On
+             * larger trees the leaves wait on the stack, prefetched, like the rest */
             unsigned leaves = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
                                   _mm256_load_si256((const __m256i *)inner->child))) &
-                              mask;
+                              mask & leaves_now;
             if (leaves) {
                 mask &= ~leaves;
                 for (; leaves; leaves &= leaves - 1) {
@@ -327,11 +330,11 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                 __m256i keys = _mm256_setzero_si256();
                 if (mode == MODE_NEAREST) {
                     keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)), slots);
-                    /* misses and leaves (tested above; their slots have the sign bit)
-                     * get the largest key */
-                    __m256 not_inner = _mm256_or_ps(_mm256_xor_ps(meets, _mm256_castsi256_ps(
-                                                                              _mm256_set1_epi32(-1))),
-                                                    _mm256_castsi256_ps(children));
+                    /* misses and the leaves tested above (their slots have the sign
+                     * bit) get the largest key */
+                    __m256 tested = _mm256_and_ps(_mm256_castsi256_ps(children), leaves_lanes);
+                    __m256 not_inner = _mm256_or_ps(
+                        _mm256_xor_ps(meets, _mm256_castsi256_ps(_mm256_set1_epi32(-1))), tested);
                     keys = _mm256_castps_si256(_mm256_blendv_ps(
                         _mm256_castsi256_ps(keys),
                         _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)), not_inner));
