@@ -11,6 +11,7 @@ it starts. It ends when the worker closes the request pipe, and also when the wo
 is killed: the pipe closes with the worker.
 """
 
+import contextlib
 import os
 import pathlib
 import subprocess
@@ -27,18 +28,27 @@ ROOT = pathlib.Path(__file__).resolve().parents[1]
 class BlenderChild:
     """A Blender child process with the extension ``zip_path`` installed, rendering with
     ``threads`` threads; ``executable`` is a Blender to run instead of the ``bpy`` module.
-    One request at a time (a lock): Blender renders one frame at a time."""
+    One request at a time (a lock): Blender renders one frame at a time. A child that
+    has died (a crash, a kill) is started again for the next request; the request it
+    died in raises, and Dask runs that task again."""
 
     def __init__(self, zip_path, threads: int, executable: str | None = None):
         self._lock = threading.Lock()
+        self._arguments = [str(zip_path), str(threads)]
+        self._executable = executable
+        self.starts = 0
+        self._start()
+
+    def _start(self) -> None:
         request_read, request_write = os.pipe()
         reply_read, reply_write = os.pipe()
-        arguments = [str(zip_path), str(threads), str(request_read), str(reply_write)]
-        if executable is None:
+        arguments = [*self._arguments, str(request_read), str(reply_write)]
+        if self._executable is None:
             command = [sys.executable, "-m", "cg_farm.child", *arguments]
         else:
             script = str(pathlib.Path(__file__).with_name("child.py"))
-            command = [executable, "-b", "--factory-startup", "--python", script, "--", *arguments]
+            command = [self._executable, "-b", "--factory-startup", "--python", script, "--"]
+            command += arguments
         environment = dict(os.environ)
         # Dask's nanny sets this for its workers' memory figures; in Blender's process it
         # makes each frame's large arrays go back to the system and fault in again
@@ -58,6 +68,8 @@ class BlenderChild:
                 cwd=str(ROOT),
             )
         except OSError as error:
+            os.close(request_write)
+            os.close(reply_read)
             raise FarmInputError(f"Blender {command[0]}: {error.strerror or error}") from None
         finally:
             os.close(request_read)
@@ -65,6 +77,7 @@ class BlenderChild:
         # open for the life of the child, closed by close()
         self._requests = open(request_write, "wb")  # noqa: SIM115
         self._replies = open(reply_read, "rb")  # noqa: SIM115
+        self.starts += 1
         self._answer()  # "ready", once the extension is installed
 
     def _answer(self):
@@ -82,11 +95,18 @@ class BlenderChild:
     def call(self, name: str, *args):
         """Run the request ``name`` (one of :data:`.blender.REQUESTS`) in the child."""
         with self._lock:
-            blender.send(self._requests, (name, args))
+            if self.process.poll() is not None:  # died since the last request
+                self.close()
+                self._start()
+            try:
+                blender.send(self._requests, (name, args))
+            except BrokenPipeError:
+                raise RuntimeError("the Blender child process ended") from None
             return self._answer()
 
     def close(self) -> None:
-        self._requests.close()
+        with contextlib.suppress(BrokenPipeError):  # the child is gone
+            self._requests.close()
         try:
             self.process.wait(timeout=30)
         except subprocess.TimeoutExpired:

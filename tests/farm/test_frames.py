@@ -21,6 +21,7 @@ from farm_helpers import FRAMES, frame_bytes, make_scene
 from cg_farm import FarmInputError, FrameSettings, render_on_cluster, verify
 from cg_farm.cluster import run_prefix
 from cg_farm.files import sha256_of_file
+from cg_farm.frames import ExtensionPlugin
 from cg_farm.manifest import Manifest, frame_file_name
 
 
@@ -95,15 +96,17 @@ def test_other_settings_make_every_frame_stale(
 def test_an_input_fault_mid_run_stops_it_and_keeps_the_frames_done(
     local_client, extension_zip, tmp_path
 ):
-    blend = make_scene(tmp_path / "panoramic.blend", "--panoramic-from", "5")
+    # from frame 8: a worker starts the last frame only after its earlier ones, so some
+    # frames are written before the fault, however the tasks are spread
+    blend = make_scene(tmp_path / "panoramic.blend", "--panoramic-from", "8")
     output = tmp_path / "out"
     with pytest.raises(
-        FarmInputError, match=r"panoramic\.blend, frame [5-8]: The camera .* panoramic"
+        FarmInputError, match=r"panoramic\.blend, frame 8: The camera .* panoramic"
     ):
         render(local_client, blend, output, extension_zip)
     files = frame_bytes(output)
     assert files and not [name for name in files if name.endswith(".partial")]
-    assert set(files) <= {f"frame_{frame:04d}.png" for frame in range(1, 5)}
+    assert set(files) <= {f"frame_{frame:04d}.png" for frame in range(1, 8)}
     assert verify(output) == {}
     assert sorted(json.loads((output / "cg_farm.json").read_text())["frames"]) == sorted(
         str(int(name[6:10])) for name in files
@@ -148,6 +151,36 @@ def test_workers_can_run_a_blender_executable(
     assert frame_bytes(output) == {
         name: reference_frames[name] for name in ("frame_0001.png", "frame_0002.png")
     }
+
+
+def test_a_blender_child_killed_mid_run_is_started_again(
+    local_client, animated_blend, extension_zip, reference_frames, tmp_path
+):
+    """Blender itself dies (a crash, say), not the worker: the task it died in fails and
+    runs again, the worker starts a new Blender, and the frames are the same."""
+
+    plugin = ExtensionPlugin(extension_zip.name, extension_zip.read_bytes()).name
+
+    def child_pids():  # the Blender child of this run's plugin, on each worker
+        from cg_farm.frames import _children
+
+        return _children[plugin].process.pid if plugin in _children else None
+
+    killed = []
+
+    def kill_a_child(frames):
+        if not killed:
+            pid = sorted(local_client.run(child_pids).values())[0]
+            os.kill(pid, signal.SIGKILL)
+            killed.append(pid)
+
+    summary = render(
+        local_client, animated_blend, tmp_path, extension_zip, on_chunk_done=kill_a_child
+    )
+    assert killed and summary.count == 8
+    assert frame_bytes(tmp_path) == reference_frames
+    alive = list(local_client.run(child_pids).values())
+    assert killed[0] not in alive and None not in alive and len(alive) == 2
 
 
 def test_a_worker_killed_mid_run_costs_only_its_chunk(
