@@ -100,9 +100,7 @@ def test_an_input_fault_mid_run_stops_it_and_keeps_the_frames_done(
     # frames are written before the fault, however the tasks are spread
     blend = make_scene(tmp_path / "panoramic.blend", "--panoramic-from", "8")
     output = tmp_path / "out"
-    with pytest.raises(
-        FarmInputError, match=r"panoramic\.blend, frame 8: The camera .* panoramic"
-    ):
+    with pytest.raises(FarmInputError, match=r"panoramic\.blend, frame 8: The camera .* panoramic"):
         render(local_client, blend, output, extension_zip)
     files = frame_bytes(output)
     assert files and not [name for name in files if name.endswith(".partial")]
