@@ -9,6 +9,12 @@ from ..translations import contexts
 
 PASS_ITEMS = (
     ("LAMBERT", "Lambert", "Diffuse shading with a light at the camera"),
+    (
+        "COMBINED",
+        "Combined",
+        "The CG Analytic render engine's Combined pass: the scene's lights, world and "
+        "surface colours, antialiased (Samples), as the Standard view shows it",
+    ),
     ("DEPTH", "Depth", "Distance from the camera: bright near, dark far"),
     ("NORMAL", "Normal", "World-space surface normal as colour, (n + 1) / 2"),
     ("INDEX", "Object / Point Index", "A false colour per object (per point for point clouds)"),

@@ -121,6 +121,9 @@ class RenderJob:
         camera=None,
     ):
         self.render_pass = render_pass
+        if render_pass == "COMBINED" and frame is None:  # the engine's frame, one pass shown
+            settings = context.scene.cg_geometry.render
+            frame = FrameSettings(settings.samples, settings.use_world_occlusion)
         self.frame = frame
         camera = camera_parameters(context) if camera is None else camera
         self.surfaces, objects = scene_surfaces(context, required=frame is None)
@@ -268,7 +271,9 @@ class RenderJob:
         keys = None
         if self.render_pass == "INDEX":
             keys = self.owner * KEY_STRIDE + np.maximum(self.point, 0)
-        if self.frame is not None:
+        if self.render_pass == "COMBINED":
+            image = display_image(self.combined / len(self.jitters)).reshape(height, width, 4)
+        elif self.frame is not None:
             image = np.zeros((height, width, 4), dtype=np.float32)  # the engine has passes
         elif self.image is not None:
             image = self.image.reshape(height, width, 4)
@@ -300,6 +305,14 @@ class RenderJob:
             combined=combined,
             ambient=ambient,
         )
+
+
+def display_image(rgba: np.ndarray) -> np.ndarray:
+    """Linear RGBA as the Standard view transform shows it: RGB clipped to [0, 1] and
+    sRGB-encoded (IEC 61966-2-1), alpha kept; float32."""
+    rgb = np.clip(rgba[..., :3], 0.0, 1.0)
+    encoded = np.where(rgb <= 0.0031308, 12.92 * rgb, 1.055 * rgb ** (1.0 / 2.4) - 0.055)
+    return np.concatenate((encoded, rgba[..., 3:]), axis=-1).astype(np.float32)
 
 
 def write_image(result: RenderResult, show_in_editors=()) -> "bpy.types.Image":

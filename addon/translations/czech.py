@@ -62,6 +62,7 @@ OPERATOR_LABELS = {
 # Looked up in the add-on's own context (``contexts.ADDON``): Blender's dictionary,
 # which is read first, gives these words another meaning in the default context.
 ADDON_CONTEXT_MESSAGES = {
+    "Combined": "Kombinovaný",
     "Origin": "Počátek",
     "Points": "Body",
     "Axis": "Osa",
@@ -1120,6 +1121,10 @@ BACKEND = {
 # The "CG Analytic" render engine.
 RENDER_ENGINE = {
     "Sampling": "Vzorkování",
+    "The CG Analytic render engine's Combined pass: the scene's lights, world and surface "
+    "colours, antialiased (Samples), as the Standard view shows it":
+        "Průchod Kombinovaný vykreslovacího jádra CG Analytic: světla scény, svět a barvy "
+        "ploch, vyhlazený (Vzorky), jak jej ukazuje pohled Standard",
     "Samples of the Combined pass and the world's occlusion.":
         "Vzorky průchodu Kombinovaný a zastínění světa.",
     "Samples": "Vzorky",

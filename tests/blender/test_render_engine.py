@@ -376,3 +376,25 @@ def test_the_cryptomatte_node_picks_one_objects_matte(tmp_path):
     assert (index == 1).sum() > 100
     np.testing.assert_array_equal(matte[index == 1], 1.0)
     np.testing.assert_array_equal(matte[index != 1], 0.0)
+
+
+def test_the_operators_combined_image_is_the_engines_combined_pass(tmp_path):
+    """One renderer: cg_geometry.render_surfaces with the Combined pass shows the engine's
+    Combined pass of the same scene, sRGB-encoded (the Standard view), in 8 bits."""
+    mixed_scene()
+    grey_world((0.2, 0.3, 0.4))
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    bpy.context.scene.collection.objects.link(sun)
+    bpy.context.scene.cg_geometry.render.samples = 2
+    enable_passes()
+    render_exr(tmp_path / "frame.exr")
+    combined = read_exr(tmp_path / "frame.exr")["Combined"]
+    assert bpy.ops.cg_geometry.render_surfaces(render_pass="COMBINED") == {"FINISHED"}
+    image = bpy.data.images["CG Geometry Render"]
+    pixels = np.empty(len(image.pixels), dtype=np.float32)
+    image.pixels.foreach_get(pixels)
+    shown = pixels.reshape(combined.shape)
+    linear = np.clip(combined[..., :3], 0.0, 1.0)
+    srgb = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
+    np.testing.assert_allclose(shown[..., :3], srgb, atol=0.5 / 255 + 1e-6)
+    assert np.ptp(srgb) > 0.3  # lit, shaded and background pixels
