@@ -213,10 +213,10 @@ def _sink_arguments(call: ast.Call, errors: set[str], helpers: dict[str, int]):
             return
         # Blender looks an operator button's text up in the operator's context.
         default = OPERATOR_CONTEXT if name in OPERATOR_METHODS else DEFAULT_CONTEXT
-        text = _context_keyword(keywords, default)
         for keyword in TEXT_KEYWORDS:
-            if keyword in keywords:
-                yield text, keywords[keyword]
+            if keyword in keywords:  # heading= has its own heading_ctxt=
+                context = keywords.get("heading_ctxt" if keyword == "heading" else "text_ctxt")
+                yield _context_value(context, default), keywords[keyword]
         return
     index = None
     if name == "report" and isinstance(call.func, ast.Attribute):

@@ -6,6 +6,8 @@ Passes, and Blender's own panels opened to the engine (see :mod:`.`)."""
 
 import bpy
 
+from ..translations import contexts
+
 # Blender's panels that draw settings other engines have and this one does not use.
 EXCLUDED_PANELS = {"VIEWLAYER_PT_filter", "VIEWLAYER_PT_layer_passes"}
 
@@ -59,7 +61,7 @@ class VIEWLAYER_PT_cg_analytic_passes(CGEnginePanel, bpy.types.Panel):
         layout.use_property_split = True
         layout.use_property_decorate = False
         view_layer = context.view_layer
-        column = layout.column(heading="Data")
+        column = layout.column(heading="Data", heading_ctxt=contexts.ADDON)
         for name in ("use_pass_z", "use_pass_normal", "use_pass_position"):
             column.prop(view_layer, name)
         column.prop(view_layer, "use_pass_object_index")

@@ -108,6 +108,7 @@ class CGGeometryViewLayerProps(bpy.types.PropertyGroup):
     )
     use_pass_shadow: bpy.props.BoolProperty(
         name="Shadow",
+        translation_context=contexts.ADDON,
         description="The sun and point lights on a white diffuse surface, with hard shadows",
     )
 

@@ -90,6 +90,7 @@ ADDON_CONTEXT_MESSAGES = {
     "Vertices": "Vrcholy",
     "Ambient Occlusion": "Okolní zastínění",
     "Shadow": "Stíny",
+    "Data": "Údaje",
     "Face Centres": "Středy stěn",
     "Elements": "Prvky",
 }
@@ -1140,11 +1141,9 @@ RENDER_ENGINE = {
     "Passes": "Průchody",
     "The passes the engine renders for the view layer.":
         "Průchody, které jádro vykresluje pro vrstvu pohledu.",
-    "Data": "Údaje",
     "Light": "Světlo",
     "Analytic": "Analytické",
     "Levels": "Úrovně",
-    "Shadow": "Stíny",
     "The sun and point lights on a white diffuse surface, with hard shadows":
         "Slunce a bodová světla na bílé difuzní ploše, s ostrými stíny",
     "Point Index": "Index bodu",
