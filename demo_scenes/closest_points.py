@@ -18,6 +18,7 @@ import headless
 import numpy as np
 from common import (
     add_camera,
+    add_grid,
     add_instructions,
     add_mesh,
     make_active,
@@ -94,16 +95,7 @@ def distance_material() -> "bpy.types.Material":
 
 def add_field(name="Field"):
     """A flat grid through the cloud, its vertices measured against the cloud."""
-    steps = np.linspace(-FIELD_SIZE / 2, FIELD_SIZE / 2, FIELD_VERTICES)
-    x, y = np.meshgrid(steps, steps)
-    vertices = np.column_stack((x.ravel(), y.ravel(), np.zeros(x.size)))
-    n = FIELD_VERTICES
-    faces = [
-        (r * n + c, r * n + c + 1, (r + 1) * n + c + 1, (r + 1) * n + c)
-        for r in range(n - 1)
-        for c in range(n - 1)
-    ]
-    obj = add_mesh(name, vertices, faces=faces)
+    obj = add_grid(name, FIELD_SIZE, FIELD_VERTICES)
     obj.data.materials.append(distance_material())
     make_active(obj)
     # The script API: the same attributes as the operator, without the panel's record

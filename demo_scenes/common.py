@@ -63,6 +63,20 @@ def add_mesh(name: str, vertices, faces=(), edges=(), collection=None):
     return obj
 
 
+def add_grid(name: str, size: float, count: int, collection=None):
+    """A flat square grid of ``count`` × ``count`` vertices, ``size`` wide, centred on the
+    origin in the XY plane, with quad faces (the sensor grids the attributes colour)."""
+    steps = np.linspace(-size / 2, size / 2, count)
+    x, y = np.meshgrid(steps, steps)
+    vertices = np.column_stack((x.ravel(), y.ravel(), np.zeros(x.size)))
+    faces = [
+        (r * count + c, r * count + c + 1, (r + 1) * count + c + 1, (r + 1) * count + c)
+        for r in range(count - 1)
+        for c in range(count - 1)
+    ]
+    return add_mesh(name, vertices, faces=faces, collection=collection)
+
+
 def make_active(obj, *others):
     """Select ``obj`` (and ``others``) only, and make ``obj`` the active object."""
     view_layer = bpy.context.view_layer

@@ -17,6 +17,7 @@ import headless
 import numpy as np
 from common import (
     add_camera,
+    add_grid,
     add_instructions,
     add_mesh,
     add_sun,
@@ -104,16 +105,7 @@ def distance_material() -> "bpy.types.Material":
 
 def add_sensor_grid(name="Sensor Grid"):
     """A flat grid above the sphere cloud, its vertices cast straight down."""
-    steps = np.linspace(-GRID_SIZE / 2, GRID_SIZE / 2, GRID_VERTICES)
-    x, y = np.meshgrid(steps, steps)
-    vertices = np.column_stack((x.ravel(), y.ravel(), np.zeros(x.size)))
-    n = GRID_VERTICES
-    faces = [
-        (r * n + c, r * n + c + 1, (r + 1) * n + c + 1, (r + 1) * n + c)
-        for r in range(n - 1)
-        for c in range(n - 1)
-    ]
-    obj = add_mesh(name, vertices, faces=faces)
+    obj = add_grid(name, GRID_SIZE, GRID_VERTICES)
     obj.location = (CLOUD_OFFSET[0], CLOUD_OFFSET[1], GRID_HEIGHT)
     obj.data.materials.append(distance_material())
     make_active(obj)

@@ -7,7 +7,7 @@ import bpy
 
 from ..ops.closest_points import CG_OT_closest_points_from_mesh
 from ..translations import contexts
-from .common import ORDER_CLOSEST_POINTS, CGSidebarPanel, value_row
+from .common import ORDER_CLOSEST_POINTS, CGSidebarPanel, result_box, value_row
 
 
 class VIEW3D_PT_cg_closest_points(CGSidebarPanel, bpy.types.Panel):
@@ -31,14 +31,7 @@ class VIEW3D_PT_cg_closest_points(CGSidebarPanel, bpy.types.Panel):
         operator = layout.operator(CG_OT_closest_points_from_mesh.bl_idname, icon="DRIVER_DISTANCE")
         operator.domain = props.domain
         if props.has_result:
-            box = layout.box()
-            box.label(text="Last Query", icon="INFO")
-            row = box.row()
-            row.label(text="Object")
-            row.label(text=props.object_name, translate=False)
-            row = box.row()
-            row.label(text="Domain", text_ctxt=contexts.ADDON)
-            row.prop(props, "result_domain", text="", emboss=False)
+            box = result_box(layout, "Last Query", props)
             value_row(box, "Objects", f"{props.object_count}")
             value_row(box, "Elements", f"{props.elements}", text_ctxt=contexts.ADDON)
             value_row(box, "Inside", f"{props.inside}", text_ctxt=contexts.ADDON)

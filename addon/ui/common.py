@@ -2,8 +2,10 @@
 # SPDX-FileCopyrightText: 2026 CG Geometry developers
 
 """Shared pieces of the user interface: the sidebar tab every panel lives in, the order
-of its panels, and the name/value rows and number formatting the panels show results
-with."""
+of its panels, the box of a tool's last result, and the name/value rows and number
+formatting the panels show results with."""
+
+from ..translations import contexts
 
 SIDEBAR_CATEGORY = "CG Geometry"
 
@@ -44,6 +46,20 @@ def value_row(
     row = layout.row()
     row.label(text=name, icon=icon, text_ctxt=text_ctxt)
     row.label(text=value, translate=translate_value)
+
+
+def result_box(layout, title: str, props):
+    """The box of a tool's last result: ``title``, the object it ran on and the domain
+    it wrote (``props.object_name``, ``props.result_domain``); the caller adds its rows."""
+    box = layout.box()
+    box.label(text=title, icon="INFO")
+    row = box.row()
+    row.label(text="Object")
+    row.label(text=props.object_name, translate=False)
+    row = box.row()
+    row.label(text="Domain", text_ctxt=contexts.ADDON)
+    row.prop(props, "result_domain", text="", emboss=False)
+    return box
 
 
 def vector_row(layout, name: str, values, digits: int = 4, text_ctxt: str = ""):

@@ -6,8 +6,7 @@
 import bpy
 
 from ..ops.mesh_rays import CG_OT_cast_rays_from_mesh
-from ..translations import contexts
-from .common import ORDER_MESH_RAYS, CGSidebarPanel, value_row
+from .common import ORDER_MESH_RAYS, CGSidebarPanel, result_box, value_row
 
 
 class VIEW3D_PT_cg_mesh_rays(CGSidebarPanel, bpy.types.Panel):
@@ -38,14 +37,7 @@ class VIEW3D_PT_cg_mesh_rays(CGSidebarPanel, bpy.types.Panel):
         operator.direction = props.direction
         operator.selected_only = props.selected_only
         if props.has_result:
-            box = layout.box()
-            box.label(text="Last Cast", icon="INFO")
-            row = box.row()
-            row.label(text="Object")
-            row.label(text=props.object_name, translate=False)
-            row = box.row()
-            row.label(text="Domain", text_ctxt=contexts.ADDON)
-            row.prop(props, "result_domain", text="", emboss=False)
+            box = result_box(layout, "Last Cast", props)
             value_row(box, "Rays", f"{props.rays}")
             value_row(box, "Hits", f"{props.hits}")
             value_row(box, "Time", f"{props.seconds:.3g} s")
