@@ -14,10 +14,11 @@
   SVDs), and the OpenBLAS 0.3.23 inside numpy 1.26 threads even those: on a loaded
   2-core machine a 4 x 4 ``np.linalg.inv`` took 40 times longer with its threads, and a
   run of 10,000 casts stalled. Set before numpy is first imported (Blender's included).
-- Hypothesis keeps its example database (failures found earlier, replayed first) and
-  its caches outside the work tree, in ``$CG_GEOMETRY_CACHE/hypothesis`` (default
-  ``~/.cache/cg-geometry/hypothesis``), so a test run leaves the checkout as it was.
-  The profile is derandomized: the same examples on every machine.
+- The hypothesis profile is derandomized, which also means no example database: the
+  examples follow from the tests' and the project's source (hypothesis draws on the
+  literals it finds there), the same on every machine. Its cache of those literals goes
+  to ``$CG_GEOMETRY_CACHE/hypothesis`` (default ``~/.cache/cg-geometry/hypothesis``),
+  outside the work tree, so a test run leaves the checkout as it was.
 """
 
 import os

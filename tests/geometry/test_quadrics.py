@@ -95,6 +95,12 @@ def reference_nearest(quadric, origin, direction, t_min=0.0, t_max=math.inf, mar
     if margin:
         size = abs(beta) ** 2 + abs(a * c)
         assume(size == 0 or abs(delta) > margin * size)  # not within rounding of tangency
+        if quadric.shape == "CONE":
+            # The apex is singular (a double root at t = 0 whatever the direction): from
+            # within the rounding of the kernel's float local frame of it, that rounding
+            # decides between a tangent miss and a hit.
+            apex = max(abs(float(v)) for v in o[:3])
+            assume(apex > margin * (1.0 + float(np.abs(origin).max())))
     valid = []
     for t in roots:
         z = o[2] + t * d[2]
