@@ -20,7 +20,7 @@ from common import (
     add_camera,
     add_grid,
     add_instructions,
-    add_mesh,
+    add_point_cloud,
     make_active,
     new_node_material,
     save_blend,
@@ -45,15 +45,7 @@ def sample_points():
 
 
 def add_samples(name="Samples"):
-    positions, radii = sample_points()
-    obj = add_mesh(name, positions)
-    make_active(obj)
-    bpy.ops.object.convert(target="POINTCLOUD")
-    obj.data.name = name
-    obj.data.attributes.new("radius", "FLOAT", "POINT").data.foreach_set(
-        "value", radii.astype(np.float32)
-    )
-    return obj
+    return add_point_cloud(name, *sample_points())
 
 
 def distance_material() -> "bpy.types.Material":

@@ -63,6 +63,21 @@ def add_mesh(name: str, vertices, faces=(), edges=(), collection=None):
     return obj
 
 
+def add_point_cloud(name: str, positions, radii):
+    """A PointCloud object with points at ``positions`` ``(P, 3)`` and a float ``radius``
+    attribute ``radii`` ``(P,)``, made the active object: a mesh of the points, converted
+    (Blender 5.0's Python API cannot add points to a PointCloud directly)."""
+    obj = add_mesh(name, positions)
+    make_active(obj)
+    bpy.ops.object.convert(target="POINTCLOUD")
+    obj.data.name = name
+    radius = obj.data.attributes.get("radius") or obj.data.attributes.new(
+        "radius", "FLOAT", "POINT"
+    )
+    radius.data.foreach_set("value", np.asarray(radii, dtype=np.float32))
+    return obj
+
+
 def add_grid(name: str, size: float, count: int, collection=None):
     """A flat square grid of ``count`` × ``count`` vertices, ``size`` wide, centred on the
     origin in the XY plane, with quad faces (the sensor grids the attributes colour)."""

@@ -13,7 +13,7 @@ import numpy as np
 from common import (
     add_camera,
     add_instructions,
-    add_mesh,
+    add_point_cloud,
     add_ray_emitter,
     make_active,
     render_analytic,
@@ -40,24 +40,9 @@ def cloud_points() -> tuple[np.ndarray, np.ndarray]:
     return np.round(positions, 5), np.round(radii, 5)
 
 
-def add_point_cloud(name=CLOUD):
-    """A PointCloud object with a "radius" attribute: a mesh of the points, converted
-    (Blender 5.0's Python API cannot add points to a PointCloud directly)."""
-    positions, radii = cloud_points()
-    obj = add_mesh(name, positions)
-    make_active(obj)
-    bpy.ops.object.convert(target="POINTCLOUD")
-    obj.data.name = name
-    radius = obj.data.attributes.get("radius") or obj.data.attributes.new(
-        "radius", "FLOAT", "POINT"
-    )
-    radius.data.foreach_set("value", radii.astype(np.float32))
-    return obj
-
-
 def set_up():
     """The scene of ``ray_point_cloud.blend``, from the empty file."""
-    add_point_cloud()
+    add_point_cloud(CLOUD, *cloud_points())
     target = cloud_points()[0][0]  # aimed at a point, so the ray hits the cloud
     emitter = add_ray_emitter(EMITTER_LOCATION, tuple(target))
     make_active(emitter)

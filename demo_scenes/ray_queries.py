@@ -19,7 +19,7 @@ from common import (
     add_camera,
     add_grid,
     add_instructions,
-    add_mesh,
+    add_point_cloud,
     add_sun,
     make_active,
     new_node_material,
@@ -64,15 +64,7 @@ def cloud_points():
 
 
 def add_sphere_cloud(name="Sphere Cloud"):
-    positions, radii = cloud_points()
-    obj = add_mesh(name, positions)
-    make_active(obj)
-    bpy.ops.object.convert(target="POINTCLOUD")
-    obj.data.name = name
-    obj.data.attributes.new("radius", "FLOAT", "POINT").data.foreach_set(
-        "value", radii.astype(np.float32)
-    )
-    return obj
+    return add_point_cloud(name, *cloud_points())
 
 
 def distance_material() -> "bpy.types.Material":
