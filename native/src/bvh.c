@@ -215,6 +215,8 @@ static void range_box(const builder *b, int64_t begin, int64_t end, box3 *box) {
 static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth) {
     if (depth + 1 > b->depth) b->depth = depth + 1;
     int64_t starts[CG_BVH_WIDTH + 1] = {begin, end};
+    /* rank[i]: when the boundary starts[i] was made (0 first), for the 8-wide collapse */
+    uint8_t rank[CG_BVH_WIDTH + 1] = {0};
     int clusters = 1;
     while (clusters < CG_BVH_WIDTH) {
         int widest = -1;
@@ -226,7 +228,9 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth)
         if (widest < 0) break;
         int64_t mid = split_range(b, starts[widest], starts[widest + 1], depth);
         memmove(&starts[widest + 2], &starts[widest + 1], sizeof(int64_t) * (size_t)(clusters - widest));
+        memmove(&rank[widest + 2], &rank[widest + 1], (size_t)(clusters - widest));
         starts[widest + 1] = mid;
+        rank[widest + 1] = (uint8_t)(clusters - 1);
         ++clusters;
     }
     int64_t index = new_node(b);
@@ -234,7 +238,7 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth)
     b->nodes[index].used = 0;
     for (int slot = 0; slot < CG_BVH_WIDTH; ++slot) {
         b->nodes[index].child[slot] = CG_EMPTY;
-        if (slot) b->nodes[index].unused[slot - 1] = 0;
+        if (slot) b->nodes[index].split_rank[slot - 1] = slot < clusters ? rank[slot] : 0;
         for (int k = 0; k < 3; ++k) {
             b->nodes[index].box[k][slot] = INFINITY;
             b->nodes[index].box[k + 3][slot] = -INFINITY;
@@ -335,16 +339,12 @@ int64_t cg_bvh_sphere_count(const cg_bvh *bvh) { return bvh ? bvh->sphere_count 
 /* --- traversal ----------------------------------------------------------------------- */
 
 #ifdef CG_PROFILE
-/* Profiling builds only (-DCG_PROFILE): nodes and pairs visited, summed over rays. */
-static _Atomic int64_t profile_nodes, profile_pairs;
+_Atomic int64_t cg_profile_nodes, cg_profile_pairs;
 CG_API void cg_profile_counts(int64_t *nodes, int64_t *pairs) {
-    *nodes = profile_nodes;
-    *pairs = profile_pairs;
-    profile_nodes = profile_pairs = 0;
+    *nodes = cg_profile_nodes;
+    *pairs = cg_profile_pairs;
+    cg_profile_nodes = cg_profile_pairs = 0;
 }
-#define PROFILE(counter, amount) (counter += (amount))
-#else
-#define PROFILE(counter, amount) ((void)0)
 #endif
 
 /* Four floats (one per child of a node) as one vector: GCC/Clang vector extensions,
@@ -504,7 +504,7 @@ static void trace_nearest4(const cg_bvh *bvh, const double *o, const double *d, 
     for (;;) {
         if (node & CG_LEAF) {
             int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
-            PROFILE(profile_pairs, count);
+            CG_PROFILE_ADD(cg_profile_pairs, count);
             for (int64_t s = first; s < first + count; ++s) {
                 double t = cg_leaf_t(bvh, s, o, d, a, t_min, t_max, offsets);
                 if (t < INFINITY) cg_merge_hit(t, bvh->index[s], best_t, best_index);
@@ -517,7 +517,7 @@ static void trace_nearest4(const cg_bvh *bvh, const double *o, const double *d, 
         } else {
             const cg_node *inner = &bvh->nodes[node];
             float t_near[CG_BVH_WIDTH];
-            PROFILE(profile_nodes, 1);
+            CG_PROFILE_ADD(cg_profile_nodes, 1);
             unsigned mask = slab_test(inner, &ray, t_low, limit_up, t_near);
             if (mask) {
                 int first = lowest_bit(mask);
@@ -666,7 +666,7 @@ static void trace_packet(const cg_bvh *bvh, const double *o, const double *d,
             int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
             for (int g = 0; g < GROUPS; ++g) {
                 unsigned active = lane_mask((v4i)(node_t[g] <= limit_up[g]));
-                PROFILE(profile_pairs, count * __builtin_popcount(active));
+                CG_PROFILE_ADD(cg_profile_pairs, count * __builtin_popcount(active));
                 for (int64_t s = first; s < first + count && active; ++s) {
                     const cg_offset *offset = &offsets[s];
                     v4d b = (offset->f[0] * dx[g] + offset->f[1] * dy[g]) + offset->f[2] * dz[g];
@@ -692,7 +692,7 @@ static void trace_packet(const cg_bvh *bvh, const double *o, const double *d,
             }
         } else {
             const cg_node *inner = &bvh->nodes[node];
-            PROFILE(profile_nodes, 1);
+            CG_PROFILE_ADD(cg_profile_nodes, 1);
             v4f near[3], far[3];
             v4f entry = v4f_splat(-INFINITY), exit = v4f_splat(INFINITY);
             v4f limit_max = limit_up[0];

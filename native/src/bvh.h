@@ -34,13 +34,18 @@ typedef struct {
     /* box[plane][child]: planes lo x, lo y, lo z, hi x, hi y, hi z */
     float box[6][CG_BVH_WIDTH];
     uint32_t child[CG_BVH_WIDTH];
-    uint32_t used; /* bit c set when child[c] is not CG_EMPTY */
-    uint32_t unused[CG_BVH_WIDTH - 1];
+    uint32_t used; /* bit c set when child[c] is not CG_EMPTY (slots 0, 1, ... in use) */
+    /* The build's binary splits that made the children: split_rank[c] is when the
+     * boundary between slots c and c + 1 was split (0 first), so the earliest boundary
+     * of a run of slots splits it in two; the 8-wide collapse follows these splits. */
+    uint8_t split_rank[CG_BVH_WIDTH - 1];
+    uint8_t unused[9];
 } cg_node;
+_Static_assert(sizeof(cg_node) == 128, "a 4-wide node is two cache lines");
 
 /* An 8-wide node (the AVX2 and AVX-512 traversals, bvh8.h): the same float32 boxes,
- * rounded outward, of up to eight children, made by collapsing the 4-wide tree (each
- * 8-wide node opens the 4-wide children with the largest boxes until it holds eight);
+ * rounded outward, of up to eight children, made by collapsing the 4-wide tree along
+ * the build's binary splits (bvh8_build.c);
  * empty slots hold CG_EMPTY and an empty box (+inf lows, -inf highs), which no ray
  * meets. 224 bytes, each plane row 32-byte aligned. */
 #define CG_BVH8_WIDTH 8
@@ -77,6 +82,15 @@ struct cg_bvh {
 typedef struct {
     double f[3], c, bound, radius;
 } cg_offset;
+
+/* Profiling builds only (-DCG_PROFILE): inner nodes and sphere pairs visited, summed
+ * over rays, by every traversal (read and reset by cg_profile_counts). */
+#ifdef CG_PROFILE
+extern _Atomic int64_t cg_profile_nodes, cg_profile_pairs;
+#define CG_PROFILE_ADD(counter, amount) (counter += (amount))
+#else
+#define CG_PROFILE_ADD(counter, amount) ((void)0)
+#endif
 
 /* Nearest hit of one ray; best_t/best_index hold the current best on entry (inf/-1 for
  * none) and the result on return. offsets: NULL, or the shared-origin terms of o. */

@@ -1,11 +1,16 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * SPDX-FileCopyrightText: 2026 CG Geometry developers
  *
- * bvh8_build.c: the 8-wide tree, made from the 4-wide one by collapsing: each 8-wide
- * node starts from a 4-wide node's children and repeatedly opens the inner child with
- * the largest box surface (its four slots replace it) while the children fit in eight.
- * The float32 boxes are copied as they are (already padded and rounded outward), the
- * leaves are the 4-wide tree's leaves, so both trees reach the same spheres.
+ * bvh8_build.c: the 8-wide tree, made from the 4-wide one without a second build. Each
+ * 4-wide node's four children came from three binary splits of its range (bvh.h keeps
+ * their order in split_rank), so the 4-wide tree is a binary SAH tree in disguise: a
+ * part of it is a run of one node's slots, and opening a part splits it at its earliest
+ * boundary (a single slot that is an inner node opens into that node's slots). An
+ * 8-wide node starts from one part split in two and repeatedly opens its part with the
+ * largest box surface (the greedy SAH choice) until it has eight, so nodes are full
+ * and the tree is about half as deep as the 4-wide one. The float32 boxes are unions of
+ * the 4-wide boxes (already padded and rounded outward: a union of floats is exact),
+ * the leaves are the 4-wide tree's leaves, so both trees reach the same spheres.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -14,10 +19,12 @@
 #include "bvh8.h"
 #include "isa.h"
 
+/* Slots [first, last) of 4-wide node `node`, and their box. */
 typedef struct {
     float lo[3], hi[3];
-    uint32_t child;
-} slot;
+    uint32_t node;
+    int first, last;
+} part;
 
 typedef struct {
     const cg_bvh *bvh;
@@ -25,51 +32,92 @@ typedef struct {
     int64_t count, capacity;
 } collapser;
 
-static float slot_area(const slot *s) {
-    float x = s->hi[0] - s->lo[0], y = s->hi[1] - s->lo[1], z = s->hi[2] - s->lo[2];
+static void make_part(const cg_bvh *bvh, uint32_t node, int first, int last, part *p) {
+    const cg_node *source = &bvh->nodes[node];
+    p->node = node;
+    p->first = first;
+    p->last = last;
+    for (int k = 0; k < 3; ++k) {
+        p->lo[k] = INFINITY;
+        p->hi[k] = -INFINITY;
+        for (int c = first; c < last; ++c) {
+            p->lo[k] = fminf(p->lo[k], source->box[k][c]);
+            p->hi[k] = fmaxf(p->hi[k], source->box[k + 3][c]);
+        }
+    }
+}
+
+static float part_area(const part *p) {
+    float x = p->hi[0] - p->lo[0], y = p->hi[1] - p->lo[1], z = p->hi[2] - p->lo[2];
     return x * y + y * z + z * x;
 }
 
-/* Appends the children of 4-wide node `index` to slots[]; returns the new count. */
-static int open_node(const cg_bvh *bvh, uint32_t index, slot *slots, int count) {
-    const cg_node *node = &bvh->nodes[index];
-    for (int c = 0; c < CG_BVH_WIDTH; ++c) {
-        if (!(node->used >> c & 1)) continue;
-        slot *s = &slots[count++];
-        for (int k = 0; k < 3; ++k) {
-            s->lo[k] = node->box[k][c];
-            s->hi[k] = node->box[k + 3][c];
-        }
-        s->child = node->child[c];
+/* The 4-wide child a single-slot part stands for. */
+static uint32_t part_child(const cg_bvh *bvh, const part *p) {
+    return bvh->nodes[p->node].child[p->first];
+}
+
+static int is_leaf(const cg_bvh *bvh, const part *p) {
+    return p->last - p->first == 1 && (part_child(bvh, p) & CG_LEAF);
+}
+
+/* A part whose slots are all leaves of at most CG_LEAF_MAX spheres in all, as one leaf
+ * (their spheres are consecutive), or 0 when it is not. */
+static uint32_t merged_leaf(const cg_bvh *bvh, const part *p) {
+    const cg_node *source = &bvh->nodes[p->node];
+    uint32_t first = source->child[p->first], count = 0;
+    for (int c = p->first; c < p->last; ++c) {
+        uint32_t child = source->child[c];
+        if (!(child & CG_LEAF)) return 0;
+        count += (child & 7) + 1;
     }
-    return count;
+    if (count > CG_LEAF_MAX) return 0;
+    return (first & ~7u) | (count - 1);
 }
 
-static int inner_children(const cg_bvh *bvh, uint32_t index) {
-    return __builtin_popcount(bvh->nodes[index].used);
+/* Opens part p (not a leaf) into out[0] and maybe out[1]: returns how many. */
+static int open_part(const cg_bvh *bvh, const part *p, part *out) {
+    uint32_t node = p->node;
+    int first = p->first, last = p->last;
+    if (last - first == 1) { /* an inner 4-wide child: its own slots */
+        node = part_child(bvh, p);
+        first = 0;
+        last = __builtin_popcount(bvh->nodes[node].used);
+        if (last == 1) {
+            make_part(bvh, node, 0, 1, out);
+            return 1;
+        }
+    }
+    const cg_node *source = &bvh->nodes[node];
+    int at = first + 1;
+    for (int c = first + 2; c < last; ++c)
+        if (source->split_rank[c - 1] < source->split_rank[at - 1]) at = c;
+    make_part(bvh, node, first, at, &out[0]);
+    make_part(bvh, node, at, last, &out[1]);
+    return 2;
 }
 
-/* The 8-wide node for 4-wide node `index` and everything below it; -1 on failure. */
-static int64_t collapse(collapser *b, uint32_t index) {
-    slot slots[CG_BVH8_WIDTH + CG_BVH_WIDTH];
-    int count = open_node(b->bvh, index, slots, 0);
+/* The 8-wide node over part `whole` and everything below it; -1 on failure. */
+static int64_t collapse(collapser *b, const part *whole) {
+    part parts[CG_BVH8_WIDTH];
+    parts[0] = *whole;
+    int count = 1;
     for (;;) {
         int widest = -1;
         float widest_area = -1.0f;
         for (int i = 0; i < count; ++i) {
-            uint32_t child = slots[i].child;
-            if (child & CG_LEAF || count - 1 + inner_children(b->bvh, child) > CG_BVH8_WIDTH)
-                continue;
-            float area = slot_area(&slots[i]);
-            if (area > widest_area || widest < 0) {
+            if (is_leaf(b->bvh, &parts[i])) continue;
+            float area = part_area(&parts[i]);
+            if (widest < 0 || area > widest_area) {
                 widest = i;
                 widest_area = area;
             }
         }
-        if (widest < 0) break;
-        uint32_t opened = slots[widest].child;
-        slots[widest] = slots[--count];
-        count = open_node(b->bvh, opened, slots, count);
+        if (widest < 0 || count == CG_BVH8_WIDTH) break;
+        part opened[2];
+        int made = open_part(b->bvh, &parts[widest], opened);
+        parts[widest] = opened[0];
+        if (made == 2) parts[count++] = opened[1];
     }
     if (b->count == b->capacity) {
         int64_t capacity = b->capacity ? 2 * b->capacity : 64;
@@ -82,15 +130,19 @@ static int64_t collapse(collapser *b, uint32_t index) {
     cg_node8 node;
     for (int c = 0; c < CG_BVH8_WIDTH; ++c) {
         for (int k = 0; k < 3; ++k) {
-            node.box[k][c] = c < count ? slots[c].lo[k] : INFINITY;
-            node.box[k + 3][c] = c < count ? slots[c].hi[k] : -INFINITY;
+            node.box[k][c] = c < count ? parts[c].lo[k] : INFINITY;
+            node.box[k + 3][c] = c < count ? parts[c].hi[k] : -INFINITY;
         }
         node.child[c] = CG_EMPTY;
     }
     for (int c = 0; c < count; ++c) {
-        uint32_t child = slots[c].child;
-        if (!(child & CG_LEAF)) {
-            int64_t inner = collapse(b, child);
+        uint32_t child;
+        if (is_leaf(b->bvh, &parts[c])) {
+            child = part_child(b->bvh, &parts[c]);
+        } else if ((child = merged_leaf(b->bvh, &parts[c])) != 0) {
+            /* a node of a few small leaves would cost a visit more than one leaf */
+        } else {
+            int64_t inner = collapse(b, &parts[c]);
             if (inner < 0) return -1;
             child = (uint32_t)inner;
         }
@@ -102,7 +154,9 @@ static int64_t collapse(collapser *b, uint32_t index) {
 
 int32_t cg_bvh8_build(cg_bvh *bvh) {
     collapser b = {bvh, NULL, 0, 0};
-    if (collapse(&b, 0) < 0) {
+    part root; /* every slot of the 4-wide root (one leaf for a handful of spheres) */
+    make_part(bvh, 0, 0, __builtin_popcount(bvh->nodes[0].used), &root);
+    if (collapse(&b, &root) < 0) {
         free(b.nodes);
         return CG_ERR_MEMORY;
     }

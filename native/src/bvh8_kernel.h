@@ -42,9 +42,11 @@ typedef struct {
     __m256 near_origin[3], far_origin[3], inverse[3];
 } ray8;
 
-/* Deepest 8-wide path (the 4-wide tree's depth bounds it) times seven waiting siblings,
- * plus the eight lanes one push stores. */
-#define STACK8_MAX (7 * CG_DEPTH_MAX + 16)
+/* Deepest 8-wide path times seven waiting siblings, plus the eight lanes one push
+ * stores. Each 8-wide level goes down at least one of the build's binary splits
+ * (bvh8_build.c), of which a 4-wide level has three, so the 4-wide tree's depth bound
+ * times three bounds the 8-wide depth. */
+#define STACK8_MAX (7 * (CG_BVH_WIDTH - 1) * CG_DEPTH_MAX + 16)
 
 enum { MODE_NEAREST, MODE_ANY, MODE_VISIT };
 
@@ -226,6 +228,7 @@ static KERNEL_INLINE int leaf8(const leaf_ray *ray, int64_t first, int64_t count
         }
         return 0;
     }
+    CG_PROFILE_ADD(cg_profile_pairs, count);
     for (int64_t group = first; group < first + count; group += 4) {
         int64_t left = first + count - group;
         unsigned lanes = left >= 4 ? 0xFu : (1u << left) - 1u;
@@ -289,6 +292,7 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
             }
         } else {
             const cg_node8 *inner = &bvh->nodes8[node];
+            CG_PROFILE_ADD(cg_profile_nodes, 1);
             __m256 entry, meets;
             unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
             /* on trees that stay in cache, the hit leaves are tested at once (their
@@ -348,8 +352,10 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                                         _mm256_permutevar8x32_epi32(keys, order));
                 _mm256_storeu_si256((__m256i *)(stack_node + top),
                                     _mm256_permutevar8x32_epi32(children, order));
-                /* the waiting children load while the next one is visited */
-                for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
+                /* the waiting children load while the next one is visited (trees that
+                 * stay in cache need no prefetch) */
+                if (!leaves_now)
+                    for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
                 top += count - 1;
                 node = inner->child[next];
                 continue;
