@@ -8,9 +8,13 @@
  * boundary (a single slot that is an inner node opens into that node's slots). An
  * 8-wide node starts from one part split in two and repeatedly opens its part with the
  * largest box surface (the greedy SAH choice) until it has eight, so nodes are full
- * and the tree is about half as deep as the 4-wide one. The float32 boxes are unions of
- * the 4-wide boxes (already padded and rounded outward: a union of floats is exact),
- * the leaves are the 4-wide tree's leaves, so both trees reach the same spheres.
+ * and the tree is about half as deep as the 4-wide one. A part of at most CG_LEAF_MAX
+ * spheres that would become a node of its own becomes one leaf instead (a visit fewer;
+ * on a million spheres half the nodes fewer, 9 % faster). The float32 boxes are unions
+ * of the 4-wide boxes (already padded and rounded outward: a union of floats is exact),
+ * and the spheres are the 4-wide tree's, in its order, so both trees reach the same
+ * spheres. Opening mergeable parts too (leaves of up to eight everywhere) measured 9 %
+ * slower on 1,000 spheres.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -61,18 +65,33 @@ static int is_leaf(const cg_bvh *bvh, const part *p) {
     return p->last - p->first == 1 && (part_child(bvh, p) & CG_LEAF);
 }
 
-/* A part whose slots are all leaves of at most CG_LEAF_MAX spheres in all, as one leaf
- * (their spheres are consecutive), or 0 when it is not. */
-static uint32_t merged_leaf(const cg_bvh *bvh, const part *p) {
-    const cg_node *source = &bvh->nodes[p->node];
-    uint32_t first = source->child[p->first], count = 0;
-    for (int c = p->first; c < p->last; ++c) {
-        uint32_t child = source->child[c];
-        if (!(child & CG_LEAF)) return 0;
-        count += (child & 7) + 1;
+/* Spheres under slots [first, last) of 4-wide node `node`, counted up to `limit` (the
+ * count stops growing past it), and the first of them in *start (a leaf's encoding). */
+static uint32_t spheres_under(const cg_bvh *bvh, uint32_t node, int first, int last,
+                              uint32_t limit, uint32_t *start) {
+    const cg_node *source = &bvh->nodes[node];
+    uint32_t count = 0;
+    for (int c = first; c < last && count <= limit; ++c) {
+        uint32_t child = source->child[c], begin;
+        if (child & CG_LEAF) {
+            begin = child;
+            count += (child & 7) + 1;
+        } else {
+            count += spheres_under(bvh, child, 0, __builtin_popcount(bvh->nodes[child].used),
+                                   limit - count, &begin);
+        }
+        if (c == first) *start = begin;
     }
+    return count;
+}
+
+/* A part of at most CG_LEAF_MAX spheres in all, as one leaf (the spheres under a part
+ * are consecutive), or 0 when it has more. */
+static uint32_t merged_leaf(const cg_bvh *bvh, const part *p) {
+    uint32_t start = 0;
+    uint32_t count = spheres_under(bvh, p->node, p->first, p->last, CG_LEAF_MAX, &start);
     if (count > CG_LEAF_MAX) return 0;
-    return (first & ~7u) | (count - 1);
+    return (start & ~7u) | (count - 1);
 }
 
 /* Opens part p (not a leaf) into out[0] and maybe out[1]: returns how many. */

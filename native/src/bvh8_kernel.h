@@ -18,10 +18,10 @@
  * bitonic sort of the eight keys, pushing them far to near, measured 3-4 % slower than
  * this nearest-first order (the keys still drop every waiting child beyond the nearest
  * hit). Occlusion and every-hit queries keep no keys: any order serves them. On trees
- * that stay in cache, hit children that are leaves are tested in the node's own step,
- * so only inner children are stacked. Leaves
- * cull four spheres at once in float64 lanes with the scalar cull's operations in the
- * scalar order (so the same spheres survive), then run the exact pair arithmetic of
+ * of up to half a million spheres, hit children that are leaves are tested in the
+ * node's own step, so only inner children are stacked. Leaves cull four spheres at
+ * once in float64 lanes with the scalar cull's operations in the scalar order (so the
+ * same spheres survive), then run the exact pair arithmetic of
  * sphere_pair.h on the survivors: the results are those of the 4-wide traversal and of
  * numpy, bit for bit.
  *
@@ -41,6 +41,11 @@ typedef struct {
     int near_plane[3], far_plane[3];
     __m256 near_origin[3], far_origin[3], inverse[3];
 } ray8;
+
+/* Trees over fewer spheres test the hit leaves of a node in the node's step, and do not
+ * prefetch: measured faster on 1,000 and 100,000 spheres (occlusion 13 % at 100,000),
+ * 2-3 % slower on a million, whose leaves wait on the stack, prefetched. */
+#define LEAVES_AT_ONCE_MAX (1 << 19)
 
 /* Deepest 8-wide path times seven waiting siblings, plus the eight lanes one push
  * stores. Each 8-wide level goes down at least one of the build's binary splits
@@ -274,7 +279,7 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
     uint32_t stack_node[STACK8_MAX];
     int64_t top = 0;
     uint32_t node = 0;
-    unsigned leaves_now = bvh->sphere_count < CG_ORDER_MIN_SPHERES ? 0xFFu : 0u;
+    unsigned leaves_now = bvh->sphere_count < LEAVES_AT_ONCE_MAX ? 0xFFu : 0u;
     const __m256 leaves_lanes = _mm256_castsi256_ps(_mm256_set1_epi32(leaves_now ? -1 : 0));
     for (;;) {
         if (node & CG_LEAF) {
@@ -295,7 +300,7 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
             CG_PROFILE_ADD(cg_profile_nodes, 1);
             __m256 entry, meets;
             unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
-            /* on trees that stay in cache, the hit leaves are tested at once (their
+            /* on trees up to LEAVES_AT_ONCE_MAX, the hit leaves are tested at once (their
              * slots have the sign bit set), nearest or not: that spares the stack and
              * the leaf-or-node branch for them; the inner children go on as below. On
              * larger trees the leaves wait on the stack, prefetched, like the rest */
@@ -352,8 +357,8 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                                         _mm256_permutevar8x32_epi32(keys, order));
                 _mm256_storeu_si256((__m256i *)(stack_node + top),
                                     _mm256_permutevar8x32_epi32(children, order));
-                /* the waiting children load while the next one is visited (trees that
-                 * stay in cache need no prefetch) */
+                /* the waiting children load while the next one is visited (on the
+                 * largest trees only: see LEAVES_AT_ONCE_MAX) */
                 if (!leaves_now)
                     for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
                 top += count - 1;
