@@ -49,6 +49,16 @@ _Static_assert(sizeof(cg_node) == 128, "a 4-wide node is two cache lines");
  * empty slots hold CG_EMPTY and an empty box (+inf lows, -inf highs), which no ray
  * meets. 224 bytes, each plane row 32-byte aligned. */
 #define CG_BVH8_WIDTH 8
+/* The 8-wide boxes are the 4-wide ones moved out by CG_NODE8_PAD (2^-21) of each plane's
+ * magnitude, and the 8-wide traversal widens the ray's origin by CG_NODE8_PAD of its
+ * largest coordinate beyond the 4-wide pad. A slab parameter (P - O) (1/d) computed in
+ * float32 carries three roundings (the subtraction, 1/d, the product; 1/d rounded
+ * twice costs 2^-53 more), a relative error below 3.0001 * 2^-24, which moves the plane
+ * it stands for by at most that much of |P - O| <= |P| + |O|; the two pads, 8 * 2^-24 of
+ * |P| and of |O|, move it outward by more, so the computed entry (exit) of the padded
+ * box is at or below (above) the exact one of the 4-wide box, and no per-node widening
+ * is needed (bvh8_kernel.h). */
+#define CG_NODE8_PAD 4.76837158203125e-07
 #define CG_NODE8_ALIGN 32
 typedef struct {
     /* box[plane][child]: planes lo x, lo y, lo z, hi x, hi y, hi z */

@@ -22,6 +22,7 @@
 
 #include "bvh8.h"
 #include "isa.h"
+#include "slab.h"
 
 /* Slots [first, last) of 4-wide node `node`, and their box. */
 typedef struct {
@@ -35,6 +36,16 @@ typedef struct {
     cg_node8 *nodes;
     int64_t count, capacity;
 } collapser;
+
+/* A plane moved out by CG_NODE8_PAD of its magnitude, rounded outward (infinite planes
+ * stay). */
+static float padded_low(float x) {
+    return isfinite(x) ? round_down((double)x - CG_NODE8_PAD * fabs((double)x)) : x;
+}
+
+static float padded_high(float x) {
+    return isfinite(x) ? round_up((double)x + CG_NODE8_PAD * fabs((double)x)) : x;
+}
 
 static void make_part(const cg_bvh *bvh, uint32_t node, int first, int last, part *p) {
     const cg_node *source = &bvh->nodes[node];
@@ -149,8 +160,8 @@ static int64_t collapse(collapser *b, const part *whole) {
     cg_node8 node;
     for (int c = 0; c < CG_BVH8_WIDTH; ++c) {
         for (int k = 0; k < 3; ++k) {
-            node.box[k][c] = c < count ? parts[c].lo[k] : INFINITY;
-            node.box[k + 3][c] = c < count ? parts[c].hi[k] : -INFINITY;
+            node.box[k][c] = c < count ? padded_low(parts[c].lo[k]) : INFINITY;
+            node.box[k + 3][c] = c < count ? padded_high(parts[c].hi[k]) : -INFINITY;
         }
         node.child[c] = CG_EMPTY;
     }

@@ -25,9 +25,11 @@
  * sphere_pair.h on the survivors: the results are those of the 4-wide traversal and of
  * numpy, bit for bit.
  *
- * Exactness of the slab test as in bvh.c: the boxes are the 4-wide tree's (padded,
- * rounded outward), the ray's origin is widened and rounded away from each plane, and
- * entries and exits are widened by SLAB_WIDEN and SLAB_ABSOLUTE (slab.h). An empty slot
+ * Exactness of the slab test as in bvh.c, with the widening moved out of the loop: the
+ * boxes are the 4-wide tree's (padded, rounded outward) padded again by CG_NODE8_PAD
+ * (bvh.h), the ray's origin is widened by as much more and rounded away from each
+ * plane, which covers the three roundings of each slab parameter, so entries and exits
+ * need no widening per node, only 2 SLAB_ABSOLUTE (slab.h) for underflow. An empty slot
  * (+inf lows, -inf highs) gives entry +inf and exit -inf for every finite origin and
  * every direction, so it never passes.
  */
@@ -56,8 +58,8 @@ typedef struct {
 enum { MODE_NEAREST, MODE_ANY, MODE_VISIT };
 
 /* cg_slab_setup (slab.h) in the lanes of one vector, x, y, z (lane 3 idle): 1/d rounded
- * to float (beyond the float range it becomes infinite, a rounding SLAB_WIDEN covers),
- * the origin widened by the pad toward each plane and rounded outward as
+ * to float (beyond the float range it becomes infinite), the origin widened by the pad
+ * and CG_NODE8_PAD of its largest coordinate toward each plane and rounded outward as
  * float_at_or_above / float_at_or_below do, the near plane chosen by the sign of 1/d. */
 static KERNEL_INLINE void ray8_setup(const double *o, const double *d, ray8 *ray) {
     __m256d origin = _mm256_setr_pd(o[0], o[1], o[2], 0.0);
@@ -65,7 +67,7 @@ static KERNEL_INLINE void ray8_setup(const double *o, const double *d, ray8 *ray
     __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
     __m256d size = _mm256_and_pd(origin, magnitude);
     double largest = fmax(fmax(size[0], size[1]), size[2]);
-    __m256d pad = _mm256_set1_pd(CG_BOX_PAD * largest);
+    __m256d pad = _mm256_set1_pd((CG_BOX_PAD + CG_NODE8_PAD) * largest);
     __m256d inverse = _mm256_div_pd(_mm256_set1_pd(1.0), direction);
     __m256d above = _mm256_add_pd(origin, pad), below = _mm256_sub_pd(origin, pad);
     __m256d step = _mm256_set1_pd(1.1920928955078125e-07), tiny = _mm256_set1_pd(1e-38);
@@ -106,10 +108,13 @@ static KERNEL_INLINE int32_t sortable_one(float t) {
     return bits ^ ((bits >> 31) & 0x7FFFFFFF);
 }
 
-/* The slab test of a node's eight boxes: each child's entry t (widened down, clipped to
- * t_min) in *entry_out, the lanes whose interval meets [t_min, t_limit] in *meets_out
- * (all bits set) and their mask as the result. maxps/minps keep their second operand where the first is NaN, so a
- * NaN parameter (0 * inf) never culls. */
+/* The slab test of a node's eight boxes: each child's entry t (clipped to t_min, less
+ * 2 SLAB_ABSOLUTE) in *entry_out, the lanes whose interval meets [t_min, t_limit] in
+ * *meets_out (all bits set) and their mask as the result. No widening of the entries
+ * and exits: the node's padded boxes and the ray's padded origin cover the roundings
+ * (CG_NODE8_PAD, bvh.h); what underflows is covered by the 2 SLAB_ABSOLUTE. maxps/minps
+ * keep their second operand where the first is NaN, so a NaN parameter (0 * inf) never
+ * culls. */
 static KERNEL_INLINE unsigned slab8(const cg_node8 *node, const ray8 *ray, __m256 t_min,
                                     __m256 t_limit, __m256 *entry_out, __m256 *meets_out) {
     __m256 entry = _mm256_set1_ps(-INFINITY), exit = _mm256_set1_ps(INFINITY);
@@ -121,14 +126,7 @@ static KERNEL_INLINE unsigned slab8(const cg_node8 *node, const ray8 *ray, __m25
         entry = _mm256_max_ps(_mm256_mul_ps(near, ray->inverse[k]), entry);
         exit = _mm256_min_ps(_mm256_mul_ps(far, ray->inverse[k]), exit);
     }
-    /* moved toward -inf (+inf) by SLAB_WIDEN of their size: the smaller (larger) of
-     * x (1 - w) and x (1 + w), whatever the sign of x; infinities stay */
-    __m256 down = _mm256_set1_ps(1.0f - SLAB_WIDEN), up = _mm256_set1_ps(1.0f + SLAB_WIDEN);
-    entry = _mm256_sub_ps(_mm256_min_ps(_mm256_mul_ps(entry, down), _mm256_mul_ps(entry, up)),
-                          _mm256_set1_ps(SLAB_ABSOLUTE));
-    exit = _mm256_add_ps(_mm256_max_ps(_mm256_mul_ps(exit, down), _mm256_mul_ps(exit, up)),
-                         _mm256_set1_ps(SLAB_ABSOLUTE));
-    entry = _mm256_max_ps(entry, t_min);
+    entry = _mm256_sub_ps(_mm256_max_ps(entry, t_min), _mm256_set1_ps(2.0f * SLAB_ABSOLUTE));
     exit = _mm256_min_ps(exit, t_limit);
     *entry_out = entry;
     *meets_out = _mm256_cmp_ps(entry, exit, _CMP_LE_OQ);
