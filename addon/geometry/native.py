@@ -122,6 +122,14 @@ _SIGNATURES = {
             _i32,
         ],
     ),
+    "cg_render_frame": (
+        _i32,
+        [ctypes.c_void_p, _i64, _double_p, _i64, _i64, _i64, _i64, _double_p, _double_p]
+        + [_double_p, _i32, ctypes.c_double, ctypes.c_double, _i64, _i64, _i64, _double_p]
+        + [_double_p, _double_p, _i32]
+        + [ctypes.POINTER(ctypes.c_float)] * 5
+        + [_i64, ctypes.POINTER(ctypes.c_float), ctypes.POINTER(ctypes.c_float), _i64, _i32],
+    ),
 }
 RENDER_LIGHT_DOUBLES = 8
 _ERRORS = {
@@ -444,6 +452,89 @@ class SphereBVH:
             )
         )
         return t, index, normal, light, image
+
+    def render_frame(
+        self, centers, grids, first_sample, begin, end, lights, shading, outputs, threads=None
+    ):
+        """Pixels ``begin:end`` of an engine frame of the BVH's spheres (``cg_render_frame``).
+
+        Parameters
+        ----------
+        centers : (M, 3) float64, the spheres the BVH was built over
+        grids : sequence of camera.PixelGrid of one camera, the centre's first
+        first_sample : int, 0 or 1: the first grid of the Combined pass's samples
+        begin, end : int, pixels in image order (rows from the bottom)
+        lights : (L, 8) float64 or None, as ``lighting.packed_lights`` makes them
+        shading : ``(albedo (M, 3) float64, world (3,) float64, transparent)``
+        outputs : dict of full-frame float32 arrays, each optional: ``combined``
+            ``(N, 4)``, ``depth`` ``(N,)``, ``normal``, ``position``, ``shadow``
+            ``(N, 3)``, ``tables`` ``(T, M + 1)`` with ``tables_out`` ``(T, N)``;
+            ``N`` the grids' pixels. Pixels ``begin:end`` of each are written.
+        threads : int or None (every core)
+        """
+        grid = grids[0]
+        width, height = len(grid.x), len(grid.y)
+        xs = np.ascontiguousarray(np.concatenate([g.x for g in grids]))
+        ys = np.ascontiguousarray(np.concatenate([g.y for g in grids]))
+        frame = np.ascontiguousarray(np.concatenate([grid.rotation.ravel(), grid.location]))
+        _array(xs, np.float64, (len(grids) * width,), "xs")
+        _array(ys, np.float64, (len(grids) * height,), "ys")
+        _array(centers, np.float64, (self.count, 3), "centers")
+        count = width * height
+        if not 0 <= begin <= end <= count:
+            raise ValueError(f"pixels {begin}:{end} are not within the image")
+        packed = np.zeros((0, RENDER_LIGHT_DOUBLES)) if lights is None else lights
+        _array(packed, np.float64, (None, RENDER_LIGHT_DOUBLES), "lights")
+        albedo, world, transparent = shading
+        _array(albedo, np.float64, (self.count, 3), "albedo")
+        _array(world, np.float64, (3,), "world")
+        float_p = ctypes.POINTER(ctypes.c_float)
+        shapes = {"combined": (count, 4), "depth": (count,)}
+        pointers = []
+        for name in ("combined", "depth", "normal", "position", "shadow"):
+            array = outputs.get(name)
+            if array is not None:
+                _array(array, np.float32, shapes.get(name, (count, 3)), name)
+            pointers.append(None if array is None else _pointer(array[begin:], float_p))
+        tables, tables_out = outputs.get("tables"), outputs.get("tables_out")
+        table_count = 0 if tables is None else len(tables)
+        if table_count:
+            _array(tables, np.float32, (table_count, self.count + 1), "tables")
+            _array(tables_out, np.float32, (table_count, count), "tables_out")
+            tables_p = _pointer(tables, float_p)
+            out_p = ctypes.cast(tables_out.ctypes.data + 4 * begin, float_p)
+        else:
+            tables_p = out_p = None
+        _check(
+            _library().cg_render_frame(
+                self._handle,
+                self.count,
+                _pointer(centers, _double_p),
+                width,
+                height,
+                len(grids),
+                int(first_sample),
+                _pointer(xs, _double_p),
+                _pointer(ys, _double_p),
+                _pointer(frame, _double_p),
+                int(bool(grid.orthographic)),
+                grid.clip[0],
+                grid.clip[1],
+                begin,
+                end,
+                len(packed),
+                _pointer(packed, _double_p),
+                _pointer(albedo, _double_p),
+                _pointer(world, _double_p),
+                int(bool(transparent)),
+                *pointers,
+                table_count,
+                tables_p,
+                out_p,
+                count,
+                thread_count(threads),
+            )
+        )
 
     def closest(self, points, threads=None):
         """The nearest sphere surface of each point ``(N, 3)``, as

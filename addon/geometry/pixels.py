@@ -14,6 +14,10 @@ of two ways that give the same bits:
   each light and sums the light, so no ray or hit array passes through numpy. The
   groups are joined in casting order, so a tie between groups goes to the earlier one,
   as in :func:`.surfaces.cast_scene`.
+
+On the native backend a render engine's frame of such a scene goes further
+(:meth:`PixelCaster.frame`, ``cg_render_frame``): every antialiasing sample of a pixel
+and its shading, and the float32 passes, in the same native pass over the pixels.
 """
 
 from dataclasses import dataclass
@@ -153,6 +157,41 @@ class PixelCaster:
         point_group = self._point_groups[hits.group]
         return PixelHits(
             hits.t, hits.normal, hits.owner, hits.element, point_group, hits.point, light
+        )
+
+    @property
+    def sphere_hits(self):
+        """``(owner, element, point_group)`` ``(M + 1,)`` of each sphere of the native
+        render, the last entry a miss's (-1, -1, False); None without the native render."""
+        if not self.native:
+            return None
+        return self._owner_of, self._element_of, self._point_group_of
+
+    def frame(self, begin: int, end: int, jitters, centre: bool, shading, outputs) -> None:
+        """Write pixels ``begin:end`` of an engine frame into ``outputs`` (native only).
+
+        ``jitters`` ``(S, 2)``: the Combined pass's samples (one at the centre, or S > 1);
+        ``centre``: whether the data passes are wanted (they come from the centre's
+        hits, which the one-sample Combined pass shares); ``shading`` and ``outputs`` as
+        :meth:`.native.SphereBVH.render_frame` takes them.
+        """
+        key = (tuple(map(tuple, np.asarray(jitters, dtype=float))), centre)
+        if key not in self._rays:
+            samples = [self.grid(jitter) for jitter in jitters]
+            one = len(samples) == 1
+            grids = samples if one or not centre else [self.grid(CENTRE), *samples]
+            self._rays = {key: (grids, 0 if one or not centre else 1)}
+        grids, first_sample = self._rays[key]
+        self._bvh.render_frame(
+            self._spheres.centers,
+            grids,
+            first_sample,
+            begin,
+            end,
+            self._packed,
+            shading,
+            outputs,
+            self.threads,
         )
 
     def _cast_native(self, begin: int, end: int, grid) -> PixelHits:

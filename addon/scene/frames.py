@@ -116,52 +116,87 @@ def surface_kinds(job: RenderJob) -> np.ndarray:
     return kinds
 
 
-def cryptomatte_ranks(job: RenderJob, owner: np.ndarray):
-    """The centre's Cryptomatte ranks: ``(N, 1)`` ids and coverage (1 where hit)."""
-    ids = np.array(
-        [cryptomatte.hash_to_float(cryptomatte.name_hash(name)) for name in job.object_names]
-        + [0.0],
-        dtype=np.float32,
-    )
-    hit = owner >= 0
-    return ids[owner][:, np.newaxis], hit.astype(np.float32)[:, np.newaxis]
+# Where the native frame (RenderJob.write_passes) writes the engine's passes.
+NATIVE_PASSES = {
+    "Combined": "combined",
+    "Depth": "depth",
+    "Normal": "normal",
+    "Position": "position",
+    "CG Shadow": "shadow",
+}
+# The Cryptomatte rank of the centre's hit: its id and coverage.
+CRYPTO_ID, CRYPTO_COVERAGE = "crypto id", "crypto coverage"
+
+
+def hit_values(job: RenderJob, owner: np.ndarray, point: np.ndarray, names) -> dict:
+    """The passes ``names`` that are a value of what was hit, for hits of ``owner`` and
+    ``point`` ``(n,)`` (-1: none): name → ``(n,)`` float32; the Cryptomatte passes as
+    :data:`CRYPTO_ID` and :data:`CRYPTO_COVERAGE` (1 where hit)."""
+    wanted = set(names)
+    values = {}
+    if pass_name("IndexOB") in wanted:
+        index = np.array([obj.pass_index for obj in job.objects] + [0], dtype=np.float32)
+        values[pass_name("IndexOB")] = index[owner]
+    if "CG Point Index" in wanted:
+        values["CG Point Index"] = point.astype(np.float32)
+    if "CG Surface Kind" in wanted:
+        values["CG Surface Kind"] = surface_kinds(job)[owner]
+    if any(name.startswith(CRYPTO_OBJECT) for name in names):
+        ids = [cryptomatte.hash_to_float(cryptomatte.name_hash(n)) for n in job.object_names]
+        values[CRYPTO_ID] = np.array([*ids, 0.0], dtype=np.float32)[owner]
+        values[CRYPTO_COVERAGE] = (owner >= 0).astype(np.float32)
+    return values
+
+
+def write_natively(job: RenderJob, names) -> bool:
+    """Have ``job`` write the passes ``names`` in its native pass over the pixels
+    (:meth:`.render.RenderJob.write_passes`) where it can; False where it cannot."""
+    hits = job.caster.sphere_hits
+    if hits is None:  # not every surface a sphere, or occlusion rays (the AO pass)
+        return False
+    owner, element, point_group = hits
+    tables = hit_values(job, owner, np.where(point_group, element, -1), names)
+    return job.write_passes([NATIVE_PASSES[n] for n in names if n in NATIVE_PASSES], tables)
 
 
 def frame_passes(job: RenderJob, names) -> dict:
     """The passes ``names`` of the finished ``job``: name → ``(N, channels)`` float32."""
+    wanted = set(names)
+    if job.passes is not None:
+        arrays = {name: job.passes[NATIVE_PASSES[name]] for name in wanted & set(NATIVE_PASSES)}
+        values = job.table_passes()
+    else:
+        arrays, values = reference_passes(job, wanted), hit_values(job, job.owner, job.point, names)
+    crypto = [name for name in names if name.startswith(CRYPTO_OBJECT)]
+    if crypto:
+        ranks = (values.pop(CRYPTO_ID)[:, np.newaxis], values.pop(CRYPTO_COVERAGE)[:, np.newaxis])
+        arrays.update(zip(crypto, cryptomatte.pass_pixels(*ranks, 2 * len(crypto)), strict=True))
+    arrays.update(values)
+    count = job.caster.count
+    return {
+        name: np.ascontiguousarray(value, dtype=np.float32).reshape(count, -1)
+        for name, value in arrays.items()
+    }
+
+
+def reference_passes(job: RenderJob, wanted: set) -> dict:
+    """The passes of ``wanted`` that are no value of what was hit, from the finished
+    ``job``'s hits (the reference way, beside the native frame's)."""
     result = job.result()
-    owner = job.owner
-    hit = owner >= 0
+    hit = job.owner >= 0
     grid = job.caster.grid()
     arrays = {"Combined": result.combined.reshape(-1, 4)}
-    wanted = set(names)
     if "Depth" in wanted:
-        depth = np.where(hit, camera_depth(grid, job.t), BACKGROUND_DEPTH)
-        arrays["Depth"] = depth[:, np.newaxis]
+        arrays["Depth"] = np.where(hit, camera_depth(grid, job.t), BACKGROUND_DEPTH)
     if "Normal" in wanted:
         arrays["Normal"] = np.where(hit[:, np.newaxis], job.normal, 0.0)
     if "Position" in wanted:
         arrays["Position"] = np.where(hit[:, np.newaxis], hit_positions(grid, job.t), 0.0)
-    if pass_name("IndexOB") in wanted:
-        index = np.array([obj.pass_index for obj in job.objects] + [0], dtype=np.float32)
-        arrays[pass_name("IndexOB")] = index[owner][:, np.newaxis]
     if pass_name("AO") in wanted and result.ambient is not None:
-        ambient = np.repeat(result.ambient.reshape(-1, 1), 3, axis=1)
-        arrays[pass_name("AO")] = ambient
-    if "CG Point Index" in wanted:
-        arrays["CG Point Index"] = job.point[:, np.newaxis]
-    if "CG Surface Kind" in wanted:
-        arrays["CG Surface Kind"] = surface_kinds(job)[owner][:, np.newaxis]
+        arrays[pass_name("AO")] = np.repeat(result.ambient.reshape(-1, 1), 3, axis=1)
     if "CG Shadow" in wanted:
         arrays["CG Shadow"] = job.light / np.pi
-    crypto = [name for name in names if name.startswith(CRYPTO_OBJECT)]
-    if crypto:
-        ids, coverage = cryptomatte_ranks(job, owner)
-        for name, pixels in zip(
-            crypto, cryptomatte.pass_pixels(ids, coverage, 2 * len(crypto)), strict=True
-        ):
-            arrays[name] = pixels
-    return {name: np.ascontiguousarray(value, dtype=np.float32) for name, value in arrays.items()}
+    return arrays
 
 
 def render_frame(engine, depsgraph, stop_requested=None) -> None:
@@ -183,6 +218,8 @@ def render_frame(engine, depsgraph, stop_requested=None) -> None:
             ao_distance=settings.ao_distance,
             frame=frame_settings(scene, window),
         )
+        names = [entry[0] for entry in registered_passes(view_layer)]
+        write_natively(job, names)
         while not job.finished:
             if stop_requested():
                 # an empty result (Blender crashes writing a frame that has none)
@@ -191,7 +228,6 @@ def render_frame(engine, depsgraph, stop_requested=None) -> None:
                 return
             job.step()
             engine.update_progress(job.done / len(job.t))
-        names = [entry[0] for entry in registered_passes(view_layer)]
         arrays = frame_passes(job, names)
         _, _, width, height = window or (0, 0, *full)
         # a border render's result is the border: its coordinates start at the border

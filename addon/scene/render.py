@@ -40,6 +40,8 @@ ONE_STEP = 1 << 62
 KEY_STRIDE = 1 << 20
 # The Ambient Occlusion pass's random numbers: the same render every time.
 AO_SEED = 0
+# The passes the native frame writes (RenderJob.write_passes): name → channels shape.
+NATIVE_PASSES = {"combined": (4,), "depth": (), "normal": (3,), "position": (3,), "shadow": (3,)}
 
 
 @dataclass(frozen=True)
@@ -166,8 +168,45 @@ class RenderJob:
             self.world = world_color(context.scene)
             self.transparent = bool(context.scene.render.film_transparent)
             self.jitters = pixel_samples(frame.samples)
+        self.passes = None  # the native frame's float32 passes (see write_passes)
         self.done = 0
         self.started = time.perf_counter()
+
+    def write_passes(self, names, tables=None) -> bool:
+        """Have the steps write an engine frame's passes straight into float32 arrays
+        (:attr:`passes`), in the native render's one pass over the pixels
+        (:meth:`~..geometry.pixels.PixelCaster.frame`), instead of the hits and the
+        Combined sum; False (nothing changed) where that cannot run: without a frame,
+        off the native backend or with a scene not all spheres, with occlusion rays.
+
+        ``names``: of :data:`NATIVE_PASSES`; ``tables``: name → ``(M + 1,)`` values
+        per sphere of the native render (:attr:`.PixelCaster.sphere_hits`, a miss's
+        last), each a pass ``(N,)`` of the centre's hit sphere's value.
+        """
+        if self.frame is None or not self.caster.native or self.render_pass == "COMBINED":
+            return False
+        count = len(self.t)
+        passes = {name: np.zeros((count, *NATIVE_PASSES[name]), dtype=np.float32) for name in names}
+        tables = dict(tables or {})
+        if tables:
+            passes["tables"] = np.ascontiguousarray(list(tables.values()), dtype=np.float32)
+            passes["tables_out"] = np.zeros((len(tables), count), dtype=np.float32)
+        self.passes, self._table_names = passes, list(tables)
+        owner, element, point_group = (values[:-1] for values in self.caster.sphere_hits)
+        albedo = np.ascontiguousarray(self._albedo(owner, point_group, element))
+        self._shading = (albedo, np.asarray(self.world, dtype=np.float64), self.transparent)
+        return True
+
+    def table_passes(self) -> dict:
+        """name → ``(N,)`` float32: the finished native frame's table passes."""
+        return dict(zip(self._table_names, self.passes.get("tables_out", ()), strict=True))
+
+    def combined_image(self) -> np.ndarray:
+        """``(H, W, 4)`` float32: the finished frame's Combined pass."""
+        shape = (self.caster.height, self.caster.width, 4)
+        if self.passes is not None:
+            return self.passes["combined"].reshape(shape)
+        return (self.combined / len(self.jitters)).astype(np.float32).reshape(shape)
 
     @property
     def steps(self) -> int:
@@ -180,6 +219,13 @@ class RenderJob:
     def step(self) -> None:
         """Cast the next run of pixels."""
         rays = slice(self.done, min(self.done + self.rays_per_step, len(self.t)))
+        if self.passes is not None:
+            wanted = any(name != "combined" for name in self.passes)
+            self.caster.frame(
+                rays.start, rays.stop, self.jitters, wanted, self._shading, self.passes
+            )
+            self.done = rays.stop
+            return
         hits = self.caster.cast(rays.start, rays.stop)
         point = np.where(hits.point_group, hits.element, -1)
         if self.frame is not None:
@@ -249,20 +295,21 @@ class RenderJob:
                     else self._occlusion(rays, hits, sample + 1)
                 )
             hit = hits.owner >= 0
-            albedo = self._albedo(hits)
+            albedo = self._albedo(hits.owner, hits.point_group, hits.element)
             self.combined[rays] += shade_combined(
                 albedo, hits.light, self.world, visibility, hit, self.transparent
             )
 
-    def _albedo(self, hits) -> np.ndarray:
-        """``(P, 3)`` the surface colour of each hit (0 on a miss): the owner's, or its
-        point's own (:func:`.colors.point_colors`)."""
-        albedo = self.albedo.take(hits.owner, axis=0)
+    def _albedo(self, owner, point_group, element) -> np.ndarray:
+        """``(P, 3)`` the surface colour of each hit (0 on a miss) of ``owner``,
+        ``point_group`` and ``element`` ``(P,)``: the owner's, or its point's own
+        (:func:`.colors.point_colors`)."""
+        albedo = self.albedo.take(owner, axis=0)
         if self.point_colors is not None:
             offsets, colors = self.point_colors
-            start = offsets.take(hits.owner)
-            rows = np.flatnonzero((start >= 0) & hits.point_group)
-            albedo[rows] = colors[start[rows] + hits.element[rows]]
+            start = offsets.take(owner)
+            rows = np.flatnonzero((start >= 0) & point_group)
+            albedo[rows] = colors[start[rows] + element[rows]]
         return albedo
 
     def result(self) -> RenderResult:

@@ -81,6 +81,8 @@ class ViewportRender:
                 )
                 for size, samples in zip(sizes, (1, settings.samples), strict=True)
             ]
+            for job in self.jobs:
+                job.write_passes(["combined"])
         except USER_ERRORS as error:
             self.jobs, self.image, self.error = [], None, error
 
@@ -95,6 +97,5 @@ class ViewportRender:
             self.jobs, self.image, self.error = [], None, error
             return
         if job.finished:
-            combined = job.result().combined
-            self.image = np.ascontiguousarray(combined, dtype=np.float32)
+            self.image = np.ascontiguousarray(job.combined_image())
             self.jobs.pop(0)

@@ -27,15 +27,21 @@
 #define BLOCK 128 /* pixels a thread takes at once (11 KiB of arrays on its stack) */
 #define CG_PI 3.141592653589793 /* numpy.pi */
 
+/* The camera of a render: its pixel centres' x (width) and y (rows), rigid frame
+ * (rotation row-major, then location) and clipping. */
+typedef struct {
+    int64_t width;
+    const double *x, *y, *frame;
+    int32_t orthographic;
+    double clip_start, clip_end;
+} render_camera;
+
 typedef struct {
     const cg_bvh *bvh;
     const cg_offset *offsets; /* the camera origin's per-sphere terms; NULL: orthographic */
     const double *centers;
-    /* camera */
-    int64_t width, begin;
-    const double *x, *y, *camera;
-    int32_t orthographic;
-    double clip_start, clip_end;
+    render_camera camera;
+    int64_t begin;
     /* lights */
     int64_t light_count;
     const double *lights;
@@ -53,19 +59,20 @@ typedef struct {
 
 /* camera_rays: the rays of pixels first .. first + count (rows from the bottom, left to
  * right). */
-static void camera_rays(const render_job *job, int64_t first, int64_t count, block_arrays *a) {
-    const double *r = job->camera, *location = job->camera + 9;
+static void camera_rays(const render_camera *camera, int64_t first, int64_t count,
+                        block_arrays *a) {
+    const double *r = camera->frame, *location = camera->frame + 9;
     for (int64_t i = 0; i < count; ++i) {
         int64_t pixel = first + i;
-        double x = job->x[pixel % job->width], y = job->y[pixel / job->width];
+        double x = camera->x[pixel % camera->width], y = camera->y[pixel / camera->width];
         double *o = a->origins + 3 * i, *d = a->directions + 3 * i;
-        if (job->orthographic) {
+        if (camera->orthographic) {
             for (int k = 0; k < 3; ++k) {
                 o[k] = (location[k] + x * r[3 * k]) + y * r[3 * k + 1];
                 d[k] = -r[3 * k + 2];
             }
-            a->t_min[i] = job->clip_start;
-            a->t_max[i] = job->clip_end;
+            a->t_min[i] = camera->clip_start;
+            a->t_max[i] = camera->clip_end;
             continue;
         }
         double length = sqrt((x * x + y * y) + 1.0);
@@ -74,8 +81,8 @@ static void camera_rays(const render_job *job, int64_t first, int64_t count, blo
             o[k] = location[k];
             d[k] = (local[0] * r[3 * k] + local[1] * r[3 * k + 1]) + local[2] * r[3 * k + 2];
         }
-        a->t_min[i] = job->clip_start * length;
-        a->t_max[i] = job->clip_end * length;
+        a->t_min[i] = camera->clip_start * length;
+        a->t_max[i] = camera->clip_end * length;
     }
 }
 
@@ -118,6 +125,28 @@ static void shade_pixel(double t, const double *n, const double *d, const double
     pixel[3] = hit ? 1.0f : 0.0f;
 }
 
+/* The nearest hits of pixels first .. first + count of `camera` (rays in a), their points
+ * (a->point) and normals and, with light non-NULL, their light from the lights. */
+static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double *centers,
+                       const render_camera *camera, int64_t first, int64_t count,
+                       int64_t light_count, const double *lights, block_arrays *a, double *t,
+                       int64_t *index, double *normal, double *light) {
+    camera_rays(camera, first, count, a);
+    cg_bvh_nearest_run(bvh, offsets, count, a->origins, a->directions, a->t_min, a->t_max, t,
+                       index);
+    for (int64_t i = 0; i < count; ++i)
+        cg_hit_geometry(a->origins + 3 * i, a->directions + 3 * i, t[i], index[i], centers,
+                        a->point + 3 * i, normal + 3 * i);
+    if (light)
+        for (int64_t i = 0; i < count; ++i) {
+            double *color = light + 3 * i;
+            color[0] = color[1] = color[2] = 0.0;
+            if (index[i] < 0) continue;
+            for (int64_t l = 0; l < light_count; ++l)
+                add_light(bvh, lights + 8 * l, a->point + 3 * i, normal + 3 * i, color);
+        }
+}
+
 /* Pixels begin + [start, end) of the render, BLOCK at a time, every stage. */
 static void render_block(void *context, int64_t start, int64_t end) {
     const render_job *job = context;
@@ -126,27 +155,29 @@ static void render_block(void *context, int64_t start, int64_t end) {
         int64_t count = end - at < BLOCK ? end - at : BLOCK;
         double *t = job->t_out + at, *normal = job->normal_out + 3 * at;
         int64_t *index = job->index_out + at;
-        camera_rays(job, job->begin + at, count, &a);
-        cg_bvh_nearest_run(job->bvh, job->offsets, count, a.origins, a.directions, a.t_min,
-                           a.t_max, t, index);
-        for (int64_t i = 0; i < count; ++i)
-            cg_hit_geometry(a.origins + 3 * i, a.directions + 3 * i, t[i], index[i],
-                            job->centers, a.point + 3 * i, normal + 3 * i);
         double *light = job->light_out ? job->light_out + 3 * at : NULL;
-        if (light)
-            for (int64_t i = 0; i < count; ++i) {
-                double *color = light + 3 * i;
-                color[0] = color[1] = color[2] = 0.0;
-                if (index[i] < 0) continue;
-                for (int64_t l = 0; l < job->light_count; ++l)
-                    add_light(job->bvh, job->lights + 8 * l, a.point + 3 * i, normal + 3 * i,
-                              color);
-            }
+        cast_block(job->bvh, job->offsets, job->centers, &job->camera, job->begin + at, count,
+                   job->light_count, job->lights, &a, t, index, normal, light);
         if (job->image_out)
             for (int64_t i = 0; i < count; ++i)
                 shade_pixel(t[i], normal + 3 * i, a.directions + 3 * i,
                             light ? light + 3 * i : NULL, job->image_out + 4 * (at + i));
     }
+}
+
+/* The camera-origin terms of every sphere for a perspective camera (NULL for an
+ * orthographic one, and *failed on a failed allocation). */
+static cg_offset *camera_offsets(const cg_bvh *bvh, int64_t m, const double *frame,
+                                 int32_t orthographic, int32_t threads, int *failed) {
+    *failed = 0;
+    if (orthographic) return NULL;
+    cg_offset *offsets = malloc(sizeof(cg_offset) * (size_t)m);
+    if (!offsets) {
+        *failed = 1;
+        return NULL;
+    }
+    cg_bvh_offsets(bvh, frame + 9, offsets, threads); /* every ray starts at the camera */
+    return offsets;
 }
 
 int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, int64_t width,
@@ -164,23 +195,14 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
     if (end > begin && (!t_out || !index_out || !normal_out)) return CG_ERR_NULL;
     if (light_count > 0 && (!lights || (end > begin && !light_out))) return CG_ERR_NULL;
     if (end == begin) return CG_OK;
-    cg_offset *offsets = NULL;
-    if (!orthographic) { /* every ray starts at the camera's location */
-        offsets = malloc(sizeof(cg_offset) * (size_t)m);
-        if (!offsets) return CG_ERR_MEMORY;
-        cg_bvh_offsets(bvh, camera + 9, offsets, threads);
-    }
+    int failed;
+    cg_offset *offsets = camera_offsets(bvh, m, camera, orthographic, threads, &failed);
+    if (failed) return CG_ERR_MEMORY;
     render_job job = {.bvh = bvh,
                       .offsets = offsets,
                       .centers = centers,
-                      .width = width,
+                      .camera = {width, x, y, camera, orthographic, clip_start, clip_end},
                       .begin = begin,
-                      .x = x,
-                      .y = y,
-                      .camera = camera,
-                      .orthographic = orthographic,
-                      .clip_start = clip_start,
-                      .clip_end = clip_end,
                       .light_count = light_count,
                       .lights = lights,
                       .t_out = t_out,
@@ -189,6 +211,168 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
                       .index_out = index_out,
                       .image_out = image_out};
     cg_parallel_for(end - begin, BLOCK, threads, render_block, &job);
+    free(offsets);
+    return CG_OK;
+}
+
+/* --- an engine frame: antialiased Combined and the data passes, in float32 ----------- */
+
+typedef struct {
+    const cg_bvh *bvh;
+    const cg_offset *offsets;
+    const double *centers;
+    int64_t m;
+    render_camera camera; /* x and y: the grid being cast */
+    int64_t height, grid_count, first_sample, begin;
+    const double *xs, *ys;
+    int64_t light_count;
+    const double *lights, *albedo, *world;
+    int32_t transparent;
+    float *combined, *depth, *normal, *position, *shadow, *tables_out;
+    int64_t table_count, table_stride;
+    const float *tables;
+} frame_job;
+
+/* A block's hits of one grid. */
+typedef struct {
+    double t[BLOCK], normal[3 * BLOCK], light[3 * BLOCK], sum[4 * BLOCK];
+    int64_t index[BLOCK];
+} frame_arrays;
+
+/* frames.frame_passes' data passes of the centre's hits of pixels at .. at + count. */
+static void data_passes(const frame_job *job, const render_camera *camera, int64_t at,
+                        int64_t count, const frame_arrays *f) {
+    const double *r = camera->frame, *location = camera->frame + 9;
+    for (int64_t i = 0; i < count; ++i) {
+        int64_t pixel = job->begin + at + i, out = at + i;
+        int64_t index = f->index[i];
+        int hit = index >= 0;
+        const double *n = f->normal + 3 * i;
+        double x = camera->x[pixel % camera->width], y = camera->y[pixel / camera->width];
+        /* camera.camera_depth: t / |(x, y, -1)|, or t (orthographic) */
+        double depth = camera->orthographic ? f->t[i] : f->t[i] / sqrt((x * x + y * y) + 1.0);
+        if (job->depth) job->depth[out] = hit ? (float)depth : 1e10f;
+        if (job->normal)
+            for (int k = 0; k < 3; ++k) job->normal[3 * out + k] = hit ? (float)n[k] : 0.0f;
+        if (job->position) {
+            /* camera.hit_positions: location + s x r0 + s y r1 - depth r2 */
+            double scale = camera->orthographic ? 1.0 : depth;
+            double sx = scale * x, sy = scale * y;
+            for (int k = 0; k < 3; ++k) {
+                double p = ((location[k] + sx * r[3 * k]) + sy * r[3 * k + 1]) -
+                           depth * r[3 * k + 2];
+                job->position[3 * out + k] = hit ? (float)p : 0.0f;
+            }
+        }
+        if (job->shadow)
+            for (int k = 0; k < 3; ++k)
+                job->shadow[3 * out + k] =
+                    job->light_count > 0 ? (float)(f->light[3 * i + k] / CG_PI) : 0.0f;
+        int64_t row = hit ? index : job->m;
+        for (int64_t table = 0; table < job->table_count; ++table)
+            job->tables_out[table * job->table_stride + out] =
+                job->tables[table * (job->m + 1) + row];
+    }
+}
+
+/* shading.shade_combined of one sample, added to f->sum (a surface's albedo times the
+ * world's radiance plus its light / pi; a miss shows the world unless transparent). */
+static void add_sample(const frame_job *job, int64_t count, frame_arrays *f) {
+    for (int64_t i = 0; i < count; ++i) {
+        double rgba[4] = {0.0, 0.0, 0.0, 0.0};
+        int64_t index = f->index[i];
+        if (index >= 0) {
+            for (int k = 0; k < 3; ++k) {
+                double received = job->world[k];
+                if (job->light_count > 0) received = received + f->light[3 * i + k] / CG_PI;
+                rgba[k] = job->albedo[3 * index + k] * received;
+            }
+            rgba[3] = 1.0;
+        } else if (!job->transparent) {
+            for (int k = 0; k < 3; ++k) rgba[k] = job->world[k];
+            rgba[3] = 1.0;
+        }
+        for (int k = 0; k < 4; ++k) f->sum[4 * i + k] = f->sum[4 * i + k] + rgba[k];
+    }
+}
+
+/* Pixels begin + [start, end) of the frame, BLOCK at a time, every grid. */
+static void frame_block(void *context, int64_t start, int64_t end) {
+    const frame_job *job = context;
+    block_arrays a;
+    frame_arrays f;
+    double *light = job->light_count > 0 ? f.light : NULL;
+    int data = job->depth || job->normal || job->position || job->shadow || job->table_count;
+    double samples = (double)(job->grid_count - job->first_sample);
+    for (int64_t at = start; at < end; at += BLOCK) {
+        int64_t count = end - at < BLOCK ? end - at : BLOCK;
+        for (int64_t i = 0; i < 4 * count; ++i) f.sum[i] = 0.0;
+        for (int64_t grid = 0; grid < job->grid_count; ++grid) {
+            int sample = grid >= job->first_sample && job->combined;
+            if (!sample && !(grid == 0 && data)) continue;
+            render_camera camera = job->camera;
+            camera.x = job->xs + grid * camera.width;
+            camera.y = job->ys + grid * job->height;
+            cast_block(job->bvh, job->offsets, job->centers, &camera, job->begin + at, count,
+                       job->light_count, job->lights, &a, f.t, f.index, f.normal, light);
+            if (grid == 0 && data) data_passes(job, &camera, at, count, &f);
+            if (sample) add_sample(job, count, &f);
+        }
+        if (job->combined)
+            for (int64_t i = 0; i < 4 * count; ++i)
+                job->combined[4 * at + i] = (float)(f.sum[i] / samples);
+    }
+}
+
+int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int64_t width,
+                        int64_t height, int64_t grid_count, int64_t first_sample,
+                        const double *xs, const double *ys, const double *camera,
+                        int32_t orthographic, double clip_start, double clip_end,
+                        int64_t begin, int64_t end, int64_t light_count, const double *lights,
+                        const double *albedo, const double *world, int32_t transparent,
+                        float *combined_out, float *depth_out, float *normal_out,
+                        float *position_out, float *shadow_out, int64_t table_count,
+                        const float *tables, float *tables_out, int64_t table_stride,
+                        int32_t threads) {
+    if (!bvh || !centers || !xs || !ys || !camera) return CG_ERR_NULL;
+    if (m != cg_bvh_sphere_count(bvh) || width < 1 || height < 1 || width > INT64_MAX / height ||
+        begin < 0 || begin > end || end > width * height || light_count < 0 ||
+        light_count > INT64_MAX / 8 || grid_count < 1 || first_sample < 0 || first_sample > 1 ||
+        first_sample >= grid_count || table_count < 0 || table_stride < end - begin)
+        return CG_ERR_SIZE;
+    if (light_count > 0 && !lights) return CG_ERR_NULL;
+    if (combined_out && (!albedo || !world)) return CG_ERR_NULL;
+    if (table_count > 0 && (!tables || !tables_out)) return CG_ERR_NULL;
+    if (end == begin) return CG_OK;
+    int failed;
+    cg_offset *offsets = camera_offsets(bvh, m, camera, orthographic, threads, &failed);
+    if (failed) return CG_ERR_MEMORY;
+    frame_job job = {.bvh = bvh,
+                     .offsets = offsets,
+                     .centers = centers,
+                     .m = m,
+                     .camera = {width, xs, ys, camera, orthographic, clip_start, clip_end},
+                     .height = height,
+                     .grid_count = grid_count,
+                     .first_sample = first_sample,
+                     .begin = begin,
+                     .xs = xs,
+                     .ys = ys,
+                     .light_count = light_count,
+                     .lights = lights,
+                     .albedo = albedo,
+                     .world = world,
+                     .transparent = transparent,
+                     .combined = combined_out,
+                     .depth = depth_out,
+                     .normal = normal_out,
+                     .position = position_out,
+                     .shadow = shadow_out,
+                     .tables_out = tables_out,
+                     .table_count = table_count,
+                     .table_stride = table_stride,
+                     .tables = tables};
+    cg_parallel_for(end - begin, BLOCK, threads, frame_block, &job);
     free(offsets);
     return CG_OK;
 }

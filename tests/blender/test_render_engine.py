@@ -398,3 +398,77 @@ def test_the_operators_combined_image_is_the_engines_combined_pass(tmp_path):
     srgb = np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * linear ** (1 / 2.4) - 0.055)
     np.testing.assert_allclose(shown[..., :3], srgb, atol=0.5 / 255 + 1e-6)
     assert np.ptp(srgb) > 0.3  # lit, shaded and background pixels
+
+
+def sphere_scene_with_lights(orthographic: bool, transparent: bool):
+    """Sphere Empties and a point cloud with a point colour attribute, all spheres (the
+    native frame's scenes), under a sun, a point light and a grey world."""
+    camera = add_camera(size=(61, 43))
+    if orthographic:
+        camera.data.type = "ORTHO"
+        camera.data.ortho_scale = 7.0
+    grey_world((0.1, 0.2, 0.3))
+    add_sphere("Near", (-1.4, -1.0, 0.5), 0.9, pass_index=2).color = (0.2, 0.5, 0.9, 1.0)
+    add_sphere("Far", (0.6, 2.0, 0.2), 1.4, pass_index=3)
+    cloud = add_point_cloud("Cloud", [(1.2, -1.5, -0.8), (-0.2, -0.5, -1.2)], [0.5, 0.4], 4)
+    paint = cloud.data.attributes.new("Paint", "FLOAT_COLOR", "POINT")
+    paint.data.foreach_set("color", [0.9, 0.1, 0.1, 1.0, 0.1, 0.9, 0.1, 1.0])
+    sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
+    sun.rotation_euler = (0.6, 0.2, 0.8)
+    lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
+    lamp.location, lamp.data.energy = (2.0, -4.0, 3.0), 800.0
+    for light in (sun, lamp):
+        bpy.context.scene.collection.objects.link(light)
+    bpy.context.scene.render.film_transparent = transparent
+
+
+@pytest.mark.parametrize("samples", [1, 3])
+@pytest.mark.parametrize(
+    ("orthographic", "transparent"), [(False, False), (True, True)], ids=["persp", "ortho"]
+)
+def test_the_native_frame_is_the_reference_frame_bit_for_bit(
+    tmp_path, monkeypatch, samples, orthographic, transparent
+):
+    """A scene of spheres renders in one native pass per step (``cg_render_frame``):
+    every pass it writes, on every instruction set this CPU runs, has the bits of the
+    reference way (the hits cast pass by pass, shaded and written by numpy)."""
+    sphere_scene_with_lights(orthographic, transparent)
+    enable_passes(cryptomatte=True)
+    bpy.context.scene.cg_geometry.render.samples = samples
+    render = addon_module("scene.render")
+    native = addon_module("geometry.native")
+    pixels = addon_module("geometry.pixels")
+    natively = []
+    write_passes = render.RenderJob.write_passes
+
+    def recorded(job, *arguments):
+        natively.append(write_passes(job, *arguments))
+        return natively[-1]
+
+    monkeypatch.setattr(render.RenderJob, "write_passes", recorded)
+    frames = {}
+    for isa in native.supported_isas():
+        previous = native.set_isa(isa)
+        try:
+            render_exr(tmp_path / f"{isa}.exr")
+        finally:
+            native.set_isa(previous)
+        frames[isa] = read_exr(tmp_path / f"{isa}.exr")
+    assert natively == [True] * len(frames)
+    monkeypatch.setattr(pixels, "sphere_scene", lambda surfaces: None)
+    render_exr(tmp_path / "reference.exr")
+    assert len(natively) == len(frames)  # the reference way does not try the native frame
+    reference = read_exr(tmp_path / "reference.exr")
+    assert {"Combined", "Depth", "Normal", "Position", "CG Shadow", "CryptoObject00"} <= set(
+        reference
+    )
+    combined = reference["Combined"]
+    assert np.ptp(combined[..., :3]) > 0.1 and (combined[..., 3] == 0).any() == transparent
+    if samples > 1 and transparent:  # antialiased edges: partial coverage
+        assert ((combined[..., 3] > 0) & (combined[..., 3] < 1)).any()
+    for isa, passes in frames.items():
+        assert set(passes) == set(reference), isa
+        for name, expected in reference.items():
+            np.testing.assert_array_equal(
+                passes[name].view(np.uint32), expected.view(np.uint32), err_msg=f"{isa} {name}"
+            )
