@@ -16,9 +16,10 @@ number) and falls back on the older spelling.
 - Node-based materials and worlds: 5.0 made every material and world use its nodes
   and deprecated ``use_nodes`` (reading it warns).
 - The Compositor's node tree: 5.0 made it a node group of its own
-  (``scene.compositing_node_group``, its result through a Group Output); 4.5 has
-  ``scene.node_tree`` after ``scene.use_nodes = True``, its result through a Composite
-  node.
+  (``scene.compositing_node_group``, its result through a Group Output); 5.3 deprecated
+  that property (reading it warns) for the node group of a compositor effect
+  (``scene.compositor_effects``); 4.5 has ``scene.node_tree`` after
+  ``scene.use_nodes = True``, its result through a Composite node.
 - Render pass names: 5.0 renamed Cycles' (and every engine's) built-in passes
   "IndexOB" to "Object Index" and "AO" to "Ambient Occlusion", in the release that
   made media types; the media type stands for the rename (the names themselves exist
@@ -90,12 +91,27 @@ def uses_nodes(datablock) -> bool:
     return datablock.use_nodes
 
 
+def _scene_property(name: str):
+    """The RNA property ``Scene.name`` where it exists and is not deprecated, else None
+    (asked of the RNA, so that a deprecated one is never read)."""
+    prop = bpy.types.Scene.bl_rna.properties.get(name)
+    return None if prop is None or getattr(prop, "is_deprecated", False) else prop
+
+
+# How the running Blender keeps the compositor's node group (see the module).
+COMPOSITOR_EFFECTS = _scene_property("compositor_effects") is not None
+COMPOSITING_NODE_GROUP = _scene_property("compositing_node_group") is not None
+
+
 def new_compositor_tree(scene):
     """An empty compositor node tree for ``scene`` and the node whose first input is the
     composited image: ``(tree, output node)``."""
-    if hasattr(scene, "compositing_node_group"):
+    if COMPOSITOR_EFFECTS or COMPOSITING_NODE_GROUP:
         tree = bpy.data.node_groups.new("Compositing", "CompositorNodeTree")
-        scene.compositing_node_group = tree
+        if COMPOSITOR_EFFECTS:
+            scene.compositor_effects.new("Compositing").node_group = tree
+        else:
+            scene.compositing_node_group = tree
         tree.interface.new_socket("Image", in_out="OUTPUT", socket_type="NodeSocketColor")
         return tree, tree.nodes.new("NodeGroupOutput")
     scene.use_nodes = True

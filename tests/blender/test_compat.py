@@ -20,9 +20,11 @@ import math
 import os
 import pathlib
 import re
+import warnings
 
 import bpy
 import numpy as np
+import OpenEXR
 import pytest
 from bpy_extras import anim_utils
 from mathutils import Quaternion
@@ -236,3 +238,43 @@ def test_a_world_and_a_material_say_whether_they_render_their_nodes(compat):
             assert not compat.uses_nodes(datablock)
             datablock.use_nodes = True
             assert compat.uses_nodes(datablock)
+
+
+def test_the_compositor_tree_is_made_without_deprecated_api_and_composites(compat, tmp_path):
+    """``new_compositor_tree`` reads no deprecated property (5.3 deprecates
+    ``scene.compositing_node_group`` for compositor effects; Python warns on a read) and
+    the tree it makes is the one the render goes through: an RGB node into its output
+    is what the written frame shows."""
+    scene = bpy.context.scene
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", DeprecationWarning)
+        tree, output = compat.new_compositor_tree(scene)
+    properties = bpy.types.Scene.bl_rna.properties
+    if "compositor_effects" in properties:
+        assert compat.COMPOSITOR_EFFECTS
+        assert properties["compositing_node_group"].is_deprecated
+        assert scene.compositor_effects[-1].node_group == tree
+    elif "compositing_node_group" in properties:
+        assert compat.COMPOSITING_NODE_GROUP and not compat.COMPOSITOR_EFFECTS
+    else:
+        assert not compat.COMPOSITING_NODE_GROUP and not compat.COMPOSITOR_EFFECTS
+        assert scene.node_tree == tree
+    colour = tree.nodes.new("CompositorNodeRGB")
+    colour.outputs[0].default_value = (0.25, 0.5, 0.75, 1.0)
+    tree.links.new(colour.outputs[0], output.inputs[0])
+    scene.render.engine = "BLENDER_WORKBENCH"
+    scene.render.resolution_x, scene.render.resolution_y = 8, 6
+    scene.render.resolution_percentage = 100
+    scene.view_settings.view_transform = "Standard"
+    compat.set_image_format(scene.render.image_settings, "OPEN_EXR")
+    scene.render.image_settings.color_depth = "32"
+    scene.render.filepath = str(tmp_path / "composited.exr")
+    camera = bpy.data.objects.new("Camera", bpy.data.cameras.new("Camera"))
+    scene.collection.objects.link(camera)
+    scene.camera = camera
+    bpy.ops.render.render(write_still=True)
+    with OpenEXR.File(str(tmp_path / "composited.exr"), separate_channels=True) as exr:
+        channels = exr.parts[0].channels
+        rgb = [np.array(channels[name].pixels) for name in "RGB"]
+    for got, want in zip(rgb, (0.25, 0.5, 0.75), strict=True):
+        np.testing.assert_allclose(got, want, rtol=1e-6)
