@@ -12,6 +12,11 @@ ranked by coverage, two per RGBA pass; its metadata, under
 ``cryptomatte/<first 7 hex digits of the layer name's hash>/``, give the layer's
 ``name``, the ``hash`` ("MurmurHash3_32"), the ``conversion`` and the ``manifest``, a
 JSON object from each name to its hash as 8 hex digits.
+
+A pixel's coverage of an object is the fraction of its antialiasing samples (equal
+weights, the box filter of the Combined pass) that hit the object
+(:func:`ranked_coverage`); the background takes no rank, so a pixel's coverages sum to
+the covered fraction, the Combined pass's alpha.
 """
 
 import json
@@ -74,6 +79,44 @@ def layer_metadata(layer_name: str, names) -> dict:
         prefix + "conversion": "uint32_to_float32",
         prefix + "manifest": manifest(names),
     }
+
+
+def ranked_coverage(owners, depth: int):
+    """Each pixel's objects ranked by coverage over its samples.
+
+    ``owners`` ``(N, S)`` integer: the object each of a pixel's ``S`` samples hit, -1 for
+    none. Returns ``(ranked, coverage)``, ``(N, depth)`` each: the objects of each pixel,
+    highest coverage first (ties: the lower object first), -1 past the last, and their
+    coverage ``hits / S`` as float32 (0 past the last). An object beyond ``depth`` ranks
+    is dropped, as the specification's levels drop it.
+    """
+    owners = np.asarray(owners)
+    count, samples = owners.shape
+    ranked = np.full((count, depth), -1, dtype=np.int64)
+    coverage = np.zeros((count, depth), dtype=np.float32)
+    if count == 0 or depth == 0:
+        return ranked, coverage
+    if samples == 1:
+        ranked[:, 0] = np.maximum(owners[:, 0], -1)
+        coverage[:, 0] = owners[:, 0] >= 0
+        return ranked, coverage
+    # runs of one object in each pixel's sorted samples
+    values = np.sort(owners, axis=1).ravel()
+    pixel = np.repeat(np.arange(count), samples)
+    first = np.ones(len(values), dtype=bool)
+    first[1:] = (values[1:] != values[:-1]) | (pixel[1:] != pixel[:-1])
+    starts = np.flatnonzero(first)
+    lengths = np.diff(np.append(starts, len(values)))
+    run_pixel, run_value = pixel[starts], values[starts]
+    kept = run_value >= 0
+    run_pixel, run_value, lengths = run_pixel[kept], run_value[kept], lengths[kept]
+    order = np.lexsort((run_value, -lengths, run_pixel))
+    run_pixel, run_value, lengths = run_pixel[order], run_value[order], lengths[order]
+    rank = np.arange(len(run_pixel)) - np.searchsorted(run_pixel, run_pixel, side="left")
+    shown = rank < depth
+    ranked[run_pixel[shown], rank[shown]] = run_value[shown]
+    coverage[run_pixel[shown], rank[shown]] = lengths[shown] / samples
+    return ranked, coverage
 
 
 def pass_pixels(ids, coverage, depth: int) -> list:

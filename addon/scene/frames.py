@@ -27,8 +27,10 @@ The passes (:data:`PASSES`), per pixel, with Cycles' names and channels:
   ``CG Surface Kind`` (X, :data:`SURFACE_KINDS`, 0 on the background) and
   ``CG Shadow`` (RGB, irradiance / π of the sun and point lights with hard shadows:
   a white diffuse surface's radiance);
-- ``CryptoObject00``… (RGBA): the Cryptomatte Object layer of the centre's hit, its
-  manifest in the render's metadata.
+- ``CryptoObject00``… (RGBA): the Cryptomatte Object layer: each pixel's objects ranked
+  by their coverage over the antialiasing samples
+  (:func:`~..geometry.cryptomatte.ranked_coverage`), its manifest in the render's
+  metadata.
 """
 
 import numpy as np
@@ -104,6 +106,7 @@ def frame_settings(scene, window) -> FrameSettings:
         world_occlusion=settings.use_world_occlusion,
         ambient_occlusion=any(layer.use_pass_ambient_occlusion for layer in view_layers),
         window=window,
+        cryptomatte=any(layer.use_pass_cryptomatte_object for layer in view_layers),
     )
 
 
@@ -116,15 +119,17 @@ def surface_kinds(job: RenderJob) -> np.ndarray:
     return kinds
 
 
-def cryptomatte_ranks(job: RenderJob, owner: np.ndarray):
-    """The centre's Cryptomatte ranks: ``(N, 1)`` ids and coverage (1 where hit)."""
+def cryptomatte_ranks(job: RenderJob, depth: int):
+    """The Cryptomatte ranks of the finished ``job``: ``(N, depth)`` ids and coverage over
+    the antialiasing samples (id 0 and coverage 0 past a pixel's last object)."""
     ids = np.array(
         [cryptomatte.hash_to_float(cryptomatte.name_hash(name)) for name in job.object_names]
         + [0.0],
         dtype=np.float32,
     )
-    hit = owner >= 0
-    return ids[owner][:, np.newaxis], hit.astype(np.float32)[:, np.newaxis]
+    owners = job.owner[:, np.newaxis] if job.sample_owner is None else job.sample_owner
+    ranked, coverage = cryptomatte.ranked_coverage(owners, depth)
+    return ids[ranked], coverage
 
 
 def frame_passes(job: RenderJob, names) -> dict:
@@ -156,7 +161,7 @@ def frame_passes(job: RenderJob, names) -> dict:
         arrays["CG Shadow"] = job.light / np.pi
     crypto = [name for name in names if name.startswith(CRYPTO_OBJECT)]
     if crypto:
-        ids, coverage = cryptomatte_ranks(job, owner)
+        ids, coverage = cryptomatte_ranks(job, 2 * len(crypto))
         for name, pixels in zip(
             crypto, cryptomatte.pass_pixels(ids, coverage, 2 * len(crypto)), strict=True
         ):

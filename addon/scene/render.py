@@ -51,13 +51,15 @@ class FrameSettings:
     light on a surface is occluded (traced with the job's ambient occlusion rays) or
     reaches every surface whole; ``ambient_occlusion``: whether to make the Ambient
     Occlusion pass; ``window``: the pixels rendered ``(x, y, width, height)`` (a border
-    render's), None for all.
+    render's), None for all; ``cryptomatte``: whether to keep the object each sample hit
+    (:attr:`RenderJob.sample_owner`, the Cryptomatte passes' coverage).
     """
 
     samples: int = 1
     world_occlusion: bool = False
     ambient_occlusion: bool = False
     window: tuple | None = None
+    cryptomatte: bool = False
 
 
 @dataclass(frozen=True)
@@ -166,6 +168,12 @@ class RenderJob:
             self.world = world_color(context.scene)
             self.transparent = bool(context.scene.render.film_transparent)
             self.jitters = pixel_samples(frame.samples)
+        # (P, S) the owner each antialiasing sample hit, where asked for and S > 1 (with
+        # one sample, the centre's ``owner``)
+        self.sample_owner = None
+        if frame is not None and frame.cryptomatte and len(self.jitters) > 1:
+            dtype = np.min_scalar_type(-len(objects) - 1)
+            self.sample_owner = np.empty((count, len(self.jitters)), dtype=dtype)
         self.done = 0
         self.started = time.perf_counter()
 
@@ -249,6 +257,8 @@ class RenderJob:
                     else self._occlusion(rays, hits, sample + 1)
                 )
             hit = hits.owner >= 0
+            if self.sample_owner is not None:
+                self.sample_owner[rays, sample] = hits.owner
             albedo = self._albedo(hits)
             self.combined[rays] += shade_combined(
                 albedo, hits.light, self.world, visibility, hit, self.transparent

@@ -188,6 +188,7 @@ def test_cryptomatte_ids_and_manifest_follow_the_specification(tmp_path):
     add_camera()
     add_sphere("Left", (-1.5, 0.0, 0.0), 1.0)
     add_sphere("Right", (1.5, 0.0, 0.0), 1.0)
+    bpy.context.scene.render.film_transparent = True  # alpha: the coverage
     enable_passes(cryptomatte=True)
     render_exr(tmp_path / "frame.exr")
     passes = read_exr(tmp_path / "frame.exr")
@@ -208,8 +209,14 @@ def test_cryptomatte_ids_and_manifest_follow_the_specification(tmp_path):
         bits = int(digits, 16)
         exponent = min(max((bits >> 23) & 0xFF, 1), 254)
         assert found == {(bits & 0x807FFFFF) | (exponent << 23)}, name
+    # coverage over the samples (a quarter each): edge pixels fractional, and a pixel's
+    # coverages (both spheres are apart: at most one per pixel) are the Combined alpha
+    samples = bpy.context.scene.cg_geometry.render.samples
     coverage = passes["CryptoObject00"][..., 1]
-    assert set(np.unique(coverage)) == {0.0, 1.0}
+    assert set(np.unique(coverage)) == {k / samples for k in range(samples + 1)}
+    np.testing.assert_array_equal(
+        coverage + passes["CryptoObject00"][..., 3], passes["Combined"][..., 3]
+    )
 
 
 def test_esc_stops_the_render_before_anything_is_written(tmp_path):
@@ -349,33 +356,93 @@ def test_surface_colours_under_a_white_world_are_the_albedos(tmp_path):
         np.testing.assert_allclose(rgb[where], np.broadcast_to(colour, rgb[where].shape), rtol=1e-6)
 
 
-def test_the_cryptomatte_node_picks_one_objects_matte(tmp_path):
-    """Blender's own Cryptomatte node, on the engine's render: "Left" picked by name
-    (the node hashes it and looks the id up in the passes and the manifest) gives a
-    matte of 1 on Left's pixels and 0 on Right's and the background's."""
-    add_camera()
-    add_sphere("Left", (-1.5, 0.0, 0.0), 1.0, pass_index=1)
-    add_sphere("Right", (1.5, 0.0, 0.0), 1.0, pass_index=2)
-    enable_passes(cryptomatte=True)
-    render_exr(tmp_path / "passes.exr")
-    index = read_exr(tmp_path / "passes.exr")["IndexOB"][..., 0]
+def cryptomatte_matte(tmp_path, name: str) -> np.ndarray:
+    """The matte Blender's Cryptomatte node (in the compositor, on the engine's render of
+    the scene) gives the object ``name``: ``(H, W)``, rows from the bottom."""
     scene = bpy.context.scene
     compat = addon_module("scene.compat")
     tree, output = compat.new_compositor_tree(scene)
     layers = tree.nodes.new("CompositorNodeRLayers")
     node = tree.nodes.new("CompositorNodeCryptomatteV2")
     node.source, node.scene = "RENDER", scene
-    node.matte_id = "Left"
+    node.matte_id = name
     tree.links.new(layers.outputs["Image"], node.inputs["Image"])
     tree.links.new(node.outputs["Matte"], output.inputs[0])
+    scene.render.engine = ENGINE
     compat.set_image_format(scene.render.image_settings, "OPEN_EXR")
-    scene.render.filepath = str(tmp_path / "matte.exr")
+    scene.render.image_settings.color_depth = "32"
+    scene.render.filepath = str(tmp_path / f"matte {name}.exr")
     bpy.ops.render.render(write_still=True)
-    with OpenEXR.File(str(tmp_path / "matte.exr"), separate_channels=True) as exr:
-        matte = np.array(exr.parts[0].channels["R"].pixels)[::-1]
-    assert (index == 1).sum() > 100
-    np.testing.assert_array_equal(matte[index == 1], 1.0)
-    np.testing.assert_array_equal(matte[index != 1], 0.0)
+    with OpenEXR.File(str(tmp_path / f"matte {name}.exr"), separate_channels=True) as exr:
+        return np.array(exr.parts[0].channels["R"].pixels)[::-1]
+
+
+def coverage_of(ranks: np.ndarray, crypto_id) -> np.ndarray:
+    """``(H, W)`` the coverage of the object ``crypto_id`` in Cryptomatte passes
+    ``(H, W, 4k)`` (id, coverage pairs side by side)."""
+    ids, coverage = ranks[..., 0::2], ranks[..., 1::2]
+    return np.where(ids == crypto_id, coverage, 0.0).sum(axis=-1)
+
+
+def test_the_cryptomatte_node_picks_one_objects_matte(tmp_path):
+    """Blender's own Cryptomatte node, on the engine's render: "Left" picked by name
+    (the node hashes it and looks the id up in the passes and the manifest) gives a
+    matte that is Left's coverage: 1 inside, fractional on its antialiased edge, 0 on
+    Right's and the background's."""
+    add_camera()
+    add_sphere("Left", (-1.5, 0.0, 0.0), 1.0, pass_index=1)
+    add_sphere("Right", (1.5, 0.0, 0.0), 1.0, pass_index=2)
+    enable_passes(cryptomatte=True)
+    render_exr(tmp_path / "passes.exr")
+    passes = read_exr(tmp_path / "passes.exr")
+    cryptomatte = addon_module("geometry.cryptomatte")
+    left = cryptomatte.hash_to_float(cryptomatte.name_hash("Left"))
+    coverage = coverage_of(passes["CryptoObject00"], left)
+    matte = cryptomatte_matte(tmp_path, "Left")
+    index = passes["IndexOB"][..., 0]
+    assert (matte == 1.0).sum() > 100 and 0.0 < coverage[index == 1].min() < 1.0
+    np.testing.assert_allclose(matte, coverage, atol=1e-6)
+    assert np.all(matte[index == 2] < 1.0)
+
+
+# A sphere so large that its silhouette is a straight line across a pixel (it bends by
+# 2² / (2 R) = 2e-3 pixel over the image's half height); an Empty's largest size.
+HUGE = 1000.0
+
+
+def test_cryptomatte_coverage_is_each_objects_share_of_the_samples(tmp_path):
+    """Hand-derived: an orthographic 8 × 4 image one unit per pixel (pixel k spans x in
+    [k - 4, k - 3)), "Left" covering x < -0.5 and "Right" x > -0.25 (the straight edges
+    of two huge spheres), 4 samples, each in its own quarter of the pixel's width
+    (``pixel_samples``: N-rooks strata). Pixel 3 (x in [-1, 0)) has two samples on Left,
+    one on Right, one on the background: ranks (Left, 0.5), (Right, 0.25), alpha 0.75;
+    pixels 0-2 are Left's whole, 4-7 Right's. Blender's Cryptomatte node picks the same
+    coverage as the mattes of Left and of Right."""
+    camera = add_camera(location=(0.0, -3 * HUGE, 0.0), size=(8, 4))
+    camera.data.type = "ORTHO"
+    camera.data.ortho_scale = 8.0
+    camera.data.clip_end = 10 * HUGE
+    add_sphere("Left", (-HUGE - 0.5, 0.0, 0.0), HUGE)
+    add_sphere("Right", (HUGE - 0.25, 0.0, 0.0), HUGE)
+    bpy.context.scene.cg_geometry.render.samples = 4
+    bpy.context.scene.render.film_transparent = True  # alpha: the coverage
+    enable_passes(cryptomatte=True)
+    bpy.context.view_layer.pass_cryptomatte_depth = 4
+    render_exr(tmp_path / "frame.exr")
+    passes = read_exr(tmp_path / "frame.exr")
+    cryptomatte = addon_module("geometry.cryptomatte")
+    left, right = (cryptomatte.hash_to_float(cryptomatte.name_hash(n)) for n in ("Left", "Right"))
+    expected = np.zeros((4, 8, 8), dtype=np.float32)  # two RGBA passes side by side
+    expected[:, :3, :2] = (left, 1.0)
+    expected[:, 3, :4] = (left, 0.5, right, 0.25)
+    expected[:, 4:, :2] = (right, 1.0)
+    got = np.concatenate([passes["CryptoObject00"], passes["CryptoObject01"]], axis=-1)
+    np.testing.assert_array_equal(got.view(np.uint32), expected.view(np.uint32))
+    np.testing.assert_array_equal(passes["Combined"][:, 3, 3], 0.75)
+    np.testing.assert_array_equal(passes["Combined"][..., 3], expected[..., 1] + expected[..., 3])
+    for name, crypto_id in (("Left", left), ("Right", right)):
+        coverage = coverage_of(expected, crypto_id)
+        np.testing.assert_allclose(cryptomatte_matte(tmp_path, name), coverage, atol=1e-6)
 
 
 def test_the_operators_combined_image_is_the_engines_combined_pass(tmp_path):
