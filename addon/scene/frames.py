@@ -27,8 +27,10 @@ The passes (:data:`PASSES`), per pixel, with Cycles' names and channels:
   ``CG Surface Kind`` (X, :data:`SURFACE_KINDS`, 0 on the background) and
   ``CG Shadow`` (RGB, irradiance / π of the sun and point lights with hard shadows:
   a white diffuse surface's radiance);
-- ``CryptoObject00``… (RGBA): the Cryptomatte Object layer of the centre's hit, its
-  manifest in the render's metadata.
+- ``CryptoObject00``… (RGBA): the Cryptomatte Object layer: each pixel's objects ranked
+  by their coverage over the antialiasing samples
+  (:func:`~..geometry.cryptomatte.ranked_coverage`), its manifest in the render's
+  metadata.
 """
 
 import numpy as np
@@ -104,6 +106,7 @@ def frame_settings(scene, window) -> FrameSettings:
         world_occlusion=settings.use_world_occlusion,
         ambient_occlusion=any(layer.use_pass_ambient_occlusion for layer in view_layers),
         window=window,
+        cryptomatte=any(layer.use_pass_cryptomatte_object for layer in view_layers),
     )
 
 
@@ -116,6 +119,19 @@ def surface_kinds(job: RenderJob) -> np.ndarray:
     return kinds
 
 
+def cryptomatte_ranks(job: RenderJob, depth: int):
+    """The Cryptomatte ranks of the finished ``job``: ``(N, depth)`` ids and coverage over
+    the antialiasing samples (id 0 and coverage 0 past a pixel's last object)."""
+    ids = np.array(
+        [cryptomatte.hash_to_float(cryptomatte.name_hash(name)) for name in job.object_names]
+        + [0.0],
+        dtype=np.float32,
+    )
+    owners = job.owner[:, np.newaxis] if job.sample_owner is None else job.sample_owner
+    ranked, coverage = cryptomatte.ranked_coverage(owners, depth)
+    return ids[ranked], coverage
+
+
 # Where the native frame (RenderJob.write_passes) writes the engine's passes.
 NATIVE_PASSES = {
     "Combined": "combined",
@@ -124,14 +140,11 @@ NATIVE_PASSES = {
     "Position": "position",
     "CG Shadow": "shadow",
 }
-# The Cryptomatte rank of the centre's hit: its id and coverage.
-CRYPTO_ID, CRYPTO_COVERAGE = "crypto id", "crypto coverage"
 
 
 def hit_values(job: RenderJob, owner: np.ndarray, point: np.ndarray, names) -> dict:
     """The passes ``names`` that are a value of what was hit, for hits of ``owner`` and
-    ``point`` ``(n,)`` (-1: none): name → ``(n,)`` float32; the Cryptomatte passes as
-    :data:`CRYPTO_ID` and :data:`CRYPTO_COVERAGE` (1 where hit)."""
+    ``point`` ``(n,)`` (-1: none): name → ``(n,)`` float32."""
     wanted = set(names)
     values = {}
     if pass_name("IndexOB") in wanted:
@@ -141,18 +154,16 @@ def hit_values(job: RenderJob, owner: np.ndarray, point: np.ndarray, names) -> d
         values["CG Point Index"] = point.astype(np.float32)
     if "CG Surface Kind" in wanted:
         values["CG Surface Kind"] = surface_kinds(job)[owner]
-    if any(name.startswith(CRYPTO_OBJECT) for name in names):
-        ids = [cryptomatte.hash_to_float(cryptomatte.name_hash(n)) for n in job.object_names]
-        values[CRYPTO_ID] = np.array([*ids, 0.0], dtype=np.float32)[owner]
-        values[CRYPTO_COVERAGE] = (owner >= 0).astype(np.float32)
     return values
 
 
 def write_natively(job: RenderJob, names) -> bool:
     """Have ``job`` write the passes ``names`` in its native pass over the pixels
-    (:meth:`.render.RenderJob.write_passes`) where it can; False where it cannot."""
+    (:meth:`.render.RenderJob.write_passes`) where it can; False where it cannot: not
+    every surface a sphere, occlusion rays (the AO pass), or Cryptomatte passes (their
+    coverage counts the objects of every sample, :func:`cryptomatte_ranks`)."""
     hits = job.caster.sphere_hits
-    if hits is None:  # not every surface a sphere, or occlusion rays (the AO pass)
+    if hits is None or any(name.startswith(CRYPTO_OBJECT) for name in names):
         return False
     owner, element, point_group = hits
     tables = hit_values(job, owner, np.where(point_group, element, -1), names)
@@ -166,11 +177,7 @@ def frame_passes(job: RenderJob, names) -> dict:
         arrays = {name: job.passes[NATIVE_PASSES[name]] for name in wanted & set(NATIVE_PASSES)}
         values = job.table_passes()
     else:
-        arrays, values = reference_passes(job, wanted), hit_values(job, job.owner, job.point, names)
-    crypto = [name for name in names if name.startswith(CRYPTO_OBJECT)]
-    if crypto:
-        ranks = (values.pop(CRYPTO_ID)[:, np.newaxis], values.pop(CRYPTO_COVERAGE)[:, np.newaxis])
-        arrays.update(zip(crypto, cryptomatte.pass_pixels(*ranks, 2 * len(crypto)), strict=True))
+        arrays, values = reference_passes(job, names), hit_values(job, job.owner, job.point, names)
     arrays.update(values)
     count = job.caster.count
     return {
@@ -179,9 +186,10 @@ def frame_passes(job: RenderJob, names) -> dict:
     }
 
 
-def reference_passes(job: RenderJob, wanted: set) -> dict:
-    """The passes of ``wanted`` that are no value of what was hit, from the finished
+def reference_passes(job: RenderJob, names) -> dict:
+    """The passes of ``names`` that are no value of what was hit, from the finished
     ``job``'s hits (the reference way, beside the native frame's)."""
+    wanted = set(names)
     result = job.result()
     hit = job.owner >= 0
     grid = job.caster.grid()
@@ -196,6 +204,12 @@ def reference_passes(job: RenderJob, wanted: set) -> dict:
         arrays[pass_name("AO")] = np.repeat(result.ambient.reshape(-1, 1), 3, axis=1)
     if "CG Shadow" in wanted:
         arrays["CG Shadow"] = job.light / np.pi
+    crypto = [name for name in names if name.startswith(CRYPTO_OBJECT)]
+    if crypto:
+        ids, coverage = cryptomatte_ranks(job, 2 * len(crypto))
+        arrays.update(
+            zip(crypto, cryptomatte.pass_pixels(ids, coverage, 2 * len(crypto)), strict=True)
+        )
     return arrays
 
 
