@@ -132,12 +132,13 @@ def main(argv=None) -> int:
             frame=render_module.FrameSettings(),
             camera=camera,
         )
+        job.write_passes(["combined"])  # as the viewport's jobs do
         longest = 0.0
         while not job.finished:
             started = time.perf_counter()
             job.step()
             longest = max(longest, time.perf_counter() - started)
-        job.result()
+        job.combined_image()
         steps.append(longest)
 
     steps = []

@@ -251,11 +251,15 @@ def pixel_grid(camera: CameraParameters, jitter=CENTRE, window: tuple | None = N
 def pixel_samples(samples: int, seed: int = 0) -> np.ndarray:
     """Where in a pixel each of ``samples`` antialiasing samples passes, ``(S, 2)``.
 
-    One sample passes through the pixel centre. More are stratified in both axes
-    (N-rooks, Shirley's "multi-jittered" sampling without the 2D strata): sample ``s``
-    lies in column stratum ``s`` and in row stratum ``π(s)`` of a random permutation
-    ``π``, uniformly jittered within both; the numbers come from numpy's PCG64 seeded
-    with ``seed``, so a render is the same every time.
+    The samples are stratified in both axes (N-rooks, Shirley's "multi-jittered"
+    sampling without the 2D strata): sample ``s`` lies in column stratum ``c(s)`` and in
+    row stratum ``π(c(s))`` of a random permutation ``π``, uniformly jittered within
+    both; the numbers come from numpy's PCG64 seeded with ``seed``, so a render is the
+    same every time. The first sample passes through the pixel centre, so the passes
+    taken at the centre (Depth, Normal, …) share its hits: it is the sample of stratum
+    ``k = ⌊S / 2⌋`` in both axes (``π(k) = k``), the one stratum whose cell holds the
+    centre, placed there (its cell's corner for even ``S``, its middle for odd ``S``)
+    instead of jittered. One sample is the centre alone.
 
     Parameters
     ----------
@@ -267,7 +271,7 @@ def pixel_samples(samples: int, seed: int = 0) -> np.ndarray:
     Returns
     -------
     numpy.ndarray, shape (samples, 2)
-        ``(jx, jy)`` in ``[0, 1)`` per sample.
+        ``(jx, jy)`` in ``[0, 1)`` per sample, ``(0.5, 0.5)`` first.
     """
     samples = int(samples)
     if samples < 1:
@@ -277,8 +281,13 @@ def pixel_samples(samples: int, seed: int = 0) -> np.ndarray:
     generator = np.random.Generator(np.random.PCG64(seed))
     rows = generator.permutation(samples)
     jitter = generator.random((samples, 2))
-    strata = np.column_stack((np.arange(samples), rows))
-    return (strata + jitter) / samples
+    middle = samples // 2
+    swap = int(np.flatnonzero(rows == middle)[0])  # π(middle) = middle
+    rows[swap], rows[middle] = rows[middle], middle
+    jitter[middle] = 0.5 * samples - middle  # (middle + jitter) / S = 1/2 exactly
+    columns = np.roll(np.arange(samples), -middle)  # the centre's stratum first
+    strata = np.column_stack((columns, rows[columns]))
+    return (strata + jitter[columns]) / samples
 
 
 def camera_rays(camera: CameraParameters, jitter=CENTRE, window=None) -> CameraRays:

@@ -124,7 +124,7 @@ _SIGNATURES = {
     ),
     "cg_render_frame": (
         _i32,
-        [ctypes.c_void_p, _i64, _double_p, _i64, _i64, _i64, _i64, _double_p, _double_p]
+        [ctypes.c_void_p, _i64, _double_p, _i64, _i64, _i64, _double_p, _double_p]
         + [_double_p, _i32, ctypes.c_double, ctypes.c_double, _i64, _i64, _i64, _double_p]
         + [_double_p, _double_p, _i32]
         + [ctypes.POINTER(ctypes.c_float)] * 5
@@ -453,16 +453,14 @@ class SphereBVH:
         )
         return t, index, normal, light, image
 
-    def render_frame(
-        self, centers, grids, first_sample, begin, end, lights, shading, outputs, threads=None
-    ):
+    def render_frame(self, centers, grids, begin, end, lights, shading, outputs, threads=None):
         """Pixels ``begin:end`` of an engine frame of the BVH's spheres (``cg_render_frame``).
 
         Parameters
         ----------
         centers : (M, 3) float64, the spheres the BVH was built over
-        grids : sequence of camera.PixelGrid of one camera, the centre's first
-        first_sample : int, 0 or 1: the first grid of the Combined pass's samples
+        grids : sequence of camera.PixelGrid of one camera: the Combined pass's samples,
+            the first one's hits the data passes'
         begin, end : int, pixels in image order (rows from the bottom)
         lights : (L, 8) float64 or None, as ``lighting.packed_lights`` makes them
         shading : ``(albedo (M, 3) float64, world (3,) float64, transparent)``
@@ -513,7 +511,6 @@ class SphereBVH:
                 width,
                 height,
                 len(grids),
-                int(first_sample),
                 _pointer(xs, _double_p),
                 _pointer(ys, _double_p),
                 _pointer(frame, _double_p),

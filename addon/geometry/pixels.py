@@ -167,25 +167,21 @@ class PixelCaster:
             return None
         return self._owner_of, self._element_of, self._point_group_of
 
-    def frame(self, begin: int, end: int, jitters, centre: bool, shading, outputs) -> None:
+    def frame(self, begin: int, end: int, jitters, shading, outputs) -> None:
         """Write pixels ``begin:end`` of an engine frame into ``outputs`` (native only).
 
-        ``jitters`` ``(S, 2)``: the Combined pass's samples (one at the centre, or S > 1);
-        ``centre``: whether the data passes are wanted (they come from the centre's
-        hits, which the one-sample Combined pass shares); ``shading`` and ``outputs`` as
-        :meth:`.native.SphereBVH.render_frame` takes them.
+        ``jitters`` ``(S, 2)``: the Combined pass's samples, the pixel centre first
+        (:func:`.camera.pixel_samples`; the passes of the centre are its hits);
+        ``shading`` and ``outputs`` as :meth:`.native.SphereBVH.render_frame` takes them.
         """
-        key = (tuple(map(tuple, np.asarray(jitters, dtype=float))), centre)
+        key = tuple(map(tuple, np.asarray(jitters, dtype=float)))
+        if key[0] != CENTRE:
+            raise ValueError(f"the first sample must pass through the pixel centre, not {key[0]}")
         if key not in self._rays:
-            samples = [self.grid(jitter) for jitter in jitters]
-            one = len(samples) == 1
-            grids = samples if one or not centre else [self.grid(CENTRE), *samples]
-            self._rays = {key: (grids, 0 if one or not centre else 1)}
-        grids, first_sample = self._rays[key]
+            self._rays = {key: [self.grid(jitter) for jitter in jitters]}
         self._bvh.render_frame(
             self._spheres.centers,
-            grids,
-            first_sample,
+            self._rays[key],
             begin,
             end,
             self._packed,

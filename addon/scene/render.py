@@ -228,10 +228,7 @@ class RenderJob:
         """Cast the next run of pixels."""
         rays = slice(self.done, min(self.done + self.rays_per_step, len(self.t)))
         if self.passes is not None:
-            wanted = any(name != "combined" for name in self.passes)
-            self.caster.frame(
-                rays.start, rays.stop, self.jitters, wanted, self._shading, self.passes
-            )
+            self.caster.frame(rays.start, rays.stop, self.jitters, self._shading, self.passes)
             self.done = rays.stop
             return
         hits = self.caster.cast(rays.start, rays.stop)
@@ -282,26 +279,23 @@ class RenderJob:
 
     def _frame_step(self, rays: slice, hits) -> None:
         """A render engine frame's step: the centre's passes, then every sample's
-        Combined (the first sample is the centre's hits when there is one sample)."""
+        Combined; the first sample passes through the centre
+        (:func:`~..geometry.camera.pixel_samples`), so its hits are the centre's."""
         self.t[rays], self.normal[rays], self.owner[rays] = hits.t, hits.normal, hits.owner
         self.point[rays] = np.where(hits.point_group, hits.element, -1)
         if hits.light is not None:
             self.light[rays] = hits.light
         centre_occlusion = None
-        if self.ambient or (self.frame.world_occlusion and len(self.jitters) == 1):
+        if self.ambient or self.frame.world_occlusion:
             centre_occlusion = self._occlusion(rays, hits)
         if self.ambient:
             self.light_ambient[rays] = centre_occlusion
         for sample, jitter in enumerate(self.jitters):
-            if len(self.jitters) > 1:
+            if sample:
                 hits = self.caster.cast(rays.start, rays.stop, jitter)
             visibility = None
             if self.frame.world_occlusion:
-                visibility = (
-                    centre_occlusion
-                    if len(self.jitters) == 1
-                    else self._occlusion(rays, hits, sample + 1)
-                )
+                visibility = self._occlusion(rays, hits, sample) if sample else centre_occlusion
             hit = hits.owner >= 0
             if self.sample_owner is not None:
                 self.sample_owner[rays, sample] = hits.owner

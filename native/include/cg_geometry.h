@@ -230,9 +230,8 @@ CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *cen
 /* An engine frame of the pixels [begin, end), as cg_render_spheres casts them, with the
  * arithmetic of scene/render.py's frame steps, geometry/shading.py and scene/frames.py's
  * passes, all float32 (every output may be NULL; outputs start at pixel begin).
- * xs[grid_count*width], ys[grid_count*height]: the pixel grids cast, grid 0 the centre
- * (the data passes' hits); the Combined pass averages grids first_sample (0 or 1) ..
- * grid_count - 1. albedo[m*3]: each sphere's linear colour; world[3] the world's
+ * xs[grid_count*width], ys[grid_count*height]: the pixel grids of the Combined pass's
+ * samples, grid 0's hits (the pixel centre's) also the data passes'. albedo[m*3]: each sphere's linear colour; world[3] the world's
  * radiance; transparent: misses have alpha 0 and no colour.
  * combined_out ((end - begin)*4 RGBA): the mean over the samples of albedo * (world +
  * light / pi) (world alone without lights), alpha 1, on hits; the world (alpha 1) or 0 on
@@ -242,7 +241,7 @@ CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *cen
  * tables_out[table*table_stride + pixel] = the hit sphere's value. */
 CG_API int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers,
                                int64_t width, int64_t height, int64_t grid_count,
-                               int64_t first_sample, const double *xs, const double *ys,
+                               const double *xs, const double *ys,
                                const double *camera, int32_t orthographic, double clip_start,
                                double clip_end, int64_t begin, int64_t end,
                                int64_t light_count, const double *lights,

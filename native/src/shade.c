@@ -223,7 +223,7 @@ typedef struct {
     const double *centers;
     int64_t m;
     render_camera camera; /* x and y: the grid being cast */
-    int64_t height, grid_count, first_sample, begin;
+    int64_t height, grid_count, begin;
     const double *xs, *ys;
     int64_t light_count;
     const double *lights, *albedo, *world;
@@ -303,20 +303,19 @@ static void frame_block(void *context, int64_t start, int64_t end) {
     frame_arrays f;
     double *light = job->light_count > 0 ? f.light : NULL;
     int data = job->depth || job->normal || job->position || job->shadow || job->table_count;
-    double samples = (double)(job->grid_count - job->first_sample);
+    double samples = (double)job->grid_count;
     for (int64_t at = start; at < end; at += BLOCK) {
         int64_t count = end - at < BLOCK ? end - at : BLOCK;
         for (int64_t i = 0; i < 4 * count; ++i) f.sum[i] = 0.0;
         for (int64_t grid = 0; grid < job->grid_count; ++grid) {
-            int sample = grid >= job->first_sample && job->combined;
-            if (!sample && !(grid == 0 && data)) continue;
+            if (!job->combined && !(grid == 0 && data)) break;
             render_camera camera = job->camera;
             camera.x = job->xs + grid * camera.width;
             camera.y = job->ys + grid * job->height;
             cast_block(job->bvh, job->offsets, job->centers, &camera, job->begin + at, count,
                        job->light_count, job->lights, &a, f.t, f.index, f.normal, light);
             if (grid == 0 && data) data_passes(job, &camera, at, count, &f);
-            if (sample) add_sample(job, count, &f);
+            if (job->combined) add_sample(job, count, &f);
         }
         if (job->combined)
             for (int64_t i = 0; i < 4 * count; ++i)
@@ -325,8 +324,7 @@ static void frame_block(void *context, int64_t start, int64_t end) {
 }
 
 int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int64_t width,
-                        int64_t height, int64_t grid_count, int64_t first_sample,
-                        const double *xs, const double *ys, const double *camera,
+                        int64_t height, int64_t grid_count, const double *xs, const double *ys, const double *camera,
                         int32_t orthographic, double clip_start, double clip_end,
                         int64_t begin, int64_t end, int64_t light_count, const double *lights,
                         const double *albedo, const double *world, int32_t transparent,
@@ -337,8 +335,8 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
     if (!bvh || !centers || !xs || !ys || !camera) return CG_ERR_NULL;
     if (m != cg_bvh_sphere_count(bvh) || width < 1 || height < 1 || width > INT64_MAX / height ||
         begin < 0 || begin > end || end > width * height || light_count < 0 ||
-        light_count > INT64_MAX / 8 || grid_count < 1 || first_sample < 0 || first_sample > 1 ||
-        first_sample >= grid_count || table_count < 0 || table_stride < end - begin)
+        light_count > INT64_MAX / 8 || grid_count < 1 || table_count < 0 ||
+        table_stride < end - begin)
         return CG_ERR_SIZE;
     if (light_count > 0 && !lights) return CG_ERR_NULL;
     if (combined_out && (!albedo || !world)) return CG_ERR_NULL;
@@ -354,7 +352,6 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
                      .camera = {width, xs, ys, camera, orthographic, clip_start, clip_end},
                      .height = height,
                      .grid_count = grid_count,
-                     .first_sample = first_sample,
                      .begin = begin,
                      .xs = xs,
                      .ys = ys,

@@ -23,7 +23,7 @@ from addon.geometry import (
     render_size,
     shade_pass,
 )
-from addon.geometry.camera import false_colors, rigid_part, view_plane
+from addon.geometry.camera import false_colors, pixel_samples, rigid_part, view_plane
 
 IDENTITY = np.eye(4)
 
@@ -148,6 +148,28 @@ def test_every_ray_reprojects_to_its_pixel_centre(width, height, lens, shift, fi
     row = (plane[:, 1] - y_min) / (y_max - y_min) * height
     np.testing.assert_allclose(column, np.tile(np.arange(width) + 0.5, height), atol=1e-9)
     np.testing.assert_allclose(row, np.repeat(np.arange(height) + 0.5, width), atol=1e-9)
+
+
+@given(st.integers(1, 64), st.integers(0, 2**32))
+def test_pixel_samples_are_n_rooks_with_the_centre_first(samples, seed):
+    """Every column and every row stratum of the pixel holds one sample, in [0, 1), and
+    the first sample is the centre exactly (the data passes share its hits)."""
+    jitter = pixel_samples(samples, seed)
+    assert jitter.shape == (samples, 2)
+    assert jitter[0].tolist() == [0.5, 0.5]
+    assert np.all((jitter >= 0.0) & (jitter < 1.0))
+    for axis in range(2):
+        strata = np.floor(jitter[:, axis] * samples).astype(int)
+        assert sorted(strata) == list(range(samples))
+    np.testing.assert_array_equal(pixel_samples(samples, seed), jitter)  # reproducible
+
+
+def test_pixel_samples_other_than_the_centre_are_jittered():
+    jitter = pixel_samples(16)
+    offsets = jitter * 16 - np.floor(jitter * 16)  # where in its stratum each sample lies
+    assert len(np.unique(offsets[1:].round(6))) == 30  # no two alike, none forced
+    with pytest.raises(ValueError, match="at least 1"):
+        pixel_samples(0)
 
 
 @pytest.mark.parametrize(
