@@ -5,6 +5,7 @@
 
     python bench/bench_render_engine.py [--size W H] [--spheres M] [--points P]
                                         [--frames F] [--repeats R] [--no-cycles]
+                                        [--cases f12 viewport animation cloud ...]
 
 Installs the freshly built extension into a headless Blender and times, end to end
 (``bpy.ops.render.render()``: scene read, casting, passes into Blender's render
@@ -15,7 +16,9 @@ with shadows) with the Depth, Normal and Object Index passes on:
   point cloud of the same centres and radii, which Cycles renders as spheres) with
   the same passes, no bounces, no denoising, 1 and 4 samples (targets: ≤ 0.3 s at 1
   sample, ≥ 3× faster than Cycles at 1 and ≥ 4× at 4);
-- a cloud of P points at W × H, 1 sample (target ≤ 1.5 s);
+- a cloud of P points at W × H, 1 sample (target ≤ 1.5 s), and the same cloud in the
+  viewport (:class:`scene.viewport.ViewportRender` at 960 × 540 from the camera's
+  view: the longest redraw, target ≤ 50 ms, and the time to the full frame);
 - the viewport's full frame at 960 × 540 (:class:`scene.viewport.ViewportRender`,
   all its steps after the quarter frame, no drawing; target ≤ 50 ms);
 - an animation of F frames of the M spheres moving (keyed), 960 × 540, 1 sample,
@@ -77,6 +80,54 @@ def f12(bpy, engine: str, samples: int):
     return render
 
 
+CASES = ("f12", "viewport", "animation", "cloud")
+
+
+class ViewStandIn:
+    """The region and region data :class:`scene.viewport.ViewportRender` follows: the
+    scene camera's view at ``size``."""
+
+    def __init__(self, bpy, size):
+        scene = bpy.context.scene
+        camera = scene.camera
+        self.width, self.height = size
+        self.view_matrix = camera.matrix_world.inverted()
+        self.window_matrix = camera.calc_matrix_camera(
+            bpy.context.evaluated_depsgraph_get(), x=size[0], y=size[1]
+        )
+
+
+def cloud_viewport(bpy, viewport, size, repeats: int) -> None:
+    """The cloud in the viewport: every redraw timed, from a changed scene to the full
+    frame (the scene read, redraws while the BVH builds, the steps)."""
+    view = ViewStandIn(bpy, size)
+    reads, waits, steps, totals = [], [], [], []
+    for _ in range(repeats):
+        frames = viewport.ViewportRender()
+        frames.follow(view, view, bpy.context.evaluated_depsgraph_get())
+        started = time.perf_counter()
+        frames.advance()
+        reads.append(time.perf_counter() - started)
+        wait = step = 0.0
+        while not frames.finished:
+            ready = frames.jobs[0].caster.ready
+            at = time.perf_counter()
+            frames.advance()
+            spent = time.perf_counter() - at
+            if ready:
+                step = max(step, spent)
+            else:
+                wait = max(wait, spent)
+                time.sleep(0.005)  # the interface's own work between redraws
+        totals.append(time.perf_counter() - started)
+        waits.append(wait)
+        steps.append(step)
+    line("  viewport 960 x 540: the redraw reading the scene", reads, 0.05)
+    line("    the longest redraw while the BVH builds", waits, 0.05)
+    line("    the longest redraw casting a step", steps, 0.05)
+    line("    from the changed scene to the full frame", totals)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, nargs=2, default=(1920, 1080))
@@ -85,6 +136,7 @@ def main(argv=None) -> int:
     parser.add_argument("--frames", type=int, default=100)
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument("--no-cycles", action="store_true")
+    parser.add_argument("--cases", nargs="+", choices=CASES, default=CASES)
     args = parser.parse_args(script_args(argv))
     bpy = start_blender_with_extension()
     import numpy as np
@@ -97,24 +149,25 @@ def main(argv=None) -> int:
     cycles.max_bounces = 0
     rng = np.random.default_rng(1)
     centres, radii = rng.uniform(-10, 10, (args.spheres, 3)), rng.uniform(0.1, 0.6, args.spheres)
-    print(
-        f"F12: {args.size[0]} x {args.size[1]}, {args.spheres:,} spheres, a sun, Z/Normal/IndexOB"
-    )
-    ours = interleaved_times(f12(bpy, ENGINE, 1), f12(bpy, ENGINE, 4), repeats=args.repeats)
-    line("CG Analytic, 1 sample", ours[0], 0.3)
-    line("CG Analytic, 4 samples", ours[1])
-    if not args.no_cycles:
-        cloud = cycles_point_cloud(bpy, np, centres, radii)
-        theirs = interleaved_times(
-            f12(bpy, "CYCLES", 1), f12(bpy, "CYCLES", 4), repeats=max(1, args.repeats - 1)
-        )
-        line("Cycles, 1 sample (the same spheres as points)", theirs[0])
-        line("Cycles, 4 samples", theirs[1])
+    if "f12" in args.cases:
         print(
-            f"  Cycles / CG Analytic: {min(theirs[0]) / min(ours[0]):5.2f} at 1 sample "
-            f"(target 3), {min(theirs[1]) / min(ours[1]):5.2f} at 4 (target 4)"
+            f"F12: {args.size[0]} x {args.size[1]}, {args.spheres:,} spheres, a sun, Z/Normal/IndexOB"
         )
-        bpy.data.objects.remove(cloud)
+        ours = interleaved_times(f12(bpy, ENGINE, 1), f12(bpy, ENGINE, 4), repeats=args.repeats)
+        line("CG Analytic, 1 sample", ours[0], 0.3)
+        line("CG Analytic, 4 samples", ours[1])
+        if not args.no_cycles:
+            cloud = cycles_point_cloud(bpy, np, centres, radii)
+            theirs = interleaved_times(
+                f12(bpy, "CYCLES", 1), f12(bpy, "CYCLES", 4), repeats=max(1, args.repeats - 1)
+            )
+            line("Cycles, 1 sample (the same spheres as points)", theirs[0])
+            line("Cycles, 4 samples", theirs[1])
+            print(
+                f"  Cycles / CG Analytic: {min(theirs[0]) / min(ours[0]):5.2f} at 1 sample "
+                f"(target 3), {min(theirs[1]) / min(ours[1]):5.2f} at 4 (target 4)"
+            )
+            bpy.data.objects.remove(cloud)
 
     viewport = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.viewport")
     camera_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.camera")
@@ -123,49 +176,54 @@ def main(argv=None) -> int:
     view_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.view")
     scene.cg_geometry.render.samples = 1
 
-    def viewport_frame():
-        params = camera_module.camera_parameters(bpy.context)
-        camera = geometry_camera.CameraParameters(**{**vars(params), "resolution": (960, 540)})
-        job = render_module.RenderJob(
-            view_module.DepsgraphView(bpy.context.evaluated_depsgraph_get()),
-            rays_per_step=viewport.RAYS_PER_STEP,
-            frame=render_module.FrameSettings(),
-            camera=camera,
-        )
-        longest = 0.0
-        while not job.finished:
-            started = time.perf_counter()
-            job.step()
-            longest = max(longest, time.perf_counter() - started)
-        job.result()
-        steps.append(longest)
+    if "viewport" in args.cases:
 
-    steps = []
-    (frame_times,) = interleaved_times(viewport_frame, repeats=args.repeats)
-    line("viewport full frame 960 x 540, every step", frame_times, 0.05)
-    line("  its longest step (one redraw)", steps, 0.05)
+        def viewport_frame():
+            params = camera_module.camera_parameters(bpy.context)
+            camera = geometry_camera.CameraParameters(**{**vars(params), "resolution": (960, 540)})
+            job = render_module.RenderJob(
+                view_module.DepsgraphView(bpy.context.evaluated_depsgraph_get()),
+                rays_per_step=viewport.RAYS_PER_STEP,
+                frame=render_module.FrameSettings(),
+                camera=camera,
+            )
+            longest = 0.0
+            while not job.finished:
+                started = time.perf_counter()
+                job.step()
+                longest = max(longest, time.perf_counter() - started)
+            job.result()
+            steps.append(longest)
+
+        steps = []
+        (frame_times,) = interleaved_times(viewport_frame, repeats=args.repeats)
+        line("viewport full frame 960 x 540, every step", frame_times, 0.05)
+        line("  its longest step (one redraw)", steps, 0.05)
 
     empties = [obj for obj in scene.objects if obj.type == "EMPTY"]
-    for index, obj in enumerate(empties):
-        obj.keyframe_insert("location", frame=1)
-        obj.location.x += 0.02 * args.frames * (1 if index % 2 else -1)
-        obj.keyframe_insert("location", frame=args.frames)
-    scene.render.engine = ENGINE
-    scene.render.resolution_x, scene.render.resolution_y = 960, 540
-    started = time.perf_counter()
-    for frame in range(1, args.frames + 1):
-        scene.frame_set(frame)
-        bpy.ops.render.render()
-    per_frame = (time.perf_counter() - started) / args.frames
-    line(f"animation, {args.frames} frames 960 x 540, per frame", [per_frame], 0.15)
+    if "animation" in args.cases:
+        for index, obj in enumerate(empties):
+            obj.keyframe_insert("location", frame=1)
+            obj.location.x += 0.02 * args.frames * (1 if index % 2 else -1)
+            obj.keyframe_insert("location", frame=args.frames)
+        scene.render.engine = ENGINE
+        scene.render.resolution_x, scene.render.resolution_y = 960, 540
+        started = time.perf_counter()
+        for frame in range(1, args.frames + 1):
+            scene.frame_set(frame)
+            bpy.ops.render.render()
+        per_frame = (time.perf_counter() - started) / args.frames
+        line(f"animation, {args.frames} frames 960 x 540, per frame", [per_frame], 0.15)
 
     for obj in empties:
         bpy.data.objects.remove(obj)
-    points = rng.uniform(-10, 10, (args.points, 3))
-    cycles_point_cloud(bpy, np, points, np.full(args.points, 0.02))
-    scene.render.resolution_x, scene.render.resolution_y = args.size
-    (cloud_times,) = interleaved_times(f12(bpy, ENGINE, 1), repeats=args.repeats)
-    line(f"{args.points:,}-point cloud, 1 sample", cloud_times, 1.5)
+    if "cloud" in args.cases:
+        points = rng.uniform(-10, 10, (args.points, 3))
+        cycles_point_cloud(bpy, np, points, np.full(args.points, 0.02))
+        scene.render.resolution_x, scene.render.resolution_y = args.size
+        (cloud_times,) = interleaved_times(f12(bpy, ENGINE, 1), repeats=args.repeats)
+        line(f"{args.points:,}-point cloud, 1 sample", cloud_times, 1.5)
+        cloud_viewport(bpy, viewport, (960, 540), args.repeats)
     return 0
 
 

@@ -359,7 +359,7 @@ class SphereBVH:
         self.count = count
 
     def close(self) -> None:
-        if self._handle:
+        if getattr(self, "_handle", None):  # none when __init__ refused the spheres
             self._free(self._handle)
             self._handle = None
 

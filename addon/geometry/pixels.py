@@ -14,8 +14,14 @@ of two ways that give the same bits:
   each light and sums the light, so no ray or hit array passes through numpy. The
   groups are joined in casting order, so a tie between groups goes to the earlier one,
   as in :func:`.surfaces.cast_scene`.
+
+The native way's BVH is built when the first run is cast, or on a worker thread
+(:meth:`PixelCaster.build_in_background`: the library's build runs without Python's
+GIL, so the caller is free meanwhile, as the viewport needs); casters of the same
+surfaces from other cameras share it (``shares``).
 """
 
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,6 +63,42 @@ def sphere_scene(surfaces: SceneSurfaces) -> tuple[SphereGroup, np.ndarray] | No
     return SphereGroup.join(*groups), points
 
 
+class SphereBVHBuild:
+    """A :class:`.native.SphereBVH` of ``centers``, ``radii``, built on the first
+    :meth:`get` or on a worker thread from :meth:`start`."""
+
+    def __init__(self, centers, radii):
+        self._spheres = (centers, radii)
+        self._bvh = self._error = self._thread = None
+
+    def _build(self) -> None:
+        try:
+            self._bvh = native.SphereBVH(*self._spheres)
+        except Exception as error:  # raised again by get(), in the caller's thread
+            self._error = error
+
+    def start(self) -> None:
+        """Build on a worker thread (once)."""
+        if self._thread is None and self._bvh is None:
+            self._thread = threading.Thread(target=self._build, daemon=True)
+            self._thread.start()
+
+    @property
+    def ready(self) -> bool:
+        """Whether :meth:`get` returns at once."""
+        return self._bvh is not None or self._error is not None
+
+    def get(self) -> "native.SphereBVH":
+        """The BVH (built now when no build is under way); raises what the build raised."""
+        if self._thread is not None:
+            self._thread.join()
+        elif not self.ready:
+            self._build()
+        if self._error is not None:
+            raise self._error
+        return self._bvh
+
+
 class PixelCaster:
     """Casts runs of a camera's pixels over ``surfaces`` (see the module).
 
@@ -76,6 +118,8 @@ class PixelCaster:
     window : tuple of int, optional
         ``(x, y, width, height)``: the pixels cast (default the whole image; see
         :func:`.camera.pixel_grid`). :meth:`cast` counts pixels within the window.
+    shares : PixelCaster, optional
+        A caster of the same ``surfaces`` (another camera): its BVH is this one's.
     """
 
     def __init__(
@@ -87,6 +131,7 @@ class PixelCaster:
         image: bool = False,
         threads=None,
         window=None,
+        shares=None,
     ):
         self.camera, self.surfaces, self.threads = camera, surfaces, threads
         self.image = image
@@ -104,9 +149,27 @@ class PixelCaster:
             self._element_of = np.append(self._spheres.element, -1)
             self._point_group_of = np.append(point_group, False)
             self._packed = None if self.lights is None else packed_lights(self.lights)
-            self._bvh = native.SphereBVH(self._spheres.centers, self._spheres.radii)
+            if shares is not None and shares.native and shares.surfaces is surfaces:
+                self._bvh_build = shares._bvh_build
+            else:
+                self._bvh_build = SphereBVHBuild(self._spheres.centers, self._spheres.radii)
         else:
             self._point_groups = np.array([g.kind == "point" for g in surfaces.groups] + [False])
+
+    def build_in_background(self) -> None:
+        """Start building the native BVH on a worker thread (see the module)."""
+        if self.native:
+            self._bvh_build.start()
+
+    @property
+    def ready(self) -> bool:
+        """Whether :meth:`cast` starts at once (no BVH is still to be built)."""
+        return not self.native or self._bvh_build.ready
+
+    @property
+    def bvh(self) -> "native.SphereBVH":
+        """The native way's BVH (built now when it is not yet)."""
+        return self._bvh_build.get()
 
     @property
     def rays(self):
@@ -157,7 +220,7 @@ class PixelCaster:
 
     def _cast_native(self, begin: int, end: int, grid) -> PixelHits:
         spheres = self._spheres
-        t, index, normal, light, image = self._bvh.render(
+        t, index, normal, light, image = self.bvh.render(
             spheres.centers, grid, begin, end, self._packed, self.image, self.threads
         )
         owner = self._owner_of.take(index)

@@ -107,7 +107,9 @@ class RenderJob:
     Nothing is written to Blender data: :meth:`result` gives the finished render, and a
     job that is dropped before it finishes leaves no trace. ``camera``, a
     :class:`~..geometry.camera.CameraParameters`, replaces the scene camera (the
-    viewport's view). The pixels and the Shadow
+    viewport's view). ``scene_of``, another job of a frame, gives the scene as it read
+    it (surfaces, lights, colours and its BVH) instead of reading it again: the
+    viewport's quarter and full frames. The pixels and the Shadow
     pass's light come from a :class:`~..geometry.pixels.PixelCaster` (one native call
     per step for scenes of spheres on the native backend).
     """
@@ -121,6 +123,7 @@ class RenderJob:
         ao_distance: float = 1.0,
         frame: FrameSettings | None = None,
         camera=None,
+        scene_of: "RenderJob | None" = None,
     ):
         self.render_pass = render_pass
         if render_pass == "COMBINED" and frame is None:  # the engine's frame, one pass shown
@@ -128,11 +131,15 @@ class RenderJob:
             frame = FrameSettings(settings.samples, settings.use_world_occlusion)
         self.frame = frame
         camera = camera_parameters(context) if camera is None else camera
-        self.surfaces, objects = scene_surfaces(context, required=frame is None)
-        if frame is not None:  # a frame is lit by whatever lights there are, if any
-            lights = scene_lights(context, required=False) or None
+        if scene_of is not None:
+            self.surfaces, objects, lights = scene_of.surfaces, scene_of.objects, scene_of.lights
         else:
-            lights = scene_lights(context) if render_pass == "SHADOW" else None
+            self.surfaces, objects = scene_surfaces(context, required=frame is None)
+            if frame is not None:  # a frame is lit by whatever lights there are, if any
+                lights = scene_lights(context, required=False) or None
+            else:
+                lights = scene_lights(context) if render_pass == "SHADOW" else None
+        self.lights = lights
         self.ambient = render_pass == "AMBIENT_OCCLUSION" or (
             frame is not None and frame.ambient_occlusion
         )
@@ -140,7 +147,13 @@ class RenderJob:
         shown = frame is None and render_pass in ("LAMBERT", "SHADOW")  # what native shows
         window = None if frame is None else frame.window
         self.caster = PixelCaster(
-            camera, self.surfaces, lights, points=occlusion, image=shown, window=window
+            camera,
+            self.surfaces,
+            lights,
+            points=occlusion,
+            image=shown,
+            window=window,
+            shares=None if scene_of is None else scene_of.caster,
         )
         self.ao_samples, self.ao_distance = ao_samples, ao_distance
         self.objects = tuple(objects)
@@ -162,11 +175,15 @@ class RenderJob:
             if self.ambient:
                 self.light_ambient = np.zeros(count)
             self.combined = np.zeros((count, 4))
-            # per owner, and a last row for -1 (a miss)
-            self.albedo = np.vstack([surface_albedos(objects), np.zeros(3)])
-            self.point_colors = point_colors(objects, context.evaluated_depsgraph_get())
-            self.world = world_color(context.scene)
-            self.transparent = bool(context.scene.render.film_transparent)
+            if scene_of is not None:
+                self.albedo, self.point_colors = scene_of.albedo, scene_of.point_colors
+                self.world, self.transparent = scene_of.world, scene_of.transparent
+            else:
+                # per owner, and a last row for -1 (a miss)
+                self.albedo = np.vstack([surface_albedos(objects), np.zeros(3)])
+                self.point_colors = point_colors(objects, context.evaluated_depsgraph_get())
+                self.world = world_color(context.scene)
+                self.transparent = bool(context.scene.render.film_transparent)
             self.jitters = pixel_samples(frame.samples)
         # (P, S) the owner each antialiasing sample hit, where asked for and S > 1 (with
         # one sample, the centre's ``owner``)

@@ -7,9 +7,19 @@
 matrices, :func:`~..geometry.camera.camera_from_projection`) with the same
 :class:`.render.RenderJob` as F12: a quarter-resolution frame first, then the full
 one (the quarter frame with one sample, the full one with the Combined pass's
-samples). Each redraw casts one step of :data:`RAYS_PER_STEP` rays (a few milliseconds
-on the native backend), so no redraw blocks the interface for long; the image drawn is the
-last finished frame. A change of the view, the region's size or the scene starts over.
+samples). Every redraw does one bounded piece of the work, so no redraw blocks the
+interface for long; the image drawn is the last finished frame:
+
+1. the scene is read (Blender's data, on the main thread, in bulk), once for both
+   frames, and the native BVH build starts on a worker thread (it runs without
+   Python's GIL; a million points take about half a second);
+2. while it builds, a redraw draws the last image and returns;
+3. then each redraw casts one step of :data:`RAYS_PER_STEP` rays (a few milliseconds
+   on the native backend).
+
+A change of the view or the region's size starts the frames over from the scene as
+read (and its BVH); a change of the scene (:meth:`ViewportRender.scene_changed`)
+reads it again.
 """
 
 import numpy as np
@@ -41,58 +51,69 @@ class ViewportRender:
 
     def __init__(self):
         self.key = None
+        self.view = None  # (view to world, projection, region size, depsgraph) to render
+        self.scene_job = None  # the job whose scene (and BVH) the frames use
         self.jobs = []
         self.image = None  # (height, width, 4) float32: the last finished frame
         self.error = None
 
     @property
     def finished(self) -> bool:
-        return not self.jobs
+        return not self.jobs and self.view is None
 
     def scene_changed(self) -> None:
-        self.key = None
+        self.key = self.scene_job = None
 
     def follow(self, region, region_data, depsgraph) -> None:
         """Start over when the view, the region or (after :meth:`scene_changed`) the
-        scene is not what the frames were made for."""
+        scene is not what the frames were made for (the work is :meth:`advance`'s)."""
         key = view_key(region, region_data)
         if key == self.key:
             return
-        self.key, self.error = key, None
+        self.key, self.error, self.jobs = key, None, []
         view_to_world = np.linalg.inv(matrix_array(region_data.view_matrix))
         projection = matrix_array(region_data.window_matrix)
+        self.view = (view_to_world, projection, (region.width, region.height), depsgraph)
+
+    def _start_frames(self) -> None:
+        """The quarter and full frames' jobs of :attr:`view`; the scene is read unless
+        :attr:`scene_job` holds it, and its BVH build starts on a worker thread."""
+        view_to_world, projection, (width, height), depsgraph = self.view
+        self.view = None
         settings = depsgraph.scene.cg_geometry.render
         sizes = [
-            (max(1, region.width // PREVIEW_DIVISOR), max(1, region.height // PREVIEW_DIVISOR)),
-            (region.width, region.height),
+            (max(1, width // PREVIEW_DIVISOR), max(1, height // PREVIEW_DIVISOR)),
+            (width, height),
         ]
-        try:
-            context = DepsgraphView(depsgraph)
-            self.jobs = [
-                RenderJob(
-                    context,
-                    rays_per_step=max(1, RAYS_PER_STEP // samples),
-                    ao_samples=settings.ao_samples,
-                    ao_distance=settings.ao_distance,
-                    frame=FrameSettings(
-                        samples=samples, world_occlusion=settings.use_world_occlusion
-                    ),
-                    camera=camera_from_projection(view_to_world, projection, size),
-                )
-                for size, samples in zip(sizes, (1, settings.samples), strict=True)
-            ]
-        except USER_ERRORS as error:
-            self.jobs, self.image, self.error = [], None, error
+        context = DepsgraphView(depsgraph)
+        for size, samples in zip(sizes, (1, settings.samples), strict=True):
+            job = RenderJob(
+                context,
+                rays_per_step=max(1, RAYS_PER_STEP // samples),
+                ao_samples=settings.ao_samples,
+                ao_distance=settings.ao_distance,
+                frame=FrameSettings(samples=samples, world_occlusion=settings.use_world_occlusion),
+                camera=camera_from_projection(view_to_world, projection, size),
+                scene_of=self.scene_job,
+            )
+            if self.scene_job is None:
+                self.scene_job = job
+            self.jobs.append(job)
+        self.jobs[0].caster.build_in_background()
 
     def advance(self) -> None:
-        """Cast one step of the current frame; a finished frame becomes the image."""
-        if not self.jobs:
-            return
-        job = self.jobs[0]
+        """One piece of work (see the module); a finished frame becomes the image."""
         try:
+            if self.view is not None:
+                self._start_frames()
+                return
+            if not self.jobs or not self.jobs[0].caster.ready:
+                return
+            job = self.jobs[0]
             job.step()
         except USER_ERRORS as error:
-            self.jobs, self.image, self.error = [], None, error
+            self.jobs, self.view, self.image, self.error = [], None, None, error
+            self.scene_job = None
             return
         if job.finished:
             combined = job.result().combined

@@ -11,6 +11,7 @@ checked in the real window (``tests/gui``).
 """
 
 import math
+import threading
 
 import bpy
 import numpy as np
@@ -75,15 +76,20 @@ def test_the_quarter_frame_comes_first_and_every_redraw_casts_one_step():
     frames = viewport.ViewportRender()
     depsgraph = bpy.context.evaluated_depsgraph_get()
     frames.follow(region, space.region_3d, depsgraph)
+    assert not frames.jobs and not frames.finished  # the work is the redraws'
+    frames.advance()  # the first redraw reads the scene
     sizes = [(job.caster.width, job.caster.height) for job in frames.jobs]
     quarter = (region.width // 4, region.height // 4)
     assert sizes == [quarter, (region.width, region.height)]
+    assert all(job.done == 0 for job in frames.jobs)
     shapes, redraws = [], 0
     while not frames.finished:
-        done = frames.jobs[0].done
+        done, ready = frames.jobs[0].done, frames.jobs[0].caster.ready
         frames.advance()
-        redraws += 1
-        if frames.jobs:
+        redraws += ready  # a redraw while the BVH builds casts nothing
+        if not ready:
+            assert frames.jobs[0].done == done
+        elif frames.jobs:
             assert frames.jobs[0].done - done <= viewport.RAYS_PER_STEP or done == 0
         if frames.image is not None and (not shapes or shapes[-1] != frames.image.shape):
             shapes.append(frames.image.shape)
@@ -99,7 +105,61 @@ def test_the_quarter_frame_comes_first_and_every_redraw_casts_one_step():
     assert frames.finished
     frames.scene_changed()
     frames.follow(region, space.region_3d, depsgraph)
+    frames.advance()
     assert len(frames.jobs) == 2
+
+
+class HeldBuild:
+    """``native.SphereBVH`` that records its builds' threads and, while ``hold`` is
+    set, waits (up to 10 s) for ``release`` before building: a build under way."""
+
+    def __init__(self, real):
+        self.real, self.threads = real, []
+        self.hold, self.release = True, threading.Event()
+        self.timed_out = False
+
+    def __call__(self, centers, radii):
+        self.threads.append(threading.current_thread())
+        if self.hold and not self.release.wait(timeout=10.0):
+            self.timed_out = True
+        return self.real(centers, radii)
+
+
+def test_the_bvh_builds_on_a_worker_thread_while_redraws_go_on(monkeypatch):
+    """The BVH build is held (as a million points hold it for half a second): redraws
+    return without waiting for it and cast nothing; once it is built, the frames
+    finish. Both frames share that one build; a moved view (a new key) keeps the
+    scene and its BVH, a changed scene builds again."""
+    native = addon_module("geometry.native")
+    build = HeldBuild(native.SphereBVH)
+    monkeypatch.setattr(native, "SphereBVH", build)
+    spheres_scene()
+    region, space = view()
+    frames = addon_module("scene.viewport").ViewportRender()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    frames.follow(region, space.region_3d, depsgraph)
+    frames.advance()  # the scene read; the build starts
+    for _ in range(3):
+        frames.advance()
+    assert not build.timed_out, "a redraw waited for the build"
+    assert len(build.threads) == 1 and build.threads[0] is not threading.main_thread()
+    assert frames.jobs[0].done == 0 and frames.image is None
+    build.release.set()
+    while not frames.finished:
+        frames.advance()
+    assert frames.image is not None and not build.timed_out
+    assert len(build.threads) == 1  # the full frame used the quarter frame's BVH
+    build.hold = False
+    frames.key = None  # what a moved view does: another key, the same scene
+    frames.follow(region, space.region_3d, depsgraph)
+    while not frames.finished:
+        frames.advance()
+    assert len(build.threads) == 1
+    frames.scene_changed()
+    frames.follow(region, space.region_3d, depsgraph)
+    while not frames.finished:
+        frames.advance()
+    assert len(build.threads) == 2
 
 
 def test_the_viewport_frame_is_the_f12_render_of_the_same_view(tmp_path):

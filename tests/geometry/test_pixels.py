@@ -26,7 +26,7 @@ from addon.geometry import (
 )
 from addon.geometry.camera import CENTRE, camera_rays, shade_pass
 from addon.geometry.lighting import Light
-from addon.geometry.pixels import PixelCaster, sphere_scene
+from addon.geometry.pixels import PixelCaster, SphereBVHBuild, sphere_scene
 from addon.scene.point_clouds import PointCloudSpheres
 
 LOOK_DOWN_Y = np.array([[1, 0, 0, 0.3], [0, 0, -1, -30], [0, 1, 0, 0.2], [0, 0, 0, 1.0]])
@@ -156,11 +156,11 @@ def test_bad_calls_are_refused():
         with pytest.raises(ValueError, match="not within the image"):
             caster.cast(5, 4)
         with pytest.raises(TypeError, match="lights must be"):
-            caster._bvh.render(
+            caster.bvh.render(
                 caster._spheres.centers, caster._rays_for(CENTRE), 0, 4, np.zeros((1, 7))
             )
         with pytest.raises(TypeError, match="centers must be"):
-            caster._bvh.render(np.zeros((2, 3)), caster._rays_for(CENTRE), 0, 4)
+            caster.bvh.render(np.zeros((2, 3)), caster._rays_for(CENTRE), 0, 4)
     finally:
         set_backend(previous)
     with pytest.raises(Exception, match="at least one sun or point light"):
@@ -197,3 +197,33 @@ def test_the_c_render_checks_sizes_and_pointers():
     assert call(light_count=1) == -2  # lights without light_out
     assert call(light_count=1, light_out=p(light)) == 0
     bvh.close()
+
+
+def test_the_bvh_built_on_a_worker_thread_casts_the_same_bits():
+    """A caster whose BVH is built in the background (the viewport's) and one sharing it
+    from another camera cast the same bits as a caster building its own on first use;
+    a failed background build raises in the caller's thread."""
+    previous = set_backend("native")
+    try:
+        rng = np.random.default_rng(3)
+        spheres = SphereGroup(rng.uniform(-2, 2, (300, 3)), rng.uniform(0.05, 0.3, 300))
+        surfaces = SceneSurfaces(spheres=spheres)
+        camera = CameraParameters(LOOK_DOWN_Y, (24, 16))
+        other = CameraParameters(LOOK_DOWN_Y, (12, 8))
+        background = PixelCaster(camera, surfaces)
+        background.build_in_background()
+        sharing = PixelCaster(other, surfaces, shares=background)
+        own = PixelCaster(camera, surfaces)
+        assert not own.ready  # built on the first cast
+        for caster, reference in ((background, own), (sharing, PixelCaster(other, surfaces))):
+            got, want = caster.cast(0, caster.count), reference.cast(0, reference.count)
+            for name in ("t", "normal", "owner", "element"):
+                np.testing.assert_array_equal(getattr(got, name), getattr(want, name))
+        assert background.ready and sharing.bvh is background.bvh
+        failing = SphereBVHBuild(np.zeros((0, 3)), np.zeros(0))
+        failing.start()
+        with pytest.raises(ValueError, match="at least one sphere"):
+            failing.get()
+        assert failing.ready
+    finally:
+        set_backend(previous)
