@@ -98,6 +98,7 @@ class ViewportRender:
             )
             if self.scene_job is None:
                 self.scene_job = job
+            job.write_passes(["combined"])
             self.jobs.append(job)
         self.jobs[0].caster.build_in_background()
 
@@ -116,6 +117,5 @@ class ViewportRender:
             self.scene_job = None
             return
         if job.finished:
-            combined = job.result().combined
-            self.image = np.ascontiguousarray(combined, dtype=np.float32)
+            self.image = np.ascontiguousarray(job.combined_image())
             self.jobs.pop(0)
