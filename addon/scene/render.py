@@ -40,6 +40,8 @@ ONE_STEP = 1 << 62
 KEY_STRIDE = 1 << 20
 # The Ambient Occlusion pass's random numbers: the same render every time.
 AO_SEED = 0
+# The passes the native frame writes (RenderJob.write_passes): name → channels shape.
+NATIVE_PASSES = {"combined": (4,), "depth": (), "normal": (3,), "position": (3,), "shadow": (3,)}
 
 
 @dataclass(frozen=True)
@@ -51,13 +53,15 @@ class FrameSettings:
     light on a surface is occluded (traced with the job's ambient occlusion rays) or
     reaches every surface whole; ``ambient_occlusion``: whether to make the Ambient
     Occlusion pass; ``window``: the pixels rendered ``(x, y, width, height)`` (a border
-    render's), None for all.
+    render's), None for all; ``cryptomatte``: whether to keep the object each sample hit
+    (:attr:`RenderJob.sample_owner`, the Cryptomatte passes' coverage).
     """
 
     samples: int = 1
     world_occlusion: bool = False
     ambient_occlusion: bool = False
     window: tuple | None = None
+    cryptomatte: bool = False
 
 
 @dataclass(frozen=True)
@@ -105,7 +109,9 @@ class RenderJob:
     Nothing is written to Blender data: :meth:`result` gives the finished render, and a
     job that is dropped before it finishes leaves no trace. ``camera``, a
     :class:`~..geometry.camera.CameraParameters`, replaces the scene camera (the
-    viewport's view). The pixels and the Shadow
+    viewport's view). ``scene_of``, another job of a frame, gives the scene as it read
+    it (surfaces, lights, colours and its BVH) instead of reading it again: the
+    viewport's quarter and full frames. The pixels and the Shadow
     pass's light come from a :class:`~..geometry.pixels.PixelCaster` (one native call
     per step for scenes of spheres on the native backend).
     """
@@ -119,6 +125,7 @@ class RenderJob:
         ao_distance: float = 1.0,
         frame: FrameSettings | None = None,
         camera=None,
+        scene_of: "RenderJob | None" = None,
     ):
         self.render_pass = render_pass
         if render_pass == "COMBINED" and frame is None:  # the engine's frame, one pass shown
@@ -126,11 +133,15 @@ class RenderJob:
             frame = FrameSettings(settings.samples, settings.use_world_occlusion)
         self.frame = frame
         camera = camera_parameters(context) if camera is None else camera
-        self.surfaces, objects = scene_surfaces(context, required=frame is None)
-        if frame is not None:  # a frame is lit by whatever lights there are, if any
-            lights = scene_lights(context, required=False) or None
+        if scene_of is not None:
+            self.surfaces, objects, lights = scene_of.surfaces, scene_of.objects, scene_of.lights
         else:
-            lights = scene_lights(context) if render_pass == "SHADOW" else None
+            self.surfaces, objects = scene_surfaces(context, required=frame is None)
+            if frame is not None:  # a frame is lit by whatever lights there are, if any
+                lights = scene_lights(context, required=False) or None
+            else:
+                lights = scene_lights(context) if render_pass == "SHADOW" else None
+        self.lights = lights
         self.ambient = render_pass == "AMBIENT_OCCLUSION" or (
             frame is not None and frame.ambient_occlusion
         )
@@ -138,7 +149,13 @@ class RenderJob:
         shown = frame is None and render_pass in ("LAMBERT", "SHADOW")  # what native shows
         window = None if frame is None else frame.window
         self.caster = PixelCaster(
-            camera, self.surfaces, lights, points=occlusion, image=shown, window=window
+            camera,
+            self.surfaces,
+            lights,
+            points=occlusion,
+            image=shown,
+            window=window,
+            shares=None if scene_of is None else scene_of.caster,
         )
         self.ao_samples, self.ao_distance = ao_samples, ao_distance
         self.objects = tuple(objects)
@@ -160,14 +177,61 @@ class RenderJob:
             if self.ambient:
                 self.light_ambient = np.zeros(count)
             self.combined = np.zeros((count, 4))
-            # per owner, and a last row for -1 (a miss)
-            self.albedo = np.vstack([surface_albedos(objects), np.zeros(3)])
-            self.point_colors = point_colors(objects, context.evaluated_depsgraph_get())
-            self.world = world_color(context.scene)
-            self.transparent = bool(context.scene.render.film_transparent)
+            if scene_of is not None:
+                self.albedo, self.point_colors = scene_of.albedo, scene_of.point_colors
+                self.world, self.transparent = scene_of.world, scene_of.transparent
+            else:
+                # per owner, and a last row for -1 (a miss)
+                self.albedo = np.vstack([surface_albedos(objects), np.zeros(3)])
+                self.point_colors = point_colors(objects, context.evaluated_depsgraph_get())
+                self.world = world_color(context.scene)
+                self.transparent = bool(context.scene.render.film_transparent)
             self.jitters = pixel_samples(frame.samples)
+        # (P, S) the owner each antialiasing sample hit, where asked for and S > 1 (with
+        # one sample, the centre's ``owner``)
+        self.sample_owner = None
+        if frame is not None and frame.cryptomatte and len(self.jitters) > 1:
+            dtype = np.min_scalar_type(-len(objects) - 1)
+            self.sample_owner = np.empty((count, len(self.jitters)), dtype=dtype)
+        self.passes = None  # the native frame's float32 passes (see write_passes)
         self.done = 0
         self.started = time.perf_counter()
+
+    def write_passes(self, names, tables=None) -> bool:
+        """Have the steps write an engine frame's passes straight into float32 arrays
+        (:attr:`passes`), in the native render's one pass over the pixels
+        (:meth:`~..geometry.pixels.PixelCaster.frame`), instead of the hits and the
+        Combined sum; False (nothing changed) where that cannot run: without a frame,
+        off the native backend or with a scene not all spheres, with occlusion rays.
+
+        ``names``: of :data:`NATIVE_PASSES`; ``tables``: name → ``(M + 1,)`` values
+        per sphere of the native render (:attr:`.PixelCaster.sphere_hits`, a miss's
+        last), each a pass ``(N,)`` of the centre's hit sphere's value.
+        """
+        if self.frame is None or not self.caster.native or self.render_pass == "COMBINED":
+            return False
+        count = len(self.t)
+        passes = {name: np.zeros((count, *NATIVE_PASSES[name]), dtype=np.float32) for name in names}
+        tables = dict(tables or {})
+        if tables:
+            passes["tables"] = np.ascontiguousarray(list(tables.values()), dtype=np.float32)
+            passes["tables_out"] = np.zeros((len(tables), count), dtype=np.float32)
+        self.passes, self._table_names = passes, list(tables)
+        owner, element, point_group = (values[:-1] for values in self.caster.sphere_hits)
+        albedo = np.ascontiguousarray(self._albedo(owner, point_group, element))
+        self._shading = (albedo, np.asarray(self.world, dtype=np.float64), self.transparent)
+        return True
+
+    def table_passes(self) -> dict:
+        """name → ``(N,)`` float32: the finished native frame's table passes."""
+        return dict(zip(self._table_names, self.passes.get("tables_out", ()), strict=True))
+
+    def combined_image(self) -> np.ndarray:
+        """``(H, W, 4)`` float32: the finished frame's Combined pass."""
+        shape = (self.caster.height, self.caster.width, 4)
+        if self.passes is not None:
+            return self.passes["combined"].reshape(shape)
+        return (self.combined / len(self.jitters)).astype(np.float32).reshape(shape)
 
     @property
     def steps(self) -> int:
@@ -180,6 +244,10 @@ class RenderJob:
     def step(self) -> None:
         """Cast the next run of pixels."""
         rays = slice(self.done, min(self.done + self.rays_per_step, len(self.t)))
+        if self.passes is not None:
+            self.caster.frame(rays.start, rays.stop, self.jitters, self._shading, self.passes)
+            self.done = rays.stop
+            return
         hits = self.caster.cast(rays.start, rays.stop)
         point = np.where(hits.point_group, hits.element, -1)
         if self.frame is not None:
@@ -228,41 +296,41 @@ class RenderJob:
 
     def _frame_step(self, rays: slice, hits) -> None:
         """A render engine frame's step: the centre's passes, then every sample's
-        Combined (the first sample is the centre's hits when there is one sample)."""
+        Combined; the first sample passes through the centre
+        (:func:`~..geometry.camera.pixel_samples`), so its hits are the centre's."""
         self.t[rays], self.normal[rays], self.owner[rays] = hits.t, hits.normal, hits.owner
         self.point[rays] = np.where(hits.point_group, hits.element, -1)
         if hits.light is not None:
             self.light[rays] = hits.light
         centre_occlusion = None
-        if self.ambient or (self.frame.world_occlusion and len(self.jitters) == 1):
+        if self.ambient or self.frame.world_occlusion:
             centre_occlusion = self._occlusion(rays, hits)
         if self.ambient:
             self.light_ambient[rays] = centre_occlusion
         for sample, jitter in enumerate(self.jitters):
-            if len(self.jitters) > 1:
+            if sample:
                 hits = self.caster.cast(rays.start, rays.stop, jitter)
             visibility = None
             if self.frame.world_occlusion:
-                visibility = (
-                    centre_occlusion
-                    if len(self.jitters) == 1
-                    else self._occlusion(rays, hits, sample + 1)
-                )
+                visibility = self._occlusion(rays, hits, sample) if sample else centre_occlusion
             hit = hits.owner >= 0
-            albedo = self._albedo(hits)
+            if self.sample_owner is not None:
+                self.sample_owner[rays, sample] = hits.owner
+            albedo = self._albedo(hits.owner, hits.point_group, hits.element)
             self.combined[rays] += shade_combined(
                 albedo, hits.light, self.world, visibility, hit, self.transparent
             )
 
-    def _albedo(self, hits) -> np.ndarray:
-        """``(P, 3)`` the surface colour of each hit (0 on a miss): the owner's, or its
-        point's own (:func:`.colors.point_colors`)."""
-        albedo = self.albedo.take(hits.owner, axis=0)
+    def _albedo(self, owner, point_group, element) -> np.ndarray:
+        """``(P, 3)`` the surface colour of each hit (0 on a miss) of ``owner``,
+        ``point_group`` and ``element`` ``(P,)``: the owner's, or its point's own
+        (:func:`.colors.point_colors`)."""
+        albedo = self.albedo.take(owner, axis=0)
         if self.point_colors is not None:
             offsets, colors = self.point_colors
-            start = offsets.take(hits.owner)
-            rows = np.flatnonzero((start >= 0) & hits.point_group)
-            albedo[rows] = colors[start[rows] + hits.element[rows]]
+            start = offsets.take(owner)
+            rows = np.flatnonzero((start >= 0) & point_group)
+            albedo[rows] = colors[start[rows] + element[rows]]
         return albedo
 
     def result(self) -> RenderResult:
