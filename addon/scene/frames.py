@@ -132,6 +132,10 @@ def cryptomatte_ranks(job: RenderJob, depth: int):
     return ids[ranked], coverage
 
 
+# The last native frame's pass arrays, written again by the next frame of the same size
+# (an animation's frames, repeated stills): a frame's passes go into Blender's render
+# result before the next frame starts.
+FRAME_BUFFERS = {}
 # Where the native frame (RenderJob.write_passes) writes the engine's passes.
 NATIVE_PASSES = {
     "Combined": "combined",
@@ -167,7 +171,8 @@ def write_natively(job: RenderJob, names) -> bool:
         return False
     owner, element, point_group = hits
     tables = hit_values(job, owner, np.where(point_group, element, -1), names)
-    return job.write_passes([NATIVE_PASSES[n] for n in names if n in NATIVE_PASSES], tables)
+    natives = [NATIVE_PASSES[n] for n in names if n in NATIVE_PASSES]
+    return job.write_passes(natives, tables, FRAME_BUFFERS)
 
 
 def frame_passes(job: RenderJob, names) -> dict:

@@ -197,7 +197,7 @@ class RenderJob:
         self.done = 0
         self.started = time.perf_counter()
 
-    def write_passes(self, names, tables=None) -> bool:
+    def write_passes(self, names, tables=None, buffers=None) -> bool:
         """Have the steps write an engine frame's passes straight into float32 arrays
         (:attr:`passes`), in the native render's one pass over the pixels
         (:meth:`~..geometry.pixels.PixelCaster.frame`), instead of the hits and the
@@ -206,16 +206,26 @@ class RenderJob:
 
         ``names``: of :data:`NATIVE_PASSES`; ``tables``: name → ``(M + 1,)`` values
         per sphere of the native render (:attr:`.PixelCaster.sphere_hits`, a miss's
-        last), each a pass ``(N,)`` of the centre's hit sphere's value.
+        last), each a pass ``(N,)`` of the centre's hit sphere's value. ``buffers``: a
+        dict of arrays to write into where their shapes fit, and to keep the new ones in
+        (frames of one size reuse their memory: fresh memory costs a page fault per 4 KiB
+        on first write; every pixel is written, so old values never show).
         """
         if self.frame is None or not self.caster.native or self.render_pass == "COMBINED":
             return False
         count = len(self.t)
-        passes = {name: np.zeros((count, *NATIVE_PASSES[name]), dtype=np.float32) for name in names}
+        buffers = {} if buffers is None else buffers
+
+        def buffer(name, shape):
+            if name not in buffers or buffers[name].shape != shape:
+                buffers[name] = np.empty(shape, dtype=np.float32)
+            return buffers[name]
+
+        passes = {name: buffer(name, (count, *NATIVE_PASSES[name])) for name in names}
         tables = dict(tables or {})
         if tables:
             passes["tables"] = np.ascontiguousarray(list(tables.values()), dtype=np.float32)
-            passes["tables_out"] = np.zeros((len(tables), count), dtype=np.float32)
+            passes["tables_out"] = buffer("tables_out", (len(tables), count))
         self.passes, self._table_names = passes, list(tables)
         owner, element, point_group = (values[:-1] for values in self.caster.sphere_hits)
         albedo = np.ascontiguousarray(self._albedo(owner, point_group, element))

@@ -13,6 +13,11 @@
  * once), points and normals (cg_hit_geometry), then for each light the shadow rays of
  * the hits facing it, their occlusion (cg_bvh_trace_any) and their light; then the
  * image. So the whole render is one pass over the threads.
+ *
+ * cg_render_frame goes further for the render engine: each tile of pixels casts every
+ * antialiasing sample through the same stages, sums their Combined shading and writes
+ * the float32 passes, with the arithmetic of scene/render.py's numpy frame steps and
+ * scene/frames.py's passes (geometry/shading.py, camera.camera_depth, hit_positions).
  */
 #include <float.h>
 #include <math.h>
@@ -57,13 +62,13 @@ typedef struct {
     double point[3 * BLOCK];
 } block_arrays;
 
-/* camera_rays: the rays of pixels first .. first + count (rows from the bottom, left to
+/* camera_rays: the rays of pixels[count] (image order: rows from the bottom, left to
  * right). */
-static void camera_rays(const render_camera *camera, int64_t first, int64_t count,
+static void camera_rays(const render_camera *camera, const int64_t *pixels, int64_t count,
                         block_arrays *a) {
     const double *r = camera->frame, *location = camera->frame + 9;
     for (int64_t i = 0; i < count; ++i) {
-        int64_t pixel = first + i;
+        int64_t pixel = pixels[i];
         double x = camera->x[pixel % camera->width], y = camera->y[pixel / camera->width];
         double *o = a->origins + 3 * i, *d = a->directions + 3 * i;
         if (camera->orthographic) {
@@ -125,13 +130,13 @@ static void shade_pixel(double t, const double *n, const double *d, const double
     pixel[3] = hit ? 1.0f : 0.0f;
 }
 
-/* The nearest hits of pixels first .. first + count of `camera` (rays in a), their points
- * (a->point) and normals and, with light non-NULL, their light from the lights. */
+/* The nearest hits of pixels[count] of `camera` (rays in a), their points (a->point) and
+ * normals and, with light non-NULL, their light from the lights. */
 static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double *centers,
-                       const render_camera *camera, int64_t first, int64_t count,
+                       const render_camera *camera, const int64_t *pixels, int64_t count,
                        int64_t light_count, const double *lights, block_arrays *a, double *t,
                        int64_t *index, double *normal, double *light) {
-    camera_rays(camera, first, count, a);
+    camera_rays(camera, pixels, count, a);
     cg_bvh_nearest_run(bvh, offsets, count, a->origins, a->directions, a->t_min, a->t_max, t,
                        index);
     for (int64_t i = 0; i < count; ++i)
@@ -151,12 +156,14 @@ static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double
 static void render_block(void *context, int64_t start, int64_t end) {
     const render_job *job = context;
     block_arrays a;
+    int64_t pixels[BLOCK];
     for (int64_t at = start; at < end; at += BLOCK) {
         int64_t count = end - at < BLOCK ? end - at : BLOCK;
         double *t = job->t_out + at, *normal = job->normal_out + 3 * at;
         int64_t *index = job->index_out + at;
         double *light = job->light_out ? job->light_out + 3 * at : NULL;
-        cast_block(job->bvh, job->offsets, job->centers, &job->camera, job->begin + at, count,
+        for (int64_t i = 0; i < count; ++i) pixels[i] = job->begin + at + i;
+        cast_block(job->bvh, job->offsets, job->centers, &job->camera, pixels, count,
                    job->light_count, job->lights, &a, t, index, normal, light);
         if (job->image_out)
             for (int64_t i = 0; i < count; ++i)
@@ -233,18 +240,18 @@ typedef struct {
     const float *tables;
 } frame_job;
 
-/* A block's hits of one grid. */
+/* A tile's pixels (image order) and their hits of one grid. */
 typedef struct {
     double t[BLOCK], normal[3 * BLOCK], light[3 * BLOCK], sum[4 * BLOCK];
-    int64_t index[BLOCK];
+    int64_t index[BLOCK], pixel[BLOCK];
 } frame_arrays;
 
-/* frames.frame_passes' data passes of the centre's hits of pixels at .. at + count. */
-static void data_passes(const frame_job *job, const render_camera *camera, int64_t at,
-                        int64_t count, const frame_arrays *f) {
+/* frames.frame_passes' data passes of the centre's hits of the tile's count pixels. */
+static void data_passes(const frame_job *job, const render_camera *camera, int64_t count,
+                        const frame_arrays *f) {
     const double *r = camera->frame, *location = camera->frame + 9;
     for (int64_t i = 0; i < count; ++i) {
-        int64_t pixel = job->begin + at + i, out = at + i;
+        int64_t pixel = f->pixel[i], out = pixel - job->begin;
         int64_t index = f->index[i];
         int hit = index >= 0;
         const double *n = f->normal + 3 * i;
@@ -296,30 +303,66 @@ static void add_sample(const frame_job *job, int64_t count, frame_arrays *f) {
     }
 }
 
-/* Pixels begin + [start, end) of the frame, BLOCK at a time, every grid. */
-static void frame_block(void *context, int64_t start, int64_t end) {
-    const frame_job *job = context;
+/* The frame's pixels go in tiles of TILE_WIDTH x TILE_HEIGHT, each in packets of
+ * PACKET_WIDTH x PACKET_HEIGHT (row by row within a packet): the 32 rays of a packet
+ * (bvh.c's packets of rays from one origin) pass close together in both directions, so
+ * they visit fewer nodes than a run of 32 pixels along a row. */
+#define TILE_WIDTH 16
+#define TILE_HEIGHT 8
+#define PACKET_WIDTH 8
+#define PACKET_HEIGHT 4
+_Static_assert(TILE_WIDTH * TILE_HEIGHT <= BLOCK, "a tile fits in a block");
+
+/* The pixels of tile `tile` of the rows that [begin, end) spans (those within it), in
+ * packet order; returns how many. */
+static int64_t tile_pixels(const frame_job *job, int64_t end, int64_t tile, int64_t *pixels) {
+    int64_t width = job->camera.width, columns = (width + TILE_WIDTH - 1) / TILE_WIDTH;
+    int64_t left = (tile % columns) * TILE_WIDTH;
+    int64_t bottom = job->begin / width + (tile / columns) * TILE_HEIGHT;
+    int64_t count = 0;
+    for (int py = 0; py < TILE_HEIGHT; py += PACKET_HEIGHT)
+        for (int px = 0; px < TILE_WIDTH; px += PACKET_WIDTH)
+            for (int y = py; y < py + PACKET_HEIGHT; ++y)
+                for (int x = px; x < px + PACKET_WIDTH; ++x) {
+                    int64_t pixel = (bottom + y) * width + left + x;
+                    if (left + x < width && pixel >= job->begin && pixel < end)
+                        pixels[count++] = pixel;
+                }
+    return count;
+}
+
+/* Tiles [start, end) of the frame (context: the job and the run's end), every grid. */
+typedef struct {
+    const frame_job *job;
+    int64_t end;
+} frame_run;
+
+static void frame_tiles(void *context, int64_t start, int64_t end) {
+    const frame_run *run = context;
+    const frame_job *job = run->job;
     block_arrays a;
     frame_arrays f;
     double *light = job->light_count > 0 ? f.light : NULL;
     int data = job->depth || job->normal || job->position || job->shadow || job->table_count;
     double samples = (double)job->grid_count;
-    for (int64_t at = start; at < end; at += BLOCK) {
-        int64_t count = end - at < BLOCK ? end - at : BLOCK;
+    for (int64_t tile = start; tile < end; ++tile) {
+        int64_t count = tile_pixels(job, run->end, tile, f.pixel);
         for (int64_t i = 0; i < 4 * count; ++i) f.sum[i] = 0.0;
         for (int64_t grid = 0; grid < job->grid_count; ++grid) {
             if (!job->combined && !(grid == 0 && data)) break;
             render_camera camera = job->camera;
             camera.x = job->xs + grid * camera.width;
             camera.y = job->ys + grid * job->height;
-            cast_block(job->bvh, job->offsets, job->centers, &camera, job->begin + at, count,
+            cast_block(job->bvh, job->offsets, job->centers, &camera, f.pixel, count,
                        job->light_count, job->lights, &a, f.t, f.index, f.normal, light);
-            if (grid == 0 && data) data_passes(job, &camera, at, count, &f);
+            if (grid == 0 && data) data_passes(job, &camera, count, &f);
             if (job->combined) add_sample(job, count, &f);
         }
         if (job->combined)
-            for (int64_t i = 0; i < 4 * count; ++i)
-                job->combined[4 * at + i] = (float)(f.sum[i] / samples);
+            for (int64_t i = 0; i < count; ++i)
+                for (int k = 0; k < 4; ++k)
+                    job->combined[4 * (f.pixel[i] - job->begin) + k] =
+                        (float)(f.sum[4 * i + k] / samples);
     }
 }
 
@@ -369,7 +412,10 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
                      .table_count = table_count,
                      .table_stride = table_stride,
                      .tables = tables};
-    cg_parallel_for(end - begin, BLOCK, threads, frame_block, &job);
+    int64_t rows = (end - 1) / width - begin / width + 1;
+    int64_t tiles = ((width + TILE_WIDTH - 1) / TILE_WIDTH) * ((rows + TILE_HEIGHT - 1) / TILE_HEIGHT);
+    frame_run run = {&job, end};
+    cg_parallel_for(tiles, 1, threads, frame_tiles, &run);
     free(offsets);
     return CG_OK;
 }
