@@ -69,6 +69,8 @@ _SIGNATURES = {
     ),
     "cg_bvh_build": (ctypes.c_void_p, [_i64, _double_p, _double_p]),
     "cg_bvh_free": (None, [ctypes.c_void_p]),
+    "cg_camera_terms_new": (ctypes.c_void_p, [ctypes.c_void_p, _double_p, _i32]),
+    "cg_camera_terms_free": (None, [ctypes.c_void_p]),
     "cg_bvh_bytes": (_i64, [ctypes.c_void_p]),
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
@@ -119,6 +121,7 @@ _SIGNATURES = {
             _double_p,
             _double_p,
             ctypes.POINTER(ctypes.c_float),
+            ctypes.c_void_p,
             _i32,
         ],
     ),
@@ -128,7 +131,8 @@ _SIGNATURES = {
         + [_double_p, _i32, ctypes.c_double, ctypes.c_double, _i64, _i64, _i64, _double_p]
         + [_double_p, _double_p, _i32]
         + [ctypes.POINTER(ctypes.c_float)] * 5
-        + [_i64, ctypes.POINTER(ctypes.c_float), ctypes.POINTER(ctypes.c_float), _i64, _i32],
+        + [_i64, ctypes.POINTER(ctypes.c_float), ctypes.POINTER(ctypes.c_float), _i64]
+        + [ctypes.c_void_p, _i32],
     ),
 }
 RENDER_LIGHT_DOUBLES = 8
@@ -351,7 +355,9 @@ class SphereBVH:
     """A native 4-wide BVH over validated spheres ``centers (M, 3)``, ``radii (M,)``.
 
     The structure copies the spheres; :attr:`bytes` is its size. Free it with
-    :meth:`close` (or let it be collected).
+    :meth:`close` (or let it be collected). The renders keep the perspective camera
+    terms (``cg_camera_terms_new``) of the last camera location they were given, so a
+    frame cast in steps, or frames from one viewpoint, make them once.
     """
 
     def __init__(self, centers, radii):
@@ -365,11 +371,35 @@ class SphereBVH:
             raise NativeError("native ray casting failed: the BVH could not be built (memory)")
         self.bytes = int(library.cg_bvh_bytes(self._handle))
         self.count = count
+        self._terms = None  # (location bytes, cg_camera_terms handle)
+        self._free_terms = library.cg_camera_terms_free
 
     def close(self) -> None:
         if getattr(self, "_handle", None):  # none when __init__ refused the spheres
+            self._drop_terms()
             self._free(self._handle)
             self._handle = None
+
+    def _drop_terms(self) -> None:
+        if self._terms is not None:
+            self._free_terms(self._terms[1])
+            self._terms = None
+
+    def _camera_terms(self, grid, threads):
+        """The camera terms of ``grid``'s location (None for an orthographic camera)."""
+        if grid.orthographic:
+            return None
+        location = np.ascontiguousarray(grid.location, dtype=np.float64)
+        key = location.tobytes()
+        if self._terms is None or self._terms[0] != key:
+            self._drop_terms()
+            handle = _library().cg_camera_terms_new(
+                self._handle, _pointer(location, _double_p), thread_count(threads)
+            )
+            if not handle:
+                raise NativeError("native ray casting failed: out of memory")
+            self._terms = (key, handle)
+        return self._terms[1]
 
     def __del__(self):
         self.close()
@@ -448,6 +478,7 @@ class SphereBVH:
                 _pointer(normal, _double_p),
                 None if light is None else _pointer(light, _double_p),
                 None if image is None else _pointer(image, ctypes.POINTER(ctypes.c_float)),
+                self._camera_terms(grid, threads),
                 thread_count(threads),
             )
         )
@@ -532,6 +563,7 @@ class SphereBVH:
                 tables_p,
                 out_p,
                 count,
+                self._camera_terms(grid, threads),
                 thread_count(threads),
             )
         )

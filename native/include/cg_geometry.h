@@ -202,6 +202,16 @@ CG_API int32_t cg_ellipsoids_closest(int64_t n, const double *points, int64_t k,
 
 /* --- a render of spheres ------------------------------------------------------------- */
 
+/* A perspective camera's terms of the BVH's spheres: what a render of rays from one
+ * location computes first, a pass over all m spheres (for a million spheres about as
+ * long as casting 30,000 rays). Made once for many renders from that location (a frame
+ * cast in steps, the viewport's frames), they skip that pass. NULL on a NULL argument
+ * or a failed allocation. Free with cg_camera_terms_free before the BVH. */
+typedef struct cg_camera_terms cg_camera_terms;
+CG_API cg_camera_terms *cg_camera_terms_new(const cg_bvh *bvh, const double *location,
+                                            int32_t threads);
+CG_API void cg_camera_terms_free(cg_camera_terms *terms);
+
 /* Camera rays, nearest hits and, with lights, Lambert shading with hard shadows of the
  * pixels [begin, end) of a width x height image (rows from the bottom), with the
  * arithmetic of camera_rays and lighting.direct_light (addon/geometry/).
@@ -218,14 +228,17 @@ CG_API int32_t cg_ellipsoids_closest(int64_t n, const double *points, int64_t k,
  * lights of colour * E * cos where the shadow ray towards the light is free, and, unless
  * image_out is NULL, image_out ((end - begin)*4 float32 RGBA, the pass as shown, alpha 1
  * on hits, zero on misses): with lights the Shadow pass, clip(light / pi, 0, 1), without
- * the Lambert pass, max(-n.d, 0). */
+ * the Lambert pass, max(-n.d, 0).
+ * terms: NULL (made here), or cg_camera_terms_new's of this bvh and of the camera's
+ * location, bit for bit (CG_ERR_SIZE otherwise); unused for an orthographic camera. */
 CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers,
                                  int64_t width, int64_t height, const double *x,
                                  const double *y, const double *camera, int32_t orthographic,
                                  double clip_start, double clip_end, int64_t begin,
                                  int64_t end, int64_t light_count, const double *lights,
                                  double *t_out, int64_t *index_out, double *normal_out,
-                                 double *light_out, float *image_out, int32_t threads);
+                                 double *light_out, float *image_out,
+                                 const cg_camera_terms *terms, int32_t threads);
 
 /* An engine frame of the pixels [begin, end), as cg_render_spheres casts them, with the
  * arithmetic of scene/render.py's frame steps, geometry/shading.py and scene/frames.py's
@@ -239,7 +252,8 @@ CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *cen
  * misses. From grid 0: depth_out (camera-space depth, 1e10 on a miss), normal_out and
  * position_out ((end - begin)*3, 0 on a miss), shadow_out (light / pi) and, for each of
  * table_count tables[table_count*(m + 1)] (a value per sphere, then a miss's),
- * tables_out[table*table_stride + pixel] = the hit sphere's value. */
+ * tables_out[table*table_stride + pixel] = the hit sphere's value. terms: as for
+ * cg_render_spheres. */
 CG_API int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers,
                                int64_t width, int64_t height, int64_t grid_count,
                                int64_t first_sample, const double *xs, const double *ys,
@@ -250,7 +264,7 @@ CG_API int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *cente
                                float *combined_out, float *depth_out, float *normal_out,
                                float *position_out, float *shadow_out, int64_t table_count,
                                const float *tables, float *tables_out, int64_t table_stride,
-                               int32_t threads);
+                               const cg_camera_terms *terms, int32_t threads);
 
 /* --- quadrics ------------------------------------------------------------------- */
 

@@ -18,6 +18,7 @@
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "bvh.h"
 #include "cg_geometry.h"
@@ -165,18 +166,56 @@ static void render_block(void *context, int64_t start, int64_t end) {
     }
 }
 
-/* The camera-origin terms of every sphere for a perspective camera (NULL for an
- * orthographic one, and *failed on a failed allocation). */
-static cg_offset *camera_offsets(const cg_bvh *bvh, int64_t m, const double *frame,
-                                 int32_t orthographic, int32_t threads, int *failed) {
-    *failed = 0;
-    if (orthographic) return NULL;
-    cg_offset *offsets = malloc(sizeof(cg_offset) * (size_t)m);
-    if (!offsets) {
-        *failed = 1;
+struct cg_camera_terms {
+    const cg_bvh *bvh;
+    double location[3];
+    cg_offset *offsets; /* per sphere, in BVH order */
+};
+
+cg_camera_terms *cg_camera_terms_new(const cg_bvh *bvh, const double *location,
+                                     int32_t threads) {
+    if (!bvh || !location) return NULL;
+    cg_camera_terms *terms = malloc(sizeof *terms);
+    if (!terms) return NULL;
+    terms->offsets = malloc(sizeof(cg_offset) * (size_t)cg_bvh_sphere_count(bvh));
+    if (!terms->offsets) {
+        free(terms);
         return NULL;
     }
-    cg_bvh_offsets(bvh, frame + 9, offsets, threads); /* every ray starts at the camera */
+    terms->bvh = bvh;
+    memcpy(terms->location, location, sizeof terms->location);
+    cg_bvh_offsets(bvh, location, terms->offsets, threads);
+    return terms;
+}
+
+void cg_camera_terms_free(cg_camera_terms *terms) {
+    if (!terms) return;
+    free(terms->offsets);
+    free(terms);
+}
+
+/* The camera-origin terms of every sphere for a perspective camera (every ray starts at
+ * its location, frame + 9): those of `given`, checked to be this BVH's and location's,
+ * else made here (*made: the caller frees them); NULL for an orthographic camera.
+ * *status: CG_OK, CG_ERR_SIZE (terms of another BVH or location) or CG_ERR_MEMORY. */
+static cg_offset *camera_offsets(const cg_bvh *bvh, int64_t m, const double *frame,
+                                 int32_t orthographic, const cg_camera_terms *given,
+                                 int32_t threads, int *made, int32_t *status) {
+    *made = 0;
+    *status = CG_OK;
+    if (orthographic) return NULL;
+    if (given) {
+        if (given->bvh != bvh || memcmp(given->location, frame + 9, sizeof given->location))
+            *status = CG_ERR_SIZE;
+        return given->offsets;
+    }
+    cg_offset *offsets = malloc(sizeof(cg_offset) * (size_t)m);
+    if (!offsets) {
+        *status = CG_ERR_MEMORY;
+        return NULL;
+    }
+    cg_bvh_offsets(bvh, frame + 9, offsets, threads);
+    *made = 1;
     return offsets;
 }
 
@@ -186,7 +225,7 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
                           double clip_end, int64_t begin, int64_t end, int64_t light_count,
                           const double *lights, double *t_out, int64_t *index_out,
                           double *normal_out, double *light_out, float *image_out,
-                          int32_t threads) {
+                          const cg_camera_terms *terms, int32_t threads) {
     if (!bvh || !centers || !x || !y || !camera) return CG_ERR_NULL;
     if (m != cg_bvh_sphere_count(bvh) || width < 1 || height < 1 || width > INT64_MAX / height ||
         begin < 0 || begin > end || end > width * height || light_count < 0 ||
@@ -195,9 +234,11 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
     if (end > begin && (!t_out || !index_out || !normal_out)) return CG_ERR_NULL;
     if (light_count > 0 && (!lights || (end > begin && !light_out))) return CG_ERR_NULL;
     if (end == begin) return CG_OK;
-    int failed;
-    cg_offset *offsets = camera_offsets(bvh, m, camera, orthographic, threads, &failed);
-    if (failed) return CG_ERR_MEMORY;
+    int made;
+    int32_t status;
+    cg_offset *offsets =
+        camera_offsets(bvh, m, camera, orthographic, terms, threads, &made, &status);
+    if (status != CG_OK) return status;
     render_job job = {.bvh = bvh,
                       .offsets = offsets,
                       .centers = centers,
@@ -211,7 +252,7 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
                       .index_out = index_out,
                       .image_out = image_out};
     cg_parallel_for(end - begin, BLOCK, threads, render_block, &job);
-    free(offsets);
+    if (made) free(offsets);
     return CG_OK;
 }
 
@@ -333,7 +374,7 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
                         float *combined_out, float *depth_out, float *normal_out,
                         float *position_out, float *shadow_out, int64_t table_count,
                         const float *tables, float *tables_out, int64_t table_stride,
-                        int32_t threads) {
+                        const cg_camera_terms *terms, int32_t threads) {
     if (!bvh || !centers || !xs || !ys || !camera) return CG_ERR_NULL;
     if (m != cg_bvh_sphere_count(bvh) || width < 1 || height < 1 || width > INT64_MAX / height ||
         begin < 0 || begin > end || end > width * height || light_count < 0 ||
@@ -344,9 +385,11 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
     if (combined_out && (!albedo || !world)) return CG_ERR_NULL;
     if (table_count > 0 && (!tables || !tables_out)) return CG_ERR_NULL;
     if (end == begin) return CG_OK;
-    int failed;
-    cg_offset *offsets = camera_offsets(bvh, m, camera, orthographic, threads, &failed);
-    if (failed) return CG_ERR_MEMORY;
+    int made;
+    int32_t status;
+    cg_offset *offsets =
+        camera_offsets(bvh, m, camera, orthographic, terms, threads, &made, &status);
+    if (status != CG_OK) return status;
     frame_job job = {.bvh = bvh,
                      .offsets = offsets,
                      .centers = centers,
@@ -373,6 +416,6 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
                      .table_stride = table_stride,
                      .tables = tables};
     cg_parallel_for(end - begin, BLOCK, threads, frame_block, &job);
-    free(offsets);
+    if (made) free(offsets);
     return CG_OK;
 }

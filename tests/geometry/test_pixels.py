@@ -180,13 +180,15 @@ def test_the_c_render_checks_sizes_and_pointers():
     lights = np.array([[0.0, 0, 0, 1, 1, 1, 1, 1.0]])
     outputs = (p(t), index.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), p(normal))
 
-    def call(m=1, width=4, height=2, begin=0, end=8, light_count=0, light_out=None, **null):
+    def call(
+        m=1, width=4, height=2, begin=0, end=8, light_count=0, light_out=None, terms=None, **null
+    ):
         arrays = {"centers": p(centers), "x": p(x), "y": p(y), "camera": p(frame)}
         arrays.update({name: double() for name in null})
         return library.cg_render_spheres(
             bvh._handle, m, arrays["centers"], width, height, arrays["x"], arrays["y"],
             arrays["camera"], 0, 0.1, 100.0, begin, end, light_count, p(lights),
-            *outputs, light_out, None, 1,
+            *outputs, light_out, None, terms, 1,
         )  # fmt: skip
 
     assert call() == 0 and (index == 0).all() and np.allclose(t, 1.0)  # inside the sphere
@@ -196,6 +198,23 @@ def test_the_c_render_checks_sizes_and_pointers():
     assert call(centers=True) == -2 and call(camera=True) == -2
     assert call(light_count=1) == -2  # lights without light_out
     assert call(light_count=1, light_out=p(light)) == 0
+    # camera terms: this BVH's and the camera's location, bit for bit, or refused
+    location = np.ascontiguousarray(frame[9:])
+    terms = library.cg_camera_terms_new(bvh._handle, p(location), 1)
+    other = native.SphereBVH(np.zeros((1, 3)), np.ones(1))
+    foreign = library.cg_camera_terms_new(other._handle, p(location), 1)
+    elsewhere = library.cg_camera_terms_new(bvh._handle, p(np.array([0.0, 0.0, -0.0])), 1)
+    assert terms and foreign and elsewhere
+    t[:] = 0.0
+    assert call(terms=terms) == 0 and (index == 0).all() and np.allclose(t, 1.0)
+    assert call(terms=foreign) == -1  # another BVH's
+    assert call(terms=elsewhere) == -1  # -0.0 is another location to the pair arithmetic
+    assert library.cg_camera_terms_new(None, p(location), 1) is None
+    assert library.cg_camera_terms_new(bvh._handle, None, 1) is None
+    for made in (terms, foreign, elsewhere):
+        library.cg_camera_terms_free(made)
+    library.cg_camera_terms_free(None)
+    other.close()
     bvh.close()
 
 
@@ -209,16 +228,22 @@ def test_the_bvh_built_on_a_worker_thread_casts_the_same_bits():
         spheres = SphereGroup(rng.uniform(-2, 2, (300, 3)), rng.uniform(0.05, 0.3, 300))
         surfaces = SceneSurfaces(spheres=spheres)
         camera = CameraParameters(LOOK_DOWN_Y, (24, 16))
-        other = CameraParameters(LOOK_DOWN_Y, (12, 8))
+        moved = np.array(LOOK_DOWN_Y, dtype=float)
+        moved[:3, 3] += (0.5, -1.0, 0.25)  # another location: other camera terms
+        other = CameraParameters(moved, (12, 8))
         background = PixelCaster(camera, surfaces)
         background.build_in_background()
         sharing = PixelCaster(other, surfaces, shares=background)
         own = PixelCaster(camera, surfaces)
         assert not own.ready  # built on the first cast
-        for caster, reference in ((background, own), (sharing, PixelCaster(other, surfaces))):
-            got, want = caster.cast(0, caster.count), reference.cast(0, reference.count)
-            for name in ("t", "normal", "owner", "element"):
-                np.testing.assert_array_equal(getattr(got, name), getattr(want, name))
+        pairs = ((background, own), (sharing, PixelCaster(other, surfaces)))
+        for _ in range(2):  # the shared BVH's camera terms follow each camera in turn
+            for caster, reference in pairs:
+                for run in (slice(0, 50), slice(50, caster.count)):
+                    got = caster.cast(run.start, run.stop)
+                    want = reference.cast(run.start, run.stop)
+                    for name in ("t", "normal", "owner", "element"):
+                        np.testing.assert_array_equal(getattr(got, name), getattr(want, name))
         assert background.ready and sharing.bvh is background.bvh
         failing = SphereBVHBuild(np.zeros((0, 3)), np.zeros(0))
         failing.start()
