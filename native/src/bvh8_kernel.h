@@ -278,6 +278,10 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
     int64_t top = 0;
     uint32_t node = 0;
     unsigned leaves_now = bvh->sphere_count < LEAVES_AT_ONCE_MAX ? 0xFFu : 0u;
+    /* a node with one hit child goes straight to it, except for occlusion on trees that
+     * stay in cache, where the branch costs more than the push and pop (4 % on 1,000
+     * spheres; 7 % slower on 100,000) */
+    int one_child_jumps = mode != MODE_ANY || bvh->sphere_count >= CG_ORDER_MIN_SPHERES;
     const __m256 leaves_lanes = _mm256_castsi256_ps(_mm256_set1_epi32(leaves_now ? -1 : 0));
     for (;;) {
         if (node & CG_LEAF) {
@@ -325,11 +329,11 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                 }
             }
             if (mask) {
-                if (!(mask & (mask - 1))) { /* one child: no order, no stack */
+                if (one_child_jumps && !(mask & (mask - 1))) { /* no order, no stack */
                     node = inner->child[__builtin_ctz(mask)];
                     continue;
                 }
-                /* two or more: the nearest goes next (for a nearest hit; else the first),
+                /* else: the nearest goes next (for a nearest hit; else the first),
                  * the others onto the stack in slot order, with their keys, in one store
                  * each; no branch on how many */
                 __m256i children = _mm256_load_si256((const __m256i *)inner->child);
