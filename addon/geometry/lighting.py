@@ -31,10 +31,12 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import native
+from .backend import backend
 from .errors import DegenerateGeometryError
 from .kernel import dot3
 from .queries import scene_occluded
-from .surfaces import SceneSurfaces
+from .surfaces import SceneSurfaces, SphereGroup
 
 LIGHT_KINDS = ("SUN", "POINT")
 SURFACE_OFFSET = 1e-9
@@ -145,6 +147,12 @@ def orthonormal_basis(normals: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return tangent, bitangent
 
 
+def seed_offset(seed: int) -> int:
+    """What SplitMix64 adds to each counter for ``seed``: ``(seed + 1)`` golden gammas."""
+    golden = 0x9E3779B97F4A7C15
+    return (int(seed) * golden + golden) % 2**64
+
+
 def uniforms(keys: np.ndarray, samples: int, seed: int) -> np.ndarray:
     """``(N, samples, 2)`` numbers in ``[0, 1)``, a function of ``(seed, key, sample)`` only:
     SplitMix64's output of the counter ``2 (key · samples + sample) + j`` plus the seed."""
@@ -153,8 +161,7 @@ def uniforms(keys: np.ndarray, samples: int, seed: int) -> np.ndarray:
         keys[:, None, None] * np.uint64(samples)
         + np.arange(samples, dtype=np.uint64)[None, :, None]
     ) * np.uint64(2) + np.arange(2, dtype=np.uint64)
-    golden = 0x9E3779B97F4A7C15
-    z = counter + np.uint64((int(seed) * golden + golden) % 2**64)
+    z = counter + np.uint64(seed_offset(seed))
     z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
     z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
     z ^= z >> np.uint64(31)
@@ -172,6 +179,15 @@ def cosine_directions(normals: np.ndarray, u: np.ndarray) -> np.ndarray:
         + (radius * np.sin(angle))[..., np.newaxis] * bitangent[:, np.newaxis]
         + height[..., np.newaxis] * normals[:, np.newaxis]
     )
+
+
+def joined_spheres(surfaces: SceneSurfaces) -> SphereGroup | None:
+    """Every surface of ``surfaces`` as one :class:`.surfaces.SphereGroup` in casting
+    order; None when some surface is not a sphere (or there is none)."""
+    groups = [group for group in surfaces.groups if len(group)]
+    if not groups or not all(isinstance(group, SphereGroup) for group in groups):
+        return None
+    return SphereGroup.join(*groups)
 
 
 def ambient_occlusion(
@@ -221,6 +237,20 @@ def ambient_occlusion(
     points, normals = np.asarray(points, np.float64), np.asarray(normals, np.float64)
     keys = np.arange(len(points)) if keys is None else np.asarray(keys)
     samples = int(samples)
+    spheres = joined_spheres(surfaces) if backend() == "native" and len(points) else None
+    if spheres is not None:  # every step natively (cg_bvh_ambient_occlusion), same bits
+        bvh = native.SphereBVH(spheres.centers, spheres.radii)
+        try:
+            return bvh.ambient_occlusion(
+                np.ascontiguousarray(points),
+                np.ascontiguousarray(normals),
+                np.ascontiguousarray(keys, dtype=np.int64),
+                samples,
+                distance,
+                seed_offset(seed),
+            )
+        finally:
+            bvh.close()
     visible = np.empty(len(points))
     for start in range(0, len(points), POINTS_PER_BLOCK):
         rows = slice(start, min(start + POINTS_PER_BLOCK, len(points)))

@@ -134,6 +134,21 @@ _SIGNATURES = {
         + [_i64, ctypes.POINTER(ctypes.c_float), ctypes.POINTER(ctypes.c_float), _i64]
         + [ctypes.c_void_p, _i32],
     ),
+    "cg_bvh_ambient_occlusion": (
+        _i32,
+        [
+            ctypes.c_void_p,
+            _i64,
+            _double_p,
+            _double_p,
+            _int64_p,
+            _i64,
+            ctypes.c_double,
+            ctypes.c_uint64,
+            _double_p,
+            _i32,
+        ],  # fmt: skip
+    ),
 }
 RENDER_LIGHT_DOUBLES = 8
 _ERRORS = {
@@ -564,6 +579,33 @@ class SphereBVH:
                 thread_count(threads),
             )
         )
+
+    def ambient_occlusion(
+        self, points, normals, keys, samples, distance, seed_offset, threads=None
+    ):
+        """``(N,)`` the unoccluded fraction of ``samples`` cosine-weighted rays from each
+        point ``(N, 3)`` with unit ``normals`` up to ``distance``, as
+        ``lighting.ambient_occlusion`` computes it (``cg_bvh_ambient_occlusion``; keys
+        ``(N,)`` int64, ``seed_offset`` the seed's SplitMix64 offset)."""
+        count = len(_array(points, np.float64, (None, 3), "points"))
+        _array(normals, np.float64, (count, 3), "normals")
+        _array(keys, np.int64, (count,), "keys")
+        out = np.empty(count)
+        _check(
+            _library().cg_bvh_ambient_occlusion(
+                self._handle,
+                count,
+                _pointer(points, _double_p),
+                _pointer(normals, _double_p),
+                _pointer(keys, _int64_p),
+                int(samples),
+                float(distance),
+                int(seed_offset),
+                _pointer(out, _double_p),
+                thread_count(threads),
+            )
+        )
+        return out
 
     def closest(self, points, threads=None):
         """The nearest sphere surface of each point ``(N, 3)``, as

@@ -33,7 +33,7 @@ import numpy as np
 from . import native
 from .backend import backend
 from .camera import CENTRE, CameraParameters, camera_rays, full_window, pixel_grid
-from .lighting import direct_light, packed_lights
+from .lighting import direct_light, joined_spheres, packed_lights
 from .surfaces import SceneSurfaces, SphereGroup, cast_scene
 
 
@@ -60,11 +60,11 @@ class PixelHits:
 def sphere_scene(surfaces: SceneSurfaces) -> tuple[SphereGroup, np.ndarray] | None:
     """Every surface of ``surfaces`` as one :class:`SphereGroup` in casting order, with
     ``(K,)`` bool "is a point of a point cloud"; None when some surface is not a sphere."""
-    groups = [group for group in surfaces.groups if len(group)]
-    if not groups or not all(isinstance(group, SphereGroup) for group in groups):
+    spheres = joined_spheres(surfaces)
+    if spheres is None:
         return None
-    points = np.concatenate([np.full(len(g), g.kind == "point") for g in groups])
-    return SphereGroup.join(*groups), points
+    groups = [group for group in surfaces.groups if len(group)]
+    return spheres, np.concatenate([np.full(len(g), g.kind == "point") for g in groups])
 
 
 class SphereBVHBuild:

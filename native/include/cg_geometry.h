@@ -265,6 +265,17 @@ CG_API int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *cente
                                const float *tables, float *tables_out, int64_t table_stride,
                                const cg_camera_terms *terms, int32_t threads);
 
+/* lighting.ambient_occlusion of n surface points[n*3] with unit normals[n*3] over the
+ * BVH's spheres, bit for bit: the unoccluded fraction of `samples` cosine-weighted rays
+ * per point up to `distance` (inf: any), their random numbers SplitMix64 of
+ * 2 (keys[i] * samples + sample) + j plus seed_offset (the seed's
+ * (seed + 1) * 0x9E3779B97F4A7C15 mod 2^64); cos and sin are the C library's, which
+ * numpy's float64 cos and sin call. Writes out[n]. */
+CG_API int32_t cg_bvh_ambient_occlusion(const cg_bvh *bvh, int64_t n, const double *points,
+                                        const double *normals, const int64_t *keys,
+                                        int64_t samples, double distance,
+                                        uint64_t seed_offset, double *out, int32_t threads);
+
 /* --- quadrics ------------------------------------------------------------------- */
 
 /* Nearest hit of n rays among k quadrics, every ray against every quadric, with the

@@ -462,3 +462,63 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
     if (made) free(offsets);
     return CG_OK;
 }
+
+/* --- ambient occlusion of surface points over the spheres --------------------------- */
+
+/* lighting.uniforms: SplitMix64's output of `counter` plus the seed's offset, in [0, 1). */
+static double splitmix_uniform(uint64_t counter, uint64_t seed_offset) {
+    uint64_t z = counter + seed_offset;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 0x1p-53;
+}
+
+typedef struct {
+    const cg_bvh *bvh;
+    const double *points, *normals;
+    const int64_t *keys;
+    int64_t samples;
+    double distance;
+    uint64_t seed_offset;
+    double *out;
+} occlusion_job;
+
+/* lighting.ambient_occlusion of points [start, end): cosine-weighted directions (Malley's
+ * method in Duff et al.'s basis), occlusion rays from t_min up to the distance. */
+static void occlusion_block(void *context, int64_t start, int64_t end) {
+    const occlusion_job *job = context;
+    for (int64_t i = start; i < end; ++i) {
+        const double *p = job->points + 3 * i, *n = job->normals + 3 * i;
+        double size = fmax(fmax(fabs(p[0]), fabs(p[1])), fabs(p[2]));
+        double t_min = 1e-9 * (1.0 + size); /* lighting.surface_t_min */
+        double sign = n[2] >= 0.0 ? 1.0 : -1.0;
+        double a = -1.0 / (sign + n[2]), b = (n[0] * n[1]) * a;
+        double tangent[3] = {1.0 + ((sign * n[0]) * n[0]) * a, sign * b, (-sign) * n[0]};
+        double bitangent[3] = {b, sign + (n[1] * n[1]) * a, -n[1]};
+        int64_t occluded = 0;
+        for (int64_t s = 0; s < job->samples; ++s) {
+            uint64_t counter = ((uint64_t)job->keys[i] * (uint64_t)job->samples + (uint64_t)s) * 2u;
+            double u0 = splitmix_uniform(counter, job->seed_offset);
+            double u1 = splitmix_uniform(counter + 1u, job->seed_offset);
+            double radius = sqrt(u0), angle = (2.0 * CG_PI) * u1;
+            double height = sqrt(cg_np_maximum(0.0, 1.0 - u0));
+            double along = radius * cos(angle), across = radius * sin(angle), d[3];
+            for (int k = 0; k < 3; ++k)
+                d[k] = (along * tangent[k] + across * bitangent[k]) + height * n[k];
+            occluded += cg_bvh_trace_any(job->bvh, p, d, t_min, job->distance);
+        }
+        job->out[i] = 1.0 - (double)occluded / (double)job->samples;
+    }
+}
+
+int32_t cg_bvh_ambient_occlusion(const cg_bvh *bvh, int64_t n, const double *points,
+                                 const double *normals, const int64_t *keys, int64_t samples,
+                                 double distance, uint64_t seed_offset, double *out,
+                                 int32_t threads) {
+    if (!bvh || (n > 0 && (!points || !normals || !keys || !out))) return CG_ERR_NULL;
+    if (n < 0 || samples < 1) return CG_ERR_SIZE;
+    occlusion_job job = {bvh, points, normals, keys, samples, distance, seed_offset, out};
+    cg_parallel_for(n, BLOCK, threads, occlusion_block, &job);
+    return CG_OK;
+}

@@ -16,7 +16,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from addon.geometry import SceneSurfaces, SphereGroup
+from addon.geometry import SceneSurfaces, SphereGroup, native
+from addon.geometry.backend import set_backend
 from addon.geometry.errors import DegenerateGeometryError
 from addon.geometry.lighting import (
     Light,
@@ -26,6 +27,7 @@ from addon.geometry.lighting import (
     orthonormal_basis,
     uniforms,
 )
+from addon.geometry.surfaces import PointGroup
 
 unit = st.tuples(*[st.floats(-1, 1, allow_nan=False)] * 3).filter(
     lambda v: np.linalg.norm(v) > 1e-3
@@ -144,6 +146,38 @@ def test_ambient_occlusion_is_reproducible_by_seed():
     # Far from the small sphere, the ground's own top is not occluded at all.
     far, far_normals = ground_points([40.0])
     assert ambient_occlusion(SCENE, far, far_normals, 64)[0] == 1.0
+
+
+@pytest.mark.parametrize(("samples", "distance", "seed"), [(1, np.inf, 0), (7, 2.5, 11)])
+def test_native_ambient_occlusion_has_the_bits_of_numpys(samples, distance, seed):
+    """On the native backend a scene of spheres (here spheres and a point cloud) runs
+    ``cg_bvh_ambient_occlusion``: the same fractions, bit for bit, as numpy's random
+    numbers, directions and occlusion rays, on every instruction set and thread count."""
+    rng = np.random.default_rng(4)
+    centres, radii = rng.uniform(-3, 3, (40, 3)), rng.uniform(0.2, 0.9, 40)
+    scene = SceneSurfaces(
+        spheres=SphereGroup(centres[:30], radii[:30]),
+        extra=(PointGroup(centres[30:], radii[30:]),),
+    )
+    # points on the spheres' surfaces (their normals outward), and grazing ones
+    which = rng.integers(0, 40, 3000)
+    normals = rng.normal(size=(3000, 3))
+    normals /= np.linalg.norm(normals, axis=1)[:, None]
+    points = centres[which] + radii[which, None] * normals
+    keys = rng.integers(0, 2**40, 3000)
+    previous = set_backend("numpy")
+    try:
+        expected = ambient_occlusion(scene, points, normals, samples, distance, seed, keys)
+    finally:
+        set_backend(previous)
+    assert 0.1 < expected.mean() < 1.0 and len(np.unique(expected)) > 1
+    for isa in native.supported_isas():
+        before = native.set_isa(isa)
+        try:
+            got = ambient_occlusion(scene, points, normals, samples, distance, seed, keys)
+        finally:
+            native.set_isa(before)
+        np.testing.assert_array_equal(got.view(np.int64), expected.view(np.int64), err_msg=isa)
 
 
 def test_bad_input_is_an_error():
