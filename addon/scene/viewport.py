@@ -14,13 +14,18 @@ interface for long; the image drawn is the last finished frame:
    frames, and the native BVH build starts on a worker thread (it runs without
    Python's GIL; a million points take about half a second);
 2. while it builds, a redraw draws the last image and returns;
-3. then each redraw casts one step of :data:`RAYS_PER_STEP` rays (a few milliseconds
-   on the native backend).
+3. then each redraw casts one step of the current frame, sized to take about
+   :data:`STEP_SECONDS` at the rate the last step cast (a first step of
+   :data:`FIRST_STEP_PIXELS` pixels measures it), within :data:`MIN_STEP_PIXELS` pixels
+   and :data:`RAYS_PER_STEP` rays: a million points cast several times slower a ray
+   than a thousand spheres.
 
 A change of the view or the region's size starts the frames over from the scene as
 read (and its BVH); a change of the scene (:meth:`ViewportRender.scene_changed`)
 reads it again.
 """
+
+import time
 
 import numpy as np
 
@@ -30,10 +35,23 @@ from .errors import USER_ERRORS
 from .render import FrameSettings, RenderJob
 from .view import DepsgraphView
 
-# Rays per redraw (per sample of the Combined pass).
+# The time a redraw's step aims at, and its bounds: at most this many rays (pixels times
+# the Combined pass's samples), at least this many pixels; the first step's pixels.
+STEP_SECONDS = 0.02
 RAYS_PER_STEP = 1 << 16
+MIN_STEP_PIXELS = 1 << 10
+FIRST_STEP_PIXELS = 1 << 12
 # The first frame's pixels are this many times fewer per side.
 PREVIEW_DIVISOR = 4
+
+
+def step_pixels(seconds_per_ray: float | None, samples: int) -> int:
+    """The pixels of the next step (see the module), ``samples`` rays each."""
+    if seconds_per_ray is None:
+        return FIRST_STEP_PIXELS
+    most = max(MIN_STEP_PIXELS, RAYS_PER_STEP // samples)
+    wanted = STEP_SECONDS / max(seconds_per_ray * samples, 1e-12)
+    return int(min(max(wanted, MIN_STEP_PIXELS), most))
 
 
 def view_key(region, region_data) -> tuple:
@@ -56,6 +74,7 @@ class ViewportRender:
         self.jobs = []
         self.image = None  # (height, width, 4) float32: the last finished frame
         self.error = None
+        self.seconds_per_ray = None  # as the last step cast
 
     @property
     def finished(self) -> bool:
@@ -89,7 +108,7 @@ class ViewportRender:
         for size, samples in zip(sizes, (1, settings.samples), strict=True):
             job = RenderJob(
                 context,
-                rays_per_step=max(1, RAYS_PER_STEP // samples),
+                rays_per_step=FIRST_STEP_PIXELS,
                 ao_samples=settings.ao_samples,
                 ao_distance=settings.ao_distance,
                 frame=FrameSettings(samples=samples, world_occlusion=settings.use_world_occlusion),
@@ -111,7 +130,12 @@ class ViewportRender:
             if not self.jobs or not self.jobs[0].caster.ready:
                 return
             job = self.jobs[0]
+            samples = len(job.jitters)
+            job.rays_per_step = step_pixels(self.seconds_per_ray, samples)
+            started, done = time.perf_counter(), job.done
             job.step()
+            spent = time.perf_counter() - started
+            self.seconds_per_ray = spent / ((job.done - done) * samples)
         except USER_ERRORS as error:
             self.jobs, self.view, self.image, self.error = [], None, None, error
             self.scene_job = None

@@ -10,7 +10,6 @@ step size, and the full frame against an F12 render of the same view. Drawing it
 checked in the real window (``tests/gui``).
 """
 
-import math
 import threading
 
 import bpy
@@ -82,23 +81,22 @@ def test_the_quarter_frame_comes_first_and_every_redraw_casts_one_step():
     quarter = (region.width // 4, region.height // 4)
     assert sizes == [quarter, (region.width, region.height)]
     assert all(job.done == 0 for job in frames.jobs)
-    shapes, redraws = [], 0
+    shapes, cast = [], {quarter: [], (region.width, region.height): []}
     while not frames.finished:
-        done, ready = frames.jobs[0].done, frames.jobs[0].caster.ready
+        job = frames.jobs[0]
+        done = job.done
         frames.advance()
-        redraws += ready  # a redraw while the BVH builds casts nothing
-        if not ready:
-            assert frames.jobs[0].done == done
-        elif frames.jobs:
-            assert frames.jobs[0].done - done <= viewport.RAYS_PER_STEP or done == 0
+        if job.done != done:  # a redraw while the BVH builds casts nothing
+            cast[job.caster.width, job.caster.height].append(job.done - done)
         if frames.image is not None and (not shapes or shapes[-1] != frames.image.shape):
             shapes.append(frames.image.shape)
     assert shapes == [(*quarter[::-1], 4), (region.height, region.width, 4)]
-    samples = bpy.context.scene.cg_geometry.render.samples
-    steps = math.ceil(quarter[0] * quarter[1] / viewport.RAYS_PER_STEP) + math.ceil(
-        region.width * region.height / (viewport.RAYS_PER_STEP // samples)
-    )
-    assert redraws == steps
+    full_samples = bpy.context.scene.cg_geometry.render.samples
+    for ((width, height), steps), samples in zip(cast.items(), (1, full_samples), strict=True):
+        assert sum(steps) == width * height
+        assert all(pixels * samples <= viewport.RAYS_PER_STEP for pixels in steps[:-1])
+        assert all(pixels >= viewport.MIN_STEP_PIXELS for pixels in steps[:-1])
+    assert cast[quarter][0] == min(viewport.FIRST_STEP_PIXELS, quarter[0] * quarter[1])
     # the same view again: nothing to do; a changed scene starts over (a moved view
     # too: the view matrices are part of the key, but only a redraw moves them)
     frames.follow(region, space.region_3d, depsgraph)
@@ -107,6 +105,35 @@ def test_the_quarter_frame_comes_first_and_every_redraw_casts_one_step():
     frames.follow(region, space.region_3d, depsgraph)
     frames.advance()
     assert len(frames.jobs) == 2
+
+
+def test_each_step_takes_the_time_the_last_step_says(monkeypatch):
+    """Steps sized by the measured rate: with no time to spend (a budget of 0) every step
+    after the first is the smallest; with all the time in the world, the largest."""
+    spheres_scene()
+    samples = bpy.context.scene.cg_geometry.render.samples = 2
+    region, space = view()
+    viewport = addon_module("scene.viewport")
+    for budget, expected in ((0.0, viewport.MIN_STEP_PIXELS), (1e9, viewport.RAYS_PER_STEP)):
+        monkeypatch.setattr(viewport, "STEP_SECONDS", budget)
+        frames = viewport.ViewportRender()
+        frames.follow(region, space.region_3d, bpy.context.evaluated_depsgraph_get())
+        frames.advance()
+        full = frames.jobs[1]
+        while frames.jobs and frames.jobs[0] is not full:
+            frames.advance()
+        steps = []
+        while not frames.finished:
+            done = full.done
+            frames.advance()
+            steps.append(full.done - done)
+        if budget:
+            expected //= samples
+        assert steps[:-1] and set(steps[:-1]) == {expected}, steps
+    monkeypatch.setattr(viewport, "STEP_SECONDS", 0.02)
+    assert viewport.step_pixels(None, 4) == viewport.FIRST_STEP_PIXELS
+    # 1 µs a ray, 20 ms: 20,000 rays, 5,000 pixels of 4 samples
+    assert viewport.step_pixels(1e-6, 4) == 5000
 
 
 class HeldBuild:
