@@ -385,6 +385,11 @@ class SphereBVH:
             self._free_terms(self._terms[1])
             self._terms = None
 
+    def prepare_camera(self, grid, threads=None) -> None:
+        """Make the camera terms of ``grid``'s location now (a render would make them
+        first), e.g. on the thread that built the BVH."""
+        self._camera_terms(grid, threads)
+
     def _camera_terms(self, grid, threads):
         """The camera terms of ``grid``'s location (None for an orthographic camera)."""
         if grid.orthographic:

@@ -75,16 +75,20 @@ class SphereBVHBuild:
         self._spheres = (centers, radii)
         self._bvh = self._error = self._thread = None
 
-    def _build(self) -> None:
+    def _build(self, grid=None) -> None:
         try:
-            self._bvh = native.SphereBVH(*self._spheres)
+            bvh = native.SphereBVH(*self._spheres)
+            if grid is not None:
+                bvh.prepare_camera(grid)
+            self._bvh = bvh
         except Exception as error:  # raised again by get(), in the caller's thread
             self._error = error
 
-    def start(self) -> None:
-        """Build on a worker thread (once)."""
+    def start(self, grid=None) -> None:
+        """Build on a worker thread (once), and there make the camera terms of ``grid``
+        (a :class:`.camera.PixelGrid`) too."""
         if self._thread is None and self._bvh is None:
-            self._thread = threading.Thread(target=self._build, daemon=True)
+            self._thread = threading.Thread(target=self._build, args=(grid,), daemon=True)
             self._thread.start()
 
     @property
@@ -123,7 +127,8 @@ class PixelCaster:
         ``(x, y, width, height)``: the pixels cast (default the whole image; see
         :func:`.camera.pixel_grid`). :meth:`cast` counts pixels within the window.
     shares : PixelCaster, optional
-        A caster of the same ``surfaces`` (another camera): its BVH is this one's.
+        A caster of the same ``surfaces`` (another camera): its joined spheres and BVH
+        are this one's.
     """
 
     def __init__(
@@ -143,27 +148,33 @@ class PixelCaster:
         self.window = full_window(camera) if window is None else tuple(window)
         self.width, self.height = self.window[2:]
         self.count = self.width * self.height
-        spheres = sphere_scene(surfaces) if backend() == "native" and not points else None
-        self.native = spheres is not None
-        self._rays = {}  # the rays (reference) or grid (native) of the last jitter cast
-        if self.native:
+        native_way = backend() == "native" and not points
+        shared = native_way and shares is not None and shares.native
+        shared = shared and shares.surfaces is surfaces
+        spheres = sphere_scene(surfaces) if native_way and not shared else None
+        self.native = shared or spheres is not None
+        if shared:
+            self._spheres, self._bvh_build = shares._spheres, shares._bvh_build
+            self._owner_of, self._element_of = shares._owner_of, shares._element_of
+            self._point_group_of = shares._point_group_of
+        elif self.native:
             self._spheres, point_group = spheres
             # per sphere index, with -1 (a miss) reading the last entry
             self._owner_of = np.append(self._spheres.owner, -1)
             self._element_of = np.append(self._spheres.element, -1)
             self._point_group_of = np.append(point_group, False)
+            self._bvh_build = SphereBVHBuild(self._spheres.centers, self._spheres.radii)
+        self._rays = {}  # the rays (reference) or grid (native) of the last jitter cast
+        if self.native:
             self._packed = None if self.lights is None else packed_lights(self.lights)
-            if shares is not None and shares.native and shares.surfaces is surfaces:
-                self._bvh_build = shares._bvh_build
-            else:
-                self._bvh_build = SphereBVHBuild(self._spheres.centers, self._spheres.radii)
         else:
             self._point_groups = np.array([g.kind == "point" for g in surfaces.groups] + [False])
 
     def build_in_background(self) -> None:
-        """Start building the native BVH on a worker thread (see the module)."""
+        """Start building the native BVH on a worker thread (see the module), and the
+        camera terms of this caster's view after it."""
         if self.native:
-            self._bvh_build.start()
+            self._bvh_build.start(self.grid())
 
     @property
     def ready(self) -> bool:

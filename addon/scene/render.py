@@ -194,6 +194,7 @@ class RenderJob:
             dtype = np.min_scalar_type(-len(objects) - 1)
             self.sample_owner = np.empty((count, len(self.jitters)), dtype=dtype)
         self.passes = None  # the native frame's float32 passes (see write_passes)
+        self._scene_of = scene_of
         self.done = 0
         self.started = time.perf_counter()
 
@@ -217,6 +218,10 @@ class RenderJob:
             passes["tables"] = np.ascontiguousarray(list(tables.values()), dtype=np.float32)
             passes["tables_out"] = np.zeros((len(tables), count), dtype=np.float32)
         self.passes, self._table_names = passes, list(tables)
+        shared = self._scene_of is not None and self._scene_of.passes is not None
+        if shared and self._scene_of.caster.sphere_hits[0] is self.caster.sphere_hits[0]:
+            self._shading = self._scene_of._shading  # the same spheres' colours
+            return True
         owner, element, point_group = (values[:-1] for values in self.caster.sphere_hits)
         albedo = np.ascontiguousarray(self._albedo(owner, point_group, element))
         self._shading = (albedo, np.asarray(self.world, dtype=np.float64), self.transparent)
