@@ -18,16 +18,18 @@
  * bitonic sort of the eight keys, pushing them far to near, measured 3-4 % slower than
  * this nearest-first order (the keys still drop every waiting child beyond the nearest
  * hit). Occlusion and every-hit queries keep no keys: any order serves them. On trees
- * that stay in cache, hit children that are leaves are tested in the node's own step,
- * so only inner children are stacked. Leaves
- * cull four spheres at once in float64 lanes with the scalar cull's operations in the
- * scalar order (so the same spheres survive), then run the exact pair arithmetic of
+ * of up to half a million spheres, hit children that are leaves are tested in the
+ * node's own step, so only inner children are stacked. Leaves cull four spheres at
+ * once in float64 lanes with the scalar cull's operations in the scalar order (so the
+ * same spheres survive), then run the exact pair arithmetic of
  * sphere_pair.h on the survivors: the results are those of the 4-wide traversal and of
  * numpy, bit for bit.
  *
- * Exactness of the slab test as in bvh.c: the boxes are the 4-wide tree's (padded,
- * rounded outward), the ray's origin is widened and rounded away from each plane, and
- * entries and exits are widened by SLAB_WIDEN and SLAB_ABSOLUTE (slab.h). An empty slot
+ * Exactness of the slab test as in bvh.c, with the widening moved out of the loop: the
+ * boxes are the 4-wide tree's (padded, rounded outward) padded again by CG_NODE8_PAD
+ * (bvh.h), the ray's origin is widened by as much more and rounded away from each
+ * plane, which covers the three roundings of each slab parameter, so entries and exits
+ * need no widening per node, only 2 SLAB_ABSOLUTE (slab.h) for underflow. An empty slot
  * (+inf lows, -inf highs) gives entry +inf and exit -inf for every finite origin and
  * every direction, so it never passes.
  */
@@ -42,15 +44,22 @@ typedef struct {
     __m256 near_origin[3], far_origin[3], inverse[3];
 } ray8;
 
-/* Deepest 8-wide path (the 4-wide tree's depth bounds it) times seven waiting siblings,
- * plus the eight lanes one push stores. */
-#define STACK8_MAX (7 * CG_DEPTH_MAX + 16)
+/* Trees over fewer spheres test the hit leaves of a node in the node's step, and do not
+ * prefetch: measured faster on 1,000 and 100,000 spheres (occlusion 13 % at 100,000),
+ * 2-3 % slower on a million, whose leaves wait on the stack, prefetched. */
+#define LEAVES_AT_ONCE_MAX (1 << 19)
+
+/* Deepest 8-wide path times seven waiting siblings, plus the eight lanes one push
+ * stores. Each 8-wide level goes down at least one of the build's binary splits
+ * (bvh8_build.c), of which a 4-wide level has three, so the 4-wide tree's depth bound
+ * times three bounds the 8-wide depth. */
+#define STACK8_MAX (7 * (CG_BVH_WIDTH - 1) * CG_DEPTH_MAX + 16)
 
 enum { MODE_NEAREST, MODE_ANY, MODE_VISIT };
 
 /* cg_slab_setup (slab.h) in the lanes of one vector, x, y, z (lane 3 idle): 1/d rounded
- * to float (beyond the float range it becomes infinite, a rounding SLAB_WIDEN covers),
- * the origin widened by the pad toward each plane and rounded outward as
+ * to float (beyond the float range it becomes infinite), the origin widened by the pad
+ * and CG_NODE8_PAD of its largest coordinate toward each plane and rounded outward as
  * float_at_or_above / float_at_or_below do, the near plane chosen by the sign of 1/d. */
 static KERNEL_INLINE void ray8_setup(const double *o, const double *d, ray8 *ray) {
     __m256d origin = _mm256_setr_pd(o[0], o[1], o[2], 0.0);
@@ -58,7 +67,7 @@ static KERNEL_INLINE void ray8_setup(const double *o, const double *d, ray8 *ray
     __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
     __m256d size = _mm256_and_pd(origin, magnitude);
     double largest = fmax(fmax(size[0], size[1]), size[2]);
-    __m256d pad = _mm256_set1_pd(CG_BOX_PAD * largest);
+    __m256d pad = _mm256_set1_pd((CG_BOX_PAD + CG_NODE8_PAD) * largest);
     __m256d inverse = _mm256_div_pd(_mm256_set1_pd(1.0), direction);
     __m256d above = _mm256_add_pd(origin, pad), below = _mm256_sub_pd(origin, pad);
     __m256d step = _mm256_set1_pd(1.1920928955078125e-07), tiny = _mm256_set1_pd(1e-38);
@@ -99,10 +108,13 @@ static KERNEL_INLINE int32_t sortable_one(float t) {
     return bits ^ ((bits >> 31) & 0x7FFFFFFF);
 }
 
-/* The slab test of a node's eight boxes: each child's entry t (widened down, clipped to
- * t_min) in *entry_out, the lanes whose interval meets [t_min, t_limit] in *meets_out
- * (all bits set) and their mask as the result. maxps/minps keep their second operand where the first is NaN, so a
- * NaN parameter (0 * inf) never culls. */
+/* The slab test of a node's eight boxes: each child's entry t (clipped to t_min, less
+ * 2 SLAB_ABSOLUTE) in *entry_out, the lanes whose interval meets [t_min, t_limit] in
+ * *meets_out (all bits set) and their mask as the result. No widening of the entries
+ * and exits: the node's padded boxes and the ray's padded origin cover the roundings
+ * (CG_NODE8_PAD, bvh.h); what underflows is covered by the 2 SLAB_ABSOLUTE. maxps/minps
+ * keep their second operand where the first is NaN, so a NaN parameter (0 * inf) never
+ * culls. */
 static KERNEL_INLINE unsigned slab8(const cg_node8 *node, const ray8 *ray, __m256 t_min,
                                     __m256 t_limit, __m256 *entry_out, __m256 *meets_out) {
     __m256 entry = _mm256_set1_ps(-INFINITY), exit = _mm256_set1_ps(INFINITY);
@@ -114,14 +126,7 @@ static KERNEL_INLINE unsigned slab8(const cg_node8 *node, const ray8 *ray, __m25
         entry = _mm256_max_ps(_mm256_mul_ps(near, ray->inverse[k]), entry);
         exit = _mm256_min_ps(_mm256_mul_ps(far, ray->inverse[k]), exit);
     }
-    /* moved toward -inf (+inf) by SLAB_WIDEN of their size: the smaller (larger) of
-     * x (1 - w) and x (1 + w), whatever the sign of x; infinities stay */
-    __m256 down = _mm256_set1_ps(1.0f - SLAB_WIDEN), up = _mm256_set1_ps(1.0f + SLAB_WIDEN);
-    entry = _mm256_sub_ps(_mm256_min_ps(_mm256_mul_ps(entry, down), _mm256_mul_ps(entry, up)),
-                          _mm256_set1_ps(SLAB_ABSOLUTE));
-    exit = _mm256_add_ps(_mm256_max_ps(_mm256_mul_ps(exit, down), _mm256_mul_ps(exit, up)),
-                         _mm256_set1_ps(SLAB_ABSOLUTE));
-    entry = _mm256_max_ps(entry, t_min);
+    entry = _mm256_sub_ps(_mm256_max_ps(entry, t_min), _mm256_set1_ps(2.0f * SLAB_ABSOLUTE));
     exit = _mm256_min_ps(exit, t_limit);
     *entry_out = entry;
     *meets_out = _mm256_cmp_ps(entry, exit, _CMP_LE_OQ);
@@ -226,6 +231,7 @@ static KERNEL_INLINE int leaf8(const leaf_ray *ray, int64_t first, int64_t count
         }
         return 0;
     }
+    CG_PROFILE_ADD(cg_profile_pairs, count);
     for (int64_t group = first; group < first + count; group += 4) {
         int64_t left = first + count - group;
         unsigned lanes = left >= 4 ? 0xFu : (1u << left) - 1u;
@@ -271,7 +277,7 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
     uint32_t stack_node[STACK8_MAX];
     int64_t top = 0;
     uint32_t node = 0;
-    unsigned leaves_now = bvh->sphere_count < CG_ORDER_MIN_SPHERES ? 0xFFu : 0u;
+    unsigned leaves_now = bvh->sphere_count < LEAVES_AT_ONCE_MAX ? 0xFFu : 0u;
     const __m256 leaves_lanes = _mm256_castsi256_ps(_mm256_set1_epi32(leaves_now ? -1 : 0));
     for (;;) {
         if (node & CG_LEAF) {
@@ -289,9 +295,10 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
             }
         } else {
             const cg_node8 *inner = &bvh->nodes8[node];
+            CG_PROFILE_ADD(cg_profile_nodes, 1);
             __m256 entry, meets;
             unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
-            /* on trees that stay in cache, the hit leaves are tested at once (their
+            /* on trees up to LEAVES_AT_ONCE_MAX, the hit leaves are tested at once (their
              * slots have the sign bit set), nearest or not: that spares the stack and
              * the leaf-or-node branch for them; the inner children go on as below. On
              * larger trees the leaves wait on the stack, prefetched, like the rest */
@@ -348,8 +355,10 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                                         _mm256_permutevar8x32_epi32(keys, order));
                 _mm256_storeu_si256((__m256i *)(stack_node + top),
                                     _mm256_permutevar8x32_epi32(children, order));
-                /* the waiting children load while the next one is visited */
-                for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
+                /* the waiting children load while the next one is visited (on the
+                 * largest trees only: see LEAVES_AT_ONCE_MAX) */
+                if (!leaves_now)
+                    for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
                 top += count - 1;
                 node = inner->child[next];
                 continue;
