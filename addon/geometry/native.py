@@ -147,7 +147,7 @@ _SIGNATURES = {
             ctypes.c_uint64,
             _double_p,
             _i32,
-        ],  # fmt: skip
+        ],
     ),
 }
 RENDER_LIGHT_DOUBLES = 8
