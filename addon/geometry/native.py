@@ -120,6 +120,7 @@ _SIGNATURES = {
             _int64_p,
             _double_p,
             _double_p,
+            _double_p,
             ctypes.POINTER(ctypes.c_float),
             ctypes.c_void_p,
             _i32,
@@ -444,7 +445,9 @@ class SphereBVH:
         )
         return t, index
 
-    def render(self, centers, grid, begin, end, lights=None, image=False, threads=None):
+    def render(
+        self, centers, grid, begin, end, lights=None, image=False, threads=None, points=False
+    ):
         """Pixels ``begin:end`` of a render of the BVH's spheres (``cg_render_spheres``).
 
         Parameters
@@ -455,13 +458,15 @@ class SphereBVH:
         lights : (L, 8) float64 or None, as ``lighting.packed_lights`` makes them
         image : bool, whether to make the pass's image too (Shadow with lights, else Lambert)
         threads : int or None (every core)
+        points : bool, whether to give the hit points too
 
         Returns
         -------
-        t : (P,) float64, index : (P,) int64, normal : (P, 3) float64, light : (P, 3)
-        float64 (None without lights) and image : (P, 4) float32 (None unless asked
-        for), ``P = end - begin``, as ``camera_rays``, the nearest hits,
-        ``lighting.direct_light`` and ``camera.shade_pass`` give them.
+        t : (P,) float64, index : (P,) int64, normal : (P, 3) float64, point : (P, 3)
+        float64 (None unless asked for), light : (P, 3) float64 (None without lights)
+        and image : (P, 4) float32 (None unless asked for), ``P = end - begin``, as
+        ``camera_rays``, the nearest hits, ``lighting.direct_light`` and
+        ``camera.shade_pass`` give them.
         """
         x = _array(grid.x, np.float64, (None,), "x")
         y = _array(grid.y, np.float64, (None,), "y")
@@ -474,6 +479,7 @@ class SphereBVH:
         packed = np.zeros((0, RENDER_LIGHT_DOUBLES)) if lights is None else lights
         _array(packed, np.float64, (None, RENDER_LIGHT_DOUBLES), "lights")
         t, index, normal = np.empty(count), np.empty(count, np.int64), np.empty((count, 3))
+        point = np.empty((count, 3)) if points else None
         light = np.empty((count, 3)) if len(packed) else None
         image = np.empty((count, 4), np.float32) if image else None
         _check(
@@ -496,13 +502,14 @@ class SphereBVH:
                 _pointer(t, _double_p),
                 _pointer(index, _int64_p),
                 _pointer(normal, _double_p),
+                None if point is None else _pointer(point, _double_p),
                 None if light is None else _pointer(light, _double_p),
                 None if image is None else _pointer(image, ctypes.POINTER(ctypes.c_float)),
                 self._camera_terms(grid, threads),
                 thread_count(threads),
             )
         )
-        return t, index, normal, light, image
+        return t, index, normal, point, light, image
 
     def render_frame(self, centers, grids, begin, end, lights, shading, outputs, threads=None):
         """Pixels ``begin:end`` of an engine frame of the BVH's spheres (``cg_render_frame``).

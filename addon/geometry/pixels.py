@@ -42,7 +42,7 @@ class PixelHits:
     """The hits of pixels ``P``: ``t`` ``(P,)`` (``inf`` on a miss), unit ``normal``
     ``(P, 3)`` (NaN on a miss), ``owner`` and ``element`` ``(P,)`` (-1 on a miss),
     ``point_group`` ``(P,)`` bool (the hit is a point of a point cloud), ``point`` the hit
-    points ``(P, 3)`` (None where the native render ran), ``light`` ``(P, 3)``, the
+    points ``(P, 3)`` (None unless asked for, where the native render ran), ``light`` ``(P, 3)``, the
     Shadow pass's irradiance (0 on a miss; None without lights), and ``image`` ``(P, 4)``
     float32, the pass as :func:`.camera.shade_pass` shows it (Shadow with lights, else
     Lambert), where the native render made it (else None)."""
@@ -117,7 +117,7 @@ class PixelCaster:
     lights : sequence of lighting.Light, optional
         Lights of the Shadow pass: :meth:`cast` then sums their light at the hits.
     points : bool
-        Whether :meth:`cast` must give the hit points (the reference way then runs).
+        Whether :meth:`cast` must give the hit points.
     image : bool
         Whether the native render should make the pass's image too (the Shadow pass
         with lights, else the Lambert pass).
@@ -143,12 +143,12 @@ class PixelCaster:
         shares=None,
     ):
         self.camera, self.surfaces, self.threads = camera, surfaces, threads
-        self.image = image
+        self.image, self.points = image, points
         self.lights = None if lights is None else list(lights)
         self.window = full_window(camera) if window is None else tuple(window)
         self.width, self.height = self.window[2:]
         self.count = self.width * self.height
-        native_way = backend() == "native" and not points
+        native_way = backend() == "native"
         shared = native_way and shares is not None and shares.native
         shared = shared and shares.surfaces is surfaces
         spheres = sphere_scene(surfaces) if native_way and not shared else None
@@ -266,10 +266,10 @@ class PixelCaster:
 
     def _cast_native(self, begin: int, end: int, grid) -> PixelHits:
         spheres = self._spheres
-        t, index, normal, light, image = self.bvh.render(
-            spheres.centers, grid, begin, end, self._packed, self.image, self.threads
+        t, index, normal, point, light, image = self.bvh.render(
+            spheres.centers, grid, begin, end, self._packed, self.image, self.threads, self.points
         )
         owner = self._owner_of.take(index)
         element = self._element_of.take(index)
         point_group = self._point_group_of.take(index)
-        return PixelHits(t, normal, owner, element, point_group, None, light, image)
+        return PixelHits(t, normal, owner, element, point_group, point, light, image)

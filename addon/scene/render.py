@@ -212,7 +212,8 @@ class RenderJob:
         (frames of one size reuse their memory: fresh memory costs a page fault per 4 KiB
         on first write; every pixel is written, so old values never show).
         """
-        if self.frame is None or not self.caster.native or self.render_pass == "COMBINED":
+        occlusion = self.ambient or self.frame is None or self.frame.world_occlusion
+        if occlusion or not self.caster.native or self.render_pass == "COMBINED":
             return False
         count = len(self.t)
         buffers = {} if buffers is None else buffers

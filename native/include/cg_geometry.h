@@ -224,7 +224,8 @@ CG_API void cg_camera_terms_free(cg_camera_terms *terms);
  * point light's position, linear colour (3), strength (a sun's irradiance, a point
  * light's power in W).
  * Writes t_out, index_out (end - begin; inf and -1 on a miss), normal_out ((end - begin)*3,
- * NaN on a miss) and, with lights, light_out ((end - begin)*3, 0 on a miss): the sum over
+ * NaN on a miss), unless point_out is NULL point_out ((end - begin)*3, the hit points
+ * o + t d, NaN on a miss) and, with lights, light_out ((end - begin)*3, 0 on a miss): the sum over
  * lights of colour * E * cos where the shadow ray towards the light is free, and, unless
  * image_out is NULL, image_out ((end - begin)*4 float32 RGBA, the pass as shown, alpha 1
  * on hits, zero on misses): with lights the Shadow pass, clip(light / pi, 0, 1), without
@@ -237,7 +238,7 @@ CG_API int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *cen
                                  double clip_start, double clip_end, int64_t begin,
                                  int64_t end, int64_t light_count, const double *lights,
                                  double *t_out, int64_t *index_out, double *normal_out,
-                                 double *light_out, float *image_out,
+                                 double *point_out, double *light_out, float *image_out,
                                  const cg_camera_terms *terms, int32_t threads);
 
 /* An engine frame of the pixels [begin, end), as cg_render_spheres casts them, with the

@@ -52,7 +52,7 @@ typedef struct {
     int64_t light_count;
     const double *lights;
     /* outputs, pixel begin first */
-    double *t_out, *normal_out, *light_out;
+    double *t_out, *normal_out, *point_out, *light_out;
     int64_t *index_out;
     float *image_out;
 } render_job;
@@ -166,6 +166,8 @@ static void render_block(void *context, int64_t start, int64_t end) {
         for (int64_t i = 0; i < count; ++i) pixels[i] = job->begin + at + i;
         cast_block(job->bvh, job->offsets, job->centers, &job->camera, pixels, count,
                    job->light_count, job->lights, &a, t, index, normal, light);
+        if (job->point_out)
+            for (int64_t i = 0; i < 3 * count; ++i) job->point_out[3 * at + i] = a.point[i];
         if (job->image_out)
             for (int64_t i = 0; i < count; ++i)
                 shade_pixel(t[i], normal + 3 * i, a.directions + 3 * i,
@@ -231,8 +233,8 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
                           const double *camera, int32_t orthographic, double clip_start,
                           double clip_end, int64_t begin, int64_t end, int64_t light_count,
                           const double *lights, double *t_out, int64_t *index_out,
-                          double *normal_out, double *light_out, float *image_out,
-                          const cg_camera_terms *terms, int32_t threads) {
+                          double *normal_out, double *point_out, double *light_out,
+                          float *image_out, const cg_camera_terms *terms, int32_t threads) {
     if (!bvh || !centers || !x || !y || !camera) return CG_ERR_NULL;
     if (m != cg_bvh_sphere_count(bvh) || width < 1 || height < 1 || width > INT64_MAX / height ||
         begin < 0 || begin > end || end > width * height || light_count < 0 ||
@@ -255,6 +257,7 @@ int32_t cg_render_spheres(const cg_bvh *bvh, int64_t m, const double *centers, i
                       .lights = lights,
                       .t_out = t_out,
                       .normal_out = normal_out,
+                      .point_out = point_out,
                       .light_out = light_count > 0 ? light_out : NULL,
                       .index_out = index_out,
                       .image_out = image_out};

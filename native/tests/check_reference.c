@@ -116,7 +116,7 @@ static int32_t render_spheres(const array *in, array *out) {
     if (status == CG_OK)
         status = cg_render_spheres(bvh, in[1].count, D(0), in[2].count, in[3].count, D(2), D(3),
                                    D(4), (int32_t)Q(7)[1], D(5)[0], D(5)[1], 0, pixels, lights,
-                                   D(6), OUT_D(0), OUT_Q(1), OUT_D(2),
+                                   D(6), OUT_D(0), OUT_Q(1), OUT_D(2), NULL,
                                    lights ? OUT_D(3) : NULL, lights ? image : NULL, NULL,
                                    THREADS(7));
     free(image);

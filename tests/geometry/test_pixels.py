@@ -27,6 +27,7 @@ from addon.geometry import (
 from addon.geometry.camera import CENTRE, camera_rays, shade_pass
 from addon.geometry.lighting import Light
 from addon.geometry.pixels import PixelCaster, SphereBVHBuild, sphere_scene
+from addon.geometry.surfaces import cast_scene
 from addon.scene.point_clouds import PointCloudSpheres
 
 LOOK_DOWN_Y = np.array([[1, 0, 0, 0.3], [0, 0, -1, -30], [0, 1, 0, 0.2], [0, 0, 0, 1.0]])
@@ -139,9 +140,33 @@ def test_scenes_with_other_surfaces_take_the_reference_way():
     previous = set_backend("native")
     try:
         assert not PixelCaster(camera, SceneSurfaces(spheres=spheres, ellipsoids=ellipsoid)).native
-        assert not PixelCaster(camera, SceneSurfaces(spheres=spheres), points=True).native
         caster = PixelCaster(camera, SceneSurfaces(spheres=spheres))
         assert caster.native and caster.cast(0, 64).point is None
+    finally:
+        set_backend(previous)
+
+
+def test_the_native_hit_points_are_the_reference_ways():
+    """Asked for the hit points (the occlusion passes), the native render gives
+    ``o + t d`` with the reference way's bits (NaN on a miss), 1 and 2 threads."""
+    rng = np.random.default_rng(8)
+    spheres = SphereGroup(rng.uniform(-3, 3, (60, 3)), rng.uniform(0.1, 0.8, 60))
+    camera = CameraParameters(LOOK_DOWN_Y, (40, 30))
+    surfaces = SceneSurfaces(spheres=spheres)
+    rays = camera_rays(camera)
+    previous = set_backend("numpy")
+    try:
+        expected = cast_scene(surfaces, rays.origins, rays.directions, rays.t_min, rays.t_max)
+    finally:
+        set_backend(previous)
+    previous = set_backend("native")
+    try:
+        for threads in (1, 2):
+            caster = PixelCaster(camera, surfaces, points=True, threads=threads)
+            assert caster.native
+            got = caster.cast(0, 1200)
+            assert np.isfinite(got.point).any() and np.isnan(got.point).any()
+            np.testing.assert_array_equal(got.point.view(np.int64), expected.point.view(np.int64))
     finally:
         set_backend(previous)
 
@@ -188,7 +213,7 @@ def test_the_c_render_checks_sizes_and_pointers():
         return library.cg_render_spheres(
             bvh._handle, m, arrays["centers"], width, height, arrays["x"], arrays["y"],
             arrays["camera"], 0, 0.1, 100.0, begin, end, light_count, p(lights),
-            *outputs, light_out, None, terms, 1,
+            *outputs, None, light_out, None, terms, 1,
         )  # fmt: skip
 
     assert call() == 0 and (index == 0).all() and np.allclose(t, 1.0)  # inside the sphere
