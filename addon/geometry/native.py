@@ -120,6 +120,7 @@ _SIGNATURES = {
             _int64_p,
             _double_p,
             _double_p,
+            _double_p,
             ctypes.POINTER(ctypes.c_float),
             ctypes.c_void_p,
             _i32,
@@ -133,6 +134,21 @@ _SIGNATURES = {
         + [ctypes.POINTER(ctypes.c_float)] * 5
         + [_i64, ctypes.POINTER(ctypes.c_float), ctypes.POINTER(ctypes.c_float), _i64]
         + [ctypes.c_void_p, _i32],
+    ),
+    "cg_bvh_ambient_occlusion": (
+        _i32,
+        [
+            ctypes.c_void_p,
+            _i64,
+            _double_p,
+            _double_p,
+            _int64_p,
+            _i64,
+            ctypes.c_double,
+            ctypes.c_uint64,
+            _double_p,
+            _i32,
+        ],
     ),
 }
 RENDER_LIGHT_DOUBLES = 8
@@ -385,6 +401,11 @@ class SphereBVH:
             self._free_terms(self._terms[1])
             self._terms = None
 
+    def prepare_camera(self, grid, threads=None) -> None:
+        """Make the camera terms of ``grid``'s location now (a render would make them
+        first), e.g. on the thread that built the BVH."""
+        self._camera_terms(grid, threads)
+
     def _camera_terms(self, grid, threads):
         """The camera terms of ``grid``'s location (None for an orthographic camera)."""
         if grid.orthographic:
@@ -424,7 +445,9 @@ class SphereBVH:
         )
         return t, index
 
-    def render(self, centers, grid, begin, end, lights=None, image=False, threads=None):
+    def render(
+        self, centers, grid, begin, end, lights=None, image=False, threads=None, points=False
+    ):
         """Pixels ``begin:end`` of a render of the BVH's spheres (``cg_render_spheres``).
 
         Parameters
@@ -435,13 +458,15 @@ class SphereBVH:
         lights : (L, 8) float64 or None, as ``lighting.packed_lights`` makes them
         image : bool, whether to make the pass's image too (Shadow with lights, else Lambert)
         threads : int or None (every core)
+        points : bool, whether to give the hit points too
 
         Returns
         -------
-        t : (P,) float64, index : (P,) int64, normal : (P, 3) float64, light : (P, 3)
-        float64 (None without lights) and image : (P, 4) float32 (None unless asked
-        for), ``P = end - begin``, as ``camera_rays``, the nearest hits,
-        ``lighting.direct_light`` and ``camera.shade_pass`` give them.
+        t : (P,) float64, index : (P,) int64, normal : (P, 3) float64, point : (P, 3)
+        float64 (None unless asked for), light : (P, 3) float64 (None without lights)
+        and image : (P, 4) float32 (None unless asked for), ``P = end - begin``, as
+        ``camera_rays``, the nearest hits, ``lighting.direct_light`` and
+        ``camera.shade_pass`` give them.
         """
         x = _array(grid.x, np.float64, (None,), "x")
         y = _array(grid.y, np.float64, (None,), "y")
@@ -454,6 +479,7 @@ class SphereBVH:
         packed = np.zeros((0, RENDER_LIGHT_DOUBLES)) if lights is None else lights
         _array(packed, np.float64, (None, RENDER_LIGHT_DOUBLES), "lights")
         t, index, normal = np.empty(count), np.empty(count, np.int64), np.empty((count, 3))
+        point = np.empty((count, 3)) if points else None
         light = np.empty((count, 3)) if len(packed) else None
         image = np.empty((count, 4), np.float32) if image else None
         _check(
@@ -476,13 +502,14 @@ class SphereBVH:
                 _pointer(t, _double_p),
                 _pointer(index, _int64_p),
                 _pointer(normal, _double_p),
+                None if point is None else _pointer(point, _double_p),
                 None if light is None else _pointer(light, _double_p),
                 None if image is None else _pointer(image, ctypes.POINTER(ctypes.c_float)),
                 self._camera_terms(grid, threads),
                 thread_count(threads),
             )
         )
-        return t, index, normal, light, image
+        return t, index, normal, point, light, image
 
     def render_frame(self, centers, grids, begin, end, lights, shading, outputs, threads=None):
         """Pixels ``begin:end`` of an engine frame of the BVH's spheres (``cg_render_frame``).
@@ -564,6 +591,33 @@ class SphereBVH:
                 thread_count(threads),
             )
         )
+
+    def ambient_occlusion(
+        self, points, normals, keys, samples, distance, seed_offset, threads=None
+    ):
+        """``(N,)`` the unoccluded fraction of ``samples`` cosine-weighted rays from each
+        point ``(N, 3)`` with unit ``normals`` up to ``distance``, as
+        ``lighting.ambient_occlusion`` computes it (``cg_bvh_ambient_occlusion``; keys
+        ``(N,)`` int64, ``seed_offset`` the seed's SplitMix64 offset)."""
+        count = len(_array(points, np.float64, (None, 3), "points"))
+        _array(normals, np.float64, (count, 3), "normals")
+        _array(keys, np.int64, (count,), "keys")
+        out = np.empty(count)
+        _check(
+            _library().cg_bvh_ambient_occlusion(
+                self._handle,
+                count,
+                _pointer(points, _double_p),
+                _pointer(normals, _double_p),
+                _pointer(keys, _int64_p),
+                int(samples),
+                float(distance),
+                int(seed_offset),
+                _pointer(out, _double_p),
+                thread_count(threads),
+            )
+        )
+        return out
 
     def closest(self, points, threads=None):
         """The nearest sphere surface of each point ``(N, 3)``, as

@@ -33,7 +33,7 @@ import numpy as np
 from . import native
 from .backend import backend
 from .camera import CENTRE, CameraParameters, camera_rays, full_window, pixel_grid
-from .lighting import direct_light, packed_lights
+from .lighting import direct_light, joined_spheres, packed_lights
 from .surfaces import SceneSurfaces, SphereGroup, cast_scene
 
 
@@ -42,7 +42,7 @@ class PixelHits:
     """The hits of pixels ``P``: ``t`` ``(P,)`` (``inf`` on a miss), unit ``normal``
     ``(P, 3)`` (NaN on a miss), ``owner`` and ``element`` ``(P,)`` (-1 on a miss),
     ``point_group`` ``(P,)`` bool (the hit is a point of a point cloud), ``point`` the hit
-    points ``(P, 3)`` (None where the native render ran), ``light`` ``(P, 3)``, the
+    points ``(P, 3)`` (None unless asked for, where the native render ran), ``light`` ``(P, 3)``, the
     Shadow pass's irradiance (0 on a miss; None without lights), and ``image`` ``(P, 4)``
     float32, the pass as :func:`.camera.shade_pass` shows it (Shadow with lights, else
     Lambert), where the native render made it (else None)."""
@@ -60,11 +60,11 @@ class PixelHits:
 def sphere_scene(surfaces: SceneSurfaces) -> tuple[SphereGroup, np.ndarray] | None:
     """Every surface of ``surfaces`` as one :class:`SphereGroup` in casting order, with
     ``(K,)`` bool "is a point of a point cloud"; None when some surface is not a sphere."""
-    groups = [group for group in surfaces.groups if len(group)]
-    if not groups or not all(isinstance(group, SphereGroup) for group in groups):
+    spheres = joined_spheres(surfaces)
+    if spheres is None:
         return None
-    points = np.concatenate([np.full(len(g), g.kind == "point") for g in groups])
-    return SphereGroup.join(*groups), points
+    groups = [group for group in surfaces.groups if len(group)]
+    return spheres, np.concatenate([np.full(len(g), g.kind == "point") for g in groups])
 
 
 class SphereBVHBuild:
@@ -75,16 +75,20 @@ class SphereBVHBuild:
         self._spheres = (centers, radii)
         self._bvh = self._error = self._thread = None
 
-    def _build(self) -> None:
+    def _build(self, grid=None) -> None:
         try:
-            self._bvh = native.SphereBVH(*self._spheres)
+            bvh = native.SphereBVH(*self._spheres)
+            if grid is not None:
+                bvh.prepare_camera(grid)
+            self._bvh = bvh
         except Exception as error:  # raised again by get(), in the caller's thread
             self._error = error
 
-    def start(self) -> None:
-        """Build on a worker thread (once)."""
+    def start(self, grid=None) -> None:
+        """Build on a worker thread (once), and there make the camera terms of ``grid``
+        (a :class:`.camera.PixelGrid`) too."""
         if self._thread is None and self._bvh is None:
-            self._thread = threading.Thread(target=self._build, daemon=True)
+            self._thread = threading.Thread(target=self._build, args=(grid,), daemon=True)
             self._thread.start()
 
     @property
@@ -113,7 +117,7 @@ class PixelCaster:
     lights : sequence of lighting.Light, optional
         Lights of the Shadow pass: :meth:`cast` then sums their light at the hits.
     points : bool
-        Whether :meth:`cast` must give the hit points (the reference way then runs).
+        Whether :meth:`cast` must give the hit points.
     image : bool
         Whether the native render should make the pass's image too (the Shadow pass
         with lights, else the Lambert pass).
@@ -123,7 +127,8 @@ class PixelCaster:
         ``(x, y, width, height)``: the pixels cast (default the whole image; see
         :func:`.camera.pixel_grid`). :meth:`cast` counts pixels within the window.
     shares : PixelCaster, optional
-        A caster of the same ``surfaces`` (another camera): its BVH is this one's.
+        A caster of the same ``surfaces`` (another camera): its joined spheres and BVH
+        are this one's.
     """
 
     def __init__(
@@ -138,32 +143,38 @@ class PixelCaster:
         shares=None,
     ):
         self.camera, self.surfaces, self.threads = camera, surfaces, threads
-        self.image = image
+        self.image, self.points = image, points
         self.lights = None if lights is None else list(lights)
         self.window = full_window(camera) if window is None else tuple(window)
         self.width, self.height = self.window[2:]
         self.count = self.width * self.height
-        spheres = sphere_scene(surfaces) if backend() == "native" and not points else None
-        self.native = spheres is not None
-        self._rays = {}  # the rays (reference) or grid (native) of the last jitter cast
-        if self.native:
+        native_way = backend() == "native"
+        shared = native_way and shares is not None and shares.native
+        shared = shared and shares.surfaces is surfaces
+        spheres = sphere_scene(surfaces) if native_way and not shared else None
+        self.native = shared or spheres is not None
+        if shared:
+            self._spheres, self._bvh_build = shares._spheres, shares._bvh_build
+            self._owner_of, self._element_of = shares._owner_of, shares._element_of
+            self._point_group_of = shares._point_group_of
+        elif self.native:
             self._spheres, point_group = spheres
             # per sphere index, with -1 (a miss) reading the last entry
             self._owner_of = np.append(self._spheres.owner, -1)
             self._element_of = np.append(self._spheres.element, -1)
             self._point_group_of = np.append(point_group, False)
+            self._bvh_build = SphereBVHBuild(self._spheres.centers, self._spheres.radii)
+        self._rays = {}  # the rays (reference) or grid (native) of the last jitter cast
+        if self.native:
             self._packed = None if self.lights is None else packed_lights(self.lights)
-            if shares is not None and shares.native and shares.surfaces is surfaces:
-                self._bvh_build = shares._bvh_build
-            else:
-                self._bvh_build = SphereBVHBuild(self._spheres.centers, self._spheres.radii)
         else:
             self._point_groups = np.array([g.kind == "point" for g in surfaces.groups] + [False])
 
     def build_in_background(self) -> None:
-        """Start building the native BVH on a worker thread (see the module)."""
+        """Start building the native BVH on a worker thread (see the module), and the
+        camera terms of this caster's view after it."""
         if self.native:
-            self._bvh_build.start()
+            self._bvh_build.start(self.grid())
 
     @property
     def ready(self) -> bool:
@@ -255,10 +266,10 @@ class PixelCaster:
 
     def _cast_native(self, begin: int, end: int, grid) -> PixelHits:
         spheres = self._spheres
-        t, index, normal, light, image = self.bvh.render(
-            spheres.centers, grid, begin, end, self._packed, self.image, self.threads
+        t, index, normal, point, light, image = self.bvh.render(
+            spheres.centers, grid, begin, end, self._packed, self.image, self.threads, self.points
         )
         owner = self._owner_of.take(index)
         element = self._element_of.take(index)
         point_group = self._point_group_of.take(index)
-        return PixelHits(t, normal, owner, element, point_group, None, light, image)
+        return PixelHits(t, normal, owner, element, point_group, point, light, image)
