@@ -19,7 +19,9 @@ y))``, Blender counting from the bottom and X from the top.
 import contextlib
 import importlib.util
 import json
+import os
 import pathlib
+import re
 import subprocess
 import sys
 import time
@@ -121,6 +123,23 @@ class UI:
 
     def key(self, name: str, pause: float = 0.5):
         self.xdotool("key", name)
+        yield pause
+
+    def press_key_code(self, xkb_name: str, pause: float = 0.5):
+        """Press and release the key the X keymap names ``xkb_name`` (``FK12``: F12) by
+        its keycode, with no modifier. ``xdotool key F12`` is not that: xdotool sends a
+        keysym on the first level of its key it finds, with that level's modifiers, and
+        F12's key (type ``CTRL+ALT``: F12 on four levels) came with Alt, so Blender saw
+        Alt+F12; a number is a keycode to xdotool, pressed as is (XTEST)."""
+        keymap = subprocess.run(
+            ["xkbcomp", "-xkb", os.environ["DISPLAY"], "-"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout
+        found = re.search(rf"<{re.escape(xkb_name)}>\s*=\s*(\d+);", keymap)
+        assert found, f"the X keymap has no key <{xkb_name}>"
+        self.xdotool("key", found.group(1))
         yield pause
 
     def until(self, predicate, timeout: float, step: float = 0.05):

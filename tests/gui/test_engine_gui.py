@@ -41,10 +41,9 @@ def test_the_engine_is_in_the_render_engine_list(run):
 
 
 def test_f12_opens_the_render_result(run):
-    """F12's operator (``render.render`` invoked, as the keymap calls it; on Xvfb
-    without a window manager the F12 key itself may not reach it: recorded, not
-    asserted) opens the render window showing the result."""
-    print(f"the F12 key itself opened a window: {run['f12_key_opened_a_window']}")
+    """The F12 key, pressed over the 3D View (by its keycode: see
+    ``driver.UI.press_key_code``), opens the render window showing the result."""
+    assert run["f12_key_opened_a_window"]
     assert run["windows_opened"] == 1
     assert run["result_shown"] >= 1
 

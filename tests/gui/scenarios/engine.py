@@ -98,16 +98,14 @@ def run(ui):
     left, top = ui.to_screen(region, 0, region.height)
     shot = ui.shot("viewport_rendered", crop=(left, top, region.width, region.height))
     ui.results["viewport_shot"] = save_pixels(ui.out_dir / shot, "viewport_rendered")
+    # the pointer over the 3D View: the key goes to the window under it (no window
+    # manager: the X focus is PointerRoot)
     yield from ui.move(ui.to_screen(region, region.width / 2, region.height / 2))
     windows_before = len(bpy.context.window_manager.windows)
-    yield from ui.key("F12", pause=0.2)
+    yield from ui.press_key_code("FK12", pause=0.2)  # F12
     windows = bpy.context.window_manager.windows
-    yield from ui.until(lambda: len(windows) > windows_before, timeout=10)
+    yield from ui.until(lambda: len(windows) > windows_before, timeout=20)
     ui.results["f12_key_opened_a_window"] = len(windows) > windows_before
-    if len(windows) == windows_before:  # the key's operator, as the keymap calls it
-        with ui.override():
-            bpy.ops.render.render("INVOKE_DEFAULT", use_viewport=True)
-        yield from ui.until(lambda: len(windows) > windows_before, timeout=20)
     result = bpy.data.images.get("Render Result")
     yield from ui.until(
         lambda: not bpy.app.is_job_running("RENDER") and result is not None and result.has_data,
