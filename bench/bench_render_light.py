@@ -18,7 +18,9 @@ times ``cg_geometry.render_surfaces`` end to end with the Shadow pass (target: u
   the file), beside Blender's own ``image.pack()`` of the same pixels (what it did
   before);
 - the Lambert pass (primary rays only) and the Ambient Occlusion pass at 4 samples
-  (no target).
+  (target ≤ 0.8 s), beside the same pass the reference way (camera rays, hits and the
+  ambient occlusion rays' numbers and directions in numpy around the native kernels),
+  what it did before the native ambient occlusion (``cg_bvh_ambient_occlusion``).
 
 Times are the best of the repeats, with the median beside it (the machine may be
 shared). Ratios are target / best: above 1 means faster than the target.
@@ -33,6 +35,7 @@ from bench_rays import sphere_empties_scene
 from benchlib import EXTENSION_MODULE, interleaved_times, script_args, start_blender_with_extension
 
 TARGET = 0.5
+AO_TARGET = 0.8
 
 
 def build_scene(bpy, np, spheres: int, size) -> None:
@@ -62,6 +65,7 @@ def main(argv=None) -> int:
     import numpy as np
 
     pixels = importlib.import_module(f"{EXTENSION_MODULE}.addon.geometry.pixels")
+    lighting = importlib.import_module(f"{EXTENSION_MODULE}.addon.geometry.lighting")
     render_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.render")
     build_scene(bpy, np, args.spheres, args.size)
     print(f"render_surfaces: {args.size[0]} x {args.size[1]}, {args.spheres:,} spheres, a sun")
@@ -69,13 +73,17 @@ def main(argv=None) -> int:
     def render(render_pass, **options):
         return lambda: bpy.ops.cg_geometry.render_surfaces(render_pass=render_pass, **options)
 
-    def reference_way():
-        sphere_scene = pixels.sphere_scene
-        pixels.sphere_scene = lambda surfaces: None  # every scene takes the reference way
-        try:
-            render("SHADOW")()
-        finally:
-            pixels.sphere_scene = sphere_scene
+    def reference_way(render_pass="SHADOW", **options):
+        def run():
+            sphere_scene, joined_spheres = pixels.sphere_scene, lighting.joined_spheres
+            # every scene takes the reference way
+            pixels.sphere_scene = lighting.joined_spheres = lambda surfaces: None
+            try:
+                render(render_pass, **options)()
+            finally:
+                pixels.sphere_scene, lighting.joined_spheres = sphere_scene, joined_spheres
+
+        return run
 
     job = render_module.RenderJob(bpy.context, "SHADOW")
     job.step()
@@ -86,14 +94,16 @@ def main(argv=None) -> int:
         image.pixels.foreach_set(result.image.ravel())
         image.pack()
 
+    ambient = {"ao_samples": 4, "ao_distance": 2.0}
     times = interleaved_times(
         render("SHADOW"),
-        reference_way,
+        reference_way(),
         lambda: job.caster.cast(0, job.caster.count),
         lambda: render_module.write_image(result),
         blender_pack,
         render("LAMBERT"),
-        render("AMBIENT_OCCLUSION", ao_samples=4, ao_distance=2.0),
+        render("AMBIENT_OCCLUSION", **ambient),
+        reference_way("AMBIENT_OCCLUSION", **ambient),
         repeats=args.repeats,
     )
     print(f"  backend: {result.backend}, native render: {job.caster.native}")
@@ -103,9 +113,10 @@ def main(argv=None) -> int:
     line("  writing the image into Blender", times[3])
     line("    Blender's own image.pack() after it", times[4])
     line("Lambert pass (primary rays only)", times[5])
-    line("Ambient Occlusion pass, 4 samples", times[6])
-    best, baseline = min(times[0]), min(times[1])
-    print(f"  baseline / Shadow pass = {baseline / best:5.2f} (best of each)")
+    line("Ambient Occlusion pass, 4 samples", times[6], AO_TARGET)
+    line("  the reference way, end to end", times[7])
+    for name, ours, baseline in (("Shadow", times[0], times[1]), ("AO", times[6], times[7])):
+        print(f"  baseline / {name} pass = {min(baseline) / min(ours):5.2f} (best of each)")
     return 0
 
 
