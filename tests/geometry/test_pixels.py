@@ -277,3 +277,63 @@ def test_the_bvh_built_on_a_worker_thread_casts_the_same_bits():
         assert failing.ready
     finally:
         set_backend(previous)
+
+
+def test_the_c_frame_and_ambient_occlusion_check_sizes_and_pointers():
+    """``cg_render_frame`` and ``cg_bvh_ambient_occlusion`` refuse sizes out of range
+    (-1) and missing arrays (-2) before reading anything; the Python wrappers refuse a
+    first sample off the centre and arrays of the wrong shape."""
+    library = native.load()
+    bvh = native.SphereBVH(np.zeros((1, 3)), np.ones(1))
+    double, single = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_float)
+    p = lambda a: a.ctypes.data_as(double)  # noqa: E731
+    f = lambda a: a.ctypes.data_as(single)  # noqa: E731
+    xs, ys, centers = np.zeros(8), np.zeros(4), np.zeros((1, 3))
+    frame = np.concatenate([np.eye(3).ravel(), np.zeros(3)])
+    albedo, world = np.full((1, 3), 0.5), np.array([0.1, 0.2, 0.3])
+    combined, depth = np.zeros((8, 4), np.float32), np.zeros(8, np.float32)
+    tables, tables_out = np.array([[7.0, -1.0]], np.float32), np.zeros((1, 8), np.float32)
+
+    def call(grids=1, begin=0, end=8, table_count=1, stride=8, albedo_p=True, tables_p=True):
+        return library.cg_render_frame(
+            bvh._handle, 1, p(centers), 4, 2, grids, p(xs), p(ys), p(frame), 0, 0.1, 100.0,
+            begin, end, 0, None, p(albedo) if albedo_p else None, p(world), 0,
+            f(combined), f(depth), None, None, None, table_count,
+            f(tables) if tables_p else None, f(tables_out), stride, None, 1,
+        )  # fmt: skip
+
+    assert call() == 0 and (tables_out == 7.0).all() and (combined[:, 3] == 1.0).all()
+    assert np.allclose(depth, 1.0)  # from inside the unit sphere, straight ahead
+    assert call(grids=0) == -1 and call(end=9) == -1 and call(begin=3, end=2) == -1
+    assert call(stride=7) == -1 and call(table_count=-1) == -1
+    assert call(albedo_p=False) == -2 and call(tables_p=False) == -2
+    points, normals = np.zeros((2, 3)), np.tile([0.0, 0.0, 1.0], (2, 1))
+    keys, out = np.arange(2, dtype=np.int64), np.empty(2)
+    q = keys.ctypes.data_as(ctypes.POINTER(ctypes.c_int64))
+
+    def occlusion(n=2, samples=4, points_p=True):
+        return library.cg_bvh_ambient_occlusion(
+            bvh._handle, n, p(points) if points_p else None, p(normals), q, samples, 1.0, 0,
+            p(out), 1,
+        )  # fmt: skip
+
+    assert occlusion() == 0 and (out == 0.0).all()  # inside the sphere: every ray is blocked
+    assert occlusion(samples=0) == -1 and occlusion(n=-1) == -1
+    assert occlusion(points_p=False) == -2 and occlusion(n=0, points_p=False) == 0
+    previous = set_backend("native")
+    try:
+        caster = PixelCaster(
+            CameraParameters(LOOK_DOWN_Y, (4, 2)),
+            SceneSurfaces(spheres=SphereGroup([[0, 0, 0]], [1.0])),
+        )
+        outputs = {"combined": combined}
+        with pytest.raises(ValueError, match="pixel centre"):
+            caster.frame(0, 8, [(0.25, 0.5)], (albedo, world, False), outputs)
+        with pytest.raises(TypeError, match="albedo must be"):
+            caster.frame(0, 8, [CENTRE], (np.zeros((2, 3)), world, False), outputs)
+        with pytest.raises(TypeError, match="combined must be"):
+            caster.frame(0, 8, [CENTRE], (albedo, world, False), {"combined": depth})
+        with pytest.raises(ValueError, match="not within the image"):
+            caster.frame(0, 9, [CENTRE], (albedo, world, False), outputs)
+    finally:
+        set_backend(previous)
