@@ -27,6 +27,7 @@ from addon.geometry import (
 from addon.geometry.camera import CENTRE, camera_rays, shade_pass
 from addon.geometry.lighting import Light
 from addon.geometry.pixels import PixelCaster, SphereBVHBuild, sphere_scene
+from addon.geometry.surfaces import cast_scene
 from addon.scene.point_clouds import PointCloudSpheres
 
 LOOK_DOWN_Y = np.array([[1, 0, 0, 0.3], [0, 0, -1, -30], [0, 1, 0, 0.2], [0, 0, 0, 1.0]])
@@ -139,9 +140,33 @@ def test_scenes_with_other_surfaces_take_the_reference_way():
     previous = set_backend("native")
     try:
         assert not PixelCaster(camera, SceneSurfaces(spheres=spheres, ellipsoids=ellipsoid)).native
-        assert not PixelCaster(camera, SceneSurfaces(spheres=spheres), points=True).native
         caster = PixelCaster(camera, SceneSurfaces(spheres=spheres))
         assert caster.native and caster.cast(0, 64).point is None
+    finally:
+        set_backend(previous)
+
+
+def test_the_native_hit_points_are_the_reference_ways():
+    """Asked for the hit points (the occlusion passes), the native render gives
+    ``o + t d`` with the reference way's bits (NaN on a miss), 1 and 2 threads."""
+    rng = np.random.default_rng(8)
+    spheres = SphereGroup(rng.uniform(-3, 3, (60, 3)), rng.uniform(0.1, 0.8, 60))
+    camera = CameraParameters(LOOK_DOWN_Y, (40, 30))
+    surfaces = SceneSurfaces(spheres=spheres)
+    rays = camera_rays(camera)
+    previous = set_backend("numpy")
+    try:
+        expected = cast_scene(surfaces, rays.origins, rays.directions, rays.t_min, rays.t_max)
+    finally:
+        set_backend(previous)
+    previous = set_backend("native")
+    try:
+        for threads in (1, 2):
+            caster = PixelCaster(camera, surfaces, points=True, threads=threads)
+            assert caster.native
+            got = caster.cast(0, 1200)
+            assert np.isfinite(got.point).any() and np.isnan(got.point).any()
+            np.testing.assert_array_equal(got.point.view(np.int64), expected.point.view(np.int64))
     finally:
         set_backend(previous)
 
@@ -188,7 +213,7 @@ def test_the_c_render_checks_sizes_and_pointers():
         return library.cg_render_spheres(
             bvh._handle, m, arrays["centers"], width, height, arrays["x"], arrays["y"],
             arrays["camera"], 0, 0.1, 100.0, begin, end, light_count, p(lights),
-            *outputs, light_out, None, terms, 1,
+            *outputs, None, light_out, None, terms, 1,
         )  # fmt: skip
 
     assert call() == 0 and (index == 0).all() and np.allclose(t, 1.0)  # inside the sphere
@@ -250,5 +275,65 @@ def test_the_bvh_built_on_a_worker_thread_casts_the_same_bits():
         with pytest.raises(ValueError, match="at least one sphere"):
             failing.get()
         assert failing.ready
+    finally:
+        set_backend(previous)
+
+
+def test_the_c_frame_and_ambient_occlusion_check_sizes_and_pointers():
+    """``cg_render_frame`` and ``cg_bvh_ambient_occlusion`` refuse sizes out of range
+    (-1) and missing arrays (-2) before reading anything; the Python wrappers refuse a
+    first sample off the centre and arrays of the wrong shape."""
+    library = native.load()
+    bvh = native.SphereBVH(np.zeros((1, 3)), np.ones(1))
+    double, single = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_float)
+    p = lambda a: a.ctypes.data_as(double)  # noqa: E731
+    f = lambda a: a.ctypes.data_as(single)  # noqa: E731
+    xs, ys, centers = np.zeros(8), np.zeros(4), np.zeros((1, 3))
+    frame = np.concatenate([np.eye(3).ravel(), np.zeros(3)])
+    albedo, world = np.full((1, 3), 0.5), np.array([0.1, 0.2, 0.3])
+    combined, depth = np.zeros((8, 4), np.float32), np.zeros(8, np.float32)
+    tables, tables_out = np.array([[7.0, -1.0]], np.float32), np.zeros((1, 8), np.float32)
+
+    def call(grids=1, begin=0, end=8, table_count=1, stride=8, albedo_p=True, tables_p=True):
+        return library.cg_render_frame(
+            bvh._handle, 1, p(centers), 4, 2, grids, p(xs), p(ys), p(frame), 0, 0.1, 100.0,
+            begin, end, 0, None, p(albedo) if albedo_p else None, p(world), 0,
+            f(combined), f(depth), None, None, None, table_count,
+            f(tables) if tables_p else None, f(tables_out), stride, None, 1,
+        )  # fmt: skip
+
+    assert call() == 0 and (tables_out == 7.0).all() and (combined[:, 3] == 1.0).all()
+    assert np.allclose(depth, 1.0)  # from inside the unit sphere, straight ahead
+    assert call(grids=0) == -1 and call(end=9) == -1 and call(begin=3, end=2) == -1
+    assert call(stride=7) == -1 and call(table_count=-1) == -1
+    assert call(albedo_p=False) == -2 and call(tables_p=False) == -2
+    points, normals = np.zeros((2, 3)), np.tile([0.0, 0.0, 1.0], (2, 1))
+    keys, out = np.arange(2, dtype=np.int64), np.empty(2)
+    q = keys.ctypes.data_as(ctypes.POINTER(ctypes.c_int64))
+
+    def occlusion(n=2, samples=4, points_p=True):
+        return library.cg_bvh_ambient_occlusion(
+            bvh._handle, n, p(points) if points_p else None, p(normals), q, samples, 1.0, 0,
+            p(out), 1,
+        )  # fmt: skip
+
+    assert occlusion() == 0 and (out == 0.0).all()  # inside the sphere: every ray is blocked
+    assert occlusion(samples=0) == -1 and occlusion(n=-1) == -1
+    assert occlusion(points_p=False) == -2 and occlusion(n=0, points_p=False) == 0
+    previous = set_backend("native")
+    try:
+        caster = PixelCaster(
+            CameraParameters(LOOK_DOWN_Y, (4, 2)),
+            SceneSurfaces(spheres=SphereGroup([[0, 0, 0]], [1.0])),
+        )
+        outputs = {"combined": combined}
+        with pytest.raises(ValueError, match="pixel centre"):
+            caster.frame(0, 8, [(0.25, 0.5)], (albedo, world, False), outputs)
+        with pytest.raises(TypeError, match="albedo must be"):
+            caster.frame(0, 8, [CENTRE], (np.zeros((2, 3)), world, False), outputs)
+        with pytest.raises(TypeError, match="combined must be"):
+            caster.frame(0, 8, [CENTRE], (albedo, world, False), {"combined": depth})
+        with pytest.raises(ValueError, match="not within the image"):
+            caster.frame(0, 9, [CENTRE], (albedo, world, False), outputs)
     finally:
         set_backend(previous)
