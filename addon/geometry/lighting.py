@@ -187,7 +187,8 @@ def joined_spheres(surfaces: SceneSurfaces) -> SphereGroup | None:
     groups = [group for group in surfaces.groups if len(group)]
     if not groups or not all(isinstance(group, SphereGroup) for group in groups):
         return None
-    return SphereGroup.join(*groups)
+    # one group (a point cloud alone) as it is: no copy of a million spheres, validated
+    return groups[0] if len(groups) == 1 else SphereGroup.join(*groups)
 
 
 def ambient_occlusion(

@@ -54,6 +54,8 @@ def point_cloud_arrays(pointcloud) -> tuple[np.ndarray, np.ndarray]:
 def world_spheres(matrix: np.ndarray, positions: np.ndarray, radii: np.ndarray, name: str):
     """World centres and radii of a point cloud under ``matrix``; raises on non-finite input."""
     for values, what in ((positions, "position"), (radii, "radius"), (matrix, "transform")):
+        if np.isfinite(values).all():
+            continue
         bad = np.flatnonzero(~np.isfinite(values.reshape(len(values), -1)).all(axis=1))
         if bad.size:
             raise SceneInputError(
@@ -101,17 +103,24 @@ def point_cloud_spheres(context, selected_only: bool = False, first_owner: int =
             matrix_array(instance.matrix_world), positions, point_radii, owner.name
         )
         kept = np.flatnonzero(~is_zero_length(world_radii))
-        centers.append(world_centers[kept])
-        radii.append(world_radii[kept])
+        if len(kept) < len(world_radii):  # else no copies: every point is a sphere
+            world_centers, world_radii = world_centers[kept], world_radii[kept]
+        centers.append(world_centers)
+        radii.append(world_radii)
         elements.append(kept)
         owners.append(np.full(len(kept), first_owner + len(objects), dtype=np.int64))
         objects.append(owner)
     if not objects:
         return PointCloudSpheres(np.zeros((0, 3)), np.zeros(0)), []
     group = PointCloudSpheres(
-        centers=np.concatenate(centers),
-        radii=np.concatenate(radii),
-        owner=np.concatenate(owners),
-        element=np.concatenate(elements),
+        centers=_joined(centers),
+        radii=_joined(radii),
+        owner=_joined(owners),
+        element=_joined(elements),
     )
     return group, objects
+
+
+def _joined(arrays: list) -> np.ndarray:
+    """The arrays one after another (the one array itself when there is one: no copy)."""
+    return arrays[0] if len(arrays) == 1 else np.concatenate(arrays)
