@@ -22,7 +22,7 @@ interface for long; the image drawn is the last finished frame:
 
 A change of the view or the region's size starts the frames over from the scene as
 read (and its BVH); a change of the scene (:meth:`ViewportRender.scene_changed`)
-reads it again.
+reads it again, once the BVH build under way (if any) is done.
 """
 
 import time
@@ -75,6 +75,7 @@ class ViewportRender:
         self.image = None  # (height, width, 4) float32: the last finished frame
         self.error = None
         self.seconds_per_ray = None  # as the last step cast
+        self.building = None  # the caster whose BVH was last built on the worker thread
 
     @property
     def finished(self) -> bool:
@@ -119,12 +120,17 @@ class ViewportRender:
                 self.scene_job = job
             job.write_passes(["combined"])
             self.jobs.append(job)
-        self.jobs[0].caster.build_in_background()
+        self.building = self.jobs[0].caster
+        self.building.build_in_background()
 
     def advance(self) -> None:
         """One piece of work (see the module); a finished frame becomes the image."""
         try:
             if self.view is not None:
+                # one build at a time: a scene changed during a build is read after it
+                # (edits in a row would otherwise start a build each)
+                if self.scene_job is None and self.building and not self.building.ready:
+                    return
                 self._start_frames()
                 return
             if not self.jobs or not self.jobs[0].caster.ready:

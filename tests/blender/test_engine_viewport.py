@@ -154,9 +154,10 @@ class HeldBuild:
 
 def test_the_bvh_builds_on_a_worker_thread_while_redraws_go_on(monkeypatch):
     """The BVH build is held (as a million points hold it for half a second): redraws
-    return without waiting for it and cast nothing; once it is built, the frames
-    finish. Both frames share that one build; a moved view (a new key) keeps the
-    scene and its BVH, a changed scene builds again."""
+    return without waiting for it and cast nothing, and a scene changed meanwhile
+    starts no second build until it is done; then the frames finish. Both frames
+    share one build; a moved view (a new key) keeps the scene and its BVH, a changed
+    scene builds again."""
     native = addon_module("geometry.native")
     build = HeldBuild(native.SphereBVH)
     monkeypatch.setattr(native, "SphereBVH", build)
@@ -171,22 +172,29 @@ def test_the_bvh_builds_on_a_worker_thread_while_redraws_go_on(monkeypatch):
     assert not build.timed_out, "a redraw waited for the build"
     assert len(build.threads) == 1 and build.threads[0] is not threading.main_thread()
     assert frames.jobs[0].done == 0 and frames.image is None
+    # the scene changes during the build: no second build until the first is done
+    frames.scene_changed()
+    frames.follow(region, space.region_3d, depsgraph)
+    for _ in range(3):
+        frames.advance()
+    assert len(build.threads) == 1 and not frames.jobs and not frames.finished
     build.release.set()
     while not frames.finished:
         frames.advance()
     assert frames.image is not None and not build.timed_out
-    assert len(build.threads) == 1  # the full frame used the quarter frame's BVH
+    # the changed scene's build, after the first; both frames used its one BVH
+    assert len(build.threads) == 2
     build.hold = False
     frames.key = None  # what a moved view does: another key, the same scene
     frames.follow(region, space.region_3d, depsgraph)
     while not frames.finished:
         frames.advance()
-    assert len(build.threads) == 1
+    assert len(build.threads) == 2
     frames.scene_changed()
     frames.follow(region, space.region_3d, depsgraph)
     while not frames.finished:
         frames.advance()
-    assert len(build.threads) == 2
+    assert len(build.threads) == 3
 
 
 def test_the_viewport_frame_is_the_f12_render_of_the_same_view(tmp_path):
