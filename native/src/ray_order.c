@@ -13,6 +13,12 @@
 
 #define KEY_BITS 21
 #define LOW_BITS 11
+/* Bits per axis of the origin in the key (the direction has the rest of the 7). Rays
+ * whose directions agree walk the same nodes however far apart they start: on 2^20
+ * incoherent rays 2 bits measured 5-22 % faster than 4 on 100,000 spheres (four
+ * interleaved runs, nearest and occluded) and 34-36 % on a million (1 or 3 bits: 4-5 %
+ * slower than 2 on 100,000). */
+#define ORIGIN_BITS 2
 
 /* The low 7 bits of x spread to every third bit (bit b to bit 3b). */
 static uint32_t spread(uint32_t x) {
@@ -59,7 +65,7 @@ static void radix_pass(int64_t n, const uint32_t *keys, const int32_t *order, ui
 int32_t *cg_ray_order(int64_t n, const double *origins, const double *directions,
                       int shared_origin) {
     if (n < CG_ORDER_MIN_RAYS || n > INT32_MAX) return NULL;
-    int origin_bits = shared_origin ? 0 : 4, direction_bits = KEY_BITS / 3 - origin_bits;
+    int origin_bits = shared_origin ? 0 : ORIGIN_BITS, direction_bits = KEY_BITS / 3 - origin_bits;
     double low[3] = {INFINITY, INFINITY, INFINITY}, high[3] = {-INFINITY, -INFINITY, -INFINITY};
     if (origin_bits)
         for (int64_t i = 0; i < n; ++i)
