@@ -36,6 +36,7 @@ from .backend import backend
 from .errors import DegenerateGeometryError
 from .kernel import dot3
 from .queries import scene_occluded
+from .rays import prepare_rays
 from .surfaces import SceneSurfaces, SphereGroup
 
 LIGHT_KINDS = ("SUN", "POINT")
@@ -239,11 +240,12 @@ def ambient_occlusion(
     samples = int(samples)
     spheres = joined_spheres(surfaces) if backend() == "native" and len(points) else None
     if spheres is not None:  # every step natively (cg_bvh_ambient_occlusion), same bits
+        points, normals, _ = prepare_rays(points, normals)  # the occlusion rays' checks
         bvh = native.SphereBVH(spheres.centers, spheres.radii)
         try:
             return bvh.ambient_occlusion(
-                np.ascontiguousarray(points),
-                np.ascontiguousarray(normals),
+                points,
+                normals,
                 np.ascontiguousarray(keys, dtype=np.int64),
                 samples,
                 distance,

@@ -18,7 +18,7 @@ from hypothesis import strategies as st
 
 from addon.geometry import SceneSurfaces, SphereGroup, native
 from addon.geometry.backend import set_backend
-from addon.geometry.errors import DegenerateGeometryError
+from addon.geometry.errors import DegenerateGeometryError, NonFiniteInputError
 from addon.geometry.lighting import (
     Light,
     ambient_occlusion,
@@ -178,6 +178,14 @@ def test_native_ambient_occlusion_has_the_bits_of_numpys(samples, distance, seed
         finally:
             native.set_isa(before)
         np.testing.assert_array_equal(got.view(np.int64), expected.view(np.int64), err_msg=isa)
+    points[5] = np.nan  # bad input: the same error either way
+    for backend in ("numpy", "native"):
+        previous = set_backend(backend)
+        try:
+            with pytest.raises(NonFiniteInputError):
+                ambient_occlusion(scene, points, normals, samples, distance, seed, keys)
+        finally:
+            set_backend(previous)
 
 
 def test_bad_input_is_an_error():
