@@ -67,11 +67,12 @@ _SIGNATURES = {
             _i32,
         ],
     ),
-    "cg_bvh_build": (ctypes.c_void_p, [_i64, _double_p, _double_p]),
+    "cg_bvh_build_threads": (ctypes.c_void_p, [_i64, _double_p, _double_p, _i32]),
     "cg_bvh_free": (None, [ctypes.c_void_p]),
     "cg_camera_terms_new": (ctypes.c_void_p, [ctypes.c_void_p, _double_p, _i32]),
     "cg_camera_terms_free": (None, [ctypes.c_void_p]),
     "cg_bvh_bytes": (_i64, [ctypes.c_void_p]),
+    "cg_bvh_digest": (ctypes.c_uint64, [ctypes.c_void_p]),
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
@@ -368,7 +369,9 @@ def _check(status: int) -> None:
 
 
 class SphereBVH:
-    """A native 4-wide BVH over validated spheres ``centers (M, 3)``, ``radii (M,)``.
+    """A native 4-wide BVH over validated spheres ``centers (M, 3)``, ``radii (M,)``,
+    built on ``threads`` threads (None: every core); the tree is the same, byte for
+    byte, whatever the thread count.
 
     The structure copies the spheres; :attr:`bytes` is its size. Free it with
     :meth:`close` (or let it be collected). The renders keep the perspective camera
@@ -376,13 +379,14 @@ class SphereBVH:
     frame cast in steps, or frames from one viewpoint, make them once.
     """
 
-    def __init__(self, centers, radii):
+    def __init__(self, centers, radii, threads=None):
         library = _library()
         count, centers_p, radii_p = _spheres(centers, radii)
         if count < 1:
             raise ValueError("a BVH needs at least one sphere")
+        threads = thread_count(threads)
         self._free = library.cg_bvh_free
-        self._handle = library.cg_bvh_build(count, centers_p, radii_p)
+        self._handle = library.cg_bvh_build_threads(count, centers_p, radii_p, threads)
         if not self._handle:
             raise NativeError("native ray casting failed: the BVH could not be built (memory)")
         self.bytes = int(library.cg_bvh_bytes(self._handle))
@@ -400,6 +404,12 @@ class SphereBVH:
         if self._terms is not None:
             self._free_terms(self._terms[1])
             self._terms = None
+
+    @property
+    def digest(self) -> int:
+        """A hash of the structure's bytes (its nodes and sphere order): equal digests,
+        equal trees."""
+        return int(_library().cg_bvh_digest(self._handle))
 
     def prepare_camera(self, grid, threads=None) -> None:
         """Make the camera terms of ``grid``'s location now (a render would make them
@@ -691,7 +701,7 @@ def nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, threa
             )
         )
         return t, index
-    bvh = SphereBVH(centers, radii)
+    bvh = SphereBVH(centers, radii, threads)
     try:
         return bvh.nearest(origins, directions, t_min, t_max, threads=threads)
     finally:
@@ -716,7 +726,7 @@ def occluded_rays_spheres(origins, directions, centers, radii, t_min, t_max, thr
             )
         )
         return out.astype(bool)
-    bvh = SphereBVH(centers, radii)
+    bvh = SphereBVH(centers, radii, threads)
     try:
         return bvh.occluded(origins, directions, t_min, t_max, threads)
     finally:
@@ -769,7 +779,7 @@ def all_hits_rays_spheres(
         raise ValueError(f"the BVH holds {bvh.count} spheres, not {sphere_count}")
     owned = bvh is None and _uses_bvh(count, sphere_count)
     if owned:
-        bvh = SphereBVH(centers, radii)
+        bvh = SphereBVH(centers, radii, threads)
     try:
         spheres = (bvh._handle if bvh else None, count, *rays, sphere_count, centers_p, radii_p)
         counts = np.empty(count, dtype=np.int64)

@@ -68,18 +68,19 @@ def sphere_scene(surfaces: SceneSurfaces) -> tuple[SphereGroup, np.ndarray] | No
 
 
 class SphereBVHBuild:
-    """A :class:`.native.SphereBVH` of ``centers``, ``radii``, built on the first
-    :meth:`get` or on a worker thread from :meth:`start`."""
+    """A :class:`.native.SphereBVH` of ``centers``, ``radii``, built on ``threads``
+    threads (None: every core) on the first :meth:`get` or on a worker thread from
+    :meth:`start`."""
 
-    def __init__(self, centers, radii):
-        self._spheres = (centers, radii)
+    def __init__(self, centers, radii, threads=None):
+        self._spheres, self._threads = (centers, radii), threads
         self._bvh = self._error = self._thread = None
 
     def _build(self, grid=None) -> None:
         try:
-            bvh = native.SphereBVH(*self._spheres)
+            bvh = native.SphereBVH(*self._spheres, threads=self._threads)
             if grid is not None:
-                bvh.prepare_camera(grid)
+                bvh.prepare_camera(grid, self._threads)
             self._bvh = bvh
         except Exception as error:  # raised again by get(), in the caller's thread
             self._error = error
@@ -163,7 +164,9 @@ class PixelCaster:
             self._owner_of = np.append(self._spheres.owner, -1)
             self._element_of = np.append(self._spheres.element, -1)
             self._point_group_of = np.append(point_group, False)
-            self._bvh_build = SphereBVHBuild(self._spheres.centers, self._spheres.radii)
+            self._bvh_build = SphereBVHBuild(
+                self._spheres.centers, self._spheres.radii, self.threads
+            )
         self._rays = {}  # the rays (reference) or grid (native) of the last jitter cast
         if self.native:
             self._packed = None if self.lights is None else packed_lights(self.lights)

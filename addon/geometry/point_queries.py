@@ -607,7 +607,7 @@ def _sphere_nearest(points, group: SphereGroup, threads, use_native: bool, bvh=N
     if use_native:
         if bvh is not None:  # built once with a ray scene
             return _Nearest(*bvh.closest(points, threads))
-        bvh = native.SphereBVH(group.centers, group.radii)
+        bvh = native.SphereBVH(group.centers, group.radii, threads)
         try:
             return _Nearest(*bvh.closest(points, threads))
         finally:

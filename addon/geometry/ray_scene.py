@@ -128,15 +128,15 @@ def _owned(group):
     return group
 
 
-def _built(group) -> BuiltGroup:
+def _built(group, threads=None) -> BuiltGroup:
     """``group`` with its structure for the backend that runs: a native BVH over more
-    than ``native.BRUTE_FORCE_SPHERES`` spheres, a numpy grid over more than
-    ``accel.ALL_PAIRS_SPHERES``; nothing for other kinds."""
+    than ``native.BRUTE_FORCE_SPHERES`` spheres (built on ``threads``), a numpy grid over
+    more than ``accel.ALL_PAIRS_SPHERES``; nothing for other kinds."""
     if not isinstance(group, SphereGroup):
         return BuiltGroup(group)
     if backend() == "native":
         if len(group) > native.BRUTE_FORCE_SPHERES:
-            return BuiltGroup(group, bvh=native.SphereBVH(group.centers, group.radii))
+            return BuiltGroup(group, bvh=native.SphereBVH(group.centers, group.radii, threads))
     elif len(group) > ALL_PAIRS_SPHERES:
         return BuiltGroup(group, grid=SphereGrid(group.centers, group.radii))
     return BuiltGroup(group)
@@ -164,6 +164,9 @@ class RayScene:
     surfaces : SceneSurfaces
         The spheres, ellipsoids and ``extra`` groups (quadrics, point clouds, ...). Their
         arrays are copied: changing them afterwards does not change the scene.
+    threads : int, optional
+        Threads that build the native structures (default every core); the structures
+        are the same whatever the count.
 
     Attributes
     ----------
@@ -176,6 +179,8 @@ class RayScene:
     ------
     native.NativeError
         When the native library cannot build a structure (memory).
+    ValueError
+        ``threads`` not a positive integer.
 
     Notes
     -----
@@ -186,25 +191,26 @@ class RayScene:
     the other still gives the same bits; it builds what that backend needs per call.
     """
 
-    def __init__(self, surfaces: SceneSurfaces):
+    def __init__(self, surfaces: SceneSurfaces, threads=None):
         if not isinstance(surfaces, SceneSurfaces):
             raise TypeError(
                 f"RayScene takes a SceneSurfaces (or use RayScene.from_spheres), "
                 f"not {type(surfaces).__name__}"
             )
+        threads = native.thread_count(threads)
         owned = SceneSurfaces(
             spheres=_owned(surfaces.spheres),
             ellipsoids=_owned(surfaces.ellipsoids),
             extra=tuple(_owned(group) for group in surfaces.extra),
         )
-        self._setup(owned, build=True)
+        self._setup(owned, build=True, threads=threads)
 
     @classmethod
-    def from_spheres(cls, centers, radii, owner=None, element=None) -> "RayScene":
+    def from_spheres(cls, centers, radii, owner=None, element=None, threads=None) -> "RayScene":
         """A scene of spheres ``centers (M, 3)`` and ``radii (M,)`` (or a scalar), as
-        :class:`.surfaces.SphereGroup` takes them. Raises like
+        :class:`.surfaces.SphereGroup` takes them, built on ``threads``. Raises like
         :func:`.spheres.intersect_rays_spheres` on bad spheres."""
-        return cls(SceneSurfaces(spheres=SphereGroup(centers, radii, owner, element)))
+        return cls(SceneSurfaces(spheres=SphereGroup(centers, radii, owner, element)), threads)
 
     @classmethod
     def _transient(cls, surfaces: SceneSurfaces) -> "RayScene":
@@ -214,7 +220,7 @@ class RayScene:
         scene._setup(surfaces, build=False)
         return scene
 
-    def _setup(self, surfaces: SceneSurfaces, build: bool) -> None:
+    def _setup(self, surfaces: SceneSurfaces, build: bool, threads=None) -> None:
         self._surfaces = surfaces
         self._closed = False
         self._active = 0
@@ -222,7 +228,7 @@ class RayScene:
         built = []
         try:
             for group in surfaces.groups:
-                built.append(_built(group) if build else BuiltGroup(group))
+                built.append(_built(group, threads) if build else BuiltGroup(group))
         except BaseException:
             for group in built:
                 if group.bvh is not None:

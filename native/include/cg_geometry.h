@@ -128,6 +128,11 @@ typedef struct cg_bvh cg_bvh;
 /* Build over m spheres (m >= 1); NULL when out of memory or m is out of range. */
 CG_API cg_bvh *cg_bvh_build(int64_t m, const double *centers, const double *radii);
 
+/* The same BVH built on `threads` threads (<= 0: one per processor); the tree is the
+ * same, byte for byte, whatever the thread count (cg_bvh_build is threads = 1). */
+CG_API cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *radii,
+                                    int32_t threads);
+
 /* Release a BVH (NULL is allowed). */
 CG_API void cg_bvh_free(cg_bvh *bvh);
 
@@ -136,6 +141,10 @@ CG_API int64_t cg_bvh_bytes(const cg_bvh *bvh);
 
 /* Number of spheres the BVH was built over. */
 CG_API int64_t cg_bvh_sphere_count(const cg_bvh *bvh);
+
+/* A 64-bit FNV-1a hash of the structure's bytes (4-wide and 8-wide nodes, the spheres in
+ * BVH order, the index map): equal for equal trees (0 for NULL). */
+CG_API uint64_t cg_bvh_digest(const cg_bvh *bvh);
 
 /* Nearest hit through the BVH: the same t and index, bit for bit, as
  * cg_spheres_nearest_brute over the spheres the BVH was built from.

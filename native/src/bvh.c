@@ -38,25 +38,56 @@
 
 /* --- build --------------------------------------------------------------------------- */
 
+/* Ranges of more than this many spheres are binned on every thread (blocks of
+ * CG_BIN_BLOCK); ranges of at most CG_TASK_SPHERES below a larger one are subtrees built
+ * on their own, one per thread at a time. Both are fixed, so the tree never depends on
+ * the thread count: binning gives the same bins in any order (minima, maxima, counts),
+ * and each subtree is the one the recursion would make, joined in a fixed order. */
+#define CG_TASK_SPHERES (1 << 16)
+#define CG_BIN_BLOCK (1 << 14)
+
 typedef struct {
     double lo[3], hi[3];
 } box3;
 
-/* A sphere as the build moves it: centre, radius, padded box, original index. The
- * build permutes these in place (so every pass reads memory in order). */
+/* A sphere as the build moves it: centre, padded radius (its box is the centre plus
+ * and minus it), original index; 40 bytes. The build permutes these in place (so every
+ * pass reads memory in order). */
 typedef struct {
-    double center[3], radius;
-    box3 box;
+    double center[3], reach;
     uint32_t id;
 } prim;
+
+/* What a range of prims spans: the union of their boxes and the box of their centres. */
+typedef struct {
+    box3 box, centers;
+} bounds;
+
+/* A subtree built on its own: the prims [begin, end) at `depth` with their bounds, the
+ * slot of the top tree's node that points to it, and the nodes it made. */
+typedef struct {
+    int64_t begin, end, parent;
+    int32_t depth, slot;
+    bounds extent;
+    cg_node *nodes;
+    int64_t node_count;
+    int32_t max_depth;
+    int failed;
+} subtree;
 
 typedef struct {
     prim *prims;
     cg_node *nodes;
     int64_t node_count, node_capacity;
-    int32_t depth;
+    int32_t depth, threads;
     int failed;
+    /* the top tree's subtrees (NULL inside a subtree, and for small builds) */
+    subtree *subtrees;
+    int64_t subtree_count, subtree_capacity;
 } builder;
+
+static CG_INLINE double min2(double a, double b) { return b < a ? b : a; }
+static CG_INLINE double max2(double a, double b) { return b > a ? b : a; }
 
 static void box_empty(box3 *box) {
     for (int k = 0; k < 3; ++k) {
@@ -65,18 +96,10 @@ static void box_empty(box3 *box) {
     }
 }
 
-static void box_add_sphere(box3 *box, const double *center, double radius) {
+static CG_INLINE void box_add(box3 *box, const box3 *other) {
     for (int k = 0; k < 3; ++k) {
-        double lo = center[k] - radius, hi = center[k] + radius;
-        if (lo < box->lo[k]) box->lo[k] = lo;
-        if (hi > box->hi[k]) box->hi[k] = hi;
-    }
-}
-
-static void box_add(box3 *box, const box3 *other) {
-    for (int k = 0; k < 3; ++k) {
-        if (other->lo[k] < box->lo[k]) box->lo[k] = other->lo[k];
-        if (other->hi[k] > box->hi[k]) box->hi[k] = other->hi[k];
+        box->lo[k] = min2(box->lo[k], other->lo[k]);
+        box->hi[k] = max2(box->hi[k], other->hi[k]);
     }
 }
 
@@ -84,6 +107,32 @@ static double box_area(const box3 *box) {
     double x = box->hi[0] - box->lo[0], y = box->hi[1] - box->lo[1], z = box->hi[2] - box->lo[2];
     if (!(x >= 0.0)) return 0.0; /* empty */
     return x * y + y * z + z * x;
+}
+
+static void bounds_empty(bounds *b) {
+    box_empty(&b->box);
+    box_empty(&b->centers);
+}
+
+static CG_INLINE void bounds_add_prim(bounds *b, const prim *p) {
+    for (int k = 0; k < 3; ++k) {
+        double c = p->center[k];
+        b->box.lo[k] = min2(b->box.lo[k], c - p->reach);
+        b->box.hi[k] = max2(b->box.hi[k], c + p->reach);
+        b->centers.lo[k] = min2(b->centers.lo[k], c);
+        b->centers.hi[k] = max2(b->centers.hi[k], c);
+    }
+}
+
+static CG_INLINE void bounds_add(bounds *b, const bounds *other) {
+    box_add(&b->box, &other->box);
+    box_add(&b->centers, &other->centers);
+}
+
+/* The bounds of the prims [begin, end). */
+static void range_bounds(const builder *b, int64_t begin, int64_t end, bounds *out) {
+    bounds_empty(out);
+    for (int64_t i = begin; i < end; ++i) bounds_add_prim(out, &b->prims[i]);
 }
 
 static void swap_prims(prim *a, prim *b) {
@@ -116,43 +165,99 @@ static int64_t median_split(builder *b, int64_t begin, int64_t end, int axis) {
     return mid;
 }
 
-/* Split [begin, end) in two by binned SAH over sphere centres; returns the first index
- * of the right part. */
-static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth) {
-    double cmin[3] = {INFINITY, INFINITY, INFINITY}, cmax[3] = {-INFINITY, -INFINITY, -INFINITY};
-    for (int64_t i = begin; i < end; ++i) {
-        const double *c = b->prims[i].center;
-        for (int k = 0; k < 3; ++k) {
-            if (c[k] < cmin[k]) cmin[k] = c[k];
-            if (c[k] > cmax[k]) cmax[k] = c[k];
-        }
+/* The bins of a split: per bin the bounds and the count of the prims whose centre falls
+ * in it along `axis` (bin = (centre - low) * scale, clamped to the last). */
+typedef struct {
+    bounds bin[CG_BINS];
+    int64_t count[CG_BINS];
+} bins;
+
+typedef struct {
+    const prim *prims;
+    int64_t begin;
+    int axis;
+    double low, scale;
+    bins *blocks; /* one set per block of CG_BIN_BLOCK prims */
+} binning;
+
+static CG_INLINE int bin_of(const prim *p, int axis, double low, double scale) {
+    int bin = (int)((p->center[axis] - low) * scale);
+    return bin < CG_BINS ? bin : CG_BINS - 1;
+}
+
+static void bins_empty(bins *out) {
+    for (int i = 0; i < CG_BINS; ++i) {
+        bounds_empty(&out->bin[i]);
+        out->count[i] = 0;
     }
+}
+
+static void bin_prims(const prim *prims, int64_t begin, int64_t end, int axis, double low,
+                      double scale, bins *out) {
+    bins_empty(out);
+    for (int64_t i = begin; i < end; ++i) {
+        int bin = bin_of(&prims[i], axis, low, scale);
+        out->count[bin] += 1;
+        bounds_add_prim(&out->bin[bin], &prims[i]);
+    }
+}
+
+static void bin_block(void *context, int64_t begin, int64_t end) {
+    binning *work = context;
+    bin_prims(work->prims, work->begin + begin, work->begin + end, work->axis, work->low,
+              work->scale, &work->blocks[begin / CG_BIN_BLOCK]);
+}
+
+/* The bins of [begin, end): on every thread for large ranges (the same bins, merged in
+ * block order), else in one pass. */
+static void bin_range(const builder *b, int64_t begin, int64_t end, int axis, double low,
+                      double scale, bins *out) {
+    int64_t count = end - begin, blocks = (count + CG_BIN_BLOCK - 1) / CG_BIN_BLOCK;
+    binning work = {b->prims, begin, axis, low, scale, NULL};
+    if (b->threads != 1 && count > CG_TASK_SPHERES)
+        work.blocks = malloc(sizeof(bins) * (size_t)blocks);
+    if (!work.blocks) { /* one thread (or no memory for the blocks: the same bins) */
+        bin_prims(b->prims, begin, end, axis, low, scale, out);
+        return;
+    }
+    cg_parallel_for(count, CG_BIN_BLOCK, b->threads, bin_block, &work);
+    *out = work.blocks[0];
+    for (int64_t k = 1; k < blocks; ++k)
+        for (int i = 0; i < CG_BINS; ++i) {
+            out->count[i] += work.blocks[k].count[i];
+            bounds_add(&out->bin[i], &work.blocks[k].bin[i]);
+        }
+    free(work.blocks);
+}
+
+/* Split [begin, end) (its bounds in *whole) in two by binned SAH over sphere centres;
+ * returns the first index of the right part, and the parts' bounds. */
+static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth,
+                           const bounds *whole, bounds *left, bounds *right) {
+    const double *cmin = whole->centers.lo, *cmax = whole->centers.hi;
     int axis = 0;
     for (int k = 1; k < 3; ++k)
         if (cmax[k] - cmin[k] > cmax[axis] - cmin[axis]) axis = k;
     double extent = cmax[axis] - cmin[axis];
-    if (!(extent > 0.0) || !isfinite(extent)) return begin + (end - begin) / 2;
-    if (depth >= CG_SAH_DEPTH) return median_split(b, begin, end, axis);
-    double scale = CG_BINS / extent * (1.0 - 1e-9);
-    int64_t counts[CG_BINS] = {0};
-    box3 bins[CG_BINS];
-    for (int i = 0; i < CG_BINS; ++i) box_empty(&bins[i]);
-    for (int64_t i = begin; i < end; ++i) {
-        const prim *p = &b->prims[i];
-        int bin = (int)((p->center[axis] - cmin[axis]) * scale);
-        if (bin >= CG_BINS) bin = CG_BINS - 1;
-        if (bin < 0) bin = 0;
-        counts[bin] += 1;
-        box_add(&bins[bin], &p->box);
+    int64_t mid = -1;
+    if (!(extent > 0.0) || !isfinite(extent)) mid = begin + (end - begin) / 2;
+    else if (depth >= CG_SAH_DEPTH) mid = median_split(b, begin, end, axis);
+    if (mid >= 0) {
+        range_bounds(b, begin, mid, left);
+        range_bounds(b, mid, end, right);
+        return mid;
     }
+    double scale = CG_BINS / extent * (1.0 - 1e-9);
+    bins binned;
+    bin_range(b, begin, end, axis, cmin[axis], scale, &binned);
     double right_area[CG_BINS];
     int64_t right_count[CG_BINS];
     box3 acc;
     box_empty(&acc);
     int64_t count = 0;
     for (int i = CG_BINS - 1; i > 0; --i) {
-        box_add(&acc, &bins[i]);
-        count += counts[i];
+        box_add(&acc, &binned.bin[i].box);
+        count += binned.count[i];
         right_area[i] = box_area(&acc);
         right_count[i] = count;
     }
@@ -161,8 +266,8 @@ static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth
     double best_cost = INFINITY;
     int best = -1;
     for (int i = 0; i < CG_BINS - 1; ++i) {
-        box_add(&acc, &bins[i]);
-        count += counts[i];
+        box_add(&acc, &binned.bin[i].box);
+        count += binned.count[i];
         if (count == 0 || right_count[i + 1] == 0) continue;
         double cost = box_area(&acc) * (double)count + right_area[i + 1] * (double)right_count[i + 1];
         if (cost < best_cost) {
@@ -170,18 +275,24 @@ static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth
             best = i;
         }
     }
-    if (best < 0) return median_split(b, begin, end, axis);
+    if (best < 0) {
+        mid = median_split(b, begin, end, axis);
+        range_bounds(b, begin, mid, left);
+        range_bounds(b, mid, end, right);
+        return mid;
+    }
     int64_t i = begin, j = end - 1;
     while (i <= j) {
-        int bin = (int)((b->prims[i].center[axis] - cmin[axis]) * scale);
-        if (bin >= CG_BINS) bin = CG_BINS - 1;
-        if (bin <= best) {
+        if (bin_of(&b->prims[i], axis, cmin[axis], scale) <= best) {
             ++i;
         } else {
             swap_prims(&b->prims[i], &b->prims[j]);
             --j;
         }
     }
+    bounds_empty(left);
+    bounds_empty(right);
+    for (int k = 0; k < CG_BINS; ++k) bounds_add(k <= best ? left : right, &binned.bin[k]);
     return i;
 }
 
@@ -196,7 +307,29 @@ static int64_t new_node(builder *b) {
         b->nodes = nodes;
         b->node_capacity = capacity;
     }
+    memset(&b->nodes[b->node_count], 0, sizeof(cg_node)); /* no stray bytes */
     return b->node_count++;
+}
+
+/* Record the prims [begin, end) as a subtree that node `parent`'s `slot` points to. */
+static int add_subtree(builder *b, int64_t begin, int64_t end, int32_t depth,
+                       const bounds *extent, int64_t parent, int slot) {
+    if (b->subtree_count == b->subtree_capacity) {
+        int64_t capacity = b->subtree_capacity ? 2 * b->subtree_capacity : 64;
+        subtree *subtrees = realloc(b->subtrees, sizeof(subtree) * (size_t)capacity);
+        if (!subtrees) return -1;
+        b->subtrees = subtrees;
+        b->subtree_capacity = capacity;
+    }
+    subtree *s = &b->subtrees[b->subtree_count++];
+    memset(s, 0, sizeof *s);
+    s->begin = begin;
+    s->end = end;
+    s->depth = depth;
+    s->extent = *extent;
+    s->parent = parent;
+    s->slot = slot;
+    return 0;
 }
 
 static void set_child_box(cg_node *node, int slot, const box3 *box) {
@@ -206,15 +339,11 @@ static void set_child_box(cg_node *node, int slot, const box3 *box) {
     }
 }
 
-/* The padded box of the spheres [begin, end) in build order. */
-static void range_box(const builder *b, int64_t begin, int64_t end, box3 *box) {
-    box_empty(box);
-    for (int64_t i = begin; i < end; ++i) box_add(box, &b->prims[i].box);
-}
-
-static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth) {
+static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
+                          const bounds *whole) {
     if (depth + 1 > b->depth) b->depth = depth + 1;
     int64_t starts[CG_BVH_WIDTH + 1] = {begin, end};
+    bounds parts[CG_BVH_WIDTH] = {*whole};
     /* rank[i]: when the boundary starts[i] was made (0 first), for the 8-wide collapse */
     uint8_t rank[CG_BVH_WIDTH + 1] = {0};
     int clusters = 1;
@@ -226,16 +355,20 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth)
                 widest = i;
         }
         if (widest < 0) break;
-        int64_t mid = split_range(b, starts[widest], starts[widest + 1], depth);
+        bounds left, right;
+        int64_t mid = split_range(b, starts[widest], starts[widest + 1], depth, &parts[widest],
+                                  &left, &right);
         memmove(&starts[widest + 2], &starts[widest + 1], sizeof(int64_t) * (size_t)(clusters - widest));
         memmove(&rank[widest + 2], &rank[widest + 1], (size_t)(clusters - widest));
+        memmove(&parts[widest + 2], &parts[widest + 1], sizeof(bounds) * (size_t)(clusters - widest - 1));
         starts[widest + 1] = mid;
         rank[widest + 1] = (uint8_t)(clusters - 1);
+        parts[widest] = left;
+        parts[widest + 1] = right;
         ++clusters;
     }
     int64_t index = new_node(b);
     if (index < 0) return -1;
-    b->nodes[index].used = 0;
     for (int slot = 0; slot < CG_BVH_WIDTH; ++slot) {
         b->nodes[index].child[slot] = CG_EMPTY;
         if (slot) b->nodes[index].split_rank[slot - 1] = slot < clusters ? rank[slot] : 0;
@@ -246,48 +379,152 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth)
     }
     for (int slot = 0; slot < clusters; ++slot) {
         int64_t first = starts[slot], last = starts[slot + 1];
-        box3 box;
-        range_box(b, first, last, &box);
-        uint32_t child;
+        uint32_t child = 0; /* a subtree's slot is set when the subtrees are joined */
         if (last - first <= CG_LEAF_MAX && (last - first <= CG_LEAF_TARGET || clusters == 1)) {
             child = CG_LEAF | (uint32_t)(first << 3) | (uint32_t)(last - first - 1);
+        } else if (b->subtrees && last - first <= CG_TASK_SPHERES) {
+            if (add_subtree(b, first, last, depth + 1, &parts[slot], index, slot) < 0) return -1;
         } else {
-            int64_t inner = build_node(b, first, last, depth + 1);
+            int64_t inner = build_node(b, first, last, depth + 1, &parts[slot]);
             if (inner < 0) return -1;
             child = (uint32_t)inner;
         }
-        set_child_box(&b->nodes[index], slot, &box);
+        set_child_box(&b->nodes[index], slot, &parts[slot].box);
         b->nodes[index].child[slot] = child;
         b->nodes[index].used |= 1u << slot;
     }
     return index;
 }
 
-cg_bvh *cg_bvh_build(int64_t m, const double *centers, const double *radii) {
-    if (m < 1 || m >= (1 << 28) || !centers || !radii) return NULL;
-    cg_bvh *bvh = calloc(1, sizeof(cg_bvh));
-    builder b = {malloc(sizeof(prim) * (size_t)m), NULL, 0, 0, 0, 0};
-    if (!bvh || !b.prims) goto fail;
-    for (int64_t i = 0; i < m; ++i) {
-        prim *p = &b.prims[i];
-        memcpy(p->center, centers + 3 * i, sizeof(double) * 3);
-        p->radius = radii[i];
-        p->id = (uint32_t)i;
-        double size = fmax(fmax(fabs(p->center[0]), fabs(p->center[1])), fabs(p->center[2])) + p->radius;
-        box_empty(&p->box);
-        box_add_sphere(&p->box, p->center, p->radius + CG_BOX_PAD * size);
+typedef struct {
+    prim *prims;
+    subtree *subtrees;
+    const int64_t *order; /* the subtrees, largest first */
+} subtree_work;
+
+static void build_subtrees(void *context, int64_t begin, int64_t end) {
+    subtree_work *work = context;
+    for (int64_t k = begin; k < end; ++k) {
+        subtree *s = &work->subtrees[work->order[k]];
+        builder b = {work->prims, NULL, 0, 0, 0, 1, 0, NULL, 0, 0};
+        s->failed = build_node(&b, s->begin, s->end, s->depth, &s->extent) < 0 || b.failed;
+        s->nodes = b.nodes;
+        s->node_count = b.node_count;
+        s->max_depth = b.depth;
     }
-    if (build_node(&b, 0, m, 0) < 0 || b.failed || b.depth > CG_DEPTH_MAX) goto fail;
+}
+
+/* Whether subtree x goes before subtree y in the building order: larger first, then in
+ * the order recorded (the order only balances the threads' load). */
+static int builds_before(const subtree *subtrees, int64_t x, int64_t y) {
+    int64_t size_x = subtrees[x].end - subtrees[x].begin, size_y = subtrees[y].end - subtrees[y].begin;
+    return size_x != size_y ? size_x > size_y : x < y;
+}
+
+/* Build the top tree's subtrees (on b->threads, largest first) and append their nodes
+ * to the top tree's, in the order they were recorded: returns 0, or -1 out of memory. */
+static int join_subtrees(builder *b) {
+    int64_t n = b->subtree_count, total = b->node_count;
+    int64_t *order = malloc(sizeof(int64_t) * (size_t)(n ? n : 1));
+    if (!order) return -1;
+    for (int64_t k = 0; k < n; ++k) order[k] = k;
+    for (int64_t k = 1; k < n; ++k) /* insertion sort: a few hundred subtrees at most */
+        for (int64_t j = k; j > 0 && builds_before(b->subtrees, order[j], order[j - 1]); --j) {
+            int64_t swap = order[j];
+            order[j] = order[j - 1];
+            order[j - 1] = swap;
+        }
+    subtree_work work = {b->prims, b->subtrees, order};
+    cg_parallel_for(n, 1, b->threads, build_subtrees, &work);
+    free(order);
+    int failed = 0;
+    for (int64_t k = 0; k < n; ++k) {
+        failed |= b->subtrees[k].failed;
+        total += b->subtrees[k].node_count;
+        if (b->subtrees[k].max_depth > b->depth) b->depth = b->subtrees[k].max_depth;
+    }
+    cg_node *nodes = failed ? NULL : realloc(b->nodes, sizeof(cg_node) * (size_t)total);
+    if (nodes) {
+        b->nodes = nodes;
+        b->node_capacity = total;
+        for (int64_t k = 0; k < n; ++k) {
+            const subtree *s = &b->subtrees[k];
+            int64_t base = b->node_count;
+            b->nodes[s->parent].child[s->slot] = (uint32_t)base;
+            for (int64_t i = 0; i < s->node_count; ++i) {
+                cg_node *node = &b->nodes[base + i];
+                *node = s->nodes[i];
+                for (int c = 0; c < CG_BVH_WIDTH; ++c)
+                    if (!(node->child[c] & CG_LEAF)) node->child[c] += (uint32_t)base;
+            }
+            b->node_count += s->node_count;
+        }
+    }
+    for (int64_t k = 0; k < n; ++k) free(b->subtrees[k].nodes);
+    return nodes ? 0 : -1;
+}
+
+typedef struct {
+    prim *prims;
+    const double *centers, *radii;
+    bounds *blocks; /* one per block of CG_BIN_BLOCK spheres */
+} prim_work;
+
+static void make_prims(void *context, int64_t begin, int64_t end) {
+    prim_work *work = context;
+    bounds *extent = &work->blocks[begin / CG_BIN_BLOCK];
+    bounds_empty(extent);
+    for (int64_t i = begin; i < end; ++i) {
+        prim *p = &work->prims[i];
+        memcpy(p->center, work->centers + 3 * i, sizeof(double) * 3);
+        double radius = work->radii[i];
+        double size = fmax(fmax(fabs(p->center[0]), fabs(p->center[1])), fabs(p->center[2])) + radius;
+        p->reach = radius + CG_BOX_PAD * size;
+        p->id = (uint32_t)i;
+        bounds_add_prim(extent, p);
+    }
+}
+
+typedef struct {
+    cg_bvh *bvh;
+    const prim *prims;
+    const double *radii;
+} sphere_work;
+
+static void copy_spheres(void *context, int64_t begin, int64_t end) {
+    sphere_work *work = context;
+    for (int64_t i = begin; i < end; ++i) {
+        const prim *p = &work->prims[i];
+        memcpy(work->bvh->spheres[i].center, p->center, sizeof(double) * 3);
+        work->bvh->spheres[i].radius = work->radii[p->id];
+        work->bvh->index[i] = (int32_t)p->id;
+    }
+}
+
+cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *radii,
+                             int32_t threads) {
+    if (m < 1 || m >= (1 << 28) || !centers || !radii) return NULL;
+    if (threads <= 0) threads = cg_processors();
+    cg_bvh *bvh = calloc(1, sizeof(cg_bvh));
+    int64_t blocks = (m + CG_BIN_BLOCK - 1) / CG_BIN_BLOCK;
+    builder b = {malloc(sizeof(prim) * (size_t)m), NULL, 0, 0, 0, threads, 0, NULL, 0, 0};
+    prim_work prims = {b.prims, centers, radii, malloc(sizeof(bounds) * (size_t)blocks)};
+    if (!bvh || !b.prims || !prims.blocks) goto fail;
+    cg_parallel_for(m, CG_BIN_BLOCK, threads, make_prims, &prims);
+    bounds whole = prims.blocks[0];
+    for (int64_t k = 1; k < blocks; ++k) bounds_add(&whole, &prims.blocks[k]);
+    if (m > CG_TASK_SPHERES) { /* subtrees are built on their own */
+        b.subtree_capacity = 64;
+        if (!(b.subtrees = malloc(sizeof(subtree) * (size_t)b.subtree_capacity))) goto fail;
+    }
+    if (build_node(&b, 0, m, 0, &whole) < 0 || b.failed) goto fail;
+    if (b.subtrees && join_subtrees(&b) < 0) goto fail;
+    if (b.depth > CG_DEPTH_MAX) goto fail;
     bvh->spheres = calloc((size_t)m + CG_SPHERE_SLACK, sizeof(cg_sphere));
     bvh->index = malloc(sizeof(int32_t) * (size_t)m);
     if (!bvh->spheres || !bvh->index) goto fail;
-    for (int64_t i = 0; i < m; ++i) {
-        memcpy(bvh->spheres[i].center, b.prims[i].center, sizeof(double) * 3);
-        bvh->spheres[i].radius = b.prims[i].radius;
-        bvh->index[i] = (int32_t)b.prims[i].id;
-    }
-    free(b.prims);
-    b.prims = NULL;
+    sphere_work spheres = {bvh, b.prims, radii};
+    cg_parallel_for(m, CG_BIN_BLOCK, threads, copy_spheres, &spheres);
     /* the nodes on cache-line boundaries (a node is two lines), in one block of memory
      * allocated with room to align (malloc aligns to 16 bytes only) */
     bvh->node_memory = malloc(sizeof(cg_node) * (size_t)b.node_count + CG_NODE_ALIGN);
@@ -295,18 +532,22 @@ cg_bvh *cg_bvh_build(int64_t m, const double *centers, const double *radii) {
     uintptr_t address = (uintptr_t)bvh->node_memory;
     bvh->nodes = (cg_node *)(address + (CG_NODE_ALIGN - address % CG_NODE_ALIGN) % CG_NODE_ALIGN);
     memcpy(bvh->nodes, b.nodes, sizeof(cg_node) * (size_t)b.node_count);
-    free(b.nodes);
-    b.nodes = NULL;
     bvh->node_count = b.node_count;
     bvh->sphere_count = m;
     bvh->depth = b.depth;
     /* the 8-wide tree, wherever an 8-wide traversal can run (whichever ISA is chosen
      * later) */
     if (cg_isa_supported(CG_ISA_AVX2) && cg_bvh8_build(bvh) != CG_OK) goto fail;
+    free(b.prims);
+    free(b.nodes);
+    free(b.subtrees);
+    free(prims.blocks);
     return bvh;
 fail:
     free(b.prims);
     free(b.nodes);
+    free(b.subtrees);
+    free(prims.blocks);
     if (bvh) {
         free(bvh->node8_memory);
         free(bvh->node_memory);
@@ -315,6 +556,10 @@ fail:
         free(bvh);
     }
     return NULL;
+}
+
+cg_bvh *cg_bvh_build(int64_t m, const double *centers, const double *radii) {
+    return cg_bvh_build_threads(m, centers, radii, 1);
 }
 
 void cg_bvh_free(cg_bvh *bvh) {
@@ -335,6 +580,21 @@ int64_t cg_bvh_bytes(const cg_bvh *bvh) {
 }
 
 int64_t cg_bvh_sphere_count(const cg_bvh *bvh) { return bvh ? bvh->sphere_count : 0; }
+
+static uint64_t fnv1a(uint64_t hash, const void *data, size_t size) {
+    const unsigned char *bytes = data;
+    for (size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 1099511628211u;
+    return hash;
+}
+
+uint64_t cg_bvh_digest(const cg_bvh *bvh) {
+    if (!bvh) return 0;
+    uint64_t hash = 14695981039346656037u;
+    hash = fnv1a(hash, bvh->nodes, sizeof(cg_node) * (size_t)bvh->node_count);
+    if (bvh->nodes8) hash = fnv1a(hash, bvh->nodes8, sizeof(cg_node8) * (size_t)bvh->node8_count);
+    hash = fnv1a(hash, bvh->spheres, sizeof(cg_sphere) * (size_t)bvh->sphere_count);
+    return fnv1a(hash, bvh->index, sizeof(int32_t) * (size_t)bvh->sphere_count);
+}
 
 /* --- traversal ----------------------------------------------------------------------- */
 

@@ -145,11 +145,11 @@ class HeldBuild:
         self.hold, self.release = True, threading.Event()
         self.timed_out = False
 
-    def __call__(self, centers, radii):
+    def __call__(self, centers, radii, threads=None):
         self.threads.append(threading.current_thread())
         if self.hold and not self.release.wait(timeout=10.0):
             self.timed_out = True
-        return self.real(centers, radii)
+        return self.real(centers, radii, threads=threads)
 
 
 def test_the_bvh_builds_on_a_worker_thread_while_redraws_go_on(monkeypatch):

@@ -189,6 +189,70 @@ def test_ray_packets_and_sorted_batches_keep_every_hit():
     assert 100 < nearest.hit.sum() < 11900
 
 
+def build_scenes():
+    """Sphere sets for the threaded build: 200,000 spheres (beyond the size where
+    subtrees are built on their own and large ranges are binned on every thread), a
+    clustered cloud whose centres repeat (ranges that cannot be split by centre, object
+    medians), and 1,000 spheres (built in one piece)."""
+    rng = np.random.default_rng(23)
+    yield rng.uniform(-10, 10, (200_000, 3)), rng.uniform(0.01, 0.05, 200_000)
+    seeds = rng.normal(size=(300, 3)) * 4
+    centers = seeds[rng.integers(0, 300, 120_000)]
+    centers[::3] += rng.normal(size=(40_000, 3)) * 1e-3
+    yield centers, rng.uniform(0.02, 0.3, 120_000)
+    yield rng.uniform(-10, 10, (1000, 3)), rng.uniform(0.1, 0.6, 1000)
+
+
+def test_the_bvh_is_the_same_tree_whatever_the_build_threads():
+    """Built on 1, 2, 3 and 8 threads, the BVH has the same bytes (digest and size) and
+    gives numpy's nearest hits, bit for bit, on every instruction set this CPU runs."""
+    rng = np.random.default_rng(29)
+    o, d = random_rays(rng, 3000, 12.0)
+    t_min, t_max = np.zeros(3000), np.full(3000, np.inf)
+    for centers, radii in build_scenes():
+        reference = cast(intersect_rays_spheres, o, d, centers, radii, name="numpy")
+        assert 100 < reference.hit.sum() < 2900
+        bvhs = [native.SphereBVH(centers, radii, threads) for threads in (1, 2, 3, 8)]
+        try:
+            assert len({bvh.digest for bvh in bvhs}) == 1
+            assert len({bvh.bytes for bvh in bvhs}) == 1
+            for isa in native.supported_isas():
+                for bvh in bvhs:
+                    t, index = on_isa(isa, bvh.nearest, o, d, t_min, t_max, threads=2)
+                    np.testing.assert_array_equal(bits(t), bits(reference.t), err_msg=isa)
+                    np.testing.assert_array_equal(index, reference.index, err_msg=isa)
+                    occluded = on_isa(isa, bvh.occluded, o, d, t_min, t_max, threads=1)
+                    np.testing.assert_array_equal(occluded.astype(bool), reference.hit)
+        finally:
+            for bvh in bvhs:
+                bvh.close()
+
+
+def test_the_digest_tells_trees_apart():
+    """A digest that cannot differ would prove nothing: one radius changed, or the
+    spheres given in another order, give another digest; a closed BVH gives 0."""
+    rng = np.random.default_rng(31)
+    centers, radii = rng.uniform(-10, 10, (5000, 3)), rng.uniform(0.1, 0.6, 5000)
+    changed = radii.copy()
+    changed[1234] = np.nextafter(changed[1234], 1.0)
+    swapped = np.ascontiguousarray(centers[::-1]), np.ascontiguousarray(radii[::-1])
+    bvhs = [native.SphereBVH(*scene) for scene in ((centers, radii), (centers, changed), swapped)]
+    assert len({bvh.digest for bvh in bvhs}) == 3
+    for bvh in bvhs:
+        bvh.close()
+    assert bvhs[0].digest == 0
+
+
+@pytest.mark.parametrize("threads", [0, -1, 1.5, True, "2", np.float64(2.0)])
+def test_bad_build_threads_are_refused_before_building(threads, monkeypatch):
+    calls = []
+    library = native.load()
+    monkeypatch.setattr(library, "cg_bvh_build_threads", lambda *a: calls.append(a))
+    with pytest.raises(ValueError, match="threads must be a positive integer or None"):
+        native.SphereBVH(np.zeros((1, 3)), np.ones(1), threads=threads)
+    assert calls == []
+
+
 def test_duplicate_spheres_tie_to_the_lowest_index():
     centers = np.tile([[0.0, 0.0, 5.0], [0.0, 0.0, 9.0]], (40, 1))
     radii = np.ones(80)
@@ -402,7 +466,8 @@ def test_c_entry_points_check_sizes_and_pointers():
     brute = library.cg_spheres_nearest_brute
     assert brute(-1, null, null, null, null, 0, null, null, null, None, 1) == -1
     assert brute(1, null, null, null, null, 0, null, null, null, None, 1) == -2
-    assert library.cg_bvh_build(0, null, null) is None
+    assert library.cg_bvh_build_threads(0, null, null, 1) is None
+    assert library.cg_bvh_build_threads(1, null, null, 2) is None
     assert library.cg_quadrics_nearest(2, null, null, null, null, -5, null, null, None, 1) == -1
     one = np.zeros((1, 3))
     t, index = np.array([1.0]), np.array([7], dtype=np.int64)  # index beyond the spheres

@@ -412,9 +412,25 @@ def test_bad_interval_threads_and_max_hits_raise_clear_errors(each_backend):
         scene.all_hits(origins, directions, max_hits=-1)
 
 
+def test_a_scene_built_on_any_thread_count_holds_the_same_tree(each_backend):
+    """The build's threads change neither the structures (their digests, on the native
+    backend) nor a bit of the answers."""
+    centers, radii = sphere_cloud(41, 3000)
+    scenes = [RayScene.from_spheres(centers, radii, threads=threads) for threads in (1, 2, 3)]
+    digests = {tuple(g.bvh.digest for g in scene._groups if g.bvh) for scene in scenes}
+    assert len(digests) == 1 and len(next(iter(digests))) == (each_backend == "native")
+    origins, directions = rays(42, 2000)
+    expected = scenes[0].intersect(origins, directions)
+    for scene in scenes[1:]:
+        assert_same_bits(scene.intersect(origins, directions), expected, HIT_FIELDS)
+
+
 def test_bad_scenes_raise_clear_errors(each_backend):
     with pytest.raises(TypeError, match="SceneSurfaces"):
         RayScene(np.zeros((3, 3)))
+    for threads in (0, -3, 2.0, False):
+        with pytest.raises(ValueError, match="threads must be a positive integer"):
+            RayScene.from_spheres(np.zeros((2, 3)), 1.0, threads=threads)
     with pytest.raises(DegenerateGeometryError, match="radius"):
         RayScene.from_spheres(np.zeros((2, 3)), [1.0, 0.0])
     with pytest.raises(NonFiniteInputError):
