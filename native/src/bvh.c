@@ -281,14 +281,15 @@ static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth
         range_bounds(b, mid, end, right);
         return mid;
     }
+    /* Hoare's partition: [begin, i) left, (j, end) right; only misplaced pairs move */
     int64_t i = begin, j = end - 1;
-    while (i <= j) {
-        if (bin_of(&b->prims[i], axis, cmin[axis], scale) <= best) {
-            ++i;
-        } else {
-            swap_prims(&b->prims[i], &b->prims[j]);
-            --j;
-        }
+    for (;;) {
+        while (i <= j && bin_of(&b->prims[i], axis, cmin[axis], scale) <= best) ++i;
+        while (i <= j && bin_of(&b->prims[j], axis, cmin[axis], scale) > best) --j;
+        if (i > j) break;
+        swap_prims(&b->prims[i], &b->prims[j]);
+        ++i;
+        --j;
     }
     bounds_empty(left);
     bounds_empty(right);
