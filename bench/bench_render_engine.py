@@ -19,10 +19,13 @@ with shadows) with the Depth, Normal and Object Index passes on:
 - a cloud of P points at W × H, 1 sample (target ≤ 1.5 s), and the same cloud in the
   viewport (:class:`scene.viewport.ViewportRender` at 960 × 540 from the camera's
   view: the longest redraw, target ≤ 50 ms, and the time to the full frame);
-- the viewport's full frame at 960 × 540 (:class:`scene.viewport.ViewportRender`,
-  all its steps after the quarter frame, no drawing; target ≤ 50 ms);
+- the viewport's full frame at 960 × 540 (the :class:`scene.render.RenderJob` of
+  :class:`scene.viewport.ViewportRender`'s full frame, all its steps, no drawing;
+  target ≤ 50 ms) after a scene change (the scene read again, a new BVH) and after a
+  view change (the scene as read and its BVH, as the viewport keeps them);
 - an animation of F frames of the M spheres moving (keyed), 960 × 540, 1 sample,
-  per frame (target ≤ 0.15 s).
+  per frame (target ≤ 0.15 s), by default and with the render setting Persistent Data
+  (Blender keeps the render's depsgraph from one frame to the next).
 
 Times are the best of the repeats, the median beside it (the machine may be shared);
 ratios are measured in this run.
@@ -177,29 +180,45 @@ def main(argv=None) -> int:
     scene.cg_geometry.render.samples = 1
 
     if "viewport" in args.cases:
+        params = camera_module.camera_parameters(bpy.context)
+        camera = geometry_camera.CameraParameters(**{**vars(params), "resolution": (960, 540)})
 
-        def viewport_frame():
-            params = camera_module.camera_parameters(bpy.context)
-            camera = geometry_camera.CameraParameters(**{**vars(params), "resolution": (960, 540)})
+        def viewport_job(scene_of=None):
+            """A full frame's job as the viewport's: after a scene change it reads the
+            scene (``scene_of`` None), after a view change it has the scene as read."""
             job = render_module.RenderJob(
                 view_module.DepsgraphView(bpy.context.evaluated_depsgraph_get()),
                 rays_per_step=viewport.RAYS_PER_STEP,
                 frame=render_module.FrameSettings(),
                 camera=camera,
+                scene_of=scene_of,
             )
             job.write_passes(["combined"])  # as the viewport's jobs do
-            longest = 0.0
-            while not job.finished:
-                started = time.perf_counter()
-                job.step()
-                longest = max(longest, time.perf_counter() - started)
-            job.combined_image()
-            steps.append(longest)
+            return job
+
+        def viewport_frame(scene_of=None):
+            def frame():
+                job = viewport_job(scene_of)
+                longest = 0.0
+                while not job.finished:
+                    started = time.perf_counter()
+                    job.step()
+                    longest = max(longest, time.perf_counter() - started)
+                job.combined_image()
+                steps.append(longest)
+
+            return frame
 
         steps = []
-        (frame_times,) = interleaved_times(viewport_frame, repeats=args.repeats)
-        line("viewport full frame 960 x 540, every step", frame_times, 0.05)
-        line("  its longest step (one redraw)", steps, 0.05)
+        as_read = viewport_job()
+        while not as_read.finished:  # its BVH built, as after the viewport's first frame
+            as_read.step()
+        scene_change, view_change = interleaved_times(
+            viewport_frame(), viewport_frame(as_read), repeats=args.repeats
+        )
+        line("viewport full frame 960 x 540, scene change: read+BVH", scene_change, 0.05)
+        line("viewport full frame 960 x 540, view change: steps only", view_change, 0.05)
+        line("  the longest step of either (one redraw)", steps, 0.05)
 
     empties = [obj for obj in scene.objects if obj.type == "EMPTY"]
     if "animation" in args.cases:
@@ -209,12 +228,17 @@ def main(argv=None) -> int:
             obj.keyframe_insert("location", frame=args.frames)
         scene.render.engine = ENGINE
         scene.render.resolution_x, scene.render.resolution_y = 960, 540
-        started = time.perf_counter()
-        for frame in range(1, args.frames + 1):
-            scene.frame_set(frame)
-            bpy.ops.render.render()
-        per_frame = (time.perf_counter() - started) / args.frames
-        line(f"animation, {args.frames} frames 960 x 540, per frame", [per_frame], 0.15)
+        for persistent in (False, True):
+            # Persistent Data: Blender keeps the render depsgraph from frame to frame
+            scene.render.use_persistent_data = persistent
+            started = time.perf_counter()
+            for frame in range(1, args.frames + 1):
+                scene.frame_set(frame)
+                bpy.ops.render.render()
+            per_frame = (time.perf_counter() - started) / args.frames
+            label = "Persistent Data" if persistent else "default"
+            line(f"animation, {args.frames} frames 960 x 540, {label}", [per_frame], 0.15)
+        scene.render.use_persistent_data = False
 
     for obj in empties:
         bpy.data.objects.remove(obj)

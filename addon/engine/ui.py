@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # SPDX-FileCopyrightText: 2026 CG Geometry developers
 
-"""The "CG Analytic" engine's panels: Render Properties › Sampling and View Layer ›
-Passes, and Blender's own panels opened to the engine (see :mod:`.`)."""
+"""The "CG Analytic" engine's panels: Render Properties › Sampling and Performance, View
+Layer › Passes, and Blender's own panels opened to the engine (see :mod:`.`)."""
 
 import bpy
 
@@ -50,6 +50,22 @@ class RENDER_PT_cg_analytic_sampling(CGEnginePanel, bpy.types.Panel):
         column.prop(settings, "ao_distance")
 
 
+class RENDER_PT_cg_analytic_performance(CGEnginePanel, bpy.types.Panel):
+    """Blender's render data kept from one frame to the next."""
+
+    bl_label = "Performance"
+    bl_context = "render"
+    bl_options = {"DEFAULT_CLOSED"}
+
+    def draw(self, context):
+        layout = self.layout
+        layout.use_property_split = True
+        # Blender keeps the render's scene (its depsgraph) between the frames of an
+        # animation instead of building it again for each: a frame of a thousand
+        # Empties costs a tenth of a second less (docs/render-engine.md)
+        layout.prop(context.scene.render, "use_persistent_data")
+
+
 class VIEWLAYER_PT_cg_analytic_passes(CGEnginePanel, bpy.types.Panel):
     """The passes the engine renders for the view layer."""
 
@@ -79,7 +95,11 @@ class VIEWLAYER_PT_cg_analytic_passes(CGEnginePanel, bpy.types.Panel):
         row.prop(view_layer, "pass_cryptomatte_depth", text="Levels")
 
 
-PANELS = (RENDER_PT_cg_analytic_sampling, VIEWLAYER_PT_cg_analytic_passes)
+PANELS = (
+    RENDER_PT_cg_analytic_sampling,
+    RENDER_PT_cg_analytic_performance,
+    VIEWLAYER_PT_cg_analytic_passes,
+)
 
 
 def register(engine_id: str):

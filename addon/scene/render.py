@@ -173,10 +173,12 @@ class RenderJob:
         self.image = None  # the pass as shown, where the native render made it
         self.combined = None
         if frame is not None:
-            self.light = np.zeros((count, 3))
+            # every step writes its pixels of these (a frame written natively never
+            # touches them: np.empty costs no memory until written)
+            self.light = np.empty((count, 3))
             if self.ambient:
-                self.light_ambient = np.zeros(count)
-            self.combined = np.zeros((count, 4))
+                self.light_ambient = np.empty(count)
+            self.combined = np.empty((count, 4))
             if scene_of is not None:
                 self.albedo, self.point_colors = scene_of.albedo, scene_of.point_colors
                 self.world, self.transparent = scene_of.world, scene_of.transparent
@@ -316,13 +318,13 @@ class RenderJob:
         (:func:`~..geometry.camera.pixel_samples`), so its hits are the centre's."""
         self.t[rays], self.normal[rays], self.owner[rays] = hits.t, hits.normal, hits.owner
         self.point[rays] = np.where(hits.point_group, hits.element, -1)
-        if hits.light is not None:
-            self.light[rays] = hits.light
+        self.light[rays] = 0.0 if hits.light is None else hits.light
         centre_occlusion = None
         if self.ambient or self.frame.world_occlusion:
             centre_occlusion = self._occlusion(rays, hits)
         if self.ambient:
             self.light_ambient[rays] = centre_occlusion
+        combined = 0.0
         for sample, jitter in enumerate(self.jitters):
             if sample:
                 hits = self.caster.cast(rays.start, rays.stop, jitter)
@@ -333,9 +335,10 @@ class RenderJob:
             if self.sample_owner is not None:
                 self.sample_owner[rays, sample] = hits.owner
             albedo = self._albedo(hits.owner, hits.point_group, hits.element)
-            self.combined[rays] += shade_combined(
+            combined = combined + shade_combined(
                 albedo, hits.light, self.world, visibility, hit, self.transparent
             )
+        self.combined[rays] = combined
 
     def _albedo(self, owner, point_group, element) -> np.ndarray:
         """``(P, 3)`` the surface colour of each hit (0 on a miss) of ``owner``,

@@ -31,7 +31,7 @@ from .errors import SceneInputError
 from .point_clouds import point_cloud_spheres
 from .points import is_result_object
 from .quadrics import is_quadric, quadric_empties, world_quadrics
-from .view import is_visible
+from .view import DepsgraphView, is_visible
 
 
 def is_analytic_sphere(obj) -> bool:
@@ -63,6 +63,8 @@ def sphere_empties(context, selected_only: bool = False) -> list:
 
 def unit_sphere_matrices(context, objects) -> np.ndarray:
     """``(K, 4, 4)`` float64: each Empty's evaluated world matrix times its display size."""
+    if isinstance(context, DepsgraphView):
+        return context.unit_sphere_matrices(objects)
     depsgraph = context.evaluated_depsgraph_get()
     matrices = np.empty((len(objects), 4, 4))
     for row, obj in enumerate(objects):

@@ -1122,6 +1122,9 @@ BACKEND = {
 # The "CG Analytic" render engine.
 RENDER_ENGINE = {
     "Sampling": "Vzorkování",
+    "Performance": "Výkon",
+    "Blender's render data kept from one frame to the next.":
+        "Data vykreslování Blenderu ponechaná z jednoho snímku do dalšího.",
     "The CG Analytic render engine's Combined pass: the scene's lights, world and surface "
     "colours, antialiased (Samples), as the Standard view shows it":
         "Průchod Kombinovaný vykreslovacího jádra CG Analytic: světla scény, svět a barvy "
