@@ -48,6 +48,18 @@ def add_camera(location=(0.0, -10.0, 0.0), rotation=(math.pi / 2, 0.0, 0.0), siz
     return camera
 
 
+def grey_world(color=(0.1, 0.2, 0.3)):
+    """A world of one colour: its Background node's (5.x worlds always have nodes), else
+    its viewport colour."""
+    world = bpy.data.worlds.new("World")
+    bpy.context.scene.world = world
+    world.color = color
+    background = world.node_tree and world.node_tree.nodes.get("Background")
+    if background is not None:
+        background.inputs["Color"].default_value = (*color, 1.0)
+        background.inputs["Strength"].default_value = 1.0
+
+
 def add_point_cloud(name, centres, radii, pass_index=0):
     """A PointCloud object with ``centres`` ``(P, 3)`` and a ``radius`` attribute."""
     mesh = bpy.data.meshes.new(name)

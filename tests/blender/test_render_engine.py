@@ -25,6 +25,7 @@ from engine_scenes import (
     addon_module,
     enable_passes,
     exr_header,
+    grey_world,
     mixed_scene,
     read_exr,
     render_exr,
@@ -251,18 +252,6 @@ def test_esc_stops_the_render_before_anything_is_written(tmp_path):
         assert not np.any(passes["Combined"][..., :3])
     finally:
         bpy.utils.unregister_class(Interrupted)
-
-
-def grey_world(color=(0.1, 0.2, 0.3)):
-    """A world of one colour: its Background node's (5.x worlds always have nodes), else
-    its viewport colour."""
-    world = bpy.data.worlds.new("World")
-    bpy.context.scene.world = world
-    world.color = color
-    background = world.node_tree and world.node_tree.nodes.get("Background")
-    if background is not None:
-        background.inputs["Color"].default_value = (*color, 1.0)
-        background.inputs["Strength"].default_value = 1.0
 
 
 def test_a_frame_without_analytic_surfaces_shows_the_world(tmp_path):

@@ -14,7 +14,15 @@ the second frame's passes (nothing of the first frame's scene is kept).
 
 import bpy
 import numpy as np
-from engine_scenes import add_camera, add_sphere, addon_module, enable_passes, read_exr, render_exr
+from engine_scenes import (
+    add_camera,
+    add_sphere,
+    addon_module,
+    enable_passes,
+    grey_world,
+    read_exr,
+    render_exr,
+)
 
 
 def per_object_matrices(depsgraph, objects) -> np.ndarray:
@@ -69,9 +77,7 @@ def test_persistent_data_frames_show_what_changed_between_them(tmp_path):
     add_camera(size=(48, 32))
     scene = bpy.context.scene
     scene.render.use_persistent_data = True
-    world = bpy.data.worlds.new("White")
-    world.color = (1.0, 1.0, 1.0)
-    scene.world = world
+    grey_world((1.0, 1.0, 1.0))
     left = add_sphere("Left", (-2.0, 0.0, 0.0), 1.2, pass_index=1)
     left.color = (0.2, 0.5, 0.9, 1.0)
     enable_passes()
@@ -84,7 +90,9 @@ def test_persistent_data_frames_show_what_changed_between_them(tmp_path):
 
     index, rgb = frame("first.exr")
     assert (index == 1).sum() > 20 and not (index == 2).any()
-    np.testing.assert_allclose(rgb[index == 1], np.broadcast_to((0.2, 0.5, 0.9), rgb[index == 1].shape), rtol=1e-6)
+    np.testing.assert_allclose(
+        rgb[index == 1], np.broadcast_to((0.2, 0.5, 0.9), rgb[index == 1].shape), rtol=1e-6
+    )
     # between the frames: a colour, a pass index, a move and a new sphere
     left.color = (0.9, 0.3, 0.1, 1.0)
     left.pass_index = 3
@@ -93,7 +101,9 @@ def test_persistent_data_frames_show_what_changed_between_them(tmp_path):
     index, rgb = frame("second.exr")
     assert not (index == 1).any()
     assert (index == 3).sum() > 20 and (index == 2).sum() > 20
-    np.testing.assert_allclose(rgb[index == 3], np.broadcast_to((0.9, 0.3, 0.1), rgb[index == 3].shape), rtol=1e-6)
+    np.testing.assert_allclose(
+        rgb[index == 3], np.broadcast_to((0.9, 0.3, 0.1), rgb[index == 3].shape), rtol=1e-6
+    )
     np.testing.assert_allclose(rgb[index == 2], np.full(rgb[index == 2].shape, 0.8), rtol=1e-6)
     # the moved sphere: its pixels' mean column moved left
     columns = np.nonzero(index == 3)[1]
