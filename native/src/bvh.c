@@ -76,7 +76,7 @@ typedef struct {
 } subtree;
 
 typedef struct {
-    prim *prims;
+    prim *prims, *scratch; /* scratch: as many prims, for partitions */
     cg_node *nodes;
     int64_t node_count, node_capacity;
     int32_t depth, threads;
@@ -209,16 +209,17 @@ static void bin_block(void *context, int64_t begin, int64_t end) {
 }
 
 /* The bins of [begin, end): on every thread for large ranges (the same bins, merged in
- * block order), else in one pass. */
-static void bin_range(const builder *b, int64_t begin, int64_t end, int axis, double low,
-                      double scale, bins *out) {
+ * block order; the blocks' bins are returned, for the partition, to be freed), else in
+ * one pass (NULL returned). */
+static bins *bin_range(const builder *b, int64_t begin, int64_t end, int axis, double low,
+                       double scale, bins *out) {
     int64_t count = end - begin, blocks = (count + CG_BIN_BLOCK - 1) / CG_BIN_BLOCK;
     binning work = {b->prims, begin, axis, low, scale, NULL};
     if (b->threads != 1 && count > CG_TASK_SPHERES)
         work.blocks = malloc(sizeof(bins) * (size_t)blocks);
     if (!work.blocks) { /* one thread (or no memory for the blocks: the same bins) */
         bin_prims(b->prims, begin, end, axis, low, scale, out);
-        return;
+        return NULL;
     }
     cg_parallel_for(count, CG_BIN_BLOCK, b->threads, bin_block, &work);
     *out = work.blocks[0];
@@ -227,7 +228,67 @@ static void bin_range(const builder *b, int64_t begin, int64_t end, int axis, do
             out->count[i] += work.blocks[k].count[i];
             bounds_add(&out->bin[i], &work.blocks[k].bin[i]);
         }
-    free(work.blocks);
+    return work.blocks;
+}
+
+/* The partition of a split: prims whose bin is at most `best` go left, in order from
+ * the range's start, the others from its end backward, through the scratch array
+ * without a branch per prim, then back. Large ranges go in blocks on every thread: a
+ * block knows from its bins where its prims go, so the order is the one-pass order. */
+typedef struct {
+    prim *prims, *out; /* the range's first prim and its place in the scratch array */
+    int64_t count;
+    int axis, best;
+    double low, scale;
+    int64_t *lefts_before; /* per block: prims of the earlier blocks that go left (NULL:
+                            * one pass) */
+} partition;
+
+/* Partition the range's prims [begin, end), the first going to `low` (and the first
+ * that goes right to count - 1 - (begin - low)); returns the next left position. */
+static int64_t partition_prims(const partition *work, int64_t begin, int64_t end, int64_t low) {
+    int64_t high = work->count - 1 - (begin - low);
+    for (int64_t k = begin; k < end; ++k) {
+        int64_t goes_left = bin_of(&work->prims[k], work->axis, work->low, work->scale) <= work->best;
+        int64_t at = goes_left ? low : high;
+        work->out[at] = work->prims[k];
+        low += goes_left;
+        high -= 1 - goes_left;
+    }
+    return low;
+}
+
+static void partition_block(void *context, int64_t begin, int64_t end) {
+    const partition *work = context;
+    partition_prims(work, begin, end, work->lefts_before[begin / CG_BIN_BLOCK]);
+}
+
+static void copy_back_block(void *context, int64_t begin, int64_t end) {
+    const partition *work = context;
+    memcpy(&work->prims[begin], &work->out[begin], sizeof(prim) * (size_t)(end - begin));
+}
+
+/* Partition [begin, end) around bin `best` (blocks: bin_range's, or NULL); returns the
+ * first index of the right part. */
+static int64_t partition_range(const builder *b, int64_t begin, int64_t end, int axis,
+                               double low, double scale, int best, const bins *blocks) {
+    int64_t count = end - begin, block_count = (count + CG_BIN_BLOCK - 1) / CG_BIN_BLOCK;
+    partition work = {&b->prims[begin], &b->scratch[begin], count, axis, best, low, scale, NULL};
+    if (blocks) work.lefts_before = malloc(sizeof(int64_t) * (size_t)block_count);
+    if (!work.lefts_before) { /* one pass (or no memory for the counts: the same order) */
+        int64_t lefts = partition_prims(&work, 0, count, 0);
+        memcpy(work.prims, work.out, sizeof(prim) * (size_t)count);
+        return begin + lefts;
+    }
+    int64_t lefts = 0;
+    for (int64_t k = 0; k < block_count; ++k) {
+        work.lefts_before[k] = lefts;
+        for (int i = 0; i <= best; ++i) lefts += blocks[k].count[i];
+    }
+    cg_parallel_for(count, CG_BIN_BLOCK, b->threads, partition_block, &work);
+    cg_parallel_for(count, CG_BIN_BLOCK, b->threads, copy_back_block, &work);
+    free(work.lefts_before);
+    return begin + lefts;
 }
 
 /* Split [begin, end) (its bounds in *whole) in two by binned SAH over sphere centres;
@@ -249,7 +310,7 @@ static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth
     }
     double scale = CG_BINS / extent * (1.0 - 1e-9);
     bins binned;
-    bin_range(b, begin, end, axis, cmin[axis], scale, &binned);
+    bins *blocks = bin_range(b, begin, end, axis, cmin[axis], scale, &binned);
     double right_area[CG_BINS];
     int64_t right_count[CG_BINS];
     box3 acc;
@@ -276,21 +337,14 @@ static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth
         }
     }
     if (best < 0) {
+        free(blocks);
         mid = median_split(b, begin, end, axis);
         range_bounds(b, begin, mid, left);
         range_bounds(b, mid, end, right);
         return mid;
     }
-    /* Hoare's partition: [begin, i) left, (j, end) right; only misplaced pairs move */
-    int64_t i = begin, j = end - 1;
-    for (;;) {
-        while (i <= j && bin_of(&b->prims[i], axis, cmin[axis], scale) <= best) ++i;
-        while (i <= j && bin_of(&b->prims[j], axis, cmin[axis], scale) > best) --j;
-        if (i > j) break;
-        swap_prims(&b->prims[i], &b->prims[j]);
-        ++i;
-        --j;
-    }
+    int64_t i = partition_range(b, begin, end, axis, cmin[axis], scale, best, blocks);
+    free(blocks);
     bounds_empty(left);
     bounds_empty(right);
     for (int k = 0; k < CG_BINS; ++k) bounds_add(k <= best ? left : right, &binned.bin[k]);
@@ -398,7 +452,7 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
 }
 
 typedef struct {
-    prim *prims;
+    prim *prims, *scratch;
     subtree *subtrees;
     const int64_t *order; /* the subtrees, largest first */
 } subtree_work;
@@ -407,7 +461,7 @@ static void build_subtrees(void *context, int64_t begin, int64_t end) {
     subtree_work *work = context;
     for (int64_t k = begin; k < end; ++k) {
         subtree *s = &work->subtrees[work->order[k]];
-        builder b = {work->prims, NULL, 0, 0, 0, 1, 0, NULL, 0, 0};
+        builder b = {work->prims, work->scratch, NULL, 0, 0, 0, 1, 0, NULL, 0, 0};
         s->failed = build_node(&b, s->begin, s->end, s->depth, &s->extent) < 0 || b.failed;
         s->nodes = b.nodes;
         s->node_count = b.node_count;
@@ -435,7 +489,7 @@ static int join_subtrees(builder *b) {
             order[j] = order[j - 1];
             order[j - 1] = swap;
         }
-    subtree_work work = {b->prims, b->subtrees, order};
+    subtree_work work = {b->prims, b->scratch, b->subtrees, order};
     cg_parallel_for(n, 1, b->threads, build_subtrees, &work);
     free(order);
     int failed = 0;
@@ -508,9 +562,10 @@ cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *rad
     if (threads <= 0) threads = cg_processors();
     cg_bvh *bvh = calloc(1, sizeof(cg_bvh));
     int64_t blocks = (m + CG_BIN_BLOCK - 1) / CG_BIN_BLOCK;
-    builder b = {malloc(sizeof(prim) * (size_t)m), NULL, 0, 0, 0, threads, 0, NULL, 0, 0};
+    builder b = {malloc(sizeof(prim) * (size_t)m), malloc(sizeof(prim) * (size_t)m), NULL,
+                 0, 0, 0, threads, 0, NULL, 0, 0};
     prim_work prims = {b.prims, centers, radii, malloc(sizeof(bounds) * (size_t)blocks)};
-    if (!bvh || !b.prims || !prims.blocks) goto fail;
+    if (!bvh || !b.prims || !b.scratch || !prims.blocks) goto fail;
     cg_parallel_for(m, CG_BIN_BLOCK, threads, make_prims, &prims);
     bounds whole = prims.blocks[0];
     for (int64_t k = 1; k < blocks; ++k) bounds_add(&whole, &prims.blocks[k]);
@@ -540,12 +595,14 @@ cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *rad
      * later) */
     if (cg_isa_supported(CG_ISA_AVX2) && cg_bvh8_build(bvh) != CG_OK) goto fail;
     free(b.prims);
+    free(b.scratch);
     free(b.nodes);
     free(b.subtrees);
     free(prims.blocks);
     return bvh;
 fail:
     free(b.prims);
+    free(b.scratch);
     free(b.nodes);
     free(b.subtrees);
     free(prims.blocks);
