@@ -19,12 +19,13 @@ Implementations, in the same run, at one thread and at all cores (``os.cpu_count
   (float64, exact, bit-identical to numpy) with ``threads=1`` and ``threads=N``, end to
   end: validation, the BVH build inside the call, points and normals;
 - ``RayScene``: the public scene (``RayScene.from_spheres``) built once (its build
-  timed alone, beside Embree's ``rtcCommitScene``), then ``intersect`` (t, index,
+  timed alone on the query's threads, beside Embree's ``rtcCommitScene``), then ``intersect`` (t, index,
   points, normals, owners) and, on incoherent rays, ``occluded``, on each instruction
   set this CPU runs (``avx2``, the default, and ``baseline``, SSE2), 1 and N threads;
 - the native kernel alone (``native.SphereBVH.nearest``, the structure built
   beforehand), as Embree's ``rtcIntersect1`` is timed, per instruction set; its build
-  time and bytes per sphere are measured alone;
+  (on one thread and on all cores, the same tree) and bytes per sphere are measured
+  alone;
 - CG Geometry numpy: ``intersect_rays_spheres`` on the numpy backend (one thread);
 - Embree native: Debian's Embree 3 (``libembree3-3``), ``RTC_GEOMETRY_TYPE_SPHERE_POINT``
   (float32) through ``rtcIntersect1`` and ``rtcOccluded1`` at 1 and N threads (device
@@ -273,7 +274,7 @@ def native_kernel(origins, directions, centers, radii, repeats: int, threads=1, 
                 threads,
             )
             return {"seconds": seconds, "t": t}
-        build, bvh = best_time(lambda: native.SphereBVH(centers, radii), repeats)
+        build, bvh = best_time(lambda: native.SphereBVH(centers, radii, threads), repeats, threads)
         shared = origins.ndim == 1
         seconds, (t, _) = best_time(
             lambda: bvh.nearest(o, d, t_min, t_max, shared, threads), repeats, threads
@@ -291,7 +292,9 @@ def ray_scene(origins, directions, centers, radii, repeats: int, query: str, isa
     ``rtcCommitScene``); occluded rows give ``t`` 0 where occluded, inf elsewhere."""
     previous = native.set_isa(isa)
     try:
-        build, scene = best_time(lambda: RayScene.from_spheres(centers, radii), repeats)
+        build, scene = best_time(
+            lambda: RayScene.from_spheres(centers, radii, threads=threads), repeats, threads
+        )
         call = getattr(scene, query)
         seconds, result = best_time(
             lambda: call(origins, directions, threads=threads), repeats, threads
@@ -304,11 +307,13 @@ def ray_scene(origins, directions, centers, radii, repeats: int, query: str, isa
 
 
 def native_structure(centers, radii, repeats: int):
-    """The native BVH's build time (one thread) and bytes per sphere."""
-    build, bvh = best_time(lambda: native.SphereBVH(centers, radii), repeats)
+    """The native BVH's build time on one thread and on every core, and bytes per sphere."""
+    one, bvh = best_time(lambda: native.SphereBVH(centers, radii, 1), repeats, 1)
+    bvh.close()
+    every, bvh = best_time(lambda: native.SphereBVH(centers, radii, CORES), repeats, CORES)
     size = bvh.bytes / len(radii)
     bvh.close()
-    return build, size
+    return one, every, size
 
 
 def embree_library(work: pathlib.Path):
@@ -728,15 +733,15 @@ def print_targets(measured, structures, render, all_scenes):
         )
     for scene_name, limit in BUILD_TARGETS.items():
         count = len(all_scenes[scene_name][1])
-        build = structures[scene_name][0]
+        one, every, _ = structures[scene_name]
         scene = measured.get((scene_name, "incoherent", scene_row("intersect", ISAS[0], 1)))
         embree = measured.get((scene_name, "incoherent", EMBREE_1))
         embree_text = f", Embree rtcCommitScene {embree['build']:.3f} s" if embree else ""
         print(
-            f"  build, {count:,} spheres: ≤ {limit} s  measured {build:.3f} s"
-            f" (RayScene {scene['build']:.3f} s{embree_text})"
+            f"  build, {count:,} spheres: ≤ {limit} s  measured {one:.3f} s on 1 thread,"
+            f" {every:.3f} s on {CORES} (RayScene {scene['build']:.3f} s{embree_text})"
         )
-    sizes = ", ".join(f"{name}: {size:.0f}" for name, (_, size) in structures.items())
+    sizes = ", ".join(f"{name}: {size:.0f}" for name, (*_, size) in structures.items())
     print(f"  memory: ≤ {MEMORY_TARGET:.0f} bytes per sphere  measured {sizes}")
     for scene_name in ("1,000 spheres", "100,000 spheres", "1,000,000 points"):
         if ONE_THREAD_CLOCK["clock"] is not time.perf_counter:
