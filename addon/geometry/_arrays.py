@@ -13,11 +13,14 @@ from .tolerances import is_zero_length
 SIGN_TIE_TOLERANCE = 1e-9
 
 
-def as_float_array(values, name: str, width: int = 3) -> tuple[np.ndarray, bool]:
+def as_float_array(
+    values, name: str, width: int = 3, check_finite: bool = True
+) -> tuple[np.ndarray, bool]:
     """Return ``values`` as a float64 array of shape ``(N, width)`` and whether it was one row.
 
     Accepts ``(width,)`` (one element) or ``(N, width)``. Raises
-    :class:`NonFiniteInputError` on NaN or infinity and ``ValueError`` on a wrong shape.
+    :class:`NonFiniteInputError` on NaN or infinity (unless ``check_finite`` is false:
+    the caller checks) and ``ValueError`` on a wrong shape.
     """
     array = real_array(values, name)
     single = array.ndim == 1
@@ -27,7 +30,8 @@ def as_float_array(values, name: str, width: int = 3) -> tuple[np.ndarray, bool]
         raise ValueError(
             f"{name} must have shape ({width},) or (N, {width}), not {np.shape(values)}"
         )
-    require_finite(array, name)
+    if check_finite:
+        require_finite(array, name)
     return array, single
 
 

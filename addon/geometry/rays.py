@@ -20,9 +20,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ._arrays import as_float_array, real_array
+from ._arrays import as_float_array, real_array, require_finite
 from .errors import DegenerateGeometryError, NonFiniteInputError
-from .tolerances import is_zero_length, largest_magnitude, too_large
+from .tolerances import LARGEST_MAGNITUDE, is_zero_length, largest_magnitude, too_large
 
 # Ray/element pairs evaluated at once by the numpy kernels (bounds their temporary
 # memory to a few tens of MB).
@@ -155,13 +155,22 @@ def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
     ValueError
         On shapes that do not broadcast.
     """
-    origins, single_origin = as_float_array(origins, "ray origin")
-    directions, single_direction = as_float_array(directions, "ray direction")
-    require_magnitudes(origins, "ray origin")
-    require_magnitudes(directions, "ray direction")
+    origins, single_origin = as_float_array(origins, "ray origin", check_finite=False)
+    directions, single_direction = as_float_array(directions, "ray direction", check_finite=False)
+    # one scan of each array decides both checks: its largest magnitude is NaN or
+    # infinite exactly where it holds such a value (the errors come in the same order)
+    named = ((origins, "ray origin"), (directions, "ray direction"))
+    largest = [largest_magnitude(array) for array, _ in named]
+    for (array, name), value in zip(named, largest, strict=True):
+        if not np.isfinite(value):
+            require_finite(array, name)
+    for (array, name), value in zip(named, largest, strict=True):
+        if value > LARGEST_MAGNITUDE:
+            require_magnitudes(array, name)
     with np.errstate(under="ignore"):
         squared = np.einsum("ij,ij->i", directions, directions)
-    if np.any(is_zero_length(np.sqrt(squared))):
+    # sqrt is monotonic, so the shortest direction decides
+    if is_zero_length(np.sqrt(np.min(squared, initial=np.inf))):
         raise DegenerateGeometryError(
             "ray direction has zero length (1e-06 or less); give a non-zero vector"
         )

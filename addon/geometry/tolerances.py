@@ -42,8 +42,9 @@ def is_zero_length(lengths) -> np.ndarray:
 
 
 def largest_magnitude(array: np.ndarray) -> float:
-    """The largest absolute value in ``array`` (0 for an empty one)."""
-    return float(np.max(np.abs(array), initial=0.0))
+    """The largest absolute value in ``array`` (0 for an empty one; NaN where it holds a
+    NaN), from its largest and smallest values: no temporary array."""
+    return float(np.maximum(np.max(array, initial=0.0), -np.min(array, initial=0.0)))
 
 
 def too_large(array: np.ndarray) -> bool:
