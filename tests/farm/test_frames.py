@@ -21,7 +21,7 @@ from farm_helpers import FRAMES, frame_bytes, make_scene
 from cg_farm import FarmInputError, FrameSettings, render_on_cluster, verify
 from cg_farm.cluster import run_prefix
 from cg_farm.files import sha256_of_file
-from cg_farm.frames import ExtensionPlugin
+from cg_farm.frames import BlendInput, ExtensionPlugin
 from cg_farm.manifest import Manifest, frame_file_name
 
 
@@ -154,8 +154,9 @@ def test_workers_can_run_a_blender_executable(
 def test_a_blender_child_killed_mid_run_is_started_again(
     local_client, animated_blend, extension_zip, reference_frames, tmp_path
 ):
-    """Blender itself dies (a crash, say), not the worker: the task it died in fails and
-    runs again, the worker starts a new Blender, and the frames are the same."""
+    """Blender itself dies (a crash, say), not the worker: the task it died in (if any)
+    fails and runs again, the worker starts a new Blender for its next request, and the
+    frames are the same."""
 
     plugin = ExtensionPlugin(extension_zip.name, extension_zip.read_bytes()).name
 
@@ -177,6 +178,18 @@ def test_a_blender_child_killed_mid_run_is_started_again(
     )
     assert killed and summary.count == 8
     assert frame_bytes(tmp_path) == reference_frames
+    # the killed child's worker may have had no frame left to render: a request on
+    # each worker is the next request it gets either way
+    blend = BlendInput.read(animated_blend)
+
+    def ask_the_child():
+        from cg_farm.blender import local_copy
+        from cg_farm.frames import _children
+
+        path = local_copy(blend.name, blend.sha256, blend.data)
+        return _children[plugin].call("scene_info", path, blend.name)["frame_end"]
+
+    assert list(local_client.run(ask_the_child).values()) == [8, 8]
     alive = list(local_client.run(child_pids).values())
     assert killed[0] not in alive and None not in alive and len(alive) == 2
 
