@@ -200,6 +200,7 @@ def ambient_occlusion(
     distance=np.inf,
     seed: int = 0,
     keys=None,
+    bvh=None,
 ) -> np.ndarray:
     """The unoccluded fraction of ``samples`` cosine-weighted rays per point, in ``[0, 1]``.
 
@@ -217,6 +218,10 @@ def ambient_occlusion(
     keys : (N,) array_like of int, optional
         Each point's key for the random numbers (default ``arange(N)``): a point keeps
         its rays whatever other points are shaded with it.
+    bvh : native.SphereBVH, optional
+        The native backend's BVH of ``surfaces`` already built (its spheres joined in
+        casting order, as a render's caster builds it), so that a render shading its
+        pixels in steps builds it once; None: built here for the call.
 
     Returns
     -------
@@ -242,7 +247,9 @@ def ambient_occlusion(
     spheres = joined_spheres(surfaces) if backend() == "native" and len(points) else None
     if spheres is not None:  # every step natively (cg_bvh_ambient_occlusion), same bits
         points, normals, _ = prepare_rays(points, normals)  # the occlusion rays' checks
-        bvh = native.SphereBVH(spheres.centers, spheres.radii)
+        owned = bvh is None
+        if owned:
+            bvh = native.SphereBVH(spheres.centers, spheres.radii)
         try:
             return bvh.ambient_occlusion(
                 points,
@@ -253,7 +260,8 @@ def ambient_occlusion(
                 seed_offset(seed),
             )
         finally:
-            bvh.close()
+            if owned:
+                bvh.close()
     visible = np.empty(len(points))
     for start in range(0, len(points), POINTS_PER_BLOCK):
         rows = slice(start, min(start + POINTS_PER_BLOCK, len(points)))

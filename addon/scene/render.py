@@ -304,6 +304,7 @@ class RenderJob:
             self.ao_distance,
             AO_SEED,
             keys,
+            bvh=self.caster.bvh if self.caster.native else None,  # built once per frame
         )
         return fraction
 

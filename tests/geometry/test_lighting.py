@@ -178,6 +178,13 @@ def test_native_ambient_occlusion_has_the_bits_of_numpys(samples, distance, seed
         finally:
             native.set_isa(before)
         np.testing.assert_array_equal(got.view(np.int64), expected.view(np.int64), err_msg=isa)
+    # a BVH built beforehand over the joined spheres (a render's) gives the same bits
+    joined = SphereGroup.join(scene.spheres, *scene.extra)
+    bvh = native.SphereBVH(joined.centers, joined.radii)
+    for _ in range(2):  # the second call: the BVH stays open, the caller's to close
+        got = ambient_occlusion(scene, points, normals, samples, distance, seed, keys, bvh=bvh)
+        np.testing.assert_array_equal(got.view(np.int64), expected.view(np.int64))
+    bvh.close()
     points[5] = np.nan  # bad input: the same error either way
     for backend in ("numpy", "native"):
         previous = set_backend(backend)
