@@ -136,8 +136,9 @@ def cryptomatte_ranks(job: RenderJob, depth: int):
 # (an animation's frames, repeated stills): a frame's passes go into Blender's render
 # result before the next frame starts.
 FRAME_BUFFERS = {}
-# Where the native frame (RenderJob.write_passes) writes the engine's passes.
-NATIVE_PASSES = {
+# Blender pass name → the native frame's array of it (render.NATIVE_PASSES, written by
+# RenderJob.write_passes).
+NATIVE_PASS_ARRAYS = {
     "Combined": "combined",
     "Depth": "depth",
     "Normal": "normal",
@@ -171,7 +172,7 @@ def write_natively(job: RenderJob, names) -> bool:
         return False
     owner, element, point_group = hits
     tables = hit_values(job, owner, np.where(point_group, element, -1), names)
-    natives = [NATIVE_PASSES[n] for n in names if n in NATIVE_PASSES]
+    natives = [NATIVE_PASS_ARRAYS[n] for n in names if n in NATIVE_PASS_ARRAYS]
     return job.write_passes(natives, tables, FRAME_BUFFERS)
 
 
@@ -179,7 +180,9 @@ def frame_passes(job: RenderJob, names) -> dict:
     """The passes ``names`` of the finished ``job``: name → ``(N, channels)`` float32."""
     wanted = set(names)
     if job.passes is not None:
-        arrays = {name: job.passes[NATIVE_PASSES[name]] for name in wanted & set(NATIVE_PASSES)}
+        arrays = {
+            name: job.passes[NATIVE_PASS_ARRAYS[name]] for name in wanted & set(NATIVE_PASS_ARRAYS)
+        }
         values = job.table_passes()
     else:
         arrays, values = reference_passes(job, names), hit_values(job, job.owner, job.point, names)
