@@ -519,6 +519,68 @@ static int join_subtrees(builder *b) {
     return nodes ? 0 : -1;
 }
 
+/* Spheres under child slot `child` (a leaf, or inner node), counted up to `limit` (the
+ * count stops growing past it); the first of them (BVH order) in *first. */
+static int64_t spheres_below(const cg_node *nodes, uint32_t child, int64_t limit,
+                             int64_t *first) {
+    if (child & CG_LEAF) {
+        *first = (child & ~CG_LEAF) >> 3;
+        return (child & 7) + 1;
+    }
+    const cg_node *node = &nodes[child];
+    int64_t count = 0, start = 0;
+    for (int c = 0; c < CG_BVH_WIDTH && count <= limit; ++c) {
+        if (!(node->used >> c & 1)) continue;
+        int64_t begin;
+        count += spheres_below(nodes, node->child[c], limit - count, &begin);
+        if (c == 0) start = begin;
+    }
+    *first = start;
+    return count;
+}
+
+/* The 4-wide tree with every inner child of at most CG_LEAF_MAX spheres made one leaf
+ * of them (the spheres under a child are consecutive), the nodes kept in their order
+ * (parents come before their children). The build splits down to CG_LEAF_TARGET and the
+ * 8-wide collapse follows those splits (so it runs first); but as a 4-wide node of two
+ * or three small leaves such a child costs a visit and 128 bytes more than one leaf of
+ * up to eight. 100,000 random spheres: 18,089 nodes become 7,563 (23.2 bytes a sphere
+ * become 9.7); baseline incoherent rays 11 % faster there (3 % on 1,000), point queries
+ * 6-12 % faster, camera packets 5 % faster on a million points and 3-4 % slower on
+ * 1,000 spheres (bench/README.md). Returns the new node count. */
+static int64_t merge_small_children(cg_node *nodes, int64_t count) {
+    /* kept[i]: node i's new index, or -1 once no kept node points to it */
+    int64_t *kept = malloc(sizeof(int64_t) * (size_t)count);
+    if (!kept) return count; /* the tree stays as built: the same hits, only larger */
+    for (int64_t i = 0; i < count; ++i) kept[i] = -1;
+    kept[0] = 0;
+    int64_t next = 0;
+    for (int64_t i = 0; i < count; ++i) { /* parents come before their children */
+        if (kept[i] < 0) continue;
+        kept[i] = next++;
+        cg_node *node = &nodes[i];
+        for (int c = 0; c < CG_BVH_WIDTH; ++c) {
+            uint32_t child = node->child[c];
+            if (!(node->used >> c & 1) || (child & CG_LEAF)) continue;
+            int64_t first;
+            int64_t spheres = spheres_below(nodes, child, CG_LEAF_MAX, &first);
+            if (spheres <= CG_LEAF_MAX)
+                node->child[c] = CG_LEAF | (uint32_t)(first << 3) | (uint32_t)(spheres - 1);
+            else kept[child] = 0; /* kept; numbered when reached */
+        }
+    }
+    for (int64_t i = 0; i < count; ++i) {
+        if (kept[i] < 0) continue;
+        cg_node *node = &nodes[kept[i]];
+        *node = nodes[i];
+        for (int c = 0; c < CG_BVH_WIDTH; ++c)
+            if ((node->used >> c & 1) && !(node->child[c] & CG_LEAF))
+                node->child[c] = (uint32_t)kept[node->child[c]];
+    }
+    free(kept);
+    return next;
+}
+
 typedef struct {
     prim *prims;
     const double *centers, *radii;
@@ -581,19 +643,22 @@ cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *rad
     if (!bvh->spheres || !bvh->index) goto fail;
     sphere_work spheres = {bvh, b.prims, radii};
     cg_parallel_for(m, CG_BIN_BLOCK, threads, copy_spheres, &spheres);
-    /* the nodes on cache-line boundaries (a node is two lines), in one block of memory
-     * allocated with room to align (malloc aligns to 16 bytes only) */
-    bvh->node_memory = malloc(sizeof(cg_node) * (size_t)b.node_count + CG_NODE_ALIGN);
-    if (!bvh->node_memory) goto fail;
-    uintptr_t address = (uintptr_t)bvh->node_memory;
-    bvh->nodes = (cg_node *)(address + (CG_NODE_ALIGN - address % CG_NODE_ALIGN) % CG_NODE_ALIGN);
-    memcpy(bvh->nodes, b.nodes, sizeof(cg_node) * (size_t)b.node_count);
-    bvh->node_count = b.node_count;
     bvh->sphere_count = m;
     bvh->depth = b.depth;
     /* the 8-wide tree, wherever an 8-wide traversal can run (whichever ISA is chosen
-     * later) */
+     * later), collapsed from the 4-wide tree as built; then the 4-wide tree's small
+     * children become leaves */
+    bvh->nodes = b.nodes;
+    bvh->node_count = b.node_count;
     if (cg_isa_supported(CG_ISA_AVX2) && cg_bvh8_build(bvh) != CG_OK) goto fail;
+    bvh->node_count = merge_small_children(b.nodes, b.node_count);
+    /* the nodes on cache-line boundaries (a node is two lines), in one block of memory
+     * allocated with room to align (malloc aligns to 16 bytes only) */
+    bvh->node_memory = malloc(sizeof(cg_node) * (size_t)bvh->node_count + CG_NODE_ALIGN);
+    if (!bvh->node_memory) goto fail;
+    uintptr_t address = (uintptr_t)bvh->node_memory;
+    bvh->nodes = (cg_node *)(address + (CG_NODE_ALIGN - address % CG_NODE_ALIGN) % CG_NODE_ALIGN);
+    memcpy(bvh->nodes, b.nodes, sizeof(cg_node) * (size_t)bvh->node_count);
     free(b.prims);
     free(b.scratch);
     free(b.nodes);
