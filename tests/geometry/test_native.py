@@ -228,6 +228,52 @@ def test_the_bvh_is_the_same_tree_whatever_the_build_threads():
                 bvh.close()
 
 
+def test_small_clusters_made_leaves_keep_every_hit():
+    """Clusters of 1 to 11 spheres far apart: a subtree of at most eight spheres becomes
+    one leaf of the 4-wide tree (which the baseline ISA, the camera packets, occlusion
+    and the point queries walk), a larger one stays a node. Rays aimed at the spheres,
+    random ones and camera rays from one origin give numpy's bits on every ISA; the
+    occlusion is numpy's hit within the interval."""
+    rng = np.random.default_rng(37)
+    sizes = rng.integers(1, 12, 250)
+    seeds = np.repeat(rng.uniform(-20, 20, (250, 3)), sizes, axis=0)
+    centers = seeds + rng.normal(size=(len(seeds), 3)) * 0.3
+    radii = rng.uniform(0.05, 0.4, len(seeds))
+    o, d = random_rays(rng, 6000, 22.0)
+    d[:3000] = centers[rng.integers(0, len(centers), 3000)] - o[:3000]
+    hits = assert_same_bits(intersect_rays_spheres, o, d, centers, radii)
+    assert hits.hit[:3000].mean() > 0.9 and 0 < hits.hit[3000:].sum() < 3000
+    origin = np.array([0.0, -60.0, 0.0])
+    aim = centers[rng.integers(0, len(centers), 4000)] - origin
+    hits = assert_same_bits(
+        intersect_rays_spheres, origin, aim + rng.normal(size=aim.shape) * 0.2, centers, radii
+    )
+    assert 0.3 < hits.hit.mean() < 1.0
+    t_max = rng.uniform(0.0, 30.0, 6000)
+    nearest = cast(intersect_rays_spheres, o, d, centers, radii, 0.0, t_max, name="numpy")
+    for isa in native.supported_isas():
+        occluded = on_isa(
+            isa, native.occluded_rays_spheres, o, d, centers, radii, np.zeros(6000), t_max, 1
+        )
+        np.testing.assert_array_equal(occluded, nearest.hit, err_msg=isa)
+    assert 100 < nearest.hit.sum() < 5900
+
+
+@pytest.mark.parametrize(
+    "count, low, high", [(1000, 0.1, 0.6), (100_000, 0.01, 0.06), (300_000, 0.007, 0.04)]
+)
+def test_the_structure_takes_at_most_64_bytes_a_sphere(count, low, high):
+    """The BVH of the benchmark's random spheres (issue 22's target: at most 64 bytes a
+    sphere: both trees, the spheres in BVH order, the index map); the 4-wide tree as
+    built, before its small children become leaves, takes 73, 70 and 76."""
+    rng = np.random.default_rng(count)
+    bvh = native.SphereBVH(rng.uniform(-10, 10, (count, 3)), rng.uniform(low, high, count))
+    try:
+        assert 32 * count < bvh.bytes <= 64 * count
+    finally:
+        bvh.close()
+
+
 def test_the_digest_tells_trees_apart():
     """A digest that cannot differ would prove nothing: one radius changed, or the
     spheres given in another order, give another digest; a closed BVH gives 0."""
