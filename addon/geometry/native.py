@@ -44,6 +44,8 @@ _i64, _i32 = ctypes.c_int64, ctypes.c_int32
 _RAYS = [_i64, _double_p, _double_p, _double_p, _double_p]
 # distance, point, normal, index and inside count of point queries
 _CLOSEST_OUT = [_double_p, _double_p, _double_p, _int64_p, ctypes.POINTER(ctypes.c_int32)]
+# t, index, point, normal, group, owner and element of cg_bvh_nearest_hits
+_HITS_OUT = [_double_p, _int64_p, _double_p, _double_p, _int64_p, _int64_p, _int64_p]
 _SIGNATURES = {
     "cg_abi_version": (_i32, []),
     "cg_processor_count": (_i32, []),
@@ -74,7 +76,12 @@ _SIGNATURES = {
     "cg_bvh_bytes": (_i64, [ctypes.c_void_p]),
     "cg_bvh_digest": (ctypes.c_uint64, [ctypes.c_void_p]),
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
+    "cg_bvh_nearest_hits": (
+        _i32,
+        [ctypes.c_void_p, *_RAYS, _double_p, _int64_p, _int64_p, _i64, *_HITS_OUT, _i32],
+    ),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
+    "cg_rows_scan": (_i32, [_i64, _double_p, _double_p, _double_p]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
     "cg_bvh_closest": (_i32, [ctypes.c_void_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
     "cg_ellipsoids_closest": (_i32, [_i64, _double_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
@@ -455,6 +462,44 @@ class SphereBVH:
         )
         return t, index
 
+    def nearest_hits(self, origins, directions, t_min, t_max, centers, labels=None, threads=None):
+        """:meth:`nearest` and, in the same pass, each hit's point and unit outward normal
+        as :func:`sphere_hit_geometry` gives them (``centers``: the spheres this BVH was
+        built from) and, with ``labels = (owner, element, group)`` (two ``(M,)`` int64
+        arrays and the group's position), the hit's labels: ``group``, ``owner[index]``,
+        ``element[index]``, -1 each on a miss.
+
+        Returns ``(t, index, point, normal, group, owner, element)``, the last three None
+        without ``labels``."""
+        count, rays = _rays(origins, directions, t_min, t_max)
+        _array(centers, np.float64, (self.count, 3), "centers")
+        t, index = np.empty(count), np.empty(count, dtype=np.int64)
+        point, normal = np.empty((count, 3)), np.empty((count, 3))
+        owner = element = None
+        position, found = 0, (None, None, None)
+        if labels is not None:
+            owner, element, position = labels
+            _array(owner, np.int64, (self.count,), "owner")
+            _array(element, np.int64, (self.count,), "element")
+            found = tuple(np.empty(count, dtype=np.int64) for _ in range(3))
+        _check(
+            _library().cg_bvh_nearest_hits(
+                self._handle,
+                count,
+                *rays,
+                _pointer(centers, _double_p),
+                *(None if a is None else _pointer(a, _int64_p) for a in (owner, element)),
+                int(position),
+                _pointer(t, _double_p),
+                _pointer(index, _int64_p),
+                _pointer(point, _double_p),
+                _pointer(normal, _double_p),
+                *(None if a is None else _pointer(a, _int64_p) for a in found),
+                thread_count(threads),
+            )
+        )
+        return (t, index, point, normal, *found)
+
     def render(
         self, centers, grid, begin, end, lights=None, image=False, threads=None, points=False
     ):
@@ -807,6 +852,22 @@ def all_hits_rays_spheres(
         if owned:
             bvh.close()
     return offsets, t, index, entering.view(bool)
+
+
+def rows_scan(rows) -> tuple[float, float] | None:
+    """``(largest magnitude, smallest squared row length)`` of ``rows (N, 3)`` in one pass
+    (NaN, NaN when a value is NaN), as :func:`.rays.prepare_rays` checks them; None when
+    the library is not loaded or ``rows`` is not a C-contiguous float64 array."""
+    library = load()
+    if library is None or not (rows.dtype == np.float64 and rows.flags.c_contiguous):
+        return None
+    largest, shortest = ctypes.c_double(), ctypes.c_double()
+    _check(
+        library.cg_rows_scan(
+            len(rows), _pointer(rows, _double_p), ctypes.byref(largest), ctypes.byref(shortest)
+        )
+    )
+    return largest.value, shortest.value
 
 
 def sphere_hit_geometry(origins, directions, centers, t, index, threads=None):

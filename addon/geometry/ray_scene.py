@@ -441,18 +441,12 @@ class RayScene:
             group = built.group
             if not len(group):
                 continue
-            limit = t_max if best is None else np.minimum(t_max, best.t)
-            hits = _group_nearest(built, origins, directions, t_min, limit, threads)
             if best is None:  # the first group's hits are the best so far, as they are
-                found = {}
-                if labels:
-                    found = {
-                        "group": _position_or_miss(hits.index, position),
-                        "owner": np.append(group.owner, -1)[hits.index],
-                        "element": np.append(group.element, -1)[hits.index],
-                    }
-                best = SceneHits(**vars(hits), **found)
+                best = _first_hits(built, position, origins, directions, t_min, t_max, threads,
+                                   labels)  # fmt: skip
                 continue
+            limit = np.minimum(t_max, best.t)
+            hits = _group_nearest(built, origins, directions, t_min, limit, threads)
             closer = np.flatnonzero(hits.t < best.t)
             chosen = hits.index[closer]
             for name in ("t", "index", "point", "normal"):
@@ -540,6 +534,33 @@ def _position_or_miss(index, position: int) -> np.ndarray:
     group *= position + 1
     group -= 1
     return group
+
+
+def _first_hits(
+    built: BuiltGroup, position: int, origins, directions, t_min, t_max, threads, labels: bool
+) -> SceneHits:
+    """The nearest hits on a scene's first group ``built`` (at ``position``) with their
+    labels (``group``, ``owner``, ``element``; None each without ``labels``): on a native
+    BVH, hits, points, normals and labels in the traversal's one pass."""
+    group = built.group
+    if built.bvh is not None and backend() == "native":
+        found = None
+        if labels:
+            found = (np.ascontiguousarray(group.owner), np.ascontiguousarray(group.element))
+            found += (position,)
+        t, index, point, normal, *found = built.bvh.nearest_hits(
+            origins, directions, t_min, t_max, group.centers, found, threads
+        )
+        return SceneHits(t, index, point, normal, *found)
+    hits = _group_nearest(built, origins, directions, t_min, t_max, threads)
+    found = {}
+    if labels:
+        found = {
+            "group": _position_or_miss(hits.index, position),
+            "owner": np.append(group.owner, -1)[hits.index],
+            "element": np.append(group.element, -1)[hits.index],
+        }
+    return SceneHits(**vars(hits), **found)
 
 
 def _group_nearest(built: BuiltGroup, origins, directions, t_min, t_max, threads) -> RayHits:

@@ -20,7 +20,9 @@ from typing import NamedTuple
 
 import numpy as np
 
+from . import native
 from ._arrays import as_float_array, real_array, require_finite
+from .backend import backend
 from .errors import DegenerateGeometryError, NonFiniteInputError
 from .tolerances import LARGEST_MAGNITUDE, is_zero_length, largest_magnitude, too_large
 
@@ -158,19 +160,24 @@ def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
     origins, single_origin = as_float_array(origins, "ray origin", check_finite=False)
     directions, single_direction = as_float_array(directions, "ray direction", check_finite=False)
     # one scan of each array decides both checks: its largest magnitude is NaN or
-    # infinite exactly where it holds such a value (the errors come in the same order)
+    # infinite exactly where it holds such a value (the errors come in the same order);
+    # on the native backend that one pass also gives the shortest squared row
     named = ((origins, "ray origin"), (directions, "ray direction"))
-    largest = [largest_magnitude(array) for array, _ in named]
+    native_backend = backend() == "native"
+    scans = [native.rows_scan(array) if native_backend else None for array, _ in named]
+    largest = [
+        largest_magnitude(array) if scan is None else scan[0]
+        for (array, _), scan in zip(named, scans, strict=True)
+    ]
     for (array, name), value in zip(named, largest, strict=True):
         if not np.isfinite(value):
             require_finite(array, name)
     for (array, name), value in zip(named, largest, strict=True):
         if value > LARGEST_MAGNITUDE:
             require_magnitudes(array, name)
-    with np.errstate(under="ignore"):
-        squared = np.einsum("ij,ij->i", directions, directions)
     # sqrt is monotonic, so the shortest direction decides
-    if is_zero_length(np.sqrt(np.min(squared, initial=np.inf))):
+    shortest = _shortest_squared(directions) if scans[1] is None else scans[1][1]
+    if is_zero_length(np.sqrt(shortest)):
         raise DegenerateGeometryError(
             "ray direction has zero length (1e-06 or less); give a non-zero vector"
         )
@@ -185,6 +192,13 @@ def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
         np.ascontiguousarray(directions),
         single_origin and single_direction,
     )
+
+
+def _shortest_squared(directions: np.ndarray) -> float:
+    """The smallest squared length of the rows of ``directions`` (inf for none)."""
+    with np.errstate(under="ignore"):
+        squared = np.einsum("ij,ij->i", directions, directions)
+    return float(np.min(squared, initial=np.inf))
 
 
 def require_magnitudes(array: np.ndarray, name: str) -> None:

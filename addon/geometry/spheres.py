@@ -136,8 +136,11 @@ def intersect_prepared(
             t, index = native.nearest_sphere_hits(
                 origins, directions, centers, radii, t_min, t_max, threads
             )
-        else:
-            t, index = bvh.nearest(origins, directions, t_min, t_max, threads=threads)
+        else:  # points and normals in the traversal's pass
+            t, index, point, normal, *_ = bvh.nearest_hits(
+                origins, directions, t_min, t_max, centers, threads=threads
+            )
+            return RayHits(t=t, index=index, point=point, normal=normal)
     else:
         t, index = nearest_sphere_hits(origins, directions, centers, radii, t_min, t_max, grid)
     return sphere_hit_geometry(origins, directions, centers, t, index, threads)

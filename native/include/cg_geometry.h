@@ -111,6 +111,13 @@ CG_API int32_t cg_spheres_occluded_brute(int64_t n, const double *origins,
                                          const double *centers, const double *radii,
                                          uint8_t *occluded_out, int32_t threads);
 
+/* The checks of n rows (x, y, z) of ray input in one pass: *largest_out the largest
+ * magnitude (NaN when a value is NaN, 0 for none), *shortest_out the smallest squared
+ * row length (x x + z z) + y y, numpy's einsum order (NaN when a value is NaN, inf for
+ * none). */
+CG_API int32_t cg_rows_scan(int64_t n, const double *rows, double *largest_out,
+                            double *shortest_out);
+
 /* Points o + t d and unit outward normals of chosen hits (t, index as the nearest-hit
  * functions leave them); NaN rows where index < 0. index values must be < m. */
 CG_API int32_t cg_spheres_hit_geometry(int64_t n, const double *origins,
@@ -155,6 +162,19 @@ CG_API int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origin
                               const double *directions, const double *t_min,
                               const double *t_max, int32_t shared_origin, double *t_out,
                               int64_t *index_out, int32_t threads);
+
+/* cg_bvh_nearest, and in the same pass what a scene's hit holds: the point o + t d and
+ * unit outward normal of each hit as cg_spheres_hit_geometry writes them (centers: the
+ * m spheres the BVH was built from, in their order; NaN rows on a miss), and, when
+ * owner and element (m entries each) are not NULL, the labels group_out[i] = group,
+ * owner_out[i] = owner[index], element_out[i] = element[index] (-1 each on a miss). */
+CG_API int32_t cg_bvh_nearest_hits(const cg_bvh *bvh, int64_t n, const double *origins,
+                                   const double *directions, const double *t_min,
+                                   const double *t_max, const double *centers,
+                                   const int64_t *owner, const int64_t *element,
+                                   int64_t group, double *t_out, int64_t *index_out,
+                                   double *point_out, double *normal_out, int64_t *group_out,
+                                   int64_t *owner_out, int64_t *element_out, int32_t threads);
 
 /* Any hit through the BVH (the traversal stops at the first hit found). */
 CG_API int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origins,

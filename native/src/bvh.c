@@ -1162,6 +1162,15 @@ void cg_bvh_visit(const cg_bvh *bvh, const double *o, const double *d, double t_
 
 /* --- entry points -------------------------------------------------------------------- */
 
+/* The outputs of cg_bvh_nearest_hits beyond t and index (point_out NULL: none). */
+typedef struct {
+    const double *centers;
+    const int64_t *owner, *element;
+    int64_t group;
+    double *point_out, *normal_out;
+    int64_t *group_out, *owner_out, *element_out;
+} hit_details;
+
 typedef struct {
     const cg_bvh *bvh;
     const double *origins, *directions, *t_min, *t_max;
@@ -1170,7 +1179,21 @@ typedef struct {
     double *t_out;
     int64_t *index_out;
     uint8_t *occluded_out;
+    hit_details details; /* what cg_bvh_nearest_hits writes besides t and index */
 } trace_job;
+
+/* What a nearest hit of ray `ray` (o, d, t, index) holds besides t and index, written
+ * as the block traces: its point and normal, and its labels. */
+static void write_details(const hit_details *details, int64_t ray, const double *o,
+                          const double *d, double t, int64_t index) {
+    cg_hit_geometry(o, d, t, index, details->centers, details->point_out + 3 * ray,
+                    details->normal_out + 3 * ray);
+    if (!details->owner) return;
+    int hit = index >= 0;
+    details->group_out[ray] = hit ? details->group : -1;
+    details->owner_out[ray] = hit ? details->owner[index] : -1;
+    details->element_out[ray] = hit ? details->element[index] : -1;
+}
 
 /* Rays a block gathers at once when it traces in cg_ray_order's order: copied into
  * contiguous local arrays (independent loads, fast), traced, the results scattered. */
@@ -1210,10 +1233,15 @@ void cg_bvh_nearest_run(const cg_bvh *bvh, const cg_offset *offsets, int64_t cou
 
 static void nearest_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
+    const hit_details *details = job->details.point_out ? &job->details : NULL;
     if (!job->order) {
         cg_bvh_nearest_run(job->bvh, job->offsets, end - begin, job->origins + 3 * begin,
                            job->directions + 3 * begin, job->t_min + begin, job->t_max + begin,
                            job->t_out + begin, job->index_out + begin);
+        if (details)
+            for (int64_t i = begin; i < end; ++i)
+                write_details(details, i, job->origins + 3 * i, job->directions + 3 * i,
+                              job->t_out[i], job->index_out[i]);
         return;
     }
     double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS], high[GATHERED_RAYS];
@@ -1233,6 +1261,7 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
         for (int64_t i = 0; i < count; ++i) {
             job->t_out[rays[i]] = t[i];
             job->index_out[rays[i]] = index[i];
+            if (details) write_details(details, rays[i], o + 3 * i, d + 3 * i, t[i], index[i]);
         }
     }
 }
@@ -1294,10 +1323,11 @@ static int same_origins(int64_t n, const double *origins) {
     return 1;
 }
 
-int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
+/* cg_bvh_nearest, writing `details` too when its point_out is not NULL. */
+static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                        const double *directions, const double *t_min, const double *t_max,
                        int32_t shared_origin, double *t_out, int64_t *index_out,
-                       int32_t threads) {
+                       hit_details details, int32_t threads) {
     int32_t status = check_trace(bvh, n, origins, directions, t_min, t_max, t_out, index_out);
     if (status != CG_OK || n == 0) return status;
     cg_offset *offsets = NULL;
@@ -1311,11 +1341,36 @@ int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                          ? cg_ray_order(n, origins, directions, shared_origin)
                          : NULL;
     trace_job job = {bvh, origins, directions, t_min, t_max, offsets, order, t_out, index_out,
-                     NULL};
+                     NULL, details};
     cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, nearest_block, &job);
     free(order);
     free(offsets);
     return CG_OK;
+}
+
+int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
+                       const double *directions, const double *t_min, const double *t_max,
+                       int32_t shared_origin, double *t_out, int64_t *index_out,
+                       int32_t threads) {
+    hit_details none = {0};
+    return nearest(bvh, n, origins, directions, t_min, t_max, shared_origin, t_out, index_out,
+                   none, threads);
+}
+
+int32_t cg_bvh_nearest_hits(const cg_bvh *bvh, int64_t n, const double *origins,
+                            const double *directions, const double *t_min,
+                            const double *t_max, const double *centers, const int64_t *owner,
+                            const int64_t *element, int64_t group, double *t_out,
+                            int64_t *index_out, double *point_out, double *normal_out,
+                            int64_t *group_out, int64_t *owner_out, int64_t *element_out,
+                            int32_t threads) {
+    if (n > 0 && (!centers || !point_out || !normal_out)) return CG_ERR_NULL;
+    if (n > 0 && owner && (!element || !group_out || !owner_out || !element_out))
+        return CG_ERR_NULL;
+    hit_details details = {centers,   owner,      element,   group,      point_out,
+                           normal_out, group_out, owner_out, element_out};
+    return nearest(bvh, n, origins, directions, t_min, t_max, 0, t_out, index_out, details,
+                   threads);
 }
 
 int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
@@ -1328,7 +1383,7 @@ int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
                          ? cg_ray_order(n, origins, directions, 0)
                          : NULL;
     trace_job job = {bvh, origins, directions, t_min, t_max, NULL, order, NULL, NULL,
-                     occluded_out};
+                     occluded_out, {0}};
     cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, occluded_block, &job);
     free(order);
     return CG_OK;

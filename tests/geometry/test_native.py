@@ -276,6 +276,87 @@ def test_quadrics_are_bit_identical():
     assert hits.hit.sum() > 300 and len(set(hits.index[hits.hit])) > 20
 
 
+@pytest.mark.parametrize("spheres", [1000, 20_000])
+def test_nearest_hits_write_points_normals_and_labels_in_the_traversal_pass(spheres):
+    """``SphereBVH.nearest_hits`` (what a RayScene's first group casts) gives the bits of
+    ``nearest``, then ``sphere_hit_geometry`` and the labels looked up in numpy, on every
+    instruction set, in the given ray order (1,000 spheres) and in the sorted order of
+    large trees (20,000), on 1 and 2 threads."""
+    rng = np.random.default_rng(41)
+    centers = rng.uniform(-10, 10, (spheres, 3))
+    radii = rng.uniform(0.1, 0.6, spheres) * (1000 / spheres) ** 0.5
+    owner, element = rng.integers(-5, 10**12, spheres), rng.integers(0, 9, spheres)
+    o, d = random_rays(rng, 9000, 10.0)
+    t_min = np.where(rng.random(9000) < 0.2, rng.uniform(0, 5, 9000), 0.0)
+    t_max = np.where(rng.random(9000) < 0.3, rng.uniform(0, 8, 9000), np.inf)
+    bvh = native.SphereBVH(centers, radii, 1)
+    try:
+        for isa in native.supported_isas():
+            t, index = on_isa(isa, bvh.nearest, o, d, t_min, t_max, threads=1)
+            point, normal = native.sphere_hit_geometry(o, d, centers, t, index, 1)
+            hit = index >= 0
+            expected = (
+                t, index, point, normal, np.where(hit, 7, -1),
+                np.where(hit, owner[index], -1), np.where(hit, element[index], -1),
+            )  # fmt: skip
+            assert 1000 < hit.sum() < 8000
+            for threads in (1, 2):
+                got = on_isa(
+                    isa, bvh.nearest_hits, o, d, t_min, t_max, centers, (owner, element, 7),
+                    threads,
+                )  # fmt: skip
+                names = (*FIELDS, "group", "owner", "element")
+                for name, want, value in zip(names, expected, got, strict=True):
+                    assert value.dtype == want.dtype, name
+                    assert bits(value).tobytes() == bits(want).tobytes(), (name, isa, threads)
+                bare = on_isa(isa, bvh.nearest_hits, o, d, t_min, t_max, centers, None, threads)
+                assert bare[4:] == (None, None, None)
+                for value, want in zip(bare[:4], expected[:4], strict=True):
+                    assert bits(value).tobytes() == bits(want).tobytes(), (isa, threads)
+        with pytest.raises(TypeError, match="centers"):
+            bvh.nearest_hits(o, d, t_min, t_max, centers[:-1])
+        with pytest.raises(TypeError, match="owner"):
+            bvh.nearest_hits(o, d, t_min, t_max, centers, (owner.astype(np.int32), element, 0))
+    finally:
+        bvh.close()
+
+
+def test_the_row_scan_gives_numpy_s_largest_magnitude_and_shortest_row():
+    """``native.rows_scan``, the one pass of ray validation, against numpy's
+    ``max(max, -min)`` and ``einsum``: row by row (so the order of the three squares is
+    numpy's on every row), over arrays with a tail of 1-3 rows, with squares that
+    underflow, NaN, infinities, one row and none; None for what it cannot read."""
+    from addon.geometry.tolerances import largest_magnitude
+
+    def reference(rows):
+        squared = np.einsum("ij,ij->i", rows, rows)
+        return largest_magnitude(rows), float(np.min(squared, initial=np.inf))
+
+    def same(a, b):  # equal values, NaN where numpy has NaN (0.0 for an empty array)
+        return np.array_equal(a, b, equal_nan=True)
+
+    rng = np.random.default_rng(43)
+    rows = rng.normal(size=(2000, 3)) * rng.choice([1e-170, 1e-3, 1.0, 1e70], (2000, 1))
+    differ = 0
+    for row in rows:
+        one = row[np.newaxis]
+        assert same(native.rows_scan(one), reference(one)), row
+        x, y, z = row
+        differ += ((x * x + y * y) + z * z) != ((x * x + z * z) + y * y)
+    assert differ > 100  # the order of the squares matters on these rows
+    for count in (0, 1, 5, 6, 7, 1001, 4096):
+        assert same(native.rows_scan(rows[:count]), reference(rows[:count])), count
+    for value in (np.nan, np.inf, -np.inf):
+        for at in (0, 1502, 5999):
+            bad = rows.copy()
+            bad.flat[at] = value
+            got = native.rows_scan(bad)
+            assert same(got, reference(bad)), (value, at)
+            assert np.isnan(got[0]) if np.isnan(value) else got[0] == np.inf
+    assert native.rows_scan(np.asfortranarray(rows)) is None
+    assert native.rows_scan(np.ones((4, 3), dtype=np.float32)) is None
+
+
 # --- any hit --------------------------------------------------------------------------
 
 
@@ -469,6 +550,10 @@ def test_c_entry_points_check_sizes_and_pointers():
     assert library.cg_bvh_build_threads(0, null, null, 1) is None
     assert library.cg_bvh_build_threads(1, null, null, 2) is None
     assert library.cg_quadrics_nearest(2, null, null, null, null, -5, null, null, None, 1) == -1
+    value = ctypes.c_double()
+    assert library.cg_rows_scan(-1, null, ctypes.byref(value), ctypes.byref(value)) == -1
+    assert library.cg_rows_scan(1, null, ctypes.byref(value), ctypes.byref(value)) == -2
+    assert library.cg_rows_scan(0, null, ctypes.byref(value), None) == -2
     one = np.zeros((1, 3))
     t, index = np.array([1.0]), np.array([7], dtype=np.int64)  # index beyond the spheres
     point = np.empty((1, 3))
@@ -486,3 +571,14 @@ def test_c_entry_points_check_sizes_and_pointers():
         1,
     )
     assert status == -1
+    bvh = native.SphereBVH(one, np.ones(1), 1)
+    try:
+        rays = [p(one), p(one), p(t), p(t)]
+        out = [p(t), index.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), p(point), p(point)]
+        hits = library.cg_bvh_nearest_hits
+        assert hits(bvh._handle, 1, *rays, null, None, None, 0, *out, None, None, None, 1) == -2
+        labels = [index.ctypes.data_as(ctypes.POINTER(ctypes.c_int64))] * 2
+        assert hits(bvh._handle, 1, *rays, p(one), *labels, 0, *out, None, None, None, 1) == -2
+        assert hits(bvh._handle, -1, *rays, p(one), None, None, 0, *out, None, None, None, 1) == -1
+    finally:
+        bvh.close()
