@@ -42,6 +42,8 @@ _int64_p = ctypes.POINTER(ctypes.c_int64)
 _uint8_p = ctypes.POINTER(ctypes.c_uint8)
 _i64, _i32 = ctypes.c_int64, ctypes.c_int32
 _RAYS = [_i64, _double_p, _double_p, _double_p, _double_p]
+# n, origins, directions, the number of (t_min, t_max) pairs (n or 1), t_min, t_max
+_BOUNDED_RAYS = [_i64, _double_p, _double_p, _i64, _double_p, _double_p]
 # distance, point, normal, index and inside count of point queries
 _CLOSEST_OUT = [_double_p, _double_p, _double_p, _int64_p, ctypes.POINTER(ctypes.c_int32)]
 # t, index, point, normal, group, owner and element of cg_bvh_nearest_hits
@@ -78,9 +80,10 @@ _SIGNATURES = {
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
     "cg_bvh_nearest_hits": (
         _i32,
-        [ctypes.c_void_p, *_RAYS, _double_p, _int64_p, _int64_p, _i64, *_HITS_OUT, _i32],
+        [ctypes.c_void_p, *_BOUNDED_RAYS, _double_p, _int64_p, _int64_p, _i64, *_HITS_OUT, _i32],
     ),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
+    "cg_bvh_occluded_bounds": (_i32, [ctypes.c_void_p, *_BOUNDED_RAYS, _uint8_p, _i32]),
     "cg_rows_scan": (_i32, [_i64, _double_p, _double_p, _double_p]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
     "cg_bvh_closest": (_i32, [ctypes.c_void_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
@@ -356,12 +359,41 @@ def _pointer(array, kind):
     return array.ctypes.data_as(kind)
 
 
-def _rays(origins, directions, t_min, t_max):
+def _uniform(bounds, count: int) -> bool:
+    """Whether ``bounds`` is one float64 value broadcast to ``count`` rays (stride 0, as
+    :class:`.ray_scene.RayScene` passes a scalar interval)."""
+    return (
+        isinstance(bounds, np.ndarray)
+        and bounds.dtype == np.float64
+        and bounds.shape == (count,)
+        and bounds.strides == (0,)
+    )
+
+
+def _bounded_rays(origins, directions, t_min, t_max):
+    """``(count, pairs, pointers)`` of checked rays: ``pairs`` 1 when ``t_min`` and
+    ``t_max`` are each one value broadcast to every ray (the C entry points that take a
+    pair count then read one pair), else ``count``."""
     count = len(_array(origins, np.float64, (None, 3), "origins"))
     _array(directions, np.float64, (count, 3), "directions")
-    _array(t_min, np.float64, (count,), "t_min")
-    _array(t_max, np.float64, (count,), "t_max")
-    return count, [_pointer(a, _double_p) for a in (origins, directions, t_min, t_max)]
+    pairs = 1 if count > 1 and _uniform(t_min, count) and _uniform(t_max, count) else count
+    if pairs != count:
+        t_min, t_max = t_min[:1], t_max[:1]
+    else:  # a broadcast value alone is made an array of its own
+        t_min, t_max = (
+            np.ascontiguousarray(a) if _uniform(a, count) else a for a in (t_min, t_max)
+        )
+        _array(t_min, np.float64, (count,), "t_min")
+        _array(t_max, np.float64, (count,), "t_max")
+    return count, pairs, [_pointer(a, _double_p) for a in (origins, directions, t_min, t_max)]
+
+
+def _rays(origins, directions, t_min, t_max):
+    """``(count, pointers)`` of checked rays with a pair of bounds per ray (a value
+    broadcast to every ray is made an array of its own)."""
+    count = len(_array(origins, np.float64, (None, 3), "origins"))
+    t_min, t_max = (np.ascontiguousarray(a) if _uniform(a, count) else a for a in (t_min, t_max))
+    return count, _bounded_rays(origins, directions, t_min, t_max)[2]
 
 
 def _spheres(centers, radii):
@@ -471,7 +503,7 @@ class SphereBVH:
 
         Returns ``(t, index, point, normal, group, owner, element)``, the last three None
         without ``labels``."""
-        count, rays = _rays(origins, directions, t_min, t_max)
+        count, pairs, rays = _bounded_rays(origins, directions, t_min, t_max)
         _array(centers, np.float64, (self.count, 3), "centers")
         t, index = np.empty(count), np.empty(count, dtype=np.int64)
         point, normal = np.empty((count, 3)), np.empty((count, 3))
@@ -486,7 +518,9 @@ class SphereBVH:
             _library().cg_bvh_nearest_hits(
                 self._handle,
                 count,
-                *rays,
+                *rays[:2],
+                pairs,
+                *rays[2:],
                 _pointer(centers, _double_p),
                 *(None if a is None else _pointer(a, _int64_p) for a in (owner, element)),
                 int(position),
@@ -694,14 +728,20 @@ class SphereBVH:
 
     def occluded(self, origins, directions, t_min, t_max, threads=None):
         """``(N,)`` bool: whether each ray hits any sphere with ``t_min <= t <= t_max``."""
-        count, rays = _rays(origins, directions, t_min, t_max)
-        out = np.empty(count, dtype=np.uint8)
+        count, pairs, rays = _bounded_rays(origins, directions, t_min, t_max)
+        out = np.empty(count, dtype=bool)
         _check(
-            _library().cg_bvh_occluded(
-                self._handle, count, *rays, _pointer(out, _uint8_p), thread_count(threads)
+            _library().cg_bvh_occluded_bounds(
+                self._handle,
+                count,
+                *rays[:2],
+                pairs,
+                *rays[2:],
+                _pointer(out, _uint8_p),
+                thread_count(threads),
             )
         )
-        return out.astype(bool)
+        return out
 
 
 def _uses_bvh(ray_count: int, sphere_count: int) -> bool:

@@ -308,7 +308,7 @@ class RayScene:
     def _rays(self, origins, directions, t_min, t_max, threads):
         """The validated query: ``(origins, directions, t_min, t_max, threads, single)``."""
         origins, directions, single = prepare_rays(origins, directions)
-        t_min, t_max = prepare_interval(t_min, t_max, len(origins))
+        t_min, t_max = _interval(t_min, t_max, len(origins))
         return origins, directions, t_min, t_max, native.thread_count(threads), single
 
     # --- queries ----------------------------------------------------------------------
@@ -522,6 +522,16 @@ class RayScene:
             point[rows] = hits.point
             normal[rows] = hits.normal
         return RaggedSceneHits(offsets, t, group, index, owner, element, entering, point, normal)
+
+
+def _interval(t_min, t_max, count: int):
+    """:func:`.rays.prepare_interval` of a query (the same checks and errors), except that
+    two scalars stay one value each, broadcast to the ``count`` rays as read-only views:
+    no memory, and the native BVH queries read them as one interval for every ray."""
+    if np.ndim(t_min) == 0 and np.ndim(t_max) == 0:
+        low, high = prepare_interval(t_min, t_max, 1)
+        return np.broadcast_to(low, (count,)), np.broadcast_to(high, (count,))
+    return prepare_interval(t_min, t_max, count)
 
 
 # --- one group ---------------------------------------------------------------------------

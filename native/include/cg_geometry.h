@@ -163,14 +163,16 @@ CG_API int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origin
                               const double *t_max, int32_t shared_origin, double *t_out,
                               int64_t *index_out, int32_t threads);
 
-/* cg_bvh_nearest, and in the same pass what a scene's hit holds: the point o + t d and
+/* cg_bvh_nearest with bounds = n pairs t_min[i], t_max[i], or bounds = 1: one pair for
+ * every ray; and in the same pass what a scene's hit holds: the point o + t d and
  * unit outward normal of each hit as cg_spheres_hit_geometry writes them (centers: the
  * m spheres the BVH was built from, in their order; NaN rows on a miss), and, when
  * owner and element (m entries each) are not NULL, the labels group_out[i] = group,
  * owner_out[i] = owner[index], element_out[i] = element[index] (-1 each on a miss). */
 CG_API int32_t cg_bvh_nearest_hits(const cg_bvh *bvh, int64_t n, const double *origins,
-                                   const double *directions, const double *t_min,
-                                   const double *t_max, const double *centers,
+                                   const double *directions, int64_t bounds,
+                                   const double *t_min, const double *t_max,
+                                   const double *centers,
                                    const int64_t *owner, const int64_t *element,
                                    int64_t group, double *t_out, int64_t *index_out,
                                    double *point_out, double *normal_out, int64_t *group_out,
@@ -181,6 +183,13 @@ CG_API int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origi
                                const double *directions, const double *t_min,
                                const double *t_max, uint8_t *occluded_out,
                                int32_t threads);
+
+/* cg_bvh_occluded with bounds = n pairs t_min[i], t_max[i], or bounds = 1: one pair (the
+ * same interval) for every ray. */
+CG_API int32_t cg_bvh_occluded_bounds(const cg_bvh *bvh, int64_t n, const double *origins,
+                                      const double *directions, int64_t bounds,
+                                      const double *t_min, const double *t_max,
+                                      uint8_t *occluded_out, int32_t threads);
 
 /* --- every hit along a ray ------------------------------------------------------------- */
 

@@ -1176,6 +1176,7 @@ typedef struct {
     const double *origins, *directions, *t_min, *t_max;
     const cg_offset *offsets;
     const int32_t *order; /* the order to trace the rays in (cg_ray_order), or NULL */
+    int uniform;          /* t_min and t_max hold one value each, every ray's */
     double *t_out;
     int64_t *index_out;
     uint8_t *occluded_out;
@@ -1231,20 +1232,35 @@ void cg_bvh_nearest_run(const cg_bvh *bvh, const cg_offset *offsets, int64_t cou
     }
 }
 
+/* Bounds of GATHERED_RAYS rays, each the job's one pair (uniform jobs only). */
+static void fill_bounds(const trace_job *job, double *low, double *high) {
+    for (int i = 0; i < GATHERED_RAYS; ++i) {
+        low[i] = job->t_min[0];
+        high[i] = job->t_max[0];
+    }
+}
+
 static void nearest_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
     const hit_details *details = job->details.point_out ? &job->details : NULL;
-    if (!job->order) {
-        cg_bvh_nearest_run(job->bvh, job->offsets, end - begin, job->origins + 3 * begin,
-                           job->directions + 3 * begin, job->t_min + begin, job->t_max + begin,
-                           job->t_out + begin, job->index_out + begin);
+    double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS], high[GATHERED_RAYS];
+    if (job->uniform) fill_bounds(job, low, high);
+    if (!job->order) { /* in the given order, GATHERED_RAYS at a time for uniform bounds */
+        int64_t step = job->uniform ? GATHERED_RAYS : end - begin;
+        for (int64_t start = begin; start < end; start += step) {
+            int64_t count = end - start < step ? end - start : step;
+            cg_bvh_nearest_run(job->bvh, job->offsets, count, job->origins + 3 * start,
+                               job->directions + 3 * start,
+                               job->uniform ? low : job->t_min + start,
+                               job->uniform ? high : job->t_max + start, job->t_out + start,
+                               job->index_out + start);
+        }
         if (details)
             for (int64_t i = begin; i < end; ++i)
                 write_details(details, i, job->origins + 3 * i, job->directions + 3 * i,
                               job->t_out[i], job->index_out[i]);
         return;
     }
-    double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS], high[GATHERED_RAYS];
     double t[GATHERED_RAYS];
     int64_t index[GATHERED_RAYS];
     for (int64_t start = begin; start < end; start += GATHERED_RAYS) {
@@ -1254,8 +1270,10 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
             int64_t ray = rays[i];
             memcpy(o + 3 * i, job->origins + 3 * ray, sizeof(double) * 3);
             memcpy(d + 3 * i, job->directions + 3 * ray, sizeof(double) * 3);
-            low[i] = job->t_min[ray];
-            high[i] = job->t_max[ray];
+            if (!job->uniform) {
+                low[i] = job->t_min[ray];
+                high[i] = job->t_max[ray];
+            }
         }
         cg_bvh_nearest_run(job->bvh, job->offsets, count, o, d, low, high, t, index);
         for (int64_t i = 0; i < count; ++i) {
@@ -1269,15 +1287,39 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
 static void occluded_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
     const cg_bvh8_kernels *wide = cg_bvh8_for(job->bvh);
-    if (wide) {
+    if (wide && !job->uniform) {
         wide->occluded_run(job->bvh, begin, end, job->order, job->origins, job->directions,
                            job->t_min, job->t_max, job->occluded_out);
         return;
     }
+    if (wide) { /* uniform bounds: GATHERED_RAYS at a time, gathered in the order given */
+        double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS],
+            high[GATHERED_RAYS];
+        uint8_t hit[GATHERED_RAYS];
+        fill_bounds(job, low, high);
+        for (int64_t start = begin; start < end; start += GATHERED_RAYS) {
+            int64_t count = end - start < GATHERED_RAYS ? end - start : GATHERED_RAYS;
+            if (!job->order) {
+                wide->occluded_run(job->bvh, 0, count, NULL, job->origins + 3 * start,
+                                   job->directions + 3 * start, low, high,
+                                   job->occluded_out + start);
+                continue;
+            }
+            const int32_t *rays = job->order + start;
+            for (int64_t i = 0; i < count; ++i) {
+                memcpy(o + 3 * i, job->origins + 3 * (int64_t)rays[i], sizeof(double) * 3);
+                memcpy(d + 3 * i, job->directions + 3 * (int64_t)rays[i], sizeof(double) * 3);
+            }
+            wide->occluded_run(job->bvh, 0, count, NULL, o, d, low, high, hit);
+            for (int64_t i = 0; i < count; ++i) job->occluded_out[rays[i]] = hit[i];
+        }
+        return;
+    }
     for (int64_t at = begin; at < end; ++at) {
-        int64_t i = job->order ? job->order[at] : at;
-        job->occluded_out[i] = (uint8_t)cg_bvh_trace_any(
-            job->bvh, job->origins + 3 * i, job->directions + 3 * i, job->t_min[i], job->t_max[i]);
+        int64_t i = job->order ? job->order[at] : at, bound = job->uniform ? 0 : i;
+        job->occluded_out[i] = (uint8_t)cg_bvh_trace_any(job->bvh, job->origins + 3 * i,
+                                                         job->directions + 3 * i,
+                                                         job->t_min[bound], job->t_max[bound]);
     }
 }
 
@@ -1325,9 +1367,9 @@ static int same_origins(int64_t n, const double *origins) {
 
 /* cg_bvh_nearest, writing `details` too when its point_out is not NULL. */
 static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
-                       const double *directions, const double *t_min, const double *t_max,
-                       int32_t shared_origin, double *t_out, int64_t *index_out,
-                       hit_details details, int32_t threads) {
+                       const double *directions, int uniform, const double *t_min,
+                       const double *t_max, int32_t shared_origin, double *t_out,
+                       int64_t *index_out, hit_details details, int32_t threads) {
     int32_t status = check_trace(bvh, n, origins, directions, t_min, t_max, t_out, index_out);
     if (status != CG_OK || n == 0) return status;
     cg_offset *offsets = NULL;
@@ -1340,8 +1382,8 @@ static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
     int32_t *order = bvh->sphere_count >= CG_ORDER_MIN_SPHERES
                          ? cg_ray_order(n, origins, directions, shared_origin)
                          : NULL;
-    trace_job job = {bvh, origins, directions, t_min, t_max, offsets, order, t_out, index_out,
-                     NULL, details};
+    trace_job job = {bvh,     origins,   directions, t_min, t_max, offsets, order,
+                     uniform, t_out, index_out, NULL,  details};
     cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, nearest_block, &job);
     free(order);
     free(offsets);
@@ -1353,38 +1395,47 @@ int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                        int32_t shared_origin, double *t_out, int64_t *index_out,
                        int32_t threads) {
     hit_details none = {0};
-    return nearest(bvh, n, origins, directions, t_min, t_max, shared_origin, t_out, index_out,
-                   none, threads);
+    return nearest(bvh, n, origins, directions, 0, t_min, t_max, shared_origin, t_out,
+                   index_out, none, threads);
 }
 
 int32_t cg_bvh_nearest_hits(const cg_bvh *bvh, int64_t n, const double *origins,
-                            const double *directions, const double *t_min,
+                            const double *directions, int64_t bounds, const double *t_min,
                             const double *t_max, const double *centers, const int64_t *owner,
                             const int64_t *element, int64_t group, double *t_out,
                             int64_t *index_out, double *point_out, double *normal_out,
                             int64_t *group_out, int64_t *owner_out, int64_t *element_out,
                             int32_t threads) {
+    if (bounds != n && bounds != 1) return CG_ERR_SIZE;
     if (n > 0 && (!centers || !point_out || !normal_out)) return CG_ERR_NULL;
     if (n > 0 && owner && (!element || !group_out || !owner_out || !element_out))
         return CG_ERR_NULL;
     hit_details details = {centers,   owner,      element,   group,      point_out,
                            normal_out, group_out, owner_out, element_out};
-    return nearest(bvh, n, origins, directions, t_min, t_max, 0, t_out, index_out, details,
-                   threads);
+    return nearest(bvh, n, origins, directions, bounds == 1 && n > 1, t_min, t_max, 0, t_out,
+                   index_out, details, threads);
+}
+
+int32_t cg_bvh_occluded_bounds(const cg_bvh *bvh, int64_t n, const double *origins,
+                               const double *directions, int64_t bounds, const double *t_min,
+                               const double *t_max, uint8_t *occluded_out, int32_t threads) {
+    int32_t status = check_trace(bvh, n, origins, directions, t_min, t_max, occluded_out,
+                                 occluded_out);
+    if (status != CG_OK || n == 0) return status;
+    if (bounds != n && bounds != 1) return CG_ERR_SIZE;
+    int32_t *order = bvh->sphere_count >= CG_ORDER_MIN_SPHERES
+                         ? cg_ray_order(n, origins, directions, 0)
+                         : NULL;
+    trace_job job = {bvh, origins, directions, t_min, t_max, NULL, order, bounds == 1 && n > 1,
+                     NULL, NULL, occluded_out, {0}};
+    cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, occluded_block, &job);
+    free(order);
+    return CG_OK;
 }
 
 int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
                         const double *directions, const double *t_min, const double *t_max,
                         uint8_t *occluded_out, int32_t threads) {
-    int32_t status = check_trace(bvh, n, origins, directions, t_min, t_max, occluded_out,
-                                 occluded_out);
-    if (status != CG_OK || n == 0) return status;
-    int32_t *order = bvh->sphere_count >= CG_ORDER_MIN_SPHERES
-                         ? cg_ray_order(n, origins, directions, 0)
-                         : NULL;
-    trace_job job = {bvh, origins, directions, t_min, t_max, NULL, order, NULL, NULL,
-                     occluded_out, {0}};
-    cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, occluded_block, &job);
-    free(order);
-    return CG_OK;
+    return cg_bvh_occluded_bounds(bvh, n, origins, directions, n, t_min, t_max, occluded_out,
+                                  threads);
 }

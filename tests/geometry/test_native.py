@@ -573,12 +573,18 @@ def test_c_entry_points_check_sizes_and_pointers():
     assert status == -1
     bvh = native.SphereBVH(one, np.ones(1), 1)
     try:
-        rays = [p(one), p(one), p(t), p(t)]
+        rays = [p(one), p(one), 1, p(t), p(t)]
         out = [p(t), index.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), p(point), p(point)]
         hits = library.cg_bvh_nearest_hits
         assert hits(bvh._handle, 1, *rays, null, None, None, 0, *out, None, None, None, 1) == -2
         labels = [index.ctypes.data_as(ctypes.POINTER(ctypes.c_int64))] * 2
         assert hits(bvh._handle, 1, *rays, p(one), *labels, 0, *out, None, None, None, 1) == -2
         assert hits(bvh._handle, -1, *rays, p(one), None, None, 0, *out, None, None, None, 1) == -1
+        two_pairs = [p(one), p(one), 2, p(t), p(t)]  # neither one pair nor one per ray
+        assert (
+            hits(bvh._handle, 1, *two_pairs, p(one), None, None, 0, *out, None, None, None, 1) == -1
+        )
+        hit = np.empty(1, dtype=np.uint8).ctypes.data_as(ctypes.POINTER(ctypes.c_uint8))
+        assert library.cg_bvh_occluded_bounds(bvh._handle, 1, *two_pairs, hit, 1) == -1
     finally:
         bvh.close()

@@ -116,6 +116,39 @@ def test_intersect_and_occluded_give_the_bits_of_the_one_shot_functions(each_bac
     )
 
 
+@pytest.mark.parametrize("spheres", [0, 1000, 20_000])
+def test_a_scalar_interval_gives_the_bits_of_one_bound_per_ray(spheres, each_backend):
+    """Scalar bounds (read natively as one interval for every ray) against the same
+    bounds given per ray: every query, on a scene of spheres (1,000: the rays in their
+    order; 20,000: in the sorted order of large trees) and on the mixed scene (0)."""
+    if spheres:
+        rng = np.random.default_rng(spheres)
+        centers = rng.uniform(-5, 5, (spheres, 3))
+        surfaces = SceneSurfaces(
+            spheres=SphereGroup(centers, rng.uniform(0.05, 0.3, spheres) * (1000 / spheres) ** 0.5)
+        )
+    else:
+        surfaces = mixed_surfaces()
+    scene = RayScene(surfaces)
+    origins, directions = rays(5, 3000)
+    low, high = np.full(3000, 0.25), np.full(3000, 6.0)
+    for bounds in ((0.25, 6.0), (np.float32(0.25), 6)):
+        hits = scene.intersect(origins, directions, *bounds)
+        assert_same_bits(hits, scene.intersect(origins, directions, low, high), HIT_FIELDS)
+        assert 300 < hits.hit.sum() < 2900
+        np.testing.assert_array_equal(scene.occluded(origins, directions, *bounds), hits.hit)
+        np.testing.assert_array_equal(
+            scene.occluded(origins, directions, *bounds, threads=2), hits.hit
+        )
+        assert_same_bits(
+            scene.all_hits(origins[:300], directions[:300], *bounds, max_hits=4),
+            scene.all_hits(origins[:300], directions[:300], low[:300], high[:300], max_hits=4),
+            ALL_HIT_FIELDS,
+        )
+    with pytest.raises(NonFiniteInputError, match="t_max is NaN"):
+        scene.occluded(origins, directions, 0.0, np.nan)
+
+
 def test_intersect_is_the_nearest_of_each_kind_s_own_function(each_backend):
     """The scene's nearest hit, rebuilt here from each group's own kernel: the least
     ``t`` over the groups, the earlier group on a tie."""
