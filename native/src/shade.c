@@ -27,6 +27,7 @@
 
 #include "bvh.h"
 #include "cg_geometry.h"
+#include "packets.h"
 #include "parallel.h"
 #include "sphere_pair.h"
 
@@ -114,6 +115,66 @@ static void add_light(const cg_bvh *bvh, const double *light, const double *p,
     for (int k = 0; k < 3; ++k) color[k] = color[k] + weight * light[4 + k];
 }
 
+/* A sun's light on the hits of a block (add_light's arithmetic for each): the shadow
+ * rays of the hits facing it go towards it in packets (packets.h), all sharing its
+ * direction; a hit whose point is not finite goes alone. */
+static void add_sun(const cg_bvh *bvh, cg_occluded_packet_fn packet, const double *light,
+                    int64_t count, const int64_t *index, const double *points,
+                    const double *normals, double *colors) {
+    double origins[3 * CG_PACKET_RAYS], directions[3 * CG_PACKET_RAYS];
+    double t_min[CG_PACKET_RAYS], t_max[CG_PACKET_RAYS], weight[CG_PACKET_RAYS];
+    int64_t pixel[CG_PACKET_RAYS];
+    int rays = 0;
+    for (int64_t i = 0; i <= count; ++i) {
+        if (i < count) {
+            if (index[i] < 0) continue;
+            const double *p = points + 3 * i, *n = normals + 3 * i;
+            if (!(isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]))) {
+                add_light(bvh, light, p, n, colors + 3 * i);
+                continue;
+            }
+            double size = fmax(fmax(fabs(p[0]), fabs(p[1])), fabs(p[2]));
+            double cosine = (n[0] * light[1] + n[1] * light[2]) + n[2] * light[3];
+            if (!(cosine > 0.0)) continue;
+            for (int k = 0; k < 3; ++k) {
+                origins[3 * rays + k] = p[k];
+                directions[3 * rays + k] = light[1 + k];
+            }
+            t_min[rays] = 1e-9 * (1.0 + size); /* lighting.surface_t_min */
+            t_max[rays] = nextafter(INFINITY, 0.0);
+            weight[rays] = cosine * light[7];
+            pixel[rays++] = i;
+            if (rays < CG_PACKET_RAYS) continue;
+        }
+        if (!rays) continue;
+        unsigned occluded = packet(bvh, rays, origins, directions, 1, t_min, t_max);
+        for (int r = 0; r < rays; ++r) {
+            if (occluded >> r & 1) continue;
+            double *color = colors + 3 * pixel[r];
+            for (int k = 0; k < 3; ++k) color[k] = color[k] + weight[r] * light[4 + k];
+        }
+        rays = 0;
+    }
+}
+
+/* direct_light of the hits of a block (index >= 0) into colors[3 * count]: each light in
+ * turn, so every hit sums its lights in their order, as add_light does. */
+static void block_light(const cg_bvh *bvh, int64_t count, const int64_t *index,
+                        const double *points, const double *normals, int64_t light_count,
+                        const double *lights, double *colors) {
+    cg_occluded_packet_fn packet = cg_packets_for(bvh);
+    for (int64_t i = 0; i < 3 * count; ++i) colors[i] = 0.0;
+    for (int64_t l = 0; l < light_count; ++l) {
+        const double *light = lights + 8 * l;
+        if (packet && light[0] == 0.0) {
+            add_sun(bvh, packet, light, count, index, points, normals, colors);
+            continue;
+        }
+        for (int64_t i = 0; i < count; ++i)
+            if (index[i] >= 0) add_light(bvh, light, points + 3 * i, normals + 3 * i, colors + 3 * i);
+    }
+}
+
 /* shade_pass as float32 RGBA, alpha = hit, RGB zero on misses: "SHADOW" (with lights)
  * clip(light / pi, 0, 1); "LAMBERT" (without) max(-n.d, 0) in every channel. */
 static void shade_pixel(double t, const double *n, const double *d, const double *light,
@@ -143,14 +204,7 @@ static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double
     for (int64_t i = 0; i < count; ++i)
         cg_hit_geometry(a->origins + 3 * i, a->directions + 3 * i, t[i], index[i], centers,
                         a->point + 3 * i, normal + 3 * i);
-    if (light)
-        for (int64_t i = 0; i < count; ++i) {
-            double *color = light + 3 * i;
-            color[0] = color[1] = color[2] = 0.0;
-            if (index[i] < 0) continue;
-            for (int64_t l = 0; l < light_count; ++l)
-                add_light(bvh, lights + 8 * l, a->point + 3 * i, normal + 3 * i, color);
-        }
+    if (light) block_light(bvh, count, index, a->point, normal, light_count, lights, light);
 }
 
 /* Pixels begin + [start, end) of the render, BLOCK at a time, every stage. */
@@ -487,10 +541,32 @@ typedef struct {
     double *out;
 } occlusion_job;
 
-/* lighting.ambient_occlusion of points [start, end): cosine-weighted directions (Malley's
- * method in Duff et al.'s basis), occlusion rays from t_min up to the distance. */
+/* The occlusion rays of a block gathered into packets (packets.h): each ray's origin,
+ * direction and t_min, and the point it counts for. */
+typedef struct {
+    cg_occluded_packet_fn packet; /* NULL: each ray alone */
+    double origins[3 * CG_PACKET_RAYS], directions[3 * CG_PACKET_RAYS];
+    double t_min[CG_PACKET_RAYS], t_max[CG_PACKET_RAYS];
+    int64_t point[CG_PACKET_RAYS];
+    int rays;
+} occlusion_rays;
+
+/* Trace the gathered rays, adding each occluded one to its point's count. */
+static void flush_occlusion(const cg_bvh *bvh, occlusion_rays *g, int64_t *occluded) {
+    if (!g->rays) return;
+    unsigned hits = g->packet(bvh, g->rays, g->origins, g->directions, 0, g->t_min, g->t_max);
+    for (int r = 0; r < g->rays; ++r) occluded[g->point[r]] += hits >> r & 1;
+    g->rays = 0;
+}
+
+/* lighting.ambient_occlusion of points [start, end) (at most BLOCK): cosine-weighted
+ * directions (Malley's method in Duff et al.'s basis), occlusion rays from t_min up to
+ * the distance, eight at a time through the packet query where the distance is finite
+ * (consecutive rays start at one point or its neighbours), else one by one. */
 static void occlusion_block(void *context, int64_t start, int64_t end) {
     const occlusion_job *job = context;
+    occlusion_rays g = {.packet = isfinite(job->distance) ? cg_packets_for(job->bvh) : NULL};
+    int64_t occluded[BLOCK] = {0};
     for (int64_t i = start; i < end; ++i) {
         const double *p = job->points + 3 * i, *n = job->normals + 3 * i;
         double size = fmax(fmax(fabs(p[0]), fabs(p[1])), fabs(p[2]));
@@ -499,7 +575,7 @@ static void occlusion_block(void *context, int64_t start, int64_t end) {
         double a = -1.0 / (sign + n[2]), b = (n[0] * n[1]) * a;
         double tangent[3] = {1.0 + ((sign * n[0]) * n[0]) * a, sign * b, (-sign) * n[0]};
         double bitangent[3] = {b, sign + (n[1] * n[1]) * a, -n[1]};
-        int64_t occluded = 0;
+        int alone = !g.packet || !isfinite(size);
         for (int64_t s = 0; s < job->samples; ++s) {
             uint64_t counter = ((uint64_t)job->keys[i] * (uint64_t)job->samples + (uint64_t)s) * 2u;
             double u0 = splitmix_uniform(counter, job->seed_offset);
@@ -509,10 +585,23 @@ static void occlusion_block(void *context, int64_t start, int64_t end) {
             double along = radius * cos(angle), across = radius * sin(angle), d[3];
             for (int k = 0; k < 3; ++k)
                 d[k] = (along * tangent[k] + across * bitangent[k]) + height * n[k];
-            occluded += cg_bvh_trace_any(job->bvh, p, d, t_min, job->distance);
+            if (alone || !(isfinite(d[0]) && isfinite(d[1]) && isfinite(d[2]))) {
+                occluded[i - start] += cg_bvh_trace_any(job->bvh, p, d, t_min, job->distance);
+                continue;
+            }
+            for (int k = 0; k < 3; ++k) {
+                g.origins[3 * g.rays + k] = p[k];
+                g.directions[3 * g.rays + k] = d[k];
+            }
+            g.t_min[g.rays] = t_min;
+            g.t_max[g.rays] = job->distance;
+            g.point[g.rays++] = i - start;
+            if (g.rays == CG_PACKET_RAYS) flush_occlusion(job->bvh, &g, occluded);
         }
-        job->out[i] = 1.0 - (double)occluded / (double)job->samples;
     }
+    flush_occlusion(job->bvh, &g, occluded);
+    for (int64_t i = start; i < end; ++i)
+        job->out[i] = 1.0 - (double)occluded[i - start] / (double)job->samples;
 }
 
 int32_t cg_bvh_ambient_occlusion(const cg_bvh *bvh, int64_t n, const double *points,

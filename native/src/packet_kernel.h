@@ -1,0 +1,298 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * SPDX-FileCopyrightText: 2026 CG Geometry developers
+ *
+ * packet_kernel.h: the occlusion of a packet of up to eight rays (packets.h) through the
+ * 8-wide tree with 256-bit vectors, written once and compiled per x86-64 variant:
+ * packets_avx2.c and packets_avx512.c include it inside a `#pragma clang attribute`
+ * giving every function here its target, PACKET_VARIANT naming the entry point.
+ *
+ * One traversal serves the packet. At each node a test of the whole packet against the
+ * node's eight boxes (lanes: children) drops the children no ray of the packet can
+ * reach; each child left is then tested against every ray still open (lanes: rays),
+ * with each ray's own slab test, the same arithmetic as the single-ray traversal
+ * (bvh8_kernel.h: the origin widened by the pads and rounded outward, the boxes padded
+ * by CG_NODE8_PAD; see bvh.h), so a ray goes down exactly where its own traversal
+ * would. A leaf's spheres are culled for the open rays four at a time in float64 lanes
+ * with the scalar cull's operations (cg_may_hit), and the exact pair arithmetic
+ * (cg_pair_hit_t) runs on the survivors. A ray that hits leaves the packet; the packet
+ * ends when every ray has hit or no node is left. An any-hit answer does not depend on
+ * the order of the visits, so each ray's answer is cg_bvh_trace_any's, bit for bit.
+ *
+ * The packet's own test: rays sharing one direction (shadow rays towards a sun) pass it
+ * through the boxes grown by the origins' bounding box (the slab test of the nearest
+ * and farthest origin per plane: since subtraction and multiplication round
+ * monotonically, its entry is at or below each ray's computed entry and its exit at or
+ * above); rays of their own directions over finite intervals (ambient occlusion) pass
+ * it through the boxes that overlap the bounding box of their segments, computed in
+ * float64 and widened by far more than its rounding, then rounded outward.
+ */
+#ifndef PACKET_VARIANT
+#error "packet_kernel.h is compiled through packets_avx2.c or packets_avx512.c"
+#endif
+
+#define PACKET_INLINE inline __attribute__((always_inline))
+
+/* Deepest 8-wide path times seven waiting siblings (bvh8_kernel.h's bound). */
+#define PACKET_STACK_MAX (7 * (CG_BVH_WIDTH - 1) * CG_DEPTH_MAX + 16)
+
+typedef struct {
+    unsigned all; /* the rays in use */
+    const double *o[CG_PACKET_RAYS], *d[CG_PACKET_RAYS];
+    double t_min[CG_PACKET_RAYS], t_max[CG_PACKET_RAYS];
+    /* each ray's slab set-up (lanes: rays; unused lanes repeat ray 0) */
+    __m256 near_origin[3], far_origin[3], inverse[3], negative[3], t_low, t_limit;
+    /* each ray's origin, direction and |d|^2 for the leaves' cull, four rays a vector */
+    __m256d ox[2], oy[2], oz[2], dx[2], dy[2], dz[2], a[2];
+    /* the packet's test: shared direction (planes and grown origins), or segment box */
+    int shared;
+    int near_plane[3], far_plane[3];
+    __m256 packet_near[3], packet_far[3], packet_inverse[3], packet_low, packet_limit;
+    __m256 segment_lo[3], segment_hi[3];
+} packet8;
+
+static PACKET_INLINE float lanes_max(__m256 x) {
+    __m128 m = _mm_max_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps(x, 1));
+    m = _mm_max_ps(m, _mm_movehl_ps(m, m));
+    m = _mm_max_ss(m, _mm_shuffle_ps(m, m, 1));
+    return _mm_cvtss_f32(m);
+}
+
+static PACKET_INLINE float lanes_min(__m256 x) {
+    __m128 m = _mm_min_ps(_mm256_castps256_ps128(x), _mm256_extractf128_ps(x, 1));
+    m = _mm_min_ps(m, _mm_movehl_ps(m, m));
+    m = _mm_min_ss(m, _mm_shuffle_ps(m, m, 1));
+    return _mm_cvtss_f32(m);
+}
+
+/* Four doubles (of rays 4g..4g+3) as one vector. */
+static PACKET_INLINE __m256d lanes4(const double *v) { return _mm256_loadu_pd(v); }
+
+/* The set-up of rays [0, count): per ray what ray8_setup (bvh8_kernel.h) computes, in
+ * the same operations, with the rays in the lanes. */
+static PACKET_INLINE void packet_setup(packet8 *p, int count, const double *origins,
+                                       const double *directions, int shared,
+                                       const double *t_min, const double *t_max) {
+    double o[3][CG_PACKET_RAYS], d[3][CG_PACKET_RAYS], low[CG_PACKET_RAYS], high[CG_PACKET_RAYS];
+    p->all = (1u << count) - 1u;
+    p->shared = shared;
+    for (int i = 0; i < CG_PACKET_RAYS; ++i) {
+        int r = i < count ? i : 0;
+        p->o[i] = origins + 3 * r;
+        p->d[i] = directions + 3 * r;
+        p->t_min[i] = t_min[r];
+        p->t_max[i] = t_max[r];
+        for (int k = 0; k < 3; ++k) {
+            o[k][i] = origins[3 * r + k];
+            d[k][i] = directions[3 * r + k];
+        }
+        low[i] = t_min[r];
+        high[i] = t_max[r];
+    }
+    const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+    const __m256d step = _mm256_set1_pd(1.1920928955078125e-07), tiny = _mm256_set1_pd(1e-38);
+    __m128 above_f[3][2], below_f[3][2], inverse_f[3][2];
+    for (int g = 0; g < 2; ++g) {
+        __m256d origin[3], largest;
+        for (int k = 0; k < 3; ++k) origin[k] = lanes4(o[k] + 4 * g);
+        largest = _mm256_max_pd(_mm256_max_pd(_mm256_and_pd(origin[0], magnitude),
+                                              _mm256_and_pd(origin[1], magnitude)),
+                                _mm256_and_pd(origin[2], magnitude));
+        __m256d pad = _mm256_mul_pd(_mm256_set1_pd(CG_BOX_PAD + CG_NODE8_PAD), largest);
+        for (int k = 0; k < 3; ++k) {
+            __m256d direction = lanes4(d[k] + 4 * g);
+            __m256d above = _mm256_add_pd(origin[k], pad), below = _mm256_sub_pd(origin[k], pad);
+            above = _mm256_add_pd(
+                _mm256_add_pd(above, _mm256_mul_pd(_mm256_and_pd(above, magnitude), step)), tiny);
+            below = _mm256_sub_pd(
+                _mm256_sub_pd(below, _mm256_mul_pd(_mm256_and_pd(below, magnitude), step)), tiny);
+            above = _mm256_max_pd(above, _mm256_set1_pd(-FLT_MAX));
+            below = _mm256_min_pd(below, _mm256_set1_pd(FLT_MAX));
+            above_f[k][g] = _mm256_cvtpd_ps(above);
+            below_f[k][g] = _mm256_cvtpd_ps(below);
+            inverse_f[k][g] = _mm256_cvtpd_ps(_mm256_div_pd(_mm256_set1_pd(1.0), direction));
+            if (k == 0) {
+                p->ox[g] = origin[0];
+                p->dx[g] = direction;
+            } else if (k == 1) {
+                p->oy[g] = origin[1];
+                p->dy[g] = direction;
+            } else {
+                p->oz[g] = origin[2];
+                p->dz[g] = direction;
+            }
+        }
+        p->a[g] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(p->dx[g], p->dx[g]),
+                                              _mm256_mul_pd(p->dy[g], p->dy[g])),
+                                _mm256_mul_pd(p->dz[g], p->dz[g]));
+    }
+    float lows[CG_PACKET_RAYS], limits[CG_PACKET_RAYS];
+    for (int i = 0; i < CG_PACKET_RAYS; ++i) {
+        lows[i] = float_at_or_below(low[i]);
+        limits[i] = float_at_or_above(high[i]);
+    }
+    p->t_low = _mm256_loadu_ps(lows);
+    p->t_limit = _mm256_loadu_ps(limits);
+    for (int k = 0; k < 3; ++k) {
+        __m256 above = _mm256_set_m128(above_f[k][1], above_f[k][0]);
+        __m256 below = _mm256_set_m128(below_f[k][1], below_f[k][0]);
+        __m256 inverse = _mm256_set_m128(inverse_f[k][1], inverse_f[k][0]);
+        __m256 negative = _mm256_castsi256_ps(_mm256_srai_epi32(_mm256_castps_si256(inverse), 31));
+        p->inverse[k] = inverse;
+        p->negative[k] = negative;
+        p->near_origin[k] = _mm256_blendv_ps(above, below, negative);
+        p->far_origin[k] = _mm256_blendv_ps(below, above, negative);
+        if (shared) { /* every lane has ray 0's direction: its planes, the grown origins */
+            int is_negative = _mm256_movemask_ps(negative) & 1;
+            p->near_plane[k] = k + 3 * is_negative;
+            p->far_plane[k] = k + 3 - 3 * is_negative;
+            float near = is_negative ? lanes_min(p->near_origin[k]) : lanes_max(p->near_origin[k]);
+            float far = is_negative ? lanes_max(p->far_origin[k]) : lanes_min(p->far_origin[k]);
+            p->packet_near[k] = _mm256_set1_ps(near);
+            p->packet_far[k] = _mm256_set1_ps(far);
+            p->packet_inverse[k] = _mm256_set1_ps(_mm256_cvtss_f32(inverse));
+        }
+    }
+    if (shared) {
+        p->packet_low = _mm256_set1_ps(lanes_min(p->t_low));
+        p->packet_limit = _mm256_set1_ps(lanes_max(p->t_limit));
+        return;
+    }
+    /* the segments' box: o + t d for t in [t_min, t_max], its corners widened by 2^-20 of
+     * their magnitude and 1e-30 (the two roundings of o + t d are 2^-52 of it) */
+    for (int k = 0; k < 3; ++k) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (int i = 0; i < CG_PACKET_RAYS; ++i) {
+            double start = o[k][i] + low[i] * d[k][i], end = o[k][i] + high[i] * d[k][i];
+            double margin = (fabs(start) + fabs(end)) * 9.5367431640625e-07 + 1e-30;
+            lo = fmin(lo, fmin(start, end) - margin);
+            hi = fmax(hi, fmax(start, end) + margin);
+        }
+        p->segment_lo[k] = _mm256_set1_ps(round_down(lo));
+        p->segment_hi[k] = _mm256_set1_ps(round_up(hi));
+    }
+}
+
+/* The children of `node` that some ray of the packet may reach (the packet's test). */
+static PACKET_INLINE unsigned packet_children(const cg_node8 *node, const packet8 *p) {
+    if (p->shared) { /* bvh8_kernel.h's slab8 with the grown origins */
+        __m256 entry = _mm256_set1_ps(-INFINITY), exit = _mm256_set1_ps(INFINITY);
+        for (int k = 0; k < 3; ++k) {
+            __m256 near = _mm256_sub_ps(_mm256_load_ps(node->box[p->near_plane[k]]), p->packet_near[k]);
+            __m256 far = _mm256_sub_ps(_mm256_load_ps(node->box[p->far_plane[k]]), p->packet_far[k]);
+            entry = _mm256_max_ps(_mm256_mul_ps(near, p->packet_inverse[k]), entry);
+            exit = _mm256_min_ps(_mm256_mul_ps(far, p->packet_inverse[k]), exit);
+        }
+        entry = _mm256_sub_ps(_mm256_max_ps(entry, p->packet_low),
+                              _mm256_set1_ps(2.0f * SLAB_ABSOLUTE));
+        exit = _mm256_min_ps(exit, p->packet_limit);
+        return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OQ));
+    }
+    __m256 overlap = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    for (int k = 0; k < 3; ++k) {
+        overlap = _mm256_and_ps(overlap, _mm256_cmp_ps(_mm256_load_ps(node->box[k]),
+                                                       p->segment_hi[k], _CMP_LE_OQ));
+        overlap = _mm256_and_ps(overlap, _mm256_cmp_ps(_mm256_load_ps(node->box[k + 3]),
+                                                       p->segment_lo[k], _CMP_GE_OQ));
+    }
+    return (unsigned)_mm256_movemask_ps(overlap);
+}
+
+/* The rays whose own slab test of child c of `node` passes (lanes: rays): slab8's
+ * arithmetic for that child, each ray's planes chosen by the sign of its 1/d. */
+static PACKET_INLINE unsigned rays_meeting(const cg_node8 *node, int c, const packet8 *p) {
+    __m256 entry = _mm256_set1_ps(-INFINITY), exit = _mm256_set1_ps(INFINITY);
+    for (int k = 0; k < 3; ++k) {
+        __m256 lo = _mm256_broadcast_ss(&node->box[k][c]);
+        __m256 hi = _mm256_broadcast_ss(&node->box[k + 3][c]);
+        __m256 near = _mm256_sub_ps(_mm256_blendv_ps(lo, hi, p->negative[k]), p->near_origin[k]);
+        __m256 far = _mm256_sub_ps(_mm256_blendv_ps(hi, lo, p->negative[k]), p->far_origin[k]);
+        entry = _mm256_max_ps(_mm256_mul_ps(near, p->inverse[k]), entry);
+        exit = _mm256_min_ps(_mm256_mul_ps(far, p->inverse[k]), exit);
+    }
+    entry = _mm256_sub_ps(_mm256_max_ps(entry, p->t_low), _mm256_set1_ps(2.0f * SLAB_ABSOLUTE));
+    exit = _mm256_min_ps(exit, p->t_limit);
+    return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OQ));
+}
+
+/* The rays of `rays` that hit one of the leaf's spheres [first, first + count): the cull
+ * of cg_may_hit for four rays at once (bvh8_kernel.h's may_hit4 with rays in the lanes
+ * instead of spheres), then cg_pair_hit_t on the survivors. */
+static PACKET_INLINE unsigned leaf_rays(const cg_bvh *bvh, const packet8 *p, int64_t first,
+                                        int64_t count, unsigned rays) {
+    const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+    unsigned hit = 0;
+    CG_PROFILE_ADD(cg_profile_pairs, count * __builtin_popcount(rays));
+    for (int64_t s = first; s < first + count && rays; ++s) {
+        const cg_sphere *sphere = &bvh->spheres[s];
+        __m256d x = _mm256_set1_pd(sphere->center[0]), y = _mm256_set1_pd(sphere->center[1]);
+        __m256d z = _mm256_set1_pd(sphere->center[2]), r = _mm256_set1_pd(sphere->radius);
+        __m256d rr = _mm256_mul_pd(r, r);
+        for (int g = 0; g < 2; ++g) {
+            unsigned lanes = rays >> (4 * g) & 0xFu;
+            if (!lanes) continue;
+            __m256d f0 = _mm256_sub_pd(p->ox[g], x), f1 = _mm256_sub_pd(p->oy[g], y);
+            __m256d f2 = _mm256_sub_pd(p->oz[g], z);
+            __m256d ff = _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(f0, f0), _mm256_mul_pd(f1, f1)), _mm256_mul_pd(f2, f2));
+            __m256d bound = _mm256_sub_pd(
+                _mm256_sub_pd(ff, rr), _mm256_mul_pd(_mm256_set1_pd(1e-10), _mm256_add_pd(ff, rr)));
+            __m256d b = _mm256_add_pd(
+                _mm256_add_pd(_mm256_mul_pd(f0, p->dx[g]), _mm256_mul_pd(f1, p->dy[g])),
+                _mm256_mul_pd(f2, p->dz[g]));
+            __m256d finite = _mm256_cmp_pd(_mm256_and_pd(bound, magnitude),
+                                           _mm256_set1_pd(INFINITY), _CMP_LT_OQ);
+            __m256d below = _mm256_cmp_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(p->a[g], bound),
+                                          _CMP_LT_OQ);
+            unsigned keep = ~(unsigned)_mm256_movemask_pd(_mm256_and_pd(finite, below)) & lanes;
+            for (; keep; keep &= keep - 1) {
+                int i = 4 * g + __builtin_ctz(keep);
+                double t = cg_pair_hit_t(p->o[i], p->d[i], sphere->center, sphere->radius,
+                                         p->t_min[i], p->t_max[i]);
+                if (t < INFINITY) {
+                    hit |= 1u << i;
+                    rays &= ~(1u << i);
+                }
+            }
+        }
+    }
+    return hit;
+}
+
+static unsigned occluded_packet(const cg_bvh *bvh, int count, const double *origins,
+                                const double *directions, int shared_direction,
+                                const double *t_min, const double *t_max) {
+    packet8 p;
+    packet_setup(&p, count, origins, directions, shared_direction, t_min, t_max);
+    uint32_t stack_node[PACKET_STACK_MAX];
+    uint8_t stack_rays[PACKET_STACK_MAX];
+    int64_t top = 0;
+    uint32_t node = 0; /* the root is an inner node */
+    unsigned open = p.all, done = 0;
+    for (;;) {
+        const cg_node8 *inner = &bvh->nodes8[node];
+        CG_PROFILE_ADD(cg_profile_nodes, 1);
+        unsigned children = packet_children(inner, &p);
+        for (; children; children &= children - 1) {
+            int c = __builtin_ctz(children);
+            unsigned rays = rays_meeting(inner, c, &p) & open & ~done;
+            if (!rays) continue;
+            uint32_t child = inner->child[c];
+            if (child & CG_LEAF) {
+                done |= leaf_rays(bvh, &p, (child & ~CG_LEAF) >> 3, (child & 7) + 1, rays);
+                if (done == p.all) return done;
+            } else {
+                stack_node[top] = child;
+                stack_rays[top++] = (uint8_t)rays;
+            }
+        }
+        for (;;) {
+            if (top == 0) return done;
+            --top;
+            open = stack_rays[top] & ~done;
+            if (open) break;
+        }
+        node = stack_node[top];
+    }
+}
+
+const cg_occluded_packet_fn PACKET_VARIANT = occluded_packet;
