@@ -42,7 +42,7 @@ typedef struct {
     /* each ray's slab set-up (lanes: rays; unused lanes repeat ray 0) */
     __m256 near_origin[3], far_origin[3], inverse[3], negative[3], t_low, t_limit;
     /* each ray's origin, direction and |d|^2 for the leaves' cull, four rays a vector */
-    __m256d ox[2], oy[2], oz[2], dx[2], dy[2], dz[2], a[2];
+    __m256d ox[2], oy[2], oz[2], dx[2], dy[2], dz[2], a[2], t_min4[2], t_max4[2];
     /* the packet's test: shared direction (planes and grown origins), or segment box */
     int shared;
     int near_plane[3], far_plane[3];
@@ -121,6 +121,8 @@ static PACKET_INLINE void packet_setup(packet8 *p, int count, const double *orig
                 p->dz[g] = direction;
             }
         }
+        p->t_min4[g] = lanes4(low + 4 * g);
+        p->t_max4[g] = lanes4(high + 4 * g);
         p->a[g] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(p->dx[g], p->dx[g]),
                                               _mm256_mul_pd(p->dy[g], p->dy[g])),
                                 _mm256_mul_pd(p->dz[g], p->dz[g]));
@@ -214,6 +216,88 @@ static PACKET_INLINE unsigned rays_meeting(const cg_node8 *node, int c, const pa
     return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OQ));
 }
 
+/* sphere_pair.h's error-free transforms in four float64 lanes, the same operations. */
+static PACKET_INLINE __m256d two_sum4(__m256d a, __m256d b, __m256d *error) {
+    __m256d total = _mm256_add_pd(a, b);
+    __m256d b_virtual = _mm256_sub_pd(total, a);
+    *error = _mm256_add_pd(_mm256_sub_pd(a, _mm256_sub_pd(total, b_virtual)),
+                           _mm256_sub_pd(b, b_virtual));
+    return total;
+}
+
+static PACKET_INLINE __m256d two_square4(__m256d a, __m256d *error) {
+    __m256d product = _mm256_mul_pd(a, a);
+    __m256d scaled = _mm256_mul_pd(_mm256_set1_pd(CG_SPLITTER), a);
+    __m256d high = _mm256_sub_pd(scaled, _mm256_sub_pd(scaled, a));
+    __m256d low = _mm256_sub_pd(a, high);
+    __m256d two = _mm256_set1_pd(2.0);
+    *error = _mm256_add_pd(
+        _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(high, high), product),
+                      _mm256_mul_pd(_mm256_mul_pd(two, high), low)),
+        _mm256_mul_pd(low, low));
+    return product;
+}
+
+/* Whether cg_pair_hit_t(o, d, C, r, t_min, t_max) < inf for four rays (lanes) and one
+ * sphere: cg_offset_and_c and cg_pair_roots_offset operation for operation (IEEE
+ * vector operations round as the scalar ones; sqrt and division are exact-rounded
+ * too). A NaN t_q or t_c makes both of the scalar roots NaN (cg_np_min2/max2), so
+ * no hit; otherwise the roots are {t_q, t_c} in some order, and the scalar test hits
+ * when either is within [t_min, t_max]. Returns the mask of the lanes that hit. */
+static PACKET_INLINE unsigned pair_hits4(const packet8 *p, int g, const cg_sphere *sphere) {
+    __m256d o[3] = {p->ox[g], p->oy[g], p->oz[g]}, d[3] = {p->dx[g], p->dy[g], p->dz[g]};
+    __m256d f[3], squares[3], errors[3];
+    for (int axis = 0; axis < 3; ++axis) {
+        __m256d h_low, error;
+        __m256d h = two_sum4(o[axis], _mm256_set1_pd(-sphere->center[axis]), &h_low);
+        squares[axis] = two_square4(h, &error);
+        f[axis] = h;
+        errors[axis] = _mm256_add_pd(
+            error, _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(2.0), h), h_low),
+                                 h_low));
+    }
+    __m256d r = _mm256_set1_pd(sphere->radius), r_error, error_0, error_1, error_2;
+    __m256d r_square = two_square4(r, &r_error);
+    __m256d total = two_sum4(squares[0], squares[1], &error_0);
+    total = two_sum4(total, squares[2], &error_1);
+    total = two_sum4(total, _mm256_xor_pd(r_square, _mm256_set1_pd(-0.0)), &error_2);
+    __m256d corrections = _mm256_add_pd(
+        _mm256_add_pd(_mm256_add_pd(error_0, error_1), _mm256_sub_pd(error_2, r_error)),
+        _mm256_add_pd(_mm256_add_pd(errors[0], errors[1]), errors[2]));
+    __m256d c = _mm256_add_pd(total, corrections);
+    /* cg_pair_roots_offset */
+    __m256d a = p->a[g];
+    __m256d b = _mm256_xor_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f[0], d[0]), _mm256_mul_pd(f[1], d[1])),
+                      _mm256_mul_pd(f[2], d[2])),
+        _mm256_set1_pd(-0.0));
+    __m256d ratio = _mm256_div_pd(b, a);
+    __m256d px = _mm256_add_pd(f[0], _mm256_mul_pd(ratio, d[0]));
+    __m256d py = _mm256_add_pd(f[1], _mm256_mul_pd(ratio, d[1]));
+    __m256d pz = _mm256_add_pd(f[2], _mm256_mul_pd(ratio, d[2]));
+    __m256d delta = _mm256_sub_pd(
+        _mm256_mul_pd(r, r),
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py)),
+                      _mm256_mul_pd(pz, pz)));
+    __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
+    __m256d scaled = _mm256_mul_pd(a, delta); /* cg_np_maximum(scaled, 0): NaN stays */
+    scaled = _mm256_blendv_pd(zero, scaled, _mm256_cmp_pd(scaled, zero, _CMP_NLT_UQ));
+    __m256d root = _mm256_sqrt_pd(scaled);
+    __m256d q = _mm256_add_pd(
+        b, _mm256_or_pd(_mm256_andnot_pd(sign, root), _mm256_and_pd(sign, b)));
+    __m256d t_q = _mm256_div_pd(q, a);
+    __m256d t_c = _mm256_blendv_pd(t_q, _mm256_div_pd(c, q), _mm256_cmp_pd(q, zero, _CMP_NEQ_UQ));
+    __m256d numbers = _mm256_and_pd(_mm256_cmp_pd(t_q, t_q, _CMP_ORD_Q),
+                                    _mm256_cmp_pd(t_c, t_c, _CMP_ORD_Q));
+    __m256d q_in = _mm256_and_pd(_mm256_cmp_pd(t_q, p->t_min4[g], _CMP_GE_OQ),
+                                 _mm256_cmp_pd(t_q, p->t_max4[g], _CMP_LE_OQ));
+    __m256d c_in = _mm256_and_pd(_mm256_cmp_pd(t_c, p->t_min4[g], _CMP_GE_OQ),
+                                 _mm256_cmp_pd(t_c, p->t_max4[g], _CMP_LE_OQ));
+    __m256d hit = _mm256_and_pd(_mm256_and_pd(_mm256_cmp_pd(delta, zero, _CMP_GE_OQ), numbers),
+                                _mm256_or_pd(q_in, c_in));
+    return (unsigned)_mm256_movemask_pd(hit);
+}
+
 /* The rays of `rays` that hit one of the leaf's spheres [first, first + count): the cull
  * of cg_may_hit for four rays at once (bvh8_kernel.h's may_hit4 with rays in the lanes
  * instead of spheres), then cg_pair_hit_t on the survivors. */
@@ -244,15 +328,10 @@ static PACKET_INLINE unsigned leaf_rays(const cg_bvh *bvh, const packet8 *p, int
             __m256d below = _mm256_cmp_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(p->a[g], bound),
                                           _CMP_LT_OQ);
             unsigned keep = ~(unsigned)_mm256_movemask_pd(_mm256_and_pd(finite, below)) & lanes;
-            for (; keep; keep &= keep - 1) {
-                int i = 4 * g + __builtin_ctz(keep);
-                double t = cg_pair_hit_t(p->o[i], p->d[i], sphere->center, sphere->radius,
-                                         p->t_min[i], p->t_max[i]);
-                if (t < INFINITY) {
-                    hit |= 1u << i;
-                    rays &= ~(1u << i);
-                }
-            }
+            if (!keep) continue;
+            unsigned hits = (pair_hits4(p, g, sphere) & keep) << (4 * g);
+            hit |= hits;
+            rays &= ~hits;
         }
     }
     return hit;
