@@ -238,6 +238,35 @@ static PACKET_INLINE __m256d two_square4(__m256d a, __m256d *error) {
     return product;
 }
 
+/* cg_pair_roots_offset in four float64 lanes, operation for operation: the offsets f,
+ * c, directions d, |d|^2 a and radius r as lanes; returns delta, and writes t_q = q / a
+ * and t_c (c / q, or t_q where q is 0), the two roots before cg_np_min2/max2 order
+ * them. */
+static PACKET_INLINE __m256d roots4(const __m256d *f, __m256d c, const __m256d *d, __m256d a,
+                                    __m256d r, __m256d *t_q_out, __m256d *t_c_out) {
+    __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
+    __m256d b = _mm256_xor_pd(
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f[0], d[0]), _mm256_mul_pd(f[1], d[1])),
+                      _mm256_mul_pd(f[2], d[2])),
+        sign);
+    __m256d ratio = _mm256_div_pd(b, a);
+    __m256d px = _mm256_add_pd(f[0], _mm256_mul_pd(ratio, d[0]));
+    __m256d py = _mm256_add_pd(f[1], _mm256_mul_pd(ratio, d[1]));
+    __m256d pz = _mm256_add_pd(f[2], _mm256_mul_pd(ratio, d[2]));
+    __m256d delta = _mm256_sub_pd(
+        _mm256_mul_pd(r, r),
+        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py)),
+                      _mm256_mul_pd(pz, pz)));
+    __m256d scaled = _mm256_mul_pd(a, delta); /* cg_np_maximum(scaled, 0): NaN stays */
+    scaled = _mm256_blendv_pd(zero, scaled, _mm256_cmp_pd(scaled, zero, _CMP_NLT_UQ));
+    __m256d root = _mm256_sqrt_pd(scaled);
+    __m256d q = _mm256_add_pd(b, _mm256_or_pd(_mm256_andnot_pd(sign, root), _mm256_and_pd(sign, b)));
+    __m256d t_q = _mm256_div_pd(q, a);
+    *t_q_out = t_q;
+    *t_c_out = _mm256_blendv_pd(t_q, _mm256_div_pd(c, q), _mm256_cmp_pd(q, zero, _CMP_NEQ_UQ));
+    return delta;
+}
+
 /* Whether cg_pair_hit_t(o, d, C, r, t_min, t_max) < inf for four rays (lanes) and one
  * sphere: cg_offset_and_c and cg_pair_roots_offset operation for operation (IEEE
  * vector operations round as the scalar ones; sqrt and division are exact-rounded
@@ -256,8 +285,8 @@ static PACKET_INLINE unsigned pair_hits4(const packet8 *p, int g, const cg_spher
             error, _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(2.0), h), h_low),
                                  h_low));
     }
-    __m256d r = _mm256_set1_pd(sphere->radius), r_error, error_0, error_1, error_2;
-    __m256d r_square = two_square4(r, &r_error);
+    __m256d r_error, error_0, error_1, error_2;
+    __m256d r_square = two_square4(_mm256_set1_pd(sphere->radius), &r_error);
     __m256d total = two_sum4(squares[0], squares[1], &error_0);
     total = two_sum4(total, squares[2], &error_1);
     total = two_sum4(total, _mm256_xor_pd(r_square, _mm256_set1_pd(-0.0)), &error_2);
@@ -265,28 +294,9 @@ static PACKET_INLINE unsigned pair_hits4(const packet8 *p, int g, const cg_spher
         _mm256_add_pd(_mm256_add_pd(error_0, error_1), _mm256_sub_pd(error_2, r_error)),
         _mm256_add_pd(_mm256_add_pd(errors[0], errors[1]), errors[2]));
     __m256d c = _mm256_add_pd(total, corrections);
-    /* cg_pair_roots_offset */
-    __m256d a = p->a[g];
-    __m256d b = _mm256_xor_pd(
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f[0], d[0]), _mm256_mul_pd(f[1], d[1])),
-                      _mm256_mul_pd(f[2], d[2])),
-        _mm256_set1_pd(-0.0));
-    __m256d ratio = _mm256_div_pd(b, a);
-    __m256d px = _mm256_add_pd(f[0], _mm256_mul_pd(ratio, d[0]));
-    __m256d py = _mm256_add_pd(f[1], _mm256_mul_pd(ratio, d[1]));
-    __m256d pz = _mm256_add_pd(f[2], _mm256_mul_pd(ratio, d[2]));
-    __m256d delta = _mm256_sub_pd(
-        _mm256_mul_pd(r, r),
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py)),
-                      _mm256_mul_pd(pz, pz)));
-    __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
-    __m256d scaled = _mm256_mul_pd(a, delta); /* cg_np_maximum(scaled, 0): NaN stays */
-    scaled = _mm256_blendv_pd(zero, scaled, _mm256_cmp_pd(scaled, zero, _CMP_NLT_UQ));
-    __m256d root = _mm256_sqrt_pd(scaled);
-    __m256d q = _mm256_add_pd(
-        b, _mm256_or_pd(_mm256_andnot_pd(sign, root), _mm256_and_pd(sign, b)));
-    __m256d t_q = _mm256_div_pd(q, a);
-    __m256d t_c = _mm256_blendv_pd(t_q, _mm256_div_pd(c, q), _mm256_cmp_pd(q, zero, _CMP_NEQ_UQ));
+    __m256d t_q, t_c;
+    __m256d delta = roots4(f, c, d, p->a[g], _mm256_set1_pd(sphere->radius), &t_q, &t_c);
+    __m256d zero = _mm256_setzero_pd();
     __m256d numbers = _mm256_and_pd(_mm256_cmp_pd(t_q, t_q, _CMP_ORD_Q),
                                     _mm256_cmp_pd(t_c, t_c, _CMP_ORD_Q));
     __m256d q_in = _mm256_and_pd(_mm256_cmp_pd(t_q, p->t_min4[g], _CMP_GE_OQ),
@@ -374,4 +384,263 @@ static unsigned occluded_packet(const cg_bvh *bvh, int count, const double *orig
     }
 }
 
-const cg_occluded_packet_fn PACKET_VARIANT = occluded_packet;
+/* --- nearest hits of camera rays from one origin ------------------------------------- */
+
+#define CAMERA_OCTETS (CG_CAMERA_PACKET / 8) /* the rays as float32 lanes */
+#define CAMERA_QUADS (CG_CAMERA_PACKET / 4)  /* the rays as float64 lanes */
+
+typedef struct {
+    uint32_t all;
+    int near_plane[3], far_plane[3];
+    /* the origin as ray8_setup widens it (every ray's), and the packet's 1/d interval */
+    __m256 near_origin[3], far_origin[3], inverse_low[3], inverse_high[3];
+    /* each ray's 1/d, t_min rounded down and limit rounded up (lanes: rays) */
+    __m256 inverse[CAMERA_OCTETS][3], t_low[CAMERA_OCTETS], limit_up[CAMERA_OCTETS];
+    float low_min;
+    double limit[CG_CAMERA_PACKET];
+    __m256d d[CAMERA_QUADS][3], a[CAMERA_QUADS], t_min4[CAMERA_QUADS], t_max4[CAMERA_QUADS];
+} camera_packet;
+
+/* A child met by some rays of the packet: the rays, the least entry among them. */
+typedef struct {
+    uint32_t node, rays;
+    float key;
+} camera_entry;
+
+static PACKET_INLINE void camera_setup(camera_packet *p, int count, const double *o,
+                                       const double *directions, const double *t_min,
+                                       const double *t_max, const double *best_t) {
+    double d[3][CG_CAMERA_PACKET], low[CG_CAMERA_PACKET], high[CG_CAMERA_PACKET];
+    p->all = count == 32 ? 0xFFFFFFFFu : (1u << count) - 1u;
+    for (int i = 0; i < CG_CAMERA_PACKET; ++i) {
+        int r = i < count ? i : 0;
+        for (int k = 0; k < 3; ++k) d[k][i] = directions[3 * r + k];
+        low[i] = t_min[r];
+        high[i] = t_max[r];
+        p->limit[i] = best_t[r] < t_max[r] ? best_t[r] : t_max[r];
+    }
+    /* the origin: ray8_setup's operations */
+    const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+    __m256d origin = _mm256_setr_pd(o[0], o[1], o[2], 0.0);
+    __m256d size = _mm256_and_pd(origin, magnitude);
+    double largest = fmax(fmax(size[0], size[1]), size[2]);
+    __m256d pad = _mm256_set1_pd((CG_BOX_PAD + CG_NODE8_PAD) * largest);
+    __m256d above = _mm256_add_pd(origin, pad), below = _mm256_sub_pd(origin, pad);
+    __m256d step = _mm256_set1_pd(1.1920928955078125e-07), tiny = _mm256_set1_pd(1e-38);
+    above = _mm256_add_pd(_mm256_add_pd(above, _mm256_mul_pd(_mm256_and_pd(above, magnitude), step)), tiny);
+    below = _mm256_sub_pd(_mm256_sub_pd(below, _mm256_mul_pd(_mm256_and_pd(below, magnitude), step)), tiny);
+    above = _mm256_max_pd(above, _mm256_set1_pd(-FLT_MAX));
+    below = _mm256_min_pd(below, _mm256_set1_pd(FLT_MAX));
+    float above_f[4], below_f[4];
+    _mm_storeu_ps(above_f, _mm256_cvtpd_ps(above));
+    _mm_storeu_ps(below_f, _mm256_cvtpd_ps(below));
+    float inverse[3][CG_CAMERA_PACKET];
+    for (int q = 0; q < CAMERA_QUADS; ++q)
+        for (int k = 0; k < 3; ++k) {
+            __m256d direction = _mm256_loadu_pd(d[k] + 4 * q);
+            p->d[q][k] = direction;
+            _mm_storeu_ps(inverse[k] + 4 * q,
+                          _mm256_cvtpd_ps(_mm256_div_pd(_mm256_set1_pd(1.0), direction)));
+        }
+    for (int k = 0; k < 3; ++k) {
+        int negative = signbit(inverse[k][0]) != 0; /* every ray's (packet_signs) */
+        p->near_plane[k] = k + 3 * negative;
+        p->far_plane[k] = k + 3 - 3 * negative;
+        p->near_origin[k] = _mm256_set1_ps(negative ? below_f[k] : above_f[k]);
+        p->far_origin[k] = _mm256_set1_ps(negative ? above_f[k] : below_f[k]);
+        float lo = inverse[k][0], hi = inverse[k][0];
+        for (int i = 1; i < CG_CAMERA_PACKET; ++i) {
+            lo = inverse[k][i] < lo ? inverse[k][i] : lo;
+            hi = inverse[k][i] > hi ? inverse[k][i] : hi;
+        }
+        p->inverse_low[k] = _mm256_set1_ps(lo);
+        p->inverse_high[k] = _mm256_set1_ps(hi);
+    }
+    float lows[CG_CAMERA_PACKET], limits[CG_CAMERA_PACKET];
+    p->low_min = INFINITY;
+    for (int i = 0; i < CG_CAMERA_PACKET; ++i) {
+        lows[i] = float_at_or_below(low[i]);
+        limits[i] = float_at_or_above(p->limit[i]);
+        p->low_min = lows[i] < p->low_min ? lows[i] : p->low_min;
+    }
+    for (int g = 0; g < CAMERA_OCTETS; ++g) {
+        for (int k = 0; k < 3; ++k) p->inverse[g][k] = _mm256_loadu_ps(inverse[k] + 8 * g);
+        p->t_low[g] = _mm256_loadu_ps(lows + 8 * g);
+        p->limit_up[g] = _mm256_loadu_ps(limits + 8 * g);
+    }
+    for (int q = 0; q < CAMERA_QUADS; ++q) {
+        __m256d *v = p->d[q];
+        p->a[q] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(v[0], v[0]), _mm256_mul_pd(v[1], v[1])),
+                                _mm256_mul_pd(v[2], v[2]));
+        p->t_min4[q] = _mm256_loadu_pd(low + 4 * q);
+        p->t_max4[q] = _mm256_loadu_pd(high + 4 * q);
+    }
+}
+
+/* The largest limit of the rays `rays` (rounded up), for the packet's test. */
+static PACKET_INLINE float camera_limit(const camera_packet *p, uint32_t rays) {
+    __m256 largest = _mm256_set1_ps(-INFINITY);
+    for (int g = 0; g < CAMERA_OCTETS; ++g) {
+        __m256i bits = _mm256_set1_epi32((int)(rays >> (8 * g) & 0xFFu));
+        __m256i lane = _mm256_and_si256(bits, _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128));
+        __m256 open = _mm256_castsi256_ps(_mm256_cmpgt_epi32(lane, _mm256_setzero_si256()));
+        largest = _mm256_max_ps(_mm256_blendv_ps(_mm256_set1_ps(-INFINITY), p->limit_up[g], open),
+                                largest);
+    }
+    return lanes_max(largest);
+}
+
+/* A leaf's spheres [first, first + count) for the rays `rays`: cg_leaf_t with the
+ * origin's terms (the cull of cg_may_hit_bound, then cg_pair_hit_t_offset) four rays
+ * at once, each hit merged into its ray's best, whose limit then shrinks. */
+static PACKET_INLINE void camera_leaf(const cg_bvh *bvh, const cg_offset *offsets,
+                                      camera_packet *p, int64_t first, int64_t count,
+                                      uint32_t rays, double *best_t, int64_t *best_index) {
+    const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
+    const __m256d infinity = _mm256_set1_pd(INFINITY);
+    CG_PROFILE_ADD(cg_profile_pairs, count * __builtin_popcount(rays));
+    uint32_t changed = 0;
+    for (int64_t s = first; s < first + count; ++s) {
+        const cg_offset *offset = &offsets[s];
+        __m256d f[3] = {_mm256_set1_pd(offset->f[0]), _mm256_set1_pd(offset->f[1]),
+                        _mm256_set1_pd(offset->f[2])};
+        __m256d bound = _mm256_set1_pd(offset->bound);
+        int finite = isfinite(offset->bound);
+        for (int q = 0; q < CAMERA_QUADS; ++q) {
+            unsigned lanes = rays >> (4 * q) & 0xFu;
+            if (!lanes) continue;
+            const __m256d *d = p->d[q];
+            __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f[0], d[0]), _mm256_mul_pd(f[1], d[1])),
+                                      _mm256_mul_pd(f[2], d[2]));
+            unsigned keep = lanes;
+            if (finite)
+                keep &= ~(unsigned)_mm256_movemask_pd(
+                    _mm256_cmp_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(p->a[q], bound), _CMP_LT_OQ));
+            if (!keep) continue;
+            __m256d t_q, t_c;
+            __m256d delta = roots4(f, _mm256_set1_pd(offset->c), d, p->a[q],
+                                   _mm256_set1_pd(offset->radius), &t_q, &t_c);
+            /* cg_pair_hit_t_offset: the roots ordered as cg_np_min2/max2 (x <= y ? x : y,
+             * x >= y ? x : y), the nearer within [t_min, t_max], else the farther */
+            __m256d t_near = _mm256_blendv_pd(t_c, t_q, _mm256_cmp_pd(t_q, t_c, _CMP_LE_OQ));
+            __m256d t_far = _mm256_blendv_pd(t_c, t_q, _mm256_cmp_pd(t_q, t_c, _CMP_GE_OQ));
+            __m256d near_in = _mm256_and_pd(_mm256_cmp_pd(t_near, p->t_min4[q], _CMP_GE_OQ),
+                                            _mm256_cmp_pd(t_near, p->t_max4[q], _CMP_LE_OQ));
+            __m256d far_in = _mm256_and_pd(_mm256_cmp_pd(t_far, p->t_min4[q], _CMP_GE_OQ),
+                                           _mm256_cmp_pd(t_far, p->t_max4[q], _CMP_LE_OQ));
+            __m256d t = _mm256_blendv_pd(_mm256_blendv_pd(infinity, t_far, far_in), t_near, near_in);
+            __m256d numbers = _mm256_and_pd(_mm256_cmp_pd(t_q, t_q, _CMP_ORD_Q),
+                                            _mm256_cmp_pd(t_c, t_c, _CMP_ORD_Q));
+            __m256d valid = _mm256_and_pd(_mm256_cmp_pd(delta, _mm256_setzero_pd(), _CMP_GE_OQ), numbers);
+            t = _mm256_blendv_pd(infinity, t, valid);
+            unsigned found = keep & (unsigned)_mm256_movemask_pd(
+                                        _mm256_cmp_pd(_mm256_and_pd(t, magnitude), infinity, _CMP_LT_OQ));
+            if (!found) continue;
+            double ts[4];
+            _mm256_storeu_pd(ts, t);
+            for (; found; found &= found - 1) {
+                int lane = __builtin_ctz(found), r = 4 * q + lane;
+                cg_merge_hit(ts[lane], bvh->index[s], &best_t[r], &best_index[r]);
+                changed |= 1u << r;
+            }
+        }
+    }
+    for (; changed; changed &= changed - 1) {
+        int r = __builtin_ctz(changed);
+        if (best_t[r] < p->limit[r]) {
+            p->limit[r] = best_t[r];
+            p->limit_up[r / 8][r % 8] = round_up(p->limit[r]);
+        }
+    }
+}
+
+static void nearest_packet(const cg_bvh *bvh, const cg_offset *offsets, int count,
+                           const double *o, const double *directions, const double *t_min,
+                           const double *t_max, double *best_t, int64_t *best_index) {
+    camera_packet p;
+    camera_setup(&p, count, o, directions, t_min, t_max, best_t);
+    camera_entry stack[PACKET_STACK_MAX];
+    int64_t top = 0;
+    camera_entry at = {0, p.all, -INFINITY}; /* the root is an inner node */
+    const __m256 nan_bits = _mm256_castsi256_ps(_mm256_set1_epi32(-1));
+    for (;;) {
+        const cg_node8 *inner = &bvh->nodes8[at.node];
+        CG_PROFILE_ADD(cg_profile_nodes, 1);
+        /* the packet's test: every ray's entry (exit) is at or above (below) the one of
+         * the least (greatest) product with the packet's 1/d interval, products rounding
+         * monotonically; a NaN product leaves its axis out, as in slab8 */
+        __m256 near[3], far[3];
+        __m256 entry = _mm256_set1_ps(-INFINITY), exit = _mm256_set1_ps(INFINITY);
+        for (int k = 0; k < 3; ++k) {
+            near[k] = _mm256_sub_ps(_mm256_load_ps(inner->box[p.near_plane[k]]), p.near_origin[k]);
+            far[k] = _mm256_sub_ps(_mm256_load_ps(inner->box[p.far_plane[k]]), p.far_origin[k]);
+            __m256 x = _mm256_mul_ps(near[k], p.inverse_low[k]);
+            __m256 y = _mm256_mul_ps(near[k], p.inverse_high[k]);
+            __m256 low = _mm256_or_ps(_mm256_min_ps(x, y), _mm256_and_ps(nan_bits, _mm256_cmp_ps(x, y, _CMP_UNORD_Q)));
+            entry = _mm256_max_ps(low, entry);
+            x = _mm256_mul_ps(far[k], p.inverse_low[k]);
+            y = _mm256_mul_ps(far[k], p.inverse_high[k]);
+            __m256 high = _mm256_or_ps(_mm256_max_ps(x, y), _mm256_and_ps(nan_bits, _mm256_cmp_ps(x, y, _CMP_UNORD_Q)));
+            exit = _mm256_min_ps(high, exit);
+        }
+        entry = _mm256_sub_ps(_mm256_max_ps(entry, _mm256_set1_ps(p.low_min)),
+                              _mm256_set1_ps(2.0f * SLAB_ABSOLUTE));
+        exit = _mm256_min_ps(exit, _mm256_set1_ps(camera_limit(&p, at.rays)));
+        unsigned children = (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OQ));
+        float near_c[3][8];
+        for (int k = 0; k < 3; ++k) _mm256_storeu_ps(near_c[k], near[k]);
+        float far_c[3][8];
+        for (int k = 0; k < 3; ++k) _mm256_storeu_ps(far_c[k], far[k]);
+        /* each ray's own test of each child left (slab8's arithmetic, lanes: rays) */
+        camera_entry hit[CG_BVH8_WIDTH];
+        int hits = 0;
+        for (; children; children &= children - 1) {
+            int c = __builtin_ctz(children);
+            uint32_t rays = 0;
+            __m256 least = _mm256_set1_ps(INFINITY);
+            for (int g = 0; g < CAMERA_OCTETS; ++g) {
+                if (!(at.rays >> (8 * g) & 0xFFu)) continue;
+                __m256 ray_entry = _mm256_set1_ps(-INFINITY), ray_exit = _mm256_set1_ps(INFINITY);
+                for (int k = 0; k < 3; ++k) {
+                    ray_entry = _mm256_max_ps(_mm256_mul_ps(_mm256_set1_ps(near_c[k][c]), p.inverse[g][k]), ray_entry);
+                    ray_exit = _mm256_min_ps(_mm256_mul_ps(_mm256_set1_ps(far_c[k][c]), p.inverse[g][k]), ray_exit);
+                }
+                ray_entry = _mm256_sub_ps(_mm256_max_ps(ray_entry, p.t_low[g]),
+                                          _mm256_set1_ps(2.0f * SLAB_ABSOLUTE));
+                ray_exit = _mm256_min_ps(ray_exit, p.limit_up[g]);
+                __m256 meets = _mm256_cmp_ps(ray_entry, ray_exit, _CMP_LE_OQ);
+                uint32_t lanes = (uint32_t)_mm256_movemask_ps(meets) & (at.rays >> (8 * g) & 0xFFu);
+                rays |= lanes << (8 * g);
+                least = _mm256_min_ps(_mm256_blendv_ps(_mm256_set1_ps(INFINITY), ray_entry, meets), least);
+            }
+            if (!rays) continue;
+            camera_entry entry_c = {inner->child[c], rays, lanes_min(least)};
+            int h = hits++; /* in order of the key, nearest first */
+            while (h > 0 && hit[h - 1].key > entry_c.key) {
+                hit[h] = hit[h - 1];
+                --h;
+            }
+            hit[h] = entry_c;
+        }
+        /* leaves now, nearest first; the inner children onto the stack, farthest first */
+        int inner_hits = 0;
+        for (int h = 0; h < hits; ++h) {
+            if (hit[h].node & CG_LEAF) {
+                uint32_t child = hit[h].node;
+                camera_leaf(bvh, offsets, &p, (child & ~CG_LEAF) >> 3, (child & 7) + 1,
+                            hit[h].rays, best_t, best_index);
+            } else {
+                hit[inner_hits++] = hit[h];
+            }
+        }
+        for (int h = inner_hits - 1; h >= 0; --h) stack[top++] = hit[h];
+        /* the nearest waiting child that some of its rays may still find a hit in */
+        for (;;) {
+            if (top == 0) return;
+            at = stack[--top];
+            if (at.key <= camera_limit(&p, at.rays)) break;
+        }
+    }
+}
+
+const cg_packet_kernels PACKET_VARIANT = {occluded_packet, nearest_packet};

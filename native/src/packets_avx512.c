@@ -12,7 +12,7 @@
 
 #include "slab.h"
 
-#define PACKET_VARIANT cg_occluded_packet_avx512
+#define PACKET_VARIANT cg_packets_avx512
 #pragma clang attribute push(__attribute__((target("avx,avx2,bmi,bmi2,popcnt,lzcnt,avx512f,avx512vl,avx512bw,avx512dq"))), apply_to = function)
 #include "packet_kernel.h"
 #pragma clang attribute pop

@@ -118,7 +118,7 @@ static void add_light(const cg_bvh *bvh, const double *light, const double *p,
 /* A sun's light on the hits of a block (add_light's arithmetic for each): the shadow
  * rays of the hits facing it go towards it in packets (packets.h), all sharing its
  * direction; a hit whose point is not finite goes alone. */
-static void add_sun(const cg_bvh *bvh, cg_occluded_packet_fn packet, const double *light,
+static void add_sun(const cg_bvh *bvh, const cg_packet_kernels *packets, const double *light,
                     int64_t count, const int64_t *index, const double *points,
                     const double *normals, double *colors) {
     double origins[3 * CG_PACKET_RAYS], directions[3 * CG_PACKET_RAYS];
@@ -147,7 +147,7 @@ static void add_sun(const cg_bvh *bvh, cg_occluded_packet_fn packet, const doubl
             if (rays < CG_PACKET_RAYS) continue;
         }
         if (!rays) continue;
-        unsigned occluded = packet(bvh, rays, origins, directions, 1, t_min, t_max);
+        unsigned occluded = packets->occluded(bvh, rays, origins, directions, 1, t_min, t_max);
         for (int r = 0; r < rays; ++r) {
             if (occluded >> r & 1) continue;
             double *color = colors + 3 * pixel[r];
@@ -162,12 +162,12 @@ static void add_sun(const cg_bvh *bvh, cg_occluded_packet_fn packet, const doubl
 static void block_light(const cg_bvh *bvh, int64_t count, const int64_t *index,
                         const double *points, const double *normals, int64_t light_count,
                         const double *lights, double *colors) {
-    cg_occluded_packet_fn packet = cg_packets_for(bvh);
+    const cg_packet_kernels *packets = cg_packets_for(bvh);
     for (int64_t i = 0; i < 3 * count; ++i) colors[i] = 0.0;
     for (int64_t l = 0; l < light_count; ++l) {
         const double *light = lights + 8 * l;
-        if (packet && light[0] == 0.0) {
-            add_sun(bvh, packet, light, count, index, points, normals, colors);
+        if (packets && light[0] == 0.0) {
+            add_sun(bvh, packets, light, count, index, points, normals, colors);
             continue;
         }
         for (int64_t i = 0; i < count; ++i)
@@ -192,6 +192,28 @@ static void shade_pixel(double t, const double *n, const double *d, const double
     pixel[3] = hit ? 1.0f : 0.0f;
 }
 
+/* The nearest hits of a block's camera rays (in a): rays from one origin (offsets, the
+ * origin's terms, not NULL) in packets of CG_CAMERA_PACKET through the packet query
+ * where their directions' signs agree, else each alone (cg_bvh_nearest_run). */
+static void nearest_hits(const cg_bvh *bvh, const cg_offset *offsets, int64_t count,
+                         const block_arrays *a, double *t, int64_t *index) {
+    const cg_packet_kernels *packets = offsets ? cg_packets_for(bvh) : NULL;
+    for (int64_t i = 0; i < count; i += CG_CAMERA_PACKET) {
+        int rays = count - i < CG_CAMERA_PACKET ? (int)(count - i) : CG_CAMERA_PACKET;
+        const double *o = a->origins + 3 * i, *d = a->directions + 3 * i;
+        if (!packets || !packet_signs(rays, d)) {
+            cg_bvh_nearest_run(bvh, offsets, rays, o, d, a->t_min + i, a->t_max + i, t + i,
+                               index + i);
+            continue;
+        }
+        for (int r = 0; r < rays; ++r) {
+            t[i + r] = INFINITY;
+            index[i + r] = -1;
+        }
+        packets->nearest(bvh, offsets, rays, o, d, a->t_min + i, a->t_max + i, t + i, index + i);
+    }
+}
+
 /* The nearest hits of pixels[count] of `camera` (rays in a), their points (a->point) and
  * normals and, with light non-NULL, their light from the lights. */
 static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double *centers,
@@ -199,8 +221,7 @@ static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double
                        int64_t light_count, const double *lights, block_arrays *a, double *t,
                        int64_t *index, double *normal, double *light) {
     camera_rays(camera, pixels, count, a);
-    cg_bvh_nearest_run(bvh, offsets, count, a->origins, a->directions, a->t_min, a->t_max, t,
-                       index);
+    nearest_hits(bvh, offsets, count, a, t, index);
     for (int64_t i = 0; i < count; ++i)
         cg_hit_geometry(a->origins + 3 * i, a->directions + 3 * i, t[i], index[i], centers,
                         a->point + 3 * i, normal + 3 * i);
@@ -544,7 +565,7 @@ typedef struct {
 /* The occlusion rays of a block gathered into packets (packets.h): each ray's origin,
  * direction and t_min, and the point it counts for. */
 typedef struct {
-    cg_occluded_packet_fn packet; /* NULL: each ray alone */
+    const cg_packet_kernels *packets; /* NULL: each ray alone */
     double origins[3 * CG_PACKET_RAYS], directions[3 * CG_PACKET_RAYS];
     double t_min[CG_PACKET_RAYS], t_max[CG_PACKET_RAYS];
     int64_t point[CG_PACKET_RAYS];
@@ -554,7 +575,8 @@ typedef struct {
 /* Trace the gathered rays, adding each occluded one to its point's count. */
 static void flush_occlusion(const cg_bvh *bvh, occlusion_rays *g, int64_t *occluded) {
     if (!g->rays) return;
-    unsigned hits = g->packet(bvh, g->rays, g->origins, g->directions, 0, g->t_min, g->t_max);
+    unsigned hits =
+        g->packets->occluded(bvh, g->rays, g->origins, g->directions, 0, g->t_min, g->t_max);
     for (int r = 0; r < g->rays; ++r) occluded[g->point[r]] += hits >> r & 1;
     g->rays = 0;
 }
@@ -565,7 +587,7 @@ static void flush_occlusion(const cg_bvh *bvh, occlusion_rays *g, int64_t *occlu
  * (consecutive rays start at one point or its neighbours), else one by one. */
 static void occlusion_block(void *context, int64_t start, int64_t end) {
     const occlusion_job *job = context;
-    occlusion_rays g = {.packet = isfinite(job->distance) ? cg_packets_for(job->bvh) : NULL};
+    occlusion_rays g = {.packets = isfinite(job->distance) ? cg_packets_for(job->bvh) : NULL};
     int64_t occluded[BLOCK] = {0};
     for (int64_t i = start; i < end; ++i) {
         const double *p = job->points + 3 * i, *n = job->normals + 3 * i;
@@ -575,7 +597,7 @@ static void occlusion_block(void *context, int64_t start, int64_t end) {
         double a = -1.0 / (sign + n[2]), b = (n[0] * n[1]) * a;
         double tangent[3] = {1.0 + ((sign * n[0]) * n[0]) * a, sign * b, (-sign) * n[0]};
         double bitangent[3] = {b, sign + (n[1] * n[1]) * a, -n[1]};
-        int alone = !g.packet || !isfinite(size);
+        int alone = !g.packets || !isfinite(size);
         for (int64_t s = 0; s < job->samples; ++s) {
             uint64_t counter = ((uint64_t)job->keys[i] * (uint64_t)job->samples + (uint64_t)s) * 2u;
             double u0 = splitmix_uniform(counter, job->seed_offset);

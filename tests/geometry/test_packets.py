@@ -1,13 +1,15 @@
 # SPDX-License-Identifier: GPL-3.0-or-later
 # SPDX-FileCopyrightText: 2026 CG Geometry developers
 
-"""The native render's occlusion packets (``native/src/packets.h``): a sun's shadow rays
-and the ambient occlusion rays go through the BVH eight at a time. On every instruction
-set this machine runs, against the reference pipeline on numpy, bit for bit: suns along
-an axis (1/d infinite on two axes) and oblique ones, shadow rays grazing a sphere to
-within rounding, origins on the surface of other spheres (touching and overlapping
-spheres), packets of one to eight rays (image sizes and sample counts that leave
-partial packets), runs of pixels with no hit at all.
+"""The native render's packets (``native/src/packets.h``): camera rays from one origin go
+through the BVH 32 at a time, a sun's shadow rays and the ambient occlusion rays eight
+at a time. On every instruction set this machine runs, against the reference pipeline
+on numpy, bit for bit: suns along an axis (1/d infinite on two axes) and oblique ones,
+shadow rays grazing a sphere to within rounding, origins on the surface of other
+spheres (touching and overlapping spheres), a camera on a sphere's surface and inside
+one, camera rays along the axes (zero components of either sign), packets of one to
+eight rays (image sizes and sample counts that leave partial packets), runs of pixels
+with no hit at all.
 """
 
 import numpy as np
@@ -64,14 +66,19 @@ def hits(backend, camera, surfaces, lights, begin=0, end=None):
 
 
 def assert_same_light(camera, surfaces, lights, begin=0, end=None):
-    """The light of every pixel natively (each ISA) has numpy's bits; numpy's hits."""
+    """The hits and light of every pixel natively (each ISA) have numpy's bits; returns
+    numpy's hits."""
     expected = hits("numpy", camera, surfaces, lights, begin, end)
     for isa in each_isa():
         got = hits("native", camera, surfaces, lights, begin, end)
         np.testing.assert_array_equal(got.owner, expected.owner, err_msg=isa)
-        np.testing.assert_array_equal(
-            got.light.view(np.int64), expected.light.view(np.int64), err_msg=isa
-        )
+        for field in ("t", "normal", "light"):
+            if getattr(expected, field) is not None:
+                np.testing.assert_array_equal(
+                    getattr(got, field).view(np.int64),
+                    getattr(expected, field).view(np.int64),
+                    err_msg=f"{isa} {field}",
+                )
     return expected
 
 
@@ -130,6 +137,34 @@ def test_partial_packets_and_pixels_without_hits(width, height):
     empty = SceneSurfaces(spheres=SphereGroup(np.array([[0.0, 0.0, 50.0]]), np.array([1.0])))
     expected = assert_same_light(camera, empty, lights)
     assert (expected.owner == -1).all() and (expected.light == 0).all()
+
+
+def test_camera_packets_on_and_inside_spheres_and_along_the_axes():
+    """A camera looking straight down an axis with an odd number of columns and rows (the
+    middle rays have zero components, of either sign, and the packets across them mix
+    signs), from a point on a sphere's surface and from inside a sphere; and one far
+    off, whose rays graze the spheres' silhouettes at every size."""
+    rng = np.random.default_rng(5)
+    centres = rng.uniform(-5, 5, (150, 3)) * [1, 1, 0.3]
+    radii = rng.uniform(0.2, 1.5, 150)
+    location = LOOK_DOWN[:3, 3]
+    cases = {
+        "on a surface": (np.add(location, [[1.5, 0.0, 0.0]]), np.array([1.5])),
+        "inside": (np.add(location, [[0.2, -0.1, 0.3]]), np.array([2.0])),
+        "none": (np.empty((0, 3)), np.empty(0)),
+    }
+    for size in [(33, 17), (9, 9), (1, 41)]:
+        camera = CameraParameters(LOOK_DOWN, size, lens=18.0)
+        for extra_centres, extra_radii in cases.values():
+            spheres = SphereGroup(
+                np.vstack([centres, extra_centres]), np.concatenate([radii, extra_radii])
+            )
+            assert_same_light(camera, SceneSurfaces(spheres=spheres), [sun(SUNS["oblique"])])
+    far = LOOK_DOWN.copy()
+    far[2, 3] = 400.0
+    camera = CameraParameters(far, (64, 48), lens=600.0)
+    expected = assert_same_light(camera, SceneSurfaces(spheres=SphereGroup(centres, radii)), None)
+    assert 0.2 < (expected.owner >= 0).mean() < 0.95
 
 
 @pytest.mark.parametrize("samples", [1, 3, 8, 9])
