@@ -64,14 +64,19 @@ typedef struct {
     double point[3 * BLOCK];
 } block_arrays;
 
-/* camera_rays: the rays of pixels[count] (image order: rows from the bottom, left to
- * right). */
-static void camera_rays(const render_camera *camera, const int64_t *pixels, int64_t count,
+/* Pixels of a block: each one's index in image order (rows from the bottom, left to
+ * right) and its column and row. */
+typedef struct {
+    int64_t index[BLOCK];
+    int32_t column[BLOCK], row[BLOCK];
+} pixel_run;
+
+/* camera_rays: the rays of pixels[count]. */
+static void camera_rays(const render_camera *camera, const pixel_run *pixels, int64_t count,
                         block_arrays *a) {
     const double *r = camera->frame, *location = camera->frame + 9;
     for (int64_t i = 0; i < count; ++i) {
-        int64_t pixel = pixels[i];
-        double x = camera->x[pixel % camera->width], y = camera->y[pixel / camera->width];
+        double x = camera->x[pixels->column[i]], y = camera->y[pixels->row[i]];
         double *o = a->origins + 3 * i, *d = a->directions + 3 * i;
         if (camera->orthographic) {
             for (int k = 0; k < 3; ++k) {
@@ -141,7 +146,7 @@ static void add_sun(const cg_bvh *bvh, const cg_packet_kernels *packets, const d
                 directions[3 * rays + k] = light[1 + k];
             }
             t_min[rays] = 1e-9 * (1.0 + size); /* lighting.surface_t_min */
-            t_max[rays] = nextafter(INFINITY, 0.0);
+            t_max[rays] = DBL_MAX; /* add_light's nextafter(inf, 0) */
             weight[rays] = cosine * light[7];
             pixel[rays++] = i;
             if (rays < CG_PACKET_RAYS) continue;
@@ -217,7 +222,7 @@ static void nearest_hits(const cg_bvh *bvh, const cg_offset *offsets, int64_t co
 /* The nearest hits of pixels[count] of `camera` (rays in a), their points (a->point) and
  * normals and, with light non-NULL, their light from the lights. */
 static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double *centers,
-                       const render_camera *camera, const int64_t *pixels, int64_t count,
+                       const render_camera *camera, const pixel_run *pixels, int64_t count,
                        int64_t light_count, const double *lights, block_arrays *a, double *t,
                        int64_t *index, double *normal, double *light) {
     camera_rays(camera, pixels, count, a);
@@ -232,14 +237,24 @@ static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double
 static void render_block(void *context, int64_t start, int64_t end) {
     const render_job *job = context;
     block_arrays a;
-    int64_t pixels[BLOCK];
+    pixel_run pixels;
     for (int64_t at = start; at < end; at += BLOCK) {
         int64_t count = end - at < BLOCK ? end - at : BLOCK;
         double *t = job->t_out + at, *normal = job->normal_out + 3 * at;
         int64_t *index = job->index_out + at;
         double *light = job->light_out ? job->light_out + 3 * at : NULL;
-        for (int64_t i = 0; i < count; ++i) pixels[i] = job->begin + at + i;
-        cast_block(job->bvh, job->offsets, job->centers, &job->camera, pixels, count,
+        int64_t first = job->begin + at, width = job->camera.width;
+        int32_t column = (int32_t)(first % width), row = (int32_t)(first / width);
+        for (int64_t i = 0; i < count; ++i) {
+            pixels.index[i] = first + i;
+            pixels.column[i] = column;
+            pixels.row[i] = row;
+            if (++column == width) {
+                column = 0;
+                ++row;
+            }
+        }
+        cast_block(job->bvh, job->offsets, job->centers, &job->camera, &pixels, count,
                    job->light_count, job->lights, &a, t, index, normal, light);
         if (job->point_out)
             for (int64_t i = 0; i < 3 * count; ++i) job->point_out[3 * at + i] = a.point[i];
@@ -362,7 +377,8 @@ typedef struct {
 /* A tile's pixels (image order) and their hits of one grid. */
 typedef struct {
     double t[BLOCK], normal[3 * BLOCK], light[3 * BLOCK], sum[4 * BLOCK];
-    int64_t index[BLOCK], pixel[BLOCK];
+    int64_t index[BLOCK];
+    pixel_run pixels;
 } frame_arrays;
 
 /* frames.frame_passes' data passes of the centre's hits of the tile's count pixels. */
@@ -370,11 +386,11 @@ static void data_passes(const frame_job *job, const render_camera *camera, int64
                         const frame_arrays *f) {
     const double *r = camera->frame, *location = camera->frame + 9;
     for (int64_t i = 0; i < count; ++i) {
-        int64_t pixel = f->pixel[i], out = pixel - job->begin;
+        int64_t out = f->pixels.index[i] - job->begin;
         int64_t index = f->index[i];
         int hit = index >= 0;
         const double *n = f->normal + 3 * i;
-        double x = camera->x[pixel % camera->width], y = camera->y[pixel / camera->width];
+        double x = camera->x[f->pixels.column[i]], y = camera->y[f->pixels.row[i]];
         /* camera.camera_depth: t / |(x, y, -1)|, or t (orthographic) */
         double depth = camera->orthographic ? f->t[i] : f->t[i] / sqrt((x * x + y * y) + 1.0);
         if (job->depth) job->depth[out] = hit ? (float)depth : 1e10f;
@@ -434,7 +450,7 @@ _Static_assert(TILE_WIDTH * TILE_HEIGHT <= BLOCK, "a tile fits in a block");
 
 /* The pixels of tile `tile` of the rows that [begin, end) spans (those within it), in
  * packet order; returns how many. */
-static int64_t tile_pixels(const frame_job *job, int64_t end, int64_t tile, int64_t *pixels) {
+static int64_t tile_pixels(const frame_job *job, int64_t end, int64_t tile, pixel_run *pixels) {
     int64_t width = job->camera.width, columns = (width + TILE_WIDTH - 1) / TILE_WIDTH;
     int64_t left = (tile % columns) * TILE_WIDTH;
     int64_t bottom = job->begin / width + (tile / columns) * TILE_HEIGHT;
@@ -444,8 +460,11 @@ static int64_t tile_pixels(const frame_job *job, int64_t end, int64_t tile, int6
             for (int y = py; y < py + PACKET_HEIGHT; ++y)
                 for (int x = px; x < px + PACKET_WIDTH; ++x) {
                     int64_t pixel = (bottom + y) * width + left + x;
-                    if (left + x < width && pixel >= job->begin && pixel < end)
-                        pixels[count++] = pixel;
+                    if (left + x < width && pixel >= job->begin && pixel < end) {
+                        pixels->index[count] = pixel;
+                        pixels->column[count] = (int32_t)(left + x);
+                        pixels->row[count++] = (int32_t)(bottom + y);
+                    }
                 }
     return count;
 }
@@ -465,14 +484,14 @@ static void frame_tiles(void *context, int64_t start, int64_t end) {
     int data = job->depth || job->normal || job->position || job->shadow || job->table_count;
     double samples = (double)job->grid_count;
     for (int64_t tile = start; tile < end; ++tile) {
-        int64_t count = tile_pixels(job, run->end, tile, f.pixel);
+        int64_t count = tile_pixels(job, run->end, tile, &f.pixels);
         for (int64_t i = 0; i < 4 * count; ++i) f.sum[i] = 0.0;
         for (int64_t grid = 0; grid < job->grid_count; ++grid) {
             if (!job->combined && !(grid == 0 && data)) break;
             render_camera camera = job->camera;
             camera.x = job->xs + grid * camera.width;
             camera.y = job->ys + grid * job->height;
-            cast_block(job->bvh, job->offsets, job->centers, &camera, f.pixel, count,
+            cast_block(job->bvh, job->offsets, job->centers, &camera, &f.pixels, count,
                        job->light_count, job->lights, &a, f.t, f.index, f.normal, light);
             if (grid == 0 && data) data_passes(job, &camera, count, &f);
             if (job->combined) add_sample(job, count, &f);
@@ -480,8 +499,9 @@ static void frame_tiles(void *context, int64_t start, int64_t end) {
         if (job->combined)
             for (int64_t i = 0; i < count; ++i)
                 for (int k = 0; k < 4; ++k)
-                    job->combined[4 * (f.pixel[i] - job->begin) + k] =
-                        (float)(f.sum[4 * i + k] / samples);
+                    job->combined[4 * (f.pixels.index[i] - job->begin) + k] =
+                        (float)(job->grid_count == 1 ? f.sum[4 * i + k] /* x / 1 is x */
+                                                     : f.sum[4 * i + k] / samples);
     }
 }
 
