@@ -519,6 +519,68 @@ static int join_subtrees(builder *b) {
     return nodes ? 0 : -1;
 }
 
+/* Spheres under child slot `child` (a leaf, or inner node), counted up to `limit` (the
+ * count stops growing past it); the first of them (BVH order) in *first. */
+static int64_t spheres_below(const cg_node *nodes, uint32_t child, int64_t limit,
+                             int64_t *first) {
+    if (child & CG_LEAF) {
+        *first = (child & ~CG_LEAF) >> 3;
+        return (child & 7) + 1;
+    }
+    const cg_node *node = &nodes[child];
+    int64_t count = 0, start = 0;
+    for (int c = 0; c < CG_BVH_WIDTH && count <= limit; ++c) {
+        if (!(node->used >> c & 1)) continue;
+        int64_t begin;
+        count += spheres_below(nodes, node->child[c], limit - count, &begin);
+        if (c == 0) start = begin;
+    }
+    *first = start;
+    return count;
+}
+
+/* The 4-wide tree with every inner child of at most CG_LEAF_MAX spheres made one leaf
+ * of them (the spheres under a child are consecutive), the nodes kept in their order
+ * (parents come before their children). The build splits down to CG_LEAF_TARGET and the
+ * 8-wide collapse follows those splits (so it runs first); but as a 4-wide node of two
+ * or three small leaves such a child costs a visit and 128 bytes more than one leaf of
+ * up to eight. 100,000 random spheres: 18,089 nodes become 7,563 (23.2 bytes a sphere
+ * become 9.7); baseline incoherent rays 11 % faster there (3 % on 1,000), point queries
+ * 6-12 % faster, camera packets 5 % faster on a million points and 3-4 % slower on
+ * 1,000 spheres (bench/README.md). Returns the new node count. */
+static int64_t merge_small_children(cg_node *nodes, int64_t count) {
+    /* kept[i]: node i's new index, or -1 once no kept node points to it */
+    int64_t *kept = malloc(sizeof(int64_t) * (size_t)count);
+    if (!kept) return count; /* the tree stays as built: the same hits, only larger */
+    for (int64_t i = 0; i < count; ++i) kept[i] = -1;
+    kept[0] = 0;
+    int64_t next = 0;
+    for (int64_t i = 0; i < count; ++i) { /* parents come before their children */
+        if (kept[i] < 0) continue;
+        kept[i] = next++;
+        cg_node *node = &nodes[i];
+        for (int c = 0; c < CG_BVH_WIDTH; ++c) {
+            uint32_t child = node->child[c];
+            if (!(node->used >> c & 1) || (child & CG_LEAF)) continue;
+            int64_t first;
+            int64_t spheres = spheres_below(nodes, child, CG_LEAF_MAX, &first);
+            if (spheres <= CG_LEAF_MAX)
+                node->child[c] = CG_LEAF | (uint32_t)(first << 3) | (uint32_t)(spheres - 1);
+            else kept[child] = 0; /* kept; numbered when reached */
+        }
+    }
+    for (int64_t i = 0; i < count; ++i) {
+        if (kept[i] < 0) continue;
+        cg_node *node = &nodes[kept[i]];
+        *node = nodes[i];
+        for (int c = 0; c < CG_BVH_WIDTH; ++c)
+            if ((node->used >> c & 1) && !(node->child[c] & CG_LEAF))
+                node->child[c] = (uint32_t)kept[node->child[c]];
+    }
+    free(kept);
+    return next;
+}
+
 typedef struct {
     prim *prims;
     const double *centers, *radii;
@@ -581,19 +643,22 @@ cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *rad
     if (!bvh->spheres || !bvh->index) goto fail;
     sphere_work spheres = {bvh, b.prims, radii};
     cg_parallel_for(m, CG_BIN_BLOCK, threads, copy_spheres, &spheres);
-    /* the nodes on cache-line boundaries (a node is two lines), in one block of memory
-     * allocated with room to align (malloc aligns to 16 bytes only) */
-    bvh->node_memory = malloc(sizeof(cg_node) * (size_t)b.node_count + CG_NODE_ALIGN);
-    if (!bvh->node_memory) goto fail;
-    uintptr_t address = (uintptr_t)bvh->node_memory;
-    bvh->nodes = (cg_node *)(address + (CG_NODE_ALIGN - address % CG_NODE_ALIGN) % CG_NODE_ALIGN);
-    memcpy(bvh->nodes, b.nodes, sizeof(cg_node) * (size_t)b.node_count);
-    bvh->node_count = b.node_count;
     bvh->sphere_count = m;
     bvh->depth = b.depth;
     /* the 8-wide tree, wherever an 8-wide traversal can run (whichever ISA is chosen
-     * later) */
+     * later), collapsed from the 4-wide tree as built; then the 4-wide tree's small
+     * children become leaves */
+    bvh->nodes = b.nodes;
+    bvh->node_count = b.node_count;
     if (cg_isa_supported(CG_ISA_AVX2) && cg_bvh8_build(bvh) != CG_OK) goto fail;
+    bvh->node_count = merge_small_children(b.nodes, b.node_count);
+    /* the nodes on cache-line boundaries (a node is two lines), in one block of memory
+     * allocated with room to align (malloc aligns to 16 bytes only) */
+    bvh->node_memory = malloc(sizeof(cg_node) * (size_t)bvh->node_count + CG_NODE_ALIGN);
+    if (!bvh->node_memory) goto fail;
+    uintptr_t address = (uintptr_t)bvh->node_memory;
+    bvh->nodes = (cg_node *)(address + (CG_NODE_ALIGN - address % CG_NODE_ALIGN) % CG_NODE_ALIGN);
+    memcpy(bvh->nodes, b.nodes, sizeof(cg_node) * (size_t)bvh->node_count);
     free(b.prims);
     free(b.scratch);
     free(b.nodes);
@@ -1162,6 +1227,15 @@ void cg_bvh_visit(const cg_bvh *bvh, const double *o, const double *d, double t_
 
 /* --- entry points -------------------------------------------------------------------- */
 
+/* The outputs of cg_bvh_nearest_hits beyond t and index (point_out NULL: none). */
+typedef struct {
+    const double *centers;
+    const int64_t *owner, *element;
+    int64_t group;
+    double *point_out, *normal_out;
+    int64_t *group_out, *owner_out, *element_out;
+} hit_details;
+
 typedef struct {
     const cg_bvh *bvh;
     const double *origins, *directions, *t_min, *t_max;
@@ -1170,7 +1244,21 @@ typedef struct {
     double *t_out;
     int64_t *index_out;
     uint8_t *occluded_out;
+    hit_details details; /* what cg_bvh_nearest_hits writes besides t and index */
 } trace_job;
+
+/* What a nearest hit of ray `ray` (o, d, t, index) holds besides t and index, written
+ * as the block traces: its point and normal, and its labels. */
+static void write_details(const hit_details *details, int64_t ray, const double *o,
+                          const double *d, double t, int64_t index) {
+    cg_hit_geometry(o, d, t, index, details->centers, details->point_out + 3 * ray,
+                    details->normal_out + 3 * ray);
+    if (!details->owner) return;
+    int hit = index >= 0;
+    details->group_out[ray] = hit ? details->group : -1;
+    details->owner_out[ray] = hit ? details->owner[index] : -1;
+    details->element_out[ray] = hit ? details->element[index] : -1;
+}
 
 /* Rays a block gathers at once when it traces in cg_ray_order's order: copied into
  * contiguous local arrays (independent loads, fast), traced, the results scattered. */
@@ -1210,10 +1298,15 @@ void cg_bvh_nearest_run(const cg_bvh *bvh, const cg_offset *offsets, int64_t cou
 
 static void nearest_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
+    const hit_details *details = job->details.point_out ? &job->details : NULL;
     if (!job->order) {
         cg_bvh_nearest_run(job->bvh, job->offsets, end - begin, job->origins + 3 * begin,
                            job->directions + 3 * begin, job->t_min + begin, job->t_max + begin,
                            job->t_out + begin, job->index_out + begin);
+        if (details)
+            for (int64_t i = begin; i < end; ++i)
+                write_details(details, i, job->origins + 3 * i, job->directions + 3 * i,
+                              job->t_out[i], job->index_out[i]);
         return;
     }
     double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS], high[GATHERED_RAYS];
@@ -1233,6 +1326,7 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
         for (int64_t i = 0; i < count; ++i) {
             job->t_out[rays[i]] = t[i];
             job->index_out[rays[i]] = index[i];
+            if (details) write_details(details, rays[i], o + 3 * i, d + 3 * i, t[i], index[i]);
         }
     }
 }
@@ -1294,10 +1388,11 @@ static int same_origins(int64_t n, const double *origins) {
     return 1;
 }
 
-int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
+/* cg_bvh_nearest, writing `details` too when its point_out is not NULL. */
+static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                        const double *directions, const double *t_min, const double *t_max,
                        int32_t shared_origin, double *t_out, int64_t *index_out,
-                       int32_t threads) {
+                       hit_details details, int32_t threads) {
     int32_t status = check_trace(bvh, n, origins, directions, t_min, t_max, t_out, index_out);
     if (status != CG_OK || n == 0) return status;
     cg_offset *offsets = NULL;
@@ -1311,11 +1406,36 @@ int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                          ? cg_ray_order(n, origins, directions, shared_origin)
                          : NULL;
     trace_job job = {bvh, origins, directions, t_min, t_max, offsets, order, t_out, index_out,
-                     NULL};
+                     NULL, details};
     cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, nearest_block, &job);
     free(order);
     free(offsets);
     return CG_OK;
+}
+
+int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
+                       const double *directions, const double *t_min, const double *t_max,
+                       int32_t shared_origin, double *t_out, int64_t *index_out,
+                       int32_t threads) {
+    hit_details none = {0};
+    return nearest(bvh, n, origins, directions, t_min, t_max, shared_origin, t_out, index_out,
+                   none, threads);
+}
+
+int32_t cg_bvh_nearest_hits(const cg_bvh *bvh, int64_t n, const double *origins,
+                            const double *directions, const double *t_min,
+                            const double *t_max, const double *centers, const int64_t *owner,
+                            const int64_t *element, int64_t group, double *t_out,
+                            int64_t *index_out, double *point_out, double *normal_out,
+                            int64_t *group_out, int64_t *owner_out, int64_t *element_out,
+                            int32_t threads) {
+    if (n > 0 && (!centers || !point_out || !normal_out)) return CG_ERR_NULL;
+    if (n > 0 && owner && (!element || !group_out || !owner_out || !element_out))
+        return CG_ERR_NULL;
+    hit_details details = {centers,   owner,      element,   group,      point_out,
+                           normal_out, group_out, owner_out, element_out};
+    return nearest(bvh, n, origins, directions, t_min, t_max, 0, t_out, index_out, details,
+                   threads);
 }
 
 int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
@@ -1328,7 +1448,7 @@ int32_t cg_bvh_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
                          ? cg_ray_order(n, origins, directions, 0)
                          : NULL;
     trace_job job = {bvh, origins, directions, t_min, t_max, NULL, order, NULL, NULL,
-                     occluded_out};
+                     occluded_out, {0}};
     cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, occluded_block, &job);
     free(order);
     return CG_OK;
