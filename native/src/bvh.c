@@ -1227,15 +1227,6 @@ void cg_bvh_visit(const cg_bvh *bvh, const double *o, const double *d, double t_
 
 /* --- entry points -------------------------------------------------------------------- */
 
-/* The outputs of cg_bvh_nearest_hits beyond t and index (point_out NULL: none). */
-typedef struct {
-    const double *centers;
-    const int64_t *owner, *element;
-    int64_t group;
-    double *point_out, *normal_out;
-    int64_t *group_out, *owner_out, *element_out;
-} hit_details;
-
 typedef struct {
     const cg_bvh *bvh;
     const double *origins, *directions, *t_min, *t_max;
@@ -1245,12 +1236,10 @@ typedef struct {
     double *t_out;
     int64_t *index_out;
     uint8_t *occluded_out;
-    hit_details details; /* what cg_bvh_nearest_hits writes besides t and index */
+    cg_hit_details details; /* what cg_bvh_nearest_hits writes besides t and index */
 } trace_job;
 
-/* What a nearest hit of ray `ray` (o, d, t, index) holds besides t and index, written
- * as the block traces: its point and normal, and its labels. */
-static void write_details(const hit_details *details, int64_t ray, const double *o,
+void cg_write_details(const cg_hit_details *details, int64_t ray, const double *o,
                           const double *d, double t, int64_t index) {
     cg_hit_geometry(o, d, t, index, details->centers, details->point_out + 3 * ray,
                     details->normal_out + 3 * ray);
@@ -1307,7 +1296,7 @@ static void fill_bounds(const trace_job *job, double *low, double *high) {
 
 static void nearest_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
-    const hit_details *details = job->details.point_out ? &job->details : NULL;
+    const cg_hit_details *details = job->details.point_out ? &job->details : NULL;
     double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS], high[GATHERED_RAYS];
     if (job->uniform) fill_bounds(job, low, high);
     if (!job->order) { /* in the given order, GATHERED_RAYS at a time for uniform bounds */
@@ -1320,10 +1309,14 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
                                job->uniform ? high : job->t_max + start, job->t_out + start,
                                job->index_out + start);
         }
-        if (details)
+        const cg_bvh8_kernels *wide = cg_bvh8_for(job->bvh);
+        if (details && wide) /* four rays at a time in vector lanes, the same bits */
+            wide->details(details, begin, end, job->origins, job->directions, job->t_out,
+                          job->index_out);
+        else if (details)
             for (int64_t i = begin; i < end; ++i)
-                write_details(details, i, job->origins + 3 * i, job->directions + 3 * i,
-                              job->t_out[i], job->index_out[i]);
+                cg_write_details(details, i, job->origins + 3 * i, job->directions + 3 * i,
+                                 job->t_out[i], job->index_out[i]);
         return;
     }
     double t[GATHERED_RAYS];
@@ -1344,7 +1337,7 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
         for (int64_t i = 0; i < count; ++i) {
             job->t_out[rays[i]] = t[i];
             job->index_out[rays[i]] = index[i];
-            if (details) write_details(details, rays[i], o + 3 * i, d + 3 * i, t[i], index[i]);
+            if (details) cg_write_details(details, rays[i], o + 3 * i, d + 3 * i, t[i], index[i]);
         }
     }
 }
@@ -1434,7 +1427,7 @@ static int same_origins(int64_t n, const double *origins) {
 static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                        const double *directions, int uniform, const double *t_min,
                        const double *t_max, int32_t shared_origin, double *t_out,
-                       int64_t *index_out, hit_details details, int32_t threads) {
+                       int64_t *index_out, cg_hit_details details, int32_t threads) {
     int32_t status = check_trace(bvh, n, origins, directions, t_min, t_max, t_out, index_out);
     if (status != CG_OK || n == 0) return status;
     cg_offset *offsets = NULL;
@@ -1459,7 +1452,7 @@ int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                        const double *directions, const double *t_min, const double *t_max,
                        int32_t shared_origin, double *t_out, int64_t *index_out,
                        int32_t threads) {
-    hit_details none = {0};
+    cg_hit_details none = {0};
     return nearest(bvh, n, origins, directions, 0, t_min, t_max, shared_origin, t_out,
                    index_out, none, threads);
 }
@@ -1475,7 +1468,7 @@ int32_t cg_bvh_nearest_hits(const cg_bvh *bvh, int64_t n, const double *origins,
     if (n > 0 && (!centers || !point_out || !normal_out)) return CG_ERR_NULL;
     if (n > 0 && owner && (!element || !group_out || !owner_out || !element_out))
         return CG_ERR_NULL;
-    hit_details details = {centers,   owner,      element,   group,      point_out,
+    cg_hit_details details = {centers,   owner,      element,   group,      point_out,
                            normal_out, group_out, owner_out, element_out};
     return nearest(bvh, n, origins, directions, bounds == 1 && n > 1, t_min, t_max, 0, t_out,
                    index_out, details, threads);

@@ -93,6 +93,21 @@ typedef struct {
     double f[3], c, bound, radius;
 } cg_offset;
 
+/* The outputs of cg_bvh_nearest_hits beyond t and index (point_out NULL: none): centers
+ * of the spheres in their input order, the labels' tables (owner NULL: no labels). */
+typedef struct {
+    const double *centers;
+    const int64_t *owner, *element;
+    int64_t group;
+    double *point_out, *normal_out;
+    int64_t *group_out, *owner_out, *element_out;
+} cg_hit_details;
+
+/* What the nearest hit (t, index) of ray `ray` (o, d) holds besides t and index: its
+ * point and normal (cg_hit_geometry) and, with owner set, its labels. */
+void cg_write_details(const cg_hit_details *details, int64_t ray, const double *o,
+                      const double *d, double t, int64_t index);
+
 /* Profiling builds only (-DCG_PROFILE): inner nodes and sphere pairs visited, summed
  * over rays, by every traversal (read and reset by cg_profile_counts). */
 #ifdef CG_PROFILE

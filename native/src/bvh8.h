@@ -32,6 +32,10 @@ typedef struct {
     void (*occluded_run)(const cg_bvh *bvh, int64_t begin, int64_t end, const int32_t *order,
                          const double *origins, const double *directions, const double *t_min,
                          const double *t_max, uint8_t *occluded_out);
+    /* cg_write_details of the rays [begin, end), four at a time. */
+    void (*details)(const cg_hit_details *details, int64_t begin, int64_t end,
+                    const double *origins, const double *directions, const double *t,
+                    const int64_t *index);
 } cg_bvh8_kernels;
 
 /* The traversals of the ISA in use for bvh, or NULL (baseline ISA, or no 8-wide tree). */

@@ -518,5 +518,78 @@ static void occluded_run8(const cg_bvh *bvh, int64_t begin, int64_t end, const i
     }
 }
 
+/* Rows 4k..4k+3 of an (n, 3) array (12 doubles from `rows`) as x, y, z lanes, and back. */
+static KERNEL_INLINE void load_rows4(const double *rows, __m256d *x, __m256d *y, __m256d *z) {
+    __m256d a = _mm256_loadu_pd(rows), b = _mm256_loadu_pd(rows + 4);
+    __m256d c = _mm256_loadu_pd(rows + 8); /* x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3 */
+    __m256d p = _mm256_blend_pd(a, b, 0xC);             /* x0 y0 x2 y2 */
+    __m256d q = _mm256_blend_pd(b, c, 0xC);             /* y1 z1 y3 z3 */
+    __m256d r = _mm256_permute2f128_pd(a, c, 0x21);     /* z0 x1 z2 x3 */
+    *x = _mm256_blend_pd(p, r, 0xA);
+    *y = _mm256_permute_pd(_mm256_blend_pd(p, q, 0x5), 0x5);
+    *z = _mm256_blend_pd(r, q, 0xA);
+}
+
+static KERNEL_INLINE void store_rows4(double *rows, __m256d x, __m256d y, __m256d z) {
+    __m256d swapped = _mm256_permute_pd(y, 0x5);       /* y1 y0 y3 y2 */
+    __m256d r = _mm256_blend_pd(x, z, 0x5);             /* z0 x1 z2 x3 */
+    __m256d p = _mm256_blend_pd(x, swapped, 0xA);       /* x0 y0 x2 y2 */
+    __m256d q = _mm256_blend_pd(swapped, z, 0xA);       /* y1 z1 y3 z3 */
+    _mm256_storeu_pd(rows, _mm256_permute2f128_pd(p, r, 0x20));
+    _mm256_storeu_pd(rows + 4, _mm256_permute2f128_pd(q, p, 0x30));
+    _mm256_storeu_pd(rows + 8, _mm256_permute2f128_pd(r, q, 0x31));
+}
+
+/* cg_write_details (bvh.c, cg_hit_geometry of sphere_pair.h) for four rays at a time in
+ * float64 lanes, the same operations in the same order; misses are NaN rows and -1
+ * labels. The last count % 4 rays go one by one. */
+static void details8(const cg_hit_details *details, int64_t begin, int64_t end,
+                     const double *origins, const double *directions, const double *t,
+                     const int64_t *index) {
+    const __m256d sign = _mm256_set1_pd(-0.0), nan = _mm256_set1_pd(NAN);
+    const __m256i none = _mm256_set1_epi64x(-1);
+    int64_t i = begin;
+    for (; i + 4 <= end; i += 4) {
+        __m256d o[3], d[3], c[3], point[3], outward[3];
+        load_rows4(origins + 3 * i, &o[0], &o[1], &o[2]);
+        load_rows4(directions + 3 * i, &d[0], &d[1], &d[2]);
+        __m256d ray_t = _mm256_loadu_pd(t + i);
+        __m256i chosen = _mm256_loadu_si256((const __m256i *)(index + i));
+        __m256i hit = _mm256_cmpgt_epi64(chosen, none);
+        __m256i row = _mm256_add_epi64(chosen, _mm256_slli_epi64(chosen, 1)); /* 3 index */
+        for (int axis = 0; axis < 3; ++axis) {
+            c[axis] = _mm256_mask_i64gather_pd(_mm256_setzero_pd(), details->centers + axis, row,
+                                               _mm256_castsi256_pd(hit), 8);
+            __m256d step = _mm256_mul_pd(ray_t, d[axis]);
+            __m256d low;
+            __m256d high = two_sum4(o[axis], _mm256_xor_pd(c[axis], sign), &low);
+            point[axis] = _mm256_add_pd(o[axis], step);
+            outward[axis] = _mm256_add_pd(_mm256_add_pd(high, step), low);
+        }
+        __m256d length = _mm256_sqrt_pd(_mm256_add_pd(
+            _mm256_add_pd(_mm256_mul_pd(outward[0], outward[0]),
+                          _mm256_mul_pd(outward[1], outward[1])),
+            _mm256_mul_pd(outward[2], outward[2])));
+        __m256d hit_lanes = _mm256_castsi256_pd(hit), normal[3];
+        for (int axis = 0; axis < 3; ++axis) {
+            point[axis] = pick4(hit_lanes, point[axis], nan);
+            normal[axis] = pick4(hit_lanes, _mm256_div_pd(outward[axis], length), nan);
+        }
+        store_rows4(details->point_out + 3 * i, point[0], point[1], point[2]);
+        store_rows4(details->normal_out + 3 * i, normal[0], normal[1], normal[2]);
+        if (!details->owner) continue;
+        __m256i group = _mm256_blendv_epi8(none, _mm256_set1_epi64x(details->group), hit);
+        _mm256_storeu_si256((__m256i *)(details->group_out + i), group);
+        _mm256_storeu_si256(
+            (__m256i *)(details->owner_out + i),
+            _mm256_mask_i64gather_epi64(none, (const long long *)details->owner, chosen, hit, 8));
+        _mm256_storeu_si256(
+            (__m256i *)(details->element_out + i),
+            _mm256_mask_i64gather_epi64(none, (const long long *)details->element, chosen, hit, 8));
+    }
+    for (; i < end; ++i)
+        cg_write_details(details, i, origins + 3 * i, directions + 3 * i, t[i], index[i]);
+}
+
 const cg_bvh8_kernels BVH8_VARIANT = {trace_nearest8, trace_any8, visit8, nearest_run8,
-                                      occluded_run8};
+                                      occluded_run8, details8};

@@ -326,15 +326,19 @@ def test_quadrics_are_bit_identical():
 def test_nearest_hits_write_points_normals_and_labels_in_the_traversal_pass(spheres):
     """``SphereBVH.nearest_hits`` (what a RayScene's first group casts) gives the bits of
     ``nearest``, then ``sphere_hit_geometry`` and the labels looked up in numpy, on every
-    instruction set, in the given ray order (1,000 spheres) and in the sorted order of
-    large trees (20,000), on 1 and 2 threads."""
+    instruction set (AVX2 and AVX-512 write them four rays at a time), in the given ray
+    order (1,000 spheres) and in the sorted order of large trees (20,000), on 1 and 2
+    threads."""
     rng = np.random.default_rng(41)
     centers = rng.uniform(-10, 10, (spheres, 3))
     radii = rng.uniform(0.1, 0.6, spheres) * (1000 / spheres) ** 0.5
     owner, element = rng.integers(-5, 10**12, spheres), rng.integers(0, 9, spheres)
-    o, d = random_rays(rng, 9000, 10.0)
-    t_min = np.where(rng.random(9000) < 0.2, rng.uniform(0, 5, 9000), 0.0)
-    t_max = np.where(rng.random(9000) < 0.3, rng.uniform(0, 8, 9000), np.inf)
+    count = 9003  # the last block's rays not a multiple of the four vector lanes
+    o, d = random_rays(rng, count, 10.0)
+    d[-3:] = centers[:3] - o[-3:]  # the last rays, beyond the lanes, hit
+    t_min = np.where(rng.random(count) < 0.2, rng.uniform(0, 5, count), 0.0)
+    t_max = np.where(rng.random(count) < 0.3, rng.uniform(0, 8, count), np.inf)
+    t_min[-3:], t_max[-3:] = 0.0, np.inf
     bvh = native.SphereBVH(centers, radii, 1)
     try:
         for isa in native.supported_isas():
@@ -345,7 +349,7 @@ def test_nearest_hits_write_points_normals_and_labels_in_the_traversal_pass(sphe
                 t, index, point, normal, np.where(hit, 7, -1),
                 np.where(hit, owner[index], -1), np.where(hit, element[index], -1),
             )  # fmt: skip
-            assert 1000 < hit.sum() < 8000
+            assert 1000 < hit.sum() < 8000 and hit[-3:].all()
             for threads in (1, 2):
                 got = on_isa(
                     isa, bvh.nearest_hits, o, d, t_min, t_max, centers, (owner, element, 7),
