@@ -62,6 +62,7 @@ typedef struct {
 typedef struct {
     double origins[3 * BLOCK], directions[3 * BLOCK], t_min[BLOCK], t_max[BLOCK];
     double point[3 * BLOCK];
+    double length[BLOCK]; /* a perspective ray's |(x, y, -1)| (camera.camera_depth's) */
 } block_arrays;
 
 /* Pixels of a block: each one's index in image order (rows from the bottom, left to
@@ -88,6 +89,7 @@ static void camera_rays(const render_camera *camera, const pixel_run *pixels, in
             continue;
         }
         double length = sqrt((x * x + y * y) + 1.0);
+        a->length[i] = length;
         double local[3] = {x / length, y / length, -1.0 / length};
         for (int k = 0; k < 3; ++k) {
             o[k] = location[k];
@@ -383,7 +385,7 @@ typedef struct {
 
 /* frames.frame_passes' data passes of the centre's hits of the tile's count pixels. */
 static void data_passes(const frame_job *job, const render_camera *camera, int64_t count,
-                        const frame_arrays *f) {
+                        const block_arrays *a, const frame_arrays *f) {
     const double *r = camera->frame, *location = camera->frame + 9;
     for (int64_t i = 0; i < count; ++i) {
         int64_t out = f->pixels.index[i] - job->begin;
@@ -391,8 +393,10 @@ static void data_passes(const frame_job *job, const render_camera *camera, int64
         int hit = index >= 0;
         const double *n = f->normal + 3 * i;
         double x = camera->x[f->pixels.column[i]], y = camera->y[f->pixels.row[i]];
-        /* camera.camera_depth: t / |(x, y, -1)|, or t (orthographic) */
-        double depth = camera->orthographic ? f->t[i] : f->t[i] / sqrt((x * x + y * y) + 1.0);
+        /* camera.camera_depth: t / |(x, y, -1)| (the ray's length), or t (orthographic);
+         * only where the ray hit */
+        double depth = f->t[i];
+        if (hit && !camera->orthographic) depth = depth / a->length[i];
         if (job->depth) job->depth[out] = hit ? (float)depth : 1e10f;
         if (job->normal)
             for (int k = 0; k < 3; ++k) job->normal[3 * out + k] = hit ? (float)n[k] : 0.0f;
@@ -493,7 +497,7 @@ static void frame_tiles(void *context, int64_t start, int64_t end) {
             camera.y = job->ys + grid * job->height;
             cast_block(job->bvh, job->offsets, job->centers, &camera, &f.pixels, count,
                        job->light_count, job->lights, &a, f.t, f.index, f.normal, light);
-            if (grid == 0 && data) data_passes(job, &camera, count, &f);
+            if (grid == 0 && data) data_passes(job, &camera, count, &a, &f);
             if (job->combined) add_sample(job, count, &f);
         }
         if (job->combined)
