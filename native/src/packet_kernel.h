@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * SPDX-FileCopyrightText: 2026 CG Geometry developers
  *
- * packet_kernel.h: the occlusion of a packet of up to eight rays (packets.h) through the
- * 8-wide tree with 256-bit vectors, written once and compiled per x86-64 variant:
+ * packet_kernel.h: the packet queries of packets.h through the 8-wide tree with 256-bit
+ * vectors (the occlusion of up to eight rays, the nearest hits of up to 32 camera rays
+ * from one origin), written once and compiled per x86-64 variant:
  * packets_avx2.c and packets_avx512.c include it inside a `#pragma clang attribute`
  * giving every function here its target, PACKET_VARIANT naming the entry point.
  *
@@ -25,6 +26,17 @@
  * above); rays of their own directions over finite intervals (ambient occlusion) pass
  * it through the boxes that overlap the bounding box of their segments, computed in
  * float64 and widened by far more than its rounding, then rounded outward.
+ *
+ * Camera rays from one origin (nearest hits) share the origin's widening, so a node's
+ * slab parameters (plane - origin) are every ray's; the packet's test multiplies them
+ * by the least and greatest 1/d of the packet per axis (every ray's directions have
+ * the same signs), whose products bound each ray's computed one. Inner children go on
+ * with the packet's rays, nearest entry first; a leaf is tested per ray with slab8's
+ * arithmetic, and its spheres with the origin's per-sphere terms (bvh.h's cg_offset:
+ * the cull of cg_may_hit_bound, then cg_pair_hit_t_offset's roots) four rays at a time
+ * in float64 lanes. Each ray's limit shrinks to its best hit as in the single-ray
+ * traversal (boxes entered beyond it are dropped), and hits merge with cg_merge_hit
+ * (nearest t, then the lower index), so the result does not depend on the order.
  */
 #ifndef PACKET_VARIANT
 #error "packet_kernel.h is compiled through packets_avx2.c or packets_avx512.c"
@@ -591,11 +603,26 @@ static void nearest_packet(const cg_bvh *bvh, const cg_offset *offsets, int coun
         for (int k = 0; k < 3; ++k) _mm256_storeu_ps(near_c[k], near[k]);
         float far_c[3][8];
         for (int k = 0; k < 3; ++k) _mm256_storeu_ps(far_c[k], far[k]);
-        /* each ray's own test of each child left (slab8's arithmetic, lanes: rays) */
+        /* an inner child left goes on with the packet's rays and entry (its own children
+         * are tested the same way); a leaf left is tested per ray (slab8's arithmetic,
+         * lanes: rays), only the rays that meet it testing its spheres (measured 2-3 %
+         * faster than testing inner children per ray too) */
         camera_entry hit[CG_BVH8_WIDTH];
         int hits = 0;
+        float entry_c[8];
+        _mm256_storeu_ps(entry_c, entry);
         for (; children; children &= children - 1) {
             int c = __builtin_ctz(children);
+            if (!(inner->child[c] & CG_LEAF)) {
+                camera_entry entry_i = {inner->child[c], at.rays, entry_c[c]};
+                int h = hits++;
+                while (h > 0 && hit[h - 1].key > entry_i.key) {
+                    hit[h] = hit[h - 1];
+                    --h;
+                }
+                hit[h] = entry_i;
+                continue;
+            }
             uint32_t rays = 0;
             __m256 least = _mm256_set1_ps(INFINITY);
             for (int g = 0; g < CAMERA_OCTETS; ++g) {
