@@ -25,10 +25,14 @@ with shadows) with the Depth, Normal and Object Index passes on:
   view change (the scene as read and its BVH, as the viewport keeps them);
 - an animation of F frames of the M spheres moving (keyed), 960 × 540, 1 sample,
   per frame (target ≤ 0.15 s), by default and with the render setting Persistent Data
-  (Blender keeps the render's depsgraph from one frame to the next).
+  (Blender keeps the render's depsgraph from one frame to the next), each beside an
+  engine that renders nothing (:class:`NothingEngine`: the same passes, an empty render
+  result) in the same run: Blender's own work per frame, and ours the difference.
 
 Times are the best of the repeats, the median beside it (the machine may be shared);
-ratios are measured in this run.
+the animation and viewport rows give the process's CPU time too (every thread: the
+native cast runs on every core), which other jobs on a shared machine change less than
+the wall time. Ratios are measured in this run.
 """
 
 import argparse
@@ -43,10 +47,22 @@ from benchlib import EXTENSION_MODULE, interleaved_times, script_args, start_ble
 ENGINE = "CG_ANALYTIC"
 
 
-def line(label: str, samples: list[float], target: float | None = None) -> None:
+def line(label: str, samples: list[float], target: float | None = None, cpu=None) -> None:
     best, median = min(samples), statistics.median(samples)
     ratio = f"   target/best = {target / best:5.2f}" if target else ""
-    print(f"  {label:<48s} {best * 1000:9.1f} ms (median {median * 1000:8.1f}){ratio}")
+    spent = f"   CPU {min(cpu) * 1000:7.1f} ms" if cpu else ""
+    print(f"  {label:<48s} {best * 1000:9.1f} ms (median {median * 1000:8.1f}){ratio}{spent}")
+
+
+def wall_and_cpu(function):
+    """``function`` timed: a callable returning (wall seconds, process CPU seconds)."""
+
+    def timed():
+        wall, cpu = time.perf_counter(), time.process_time()
+        function()
+        return time.perf_counter() - wall, time.process_time() - cpu
+
+    return timed
 
 
 def set_passes(bpy) -> None:
@@ -84,6 +100,27 @@ def f12(bpy, engine: str, samples: int):
 
 
 CASES = ("f12", "viewport", "animation", "cloud")
+NOTHING = "CG_BENCH_NOTHING"
+
+
+def nothing_engine(bpy, registered_passes):
+    """A render engine that renders nothing: its passes are those of ours
+    (``registered_passes``, the view layer's), its render result stays empty."""
+
+    class NothingEngine(bpy.types.RenderEngine):
+        bl_idname = NOTHING
+        bl_label = "Nothing (benchmark)"
+        bl_use_postprocess = True
+
+        def render(self, depsgraph):
+            size = (self.resolution_x, self.resolution_y)
+            self.end_result(self.begin_result(0, 0, *size, layer=depsgraph.view_layer.name))
+
+        def update_render_passes(self, scene=None, renderlayer=None):
+            for name, channels, channel_ids, kind in registered_passes(renderlayer):
+                self.register_pass(scene, renderlayer, name, channels, channel_ids, kind)
+
+    bpy.utils.register_class(NothingEngine)
 
 
 class ViewStandIn:
@@ -196,8 +233,9 @@ def main(argv=None) -> int:
             job.write_passes(["combined"])  # as the viewport's jobs do
             return job
 
-        def viewport_frame(scene_of=None):
+        def viewport_frame(cpu, scene_of=None):
             def frame():
+                spent = time.process_time()
                 job = viewport_job(scene_of)
                 longest = 0.0
                 while not job.finished:
@@ -206,18 +244,19 @@ def main(argv=None) -> int:
                     longest = max(longest, time.perf_counter() - started)
                 job.combined_image()
                 steps.append(longest)
+                cpu.append(time.process_time() - spent)
 
             return frame
 
-        steps = []
+        steps, scene_cpu, view_cpu = [], [], []
         as_read = viewport_job()
         while not as_read.finished:  # its BVH built, as after the viewport's first frame
             as_read.step()
         scene_change, view_change = interleaved_times(
-            viewport_frame(), viewport_frame(as_read), repeats=args.repeats
+            viewport_frame(scene_cpu), viewport_frame(view_cpu, as_read), repeats=args.repeats
         )
-        line("viewport full frame 960 x 540, scene change: read+BVH", scene_change, 0.05)
-        line("viewport full frame 960 x 540, view change: steps only", view_change, 0.05)
+        line("viewport full frame 960 x 540, scene change: read+BVH", scene_change, 0.05, scene_cpu)
+        line("viewport full frame 960 x 540, view change: steps only", view_change, 0.05, view_cpu)
         line("  the longest step of either (one redraw)", steps, 0.05)
 
     empties = [obj for obj in scene.objects if obj.type == "EMPTY"]
@@ -226,19 +265,40 @@ def main(argv=None) -> int:
             obj.keyframe_insert("location", frame=1)
             obj.location.x += 0.02 * args.frames * (1 if index % 2 else -1)
             obj.keyframe_insert("location", frame=args.frames)
-        scene.render.engine = ENGINE
         scene.render.resolution_x, scene.render.resolution_y = 960, 540
+        frames_module = importlib.import_module(f"{EXTENSION_MODULE}.addon.scene.frames")
+        nothing_engine(bpy, frames_module.registered_passes)
+
+        def animation(engine, persistent):
+            def frames():
+                scene.render.engine = engine
+                # Persistent Data: Blender keeps the render depsgraph from frame to frame
+                scene.render.use_persistent_data = persistent
+                for frame in range(1, args.frames + 1):
+                    scene.frame_set(frame)
+                    bpy.ops.render.render()
+
+            return wall_and_cpu(frames)
+
         for persistent in (False, True):
-            # Persistent Data: Blender keeps the render depsgraph from frame to frame
-            scene.render.use_persistent_data = persistent
-            started = time.perf_counter()
-            for frame in range(1, args.frames + 1):
-                scene.frame_set(frame)
-                bpy.ops.render.render()
-            per_frame = (time.perf_counter() - started) / args.frames
             label = "Persistent Data" if persistent else "default"
-            line(f"animation, {args.frames} frames 960 x 540, {label}", [per_frame], 0.15)
+            # per engine: (wall, CPU) per frame of each run, the two engines in turn
+            runs = {ENGINE: [], NOTHING: []}
+            for _ in range(max(1, args.repeats // 2)):
+                for engine, times in runs.items():
+                    wall, cpu = animation(engine, persistent)()
+                    times.append((wall / args.frames, cpu / args.frames))
+            (ours_wall, ours_cpu), (nothing_wall, nothing_cpu) = (
+                zip(*runs[engine], strict=True) for engine in (ENGINE, NOTHING)
+            )
+            line(f"animation, {args.frames} frames 960 x 540, {label}", ours_wall, 0.15, ours_cpu)
+            line("  an engine rendering nothing (Blender's own)", nothing_wall, None, nothing_cpu)
+            print(
+                f"    ours beyond it: {(min(ours_wall) - min(nothing_wall)) * 1000:.1f} ms wall, "
+                f"{(min(ours_cpu) - min(nothing_cpu)) * 1000:.1f} ms CPU a frame"
+            )
         scene.render.use_persistent_data = False
+        scene.render.engine = ENGINE
 
     for obj in empties:
         bpy.data.objects.remove(obj)
