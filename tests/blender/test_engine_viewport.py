@@ -10,7 +10,9 @@ step size, and the full frame against an F12 render of the same view. Drawing it
 checked in the real window (``tests/gui``).
 """
 
+import sys
 import threading
+import types
 
 import bpy
 import numpy as np
@@ -227,3 +229,75 @@ def test_the_viewport_frame_is_the_f12_render_of_the_same_view(tmp_path):
     # the same colours, but for silhouette pixels the two camera models round apart
     close = np.all(np.abs(frames.image - f12) <= 1e-3, axis=-1)
     assert close.mean() >= 0.9995
+
+
+def test_a_new_frame_never_writes_into_the_image_drawn():
+    """What the engine's kept texture relies on (``engine/viewport.py``): every frame's
+    image is memory of its own, and a finished image is never written again, whatever
+    the frames after it (a moved view, a changed scene)."""
+    spheres_scene()
+    region, space = view()
+    frames = addon_module("scene.viewport").ViewportRender()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    images = []
+    for change in ("view", "scene", "view"):
+        frames.follow(region, space.region_3d, depsgraph)
+        while not frames.finished:
+            frames.advance()
+            if frames.image is not None and all(frames.image is not seen for seen, _ in images):
+                images.append((frames.image, frames.image.copy()))
+        if change == "scene":
+            bpy.context.scene.objects["Sphere 0"].location.x += 0.5
+            frames.scene_changed()
+        else:
+            frames.key = None  # what a moved view does
+    assert len(images) == 6  # a quarter and a full frame each time
+    for k, (image, pixels) in enumerate(images):
+        np.testing.assert_array_equal(image, pixels)
+        assert not any(np.shares_memory(image, other) for other, _ in images[k + 1 :])
+
+
+class StandInGPU:
+    """``gpu`` and ``gpu_extras.presets`` as ``engine/viewport.py`` uses them, recording
+    the textures made and drawn (the background ``bpy`` has no GPU)."""
+
+    def __init__(self):
+        self.made, self.drawn = [], []
+        self.types = types.SimpleNamespace(Buffer=self.buffer, GPUTexture=self.texture)
+        self.state = types.SimpleNamespace(blend_set=lambda mode: None)
+
+    @staticmethod
+    def buffer(kind, length, data):
+        assert kind == "FLOAT" and length == data.size
+        return np.array(data, copy=True)
+
+    def texture(self, size, format, data):
+        texture = types.SimpleNamespace(size=size, format=format, pixels=data)
+        self.made.append(texture)
+        return texture
+
+    def draw_texture_2d(self, texture, position, width, height):
+        self.drawn.append(texture)
+
+
+def test_redraws_of_the_same_frame_draw_the_texture_made_for_it(monkeypatch):
+    """A texture per frame image, not per redraw; a new image, a new texture."""
+    stand_in = StandInGPU()
+    monkeypatch.setitem(sys.modules, "gpu", stand_in)
+    monkeypatch.setitem(sys.modules, "gpu_extras.presets", stand_in)
+    draw_frame = addon_module("engine.viewport").draw_frame
+    engine = types.SimpleNamespace(
+        bind_display_space_shader=lambda scene: None, unbind_display_space_shader=lambda: None
+    )
+    context = types.SimpleNamespace(
+        region=types.SimpleNamespace(width=8, height=6), scene=bpy.context.scene
+    )
+    rng = np.random.default_rng(5)
+    first, second = (rng.random((6, 8, 4), dtype=np.float32) for _ in range(2))
+    for image in (first, first, first, second, second):
+        draw_frame(engine, context, image)
+    assert len(stand_in.made) == 2
+    assert stand_in.drawn == [stand_in.made[0]] * 3 + [stand_in.made[1]] * 2
+    for texture, image in zip(stand_in.made, (first, second), strict=True):
+        assert texture.size == (8, 6) and texture.format == "RGBA16F"
+        np.testing.assert_array_equal(texture.pixels, image.ravel())
