@@ -167,7 +167,7 @@ class PixelCaster:
             self._bvh_build = SphereBVHBuild(
                 self._spheres.centers, self._spheres.radii, self.threads
             )
-        self._rays = {}  # the rays (reference) or grid (native) of the last jitter cast
+        self._rays = {}  # the grid (native) of the last jitter cast, or the rays of `rays`
         if self.native:
             self._packed = None if self.lights is None else packed_lights(self.lights)
         else:
@@ -209,12 +209,29 @@ class PixelCaster:
             self._rays = {jitter: made}
         return self._rays[jitter]
 
+    def _run_rays(self, begin: int, end: int, jitter):
+        """The reference way's camera rays of the window's rows holding pixels
+        ``begin:end`` at ``jitter``, and the pixel they start at: the kept rays of the
+        whole window when they are of ``jitter``, else only those rows (a frame of
+        several samples casts each of them in every step: the work stays the step's).
+        A pixel's ray is the same bits either way (:func:`.camera.camera_rays` works
+        pixel by pixel)."""
+        key = tuple(float(v) for v in jitter)
+        if key in self._rays:
+            return self._rays[key], 0
+        left, bottom, width, height = self.window
+        first_row = min(begin // width, height - 1)  # a row even for no pixel
+        last_row = max(-(-end // width), first_row + 1)
+        rows = (left, bottom + first_row, width, last_row - first_row)
+        return camera_rays(self.camera, jitter, rows), first_row * width
+
     def cast(self, begin: int, end: int, jitter=CENTRE) -> PixelHits:
         """The :class:`PixelHits` of pixels ``begin:end`` (of the window), their rays
         passing at ``jitter`` in each pixel (see :func:`.camera.pixel_grid`)."""
         if self.native:
             return self._cast_native(begin, end, self._rays_for(jitter))
-        rays, run = self._rays_for(jitter), slice(begin, end)
+        rays, first = self._run_rays(begin, end, jitter)
+        run = slice(begin - first, end - first)
         origins = rays.origins if rays.origins.ndim == 1 else rays.origins[run]
         hits = cast_scene(
             self.surfaces,

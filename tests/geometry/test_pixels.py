@@ -146,6 +146,46 @@ def test_scenes_with_other_surfaces_take_the_reference_way():
         set_backend(previous)
 
 
+@pytest.mark.parametrize("orthographic", [False, True])
+def test_the_reference_ways_steps_make_the_rays_of_their_rows_only(monkeypatch, orthographic):
+    """A frame of several samples cast in steps the reference way (an ellipsoid in the
+    scene): each step makes the camera rays of its own rows, not of the whole window
+    (the viewport's steps stay small), and every pixel is the same bits as when its
+    sample is cast over the whole window at once; a window (a border) included."""
+    from addon.geometry import pixels
+
+    made = []
+
+    def counted(camera, jitter=CENTRE, window=None):
+        rays = camera_rays(camera, jitter, window)
+        made.append(len(rays.t_min))
+        return rays
+
+    monkeypatch.setattr(pixels, "camera_rays", counted)
+    ellipsoid = EllipsoidGroup(np.diag([3.0, 1.0, 2.0, 1.0])[np.newaxis])
+    surfaces = SceneSurfaces(spheres=cloud(np.random.default_rng(3), 200), ellipsoids=ellipsoid)
+    camera = CameraParameters(
+        LOOK_DOWN_Y, (70, 40), orthographic=orthographic, ortho_scale=25.0, lens=30.0
+    )
+    window = (5, 3, 60, 33)
+    jitters = [CENTRE, (0.2, 0.7), (0.9, 0.1)]
+    whole = [
+        PixelCaster(camera, surfaces, [SUN], window=window).cast(0, 60 * 33, j) for j in jitters
+    ]
+    made.clear()
+    caster = PixelCaster(camera, surfaces, [SUN], window=window)
+    assert not caster.native
+    steps = [(0, 1), (1, 130), (130, 131), (131, 1200), (1200, 60 * 33)]
+    for begin, end in steps:
+        for jitter, expected in zip(jitters, whole, strict=True):
+            got = caster.cast(begin, end, jitter)
+            for field in ("t", "normal", "owner", "element", "point_group", "light"):
+                want = getattr(expected, field)[begin:end]
+                assert np.array_equal(bits(want), bits(getattr(got, field))), (field, begin)
+    rows = [-(-end // 60) - begin // 60 for begin, end in steps]
+    assert made == [60 * count for count in rows for _ in jitters]
+
+
 def test_the_native_hit_points_are_the_reference_ways():
     """Asked for the hit points (the occlusion passes), the native render gives
     ``o + t d`` with the reference way's bits (NaN on a miss), 1 and 2 threads."""
