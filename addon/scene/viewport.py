@@ -16,9 +16,11 @@ interface for long; the image drawn is the last finished frame:
 2. while it builds, a redraw draws the last image and returns;
 3. then each redraw casts one step of the current frame, sized to take about
    :data:`STEP_SECONDS` at the rate the last step cast (a first step of
-   :data:`FIRST_STEP_PIXELS` pixels measures it), within :data:`MIN_STEP_PIXELS` pixels
-   and :data:`RAYS_PER_STEP` rays: a million points cast several times slower a ray
-   than a thousand spheres.
+   :data:`FIRST_STEP_RAYS` rays measures it), within :data:`MIN_STEP_RAYS` and
+   :data:`RAYS_PER_STEP` rays (a step's rays are its pixels times the frame's samples):
+   a million points cast several times slower a ray than a thousand spheres, and a
+   scene the native frame does not render (an ellipsoid, a quadric) ten times slower
+   still.
 
 A change of the view or the region's size starts the frames over from the scene as
 read (and its BVH); a change of the scene (:meth:`ViewportRender.scene_changed`)
@@ -35,12 +37,13 @@ from .errors import USER_ERRORS
 from .render import FrameSettings, RenderJob
 from .view import DepsgraphView
 
-# The time a redraw's step aims at, and its bounds: at most this many rays (pixels times
-# the Combined pass's samples), at least this many pixels; the first step's pixels.
+# The time a redraw's step aims at, and its bounds in rays (pixels times the Combined
+# pass's samples): at most, at least (a pixel at the least), and the first step's
+# (about 20 ms at the reference way's rate with a quadric in the scene).
 STEP_SECONDS = 0.02
 RAYS_PER_STEP = 1 << 16
-MIN_STEP_PIXELS = 1 << 10
-FIRST_STEP_PIXELS = 1 << 12
+MIN_STEP_RAYS = 1 << 10
+FIRST_STEP_RAYS = 1 << 11
 # The first frame's pixels are this many times fewer per side.
 PREVIEW_DIVISOR = 4
 
@@ -48,10 +51,11 @@ PREVIEW_DIVISOR = 4
 def step_pixels(seconds_per_ray: float | None, samples: int) -> int:
     """The pixels of the next step (see the module), ``samples`` rays each."""
     if seconds_per_ray is None:
-        return FIRST_STEP_PIXELS
-    most = max(MIN_STEP_PIXELS, RAYS_PER_STEP // samples)
+        return max(1, FIRST_STEP_RAYS // samples)
+    least = max(1, MIN_STEP_RAYS // samples)
+    most = max(least, RAYS_PER_STEP // samples)
     wanted = STEP_SECONDS / max(seconds_per_ray * samples, 1e-12)
-    return int(min(max(wanted, MIN_STEP_PIXELS), most))
+    return int(min(max(wanted, least), most))
 
 
 def view_key(region, region_data) -> tuple:
@@ -109,7 +113,7 @@ class ViewportRender:
         for size, samples in zip(sizes, (1, settings.samples), strict=True):
             job = RenderJob(
                 context,
-                rays_per_step=FIRST_STEP_PIXELS,
+                rays_per_step=FIRST_STEP_RAYS,
                 ao_samples=settings.ao_samples,
                 ao_distance=settings.ao_distance,
                 frame=FrameSettings(samples=samples, world_occlusion=settings.use_world_occlusion),

@@ -97,8 +97,8 @@ def test_the_quarter_frame_comes_first_and_every_redraw_casts_one_step():
     for ((width, height), steps), samples in zip(cast.items(), (1, full_samples), strict=True):
         assert sum(steps) == width * height
         assert all(pixels * samples <= viewport.RAYS_PER_STEP for pixels in steps[:-1])
-        assert all(pixels >= viewport.MIN_STEP_PIXELS for pixels in steps[:-1])
-    assert cast[quarter][0] == min(viewport.FIRST_STEP_PIXELS, quarter[0] * quarter[1])
+        assert all(pixels >= viewport.MIN_STEP_RAYS // samples for pixels in steps[:-1])
+    assert cast[quarter][0] == min(viewport.FIRST_STEP_RAYS, quarter[0] * quarter[1])
     # the same view again: nothing to do; a changed scene starts over (a moved view
     # too: the view matrices are part of the key, but only a redraw moves them)
     frames.follow(region, space.region_3d, depsgraph)
@@ -116,7 +116,7 @@ def test_each_step_takes_the_time_the_last_step_says(monkeypatch):
     samples = bpy.context.scene.cg_geometry.render.samples = 2
     region, space = view()
     viewport = addon_module("scene.viewport")
-    for budget, expected in ((0.0, viewport.MIN_STEP_PIXELS), (1e9, viewport.RAYS_PER_STEP)):
+    for budget, expected in ((0.0, viewport.MIN_STEP_RAYS), (1e9, viewport.RAYS_PER_STEP)):
         monkeypatch.setattr(viewport, "STEP_SECONDS", budget)
         frames = viewport.ViewportRender()
         frames.follow(region, space.region_3d, bpy.context.evaluated_depsgraph_get())
@@ -129,13 +129,18 @@ def test_each_step_takes_the_time_the_last_step_says(monkeypatch):
             done = full.done
             frames.advance()
             steps.append(full.done - done)
-        if budget:
-            expected //= samples
-        assert steps[:-1] and set(steps[:-1]) == {expected}, steps
+        assert steps[:-1] and set(steps[:-1]) == {expected // samples}, steps
     monkeypatch.setattr(viewport, "STEP_SECONDS", 0.02)
-    assert viewport.step_pixels(None, 4) == viewport.FIRST_STEP_PIXELS
+    assert viewport.step_pixels(None, 4) == viewport.FIRST_STEP_RAYS // 4
     # 1 µs a ray, 20 ms: 20,000 rays, 5,000 pixels of 4 samples
     assert viewport.step_pixels(1e-6, 4) == 5000
+    # 2^-16 s (15 µs) a ray, as the reference way casts: 327 pixels of 4 samples
+    # (20 ms × 2^16 / 4 = 327.68), fewer than the least step of 1 sample's
+    assert viewport.step_pixels(2.0**-16, 4) == 327
+    # the bounds in rays, a pixel at the least
+    assert viewport.step_pixels(1.0, 4) == viewport.MIN_STEP_RAYS // 4
+    assert viewport.step_pixels(1.0, 4096) == 1
+    assert viewport.step_pixels(1e-12, 16) == viewport.RAYS_PER_STEP // 16
 
 
 class HeldBuild:
