@@ -429,7 +429,7 @@ static PACKET_INLINE void camera_setup(camera_packet *p, int count, const double
         for (int k = 0; k < 3; ++k) d[k][i] = directions[3 * r + k];
         low[i] = t_min[r];
         high[i] = t_max[r];
-        p->limit[i] = best_t[r] < t_max[r] ? best_t[r] : t_max[r];
+        p->limit[i] = best_t[r];
     }
     /* the origin: ray8_setup's operations */
     const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
@@ -460,32 +460,42 @@ static PACKET_INLINE void camera_setup(camera_packet *p, int count, const double
         p->far_plane[k] = k + 3 - 3 * negative;
         p->near_origin[k] = _mm256_set1_ps(negative ? below_f[k] : above_f[k]);
         p->far_origin[k] = _mm256_set1_ps(negative ? above_f[k] : below_f[k]);
-        float lo = inverse[k][0], hi = inverse[k][0];
-        for (int i = 1; i < CG_CAMERA_PACKET; ++i) {
-            lo = inverse[k][i] < lo ? inverse[k][i] : lo;
-            hi = inverse[k][i] > hi ? inverse[k][i] : hi;
+        __m256 lo = _mm256_loadu_ps(inverse[k]), hi = lo;
+        for (int g = 1; g < CAMERA_OCTETS; ++g) {
+            lo = _mm256_min_ps(lo, _mm256_loadu_ps(inverse[k] + 8 * g));
+            hi = _mm256_max_ps(hi, _mm256_loadu_ps(inverse[k] + 8 * g));
         }
-        p->inverse_low[k] = _mm256_set1_ps(lo);
-        p->inverse_high[k] = _mm256_set1_ps(hi);
+        p->inverse_low[k] = _mm256_set1_ps(lanes_min(lo));
+        p->inverse_high[k] = _mm256_set1_ps(lanes_max(hi));
     }
+    /* t_min rounded down and the limit rounded up as float_at_or_below / _above (slab.h)
+     * do, four rays at a time: x -+ |x| 2^-23 -+ 1e-38, clamped to the float range (the
+     * vector min and max keep the bound where x is NaN, as fmin and fmax do) */
     float lows[CG_CAMERA_PACKET], limits[CG_CAMERA_PACKET];
-    p->low_min = INFINITY;
-    for (int i = 0; i < CG_CAMERA_PACKET; ++i) {
-        lows[i] = float_at_or_below(low[i]);
-        limits[i] = float_at_or_above(p->limit[i]);
-        p->low_min = lows[i] < p->low_min ? lows[i] : p->low_min;
+    for (int q = 0; q < CAMERA_QUADS; ++q) {
+        __m256d low4 = _mm256_loadu_pd(low + 4 * q), high4 = _mm256_loadu_pd(high + 4 * q);
+        __m256d best4 = _mm256_loadu_pd(p->limit + 4 * q); /* best_t, then the limit */
+        __m256d limit4 = _mm256_blendv_pd(high4, best4, _mm256_cmp_pd(best4, high4, _CMP_LT_OQ));
+        _mm256_storeu_pd(p->limit + 4 * q, limit4);
+        p->t_min4[q] = low4;
+        p->t_max4[q] = high4;
+        __m256d down = _mm256_sub_pd(_mm256_sub_pd(low4, _mm256_mul_pd(_mm256_and_pd(low4, magnitude), step)), tiny);
+        __m256d up = _mm256_add_pd(_mm256_add_pd(limit4, _mm256_mul_pd(_mm256_and_pd(limit4, magnitude), step)), tiny);
+        _mm_storeu_ps(lows + 4 * q, _mm256_cvtpd_ps(_mm256_min_pd(down, _mm256_set1_pd(FLT_MAX))));
+        _mm_storeu_ps(limits + 4 * q, _mm256_cvtpd_ps(_mm256_max_pd(up, _mm256_set1_pd(-FLT_MAX))));
     }
+    __m256 low_min = _mm256_loadu_ps(lows);
     for (int g = 0; g < CAMERA_OCTETS; ++g) {
         for (int k = 0; k < 3; ++k) p->inverse[g][k] = _mm256_loadu_ps(inverse[k] + 8 * g);
         p->t_low[g] = _mm256_loadu_ps(lows + 8 * g);
         p->limit_up[g] = _mm256_loadu_ps(limits + 8 * g);
+        low_min = _mm256_min_ps(low_min, p->t_low[g]);
     }
+    p->low_min = lanes_min(low_min);
     for (int q = 0; q < CAMERA_QUADS; ++q) {
         __m256d *v = p->d[q];
         p->a[q] = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(v[0], v[0]), _mm256_mul_pd(v[1], v[1])),
                                 _mm256_mul_pd(v[2], v[2]));
-        p->t_min4[q] = _mm256_loadu_pd(low + 4 * q);
-        p->t_max4[q] = _mm256_loadu_pd(high + 4 * q);
     }
 }
 
