@@ -76,6 +76,7 @@ _SIGNATURES = {
     "cg_bvh_bytes": (_i64, [ctypes.c_void_p]),
     "cg_bvh_digest": (ctypes.c_uint64, [ctypes.c_void_p]),
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
+    "cg_bvh_nearest_projected": (_i32, [ctypes.c_void_p, *_RAYS, _double_p, _int64_p, _i32]),
     "cg_bvh_nearest_hits": (
         _i32,
         [ctypes.c_void_p, *_RAYS, _double_p, _int64_p, _int64_p, _i64, *_HITS_OUT, _i32],
@@ -165,7 +166,9 @@ _ERRORS = {
     -2: "a required array is missing",
     -3: "out of memory",
     -4: "the CPU lacks the instruction set",
+    -5: "the rays do not suit the method",
 }
+UNSUITED = -5  # CG_ERR_UNSUITED
 # The instruction-set variants (``CG_ISA_*`` of cg_geometry.h, in that order), the CPU
 # features each needs (``CG_CPU_*`` bits), and the variable that forces one.
 ISAS = ("baseline", "avx2", "avx512")
@@ -460,6 +463,30 @@ class SphereBVH:
                 thread_count(threads),
             )
         )
+        return t, index
+
+    def nearest_projected(self, origin, directions, t_min, t_max, threads=None):
+        """:meth:`nearest` of rays from the one ``origin`` ``(3,)`` by projecting the
+        spheres onto their directions (``cg_bvh_nearest_projected``, which
+        :meth:`nearest` picks by itself for large scenes); None where the rays do not
+        suit it (see ``cg_geometry.h``)."""
+        origin = np.ascontiguousarray(origin, dtype=np.float64).reshape(1, 3)
+        count = len(_array(directions, np.float64, (None, 3), "directions"))
+        _array(t_min, np.float64, (count,), "t_min")
+        _array(t_max, np.float64, (count,), "t_max")
+        rays = [_pointer(a, _double_p) for a in (origin, directions, t_min, t_max)]
+        t, index = np.empty(count), np.empty(count, dtype=np.int64)
+        status = _library().cg_bvh_nearest_projected(
+            self._handle,
+            count,
+            *rays,
+            _pointer(t, _double_p),
+            _pointer(index, _int64_p),
+            thread_count(threads),
+        )
+        if status == UNSUITED:
+            return None
+        _check(status)
         return t, index
 
     def nearest_hits(self, origins, directions, t_min, t_max, centers, labels=None, threads=None):

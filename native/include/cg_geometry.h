@@ -49,6 +49,7 @@ extern "C" {
 #define CG_ERR_NULL (-2)    /* a required pointer is NULL */
 #define CG_ERR_MEMORY (-3)  /* allocation failed */
 #define CG_ERR_ISA (-4)     /* the CPU (or this library) lacks the instruction set asked for */
+#define CG_ERR_UNSUITED (-5) /* the rays do not suit the method asked for (nothing written) */
 
 /* The ABI version the library was built with (CG_ABI_VERSION). */
 CG_API int32_t cg_abi_version(void);
@@ -156,12 +157,26 @@ CG_API uint64_t cg_bvh_digest(const cg_bvh *bvh);
 /* Nearest hit through the BVH: the same t and index, bit for bit, as
  * cg_spheres_nearest_brute over the spheres the BVH was built from.
  * shared_origin != 0 promises that every ray starts at origins[0..2] (camera rays);
- * with 0 the function checks that itself. Rays from one origin take the per-sphere
- * terms of the pair arithmetic once per sphere and go down the tree in packets. */
+ * with 0 the function checks that itself. Rays from one origin are projected
+ * (cg_bvh_nearest_projected) when the BVH holds 16,384 spheres or more and n is at least
+ * a sixteenth of them, and the rays suit it; else they take the per-sphere terms of the
+ * pair arithmetic once per sphere and go down the tree in packets. */
 CG_API int32_t cg_bvh_nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                               const double *directions, const double *t_min,
                               const double *t_max, int32_t shared_origin, double *t_out,
                               int64_t *index_out, int32_t threads);
+
+/* The nearest hits of n rays from the one origin o[3] without the tree: the spheres are
+ * projected onto the rays' directions and each is tested against the rays its
+ * projection can touch (see native/src/shared_origin.c), the same bits as
+ * cg_bvh_nearest. CG_ERR_UNSUITED, with nothing written, where the rays do not suit
+ * it: a t_min below 0 or NaN, a direction more than about 87 degrees from the rays'
+ * mean direction, or more than 64 spheres that hold o or reach the rays' cone without
+ * lying in front of o. */
+CG_API int32_t cg_bvh_nearest_projected(const cg_bvh *bvh, int64_t n, const double *o,
+                                        const double *directions, const double *t_min,
+                                        const double *t_max, double *t_out,
+                                        int64_t *index_out, int32_t threads);
 
 /* cg_bvh_nearest, and in the same pass what a scene's hit holds: the point o + t d and
  * unit outward normal of each hit as cg_spheres_hit_geometry writes them (centers: the

@@ -1323,6 +1323,13 @@ static int same_origins(int64_t n, const double *origins) {
     return 1;
 }
 
+static void details_block(void *context, int64_t begin, int64_t end) {
+    const trace_job *job = context;
+    for (int64_t i = begin; i < end; ++i)
+        write_details(&job->details, i, job->origins + 3 * i, job->directions + 3 * i,
+                      job->t_out[i], job->index_out[i]);
+}
+
 /* cg_bvh_nearest, writing `details` too when its point_out is not NULL. */
 static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                        const double *directions, const double *t_min, const double *t_max,
@@ -1332,6 +1339,14 @@ static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
     if (status != CG_OK || n == 0) return status;
     cg_offset *offsets = NULL;
     if (!shared_origin) shared_origin = same_origins(n, origins);
+    if (shared_origin && cg_projects(bvh->sphere_count, n) &&
+        cg_shared_origin_nearest(bvh, n, origins, directions, t_min, t_max, NULL, t_out,
+                                 index_out, threads) == CG_OK) {
+        trace_job job = {.origins = origins, .directions = directions, .t_out = t_out,
+                         .index_out = index_out, .details = details};
+        if (details.point_out) cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, details_block, &job);
+        return CG_OK;
+    }
     if (shared_origin) {
         offsets = malloc(sizeof(cg_offset) * (size_t)bvh->sphere_count);
         if (!offsets) return CG_ERR_MEMORY;

@@ -130,4 +130,20 @@ void cg_bvh_visit(const cg_bvh *bvh, const double *o, const double *d, double t_
 /* The shared-origin terms of origin o for every sphere (m entries), on `threads`. */
 void cg_bvh_offsets(const cg_bvh *bvh, const double *o, cg_offset *offsets, int32_t threads);
 
+/* Whether n rays from one origin go faster projected (cg_shared_origin_nearest) than
+ * traced over `spheres`: a large scene (its tree out of cache: 16,384 spheres or more),
+ * and rays enough to pay for a pass over its spheres. */
+static inline int cg_projects(int64_t spheres, int64_t n) {
+    return spheres >= 16384 && 16 * n >= spheres;
+}
+
+/* Nearest hits of n rays from the origin o by projecting the spheres onto the rays'
+ * directions (shared_origin.c; cg_bvh_nearest_projected without its checks). frame_w:
+ * the rays' main direction, or NULL for their mean. Returns CG_OK, or CG_ERR_UNSUITED
+ * or CG_ERR_MEMORY with nothing written: then trace the tree. */
+int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
+                                 const double *directions, const double *t_min,
+                                 const double *t_max, const double *frame_w, double *t_out,
+                                 int64_t *index_out, int32_t threads);
+
 #endif

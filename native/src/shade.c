@@ -131,15 +131,29 @@ static void shade_pixel(double t, const double *n, const double *d, const double
     pixel[3] = hit ? 1.0f : 0.0f;
 }
 
+/* Nearest hits found before the pixels are cast (camera_hits): per pixel from `begin`. */
+typedef struct {
+    const double *t;
+    const int64_t *index;
+    int64_t begin;
+} known_hits;
+
 /* The nearest hits of pixels[count] of `camera` (rays in a), their points (a->point) and
- * normals and, with light non-NULL, their light from the lights. */
+ * normals and, with light non-NULL, their light from the lights; known: the hits, or
+ * NULL to trace them. */
 static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double *centers,
                        const render_camera *camera, const int64_t *pixels, int64_t count,
                        int64_t light_count, const double *lights, block_arrays *a, double *t,
-                       int64_t *index, double *normal, double *light) {
+                       int64_t *index, double *normal, double *light, const known_hits *known) {
     camera_rays(camera, pixels, count, a);
-    cg_bvh_nearest_run(bvh, offsets, count, a->origins, a->directions, a->t_min, a->t_max, t,
-                       index);
+    if (known)
+        for (int64_t i = 0; i < count; ++i) {
+            t[i] = known->t[pixels[i] - known->begin];
+            index[i] = known->index[pixels[i] - known->begin];
+        }
+    else
+        cg_bvh_nearest_run(bvh, offsets, count, a->origins, a->directions, a->t_min, a->t_max,
+                           t, index);
     for (int64_t i = 0; i < count; ++i)
         cg_hit_geometry(a->origins + 3 * i, a->directions + 3 * i, t[i], index[i], centers,
                         a->point + 3 * i, normal + 3 * i);
@@ -165,7 +179,7 @@ static void render_block(void *context, int64_t start, int64_t end) {
         double *light = job->light_out ? job->light_out + 3 * at : NULL;
         for (int64_t i = 0; i < count; ++i) pixels[i] = job->begin + at + i;
         cast_block(job->bvh, job->offsets, job->centers, &job->camera, pixels, count,
-                   job->light_count, job->lights, &a, t, index, normal, light);
+                   job->light_count, job->lights, &a, t, index, normal, light, NULL);
         if (job->point_out)
             for (int64_t i = 0; i < 3 * count; ++i) job->point_out[3 * at + i] = a.point[i];
         if (job->image_out)
@@ -282,6 +296,7 @@ typedef struct {
     float *combined, *depth, *normal, *position, *shadow, *tables_out;
     int64_t table_count, table_stride;
     const float *tables;
+    const known_hits *known; /* per grid, its camera hits (camera_hits), or NULL */
 } frame_job;
 
 /* A tile's pixels (image order) and their hits of one grid. */
@@ -397,8 +412,9 @@ static void frame_tiles(void *context, int64_t start, int64_t end) {
             render_camera camera = job->camera;
             camera.x = job->xs + grid * camera.width;
             camera.y = job->ys + grid * job->height;
+            const known_hits *known = job->known ? &job->known[grid] : NULL;
             cast_block(job->bvh, job->offsets, job->centers, &camera, f.pixel, count,
-                       job->light_count, job->lights, &a, f.t, f.index, f.normal, light);
+                       job->light_count, job->lights, &a, f.t, f.index, f.normal, light, known);
             if (grid == 0 && data) data_passes(job, &camera, count, &f);
             if (job->combined) add_sample(job, count, &f);
         }
@@ -408,6 +424,64 @@ static void frame_tiles(void *context, int64_t start, int64_t end) {
                     job->combined[4 * (f.pixel[i] - job->begin) + k] =
                         (float)(f.sum[4 * i + k] / samples);
     }
+}
+
+/* The camera rays of pixels [begin, end) of a grid, for camera_hits. */
+typedef struct {
+    const render_camera *camera;
+    int64_t begin;
+    double *directions, *t_min, *t_max;
+} grid_rays;
+
+static void grid_ray_block(void *context, int64_t start, int64_t end) {
+    const grid_rays *job = context;
+    block_arrays a;
+    int64_t pixels[BLOCK];
+    for (int64_t at = start; at < end; at += BLOCK) {
+        int64_t count = end - at < BLOCK ? end - at : BLOCK;
+        for (int64_t i = 0; i < count; ++i) pixels[i] = job->begin + at + i;
+        camera_rays(job->camera, pixels, count, &a);
+        memcpy(job->directions + 3 * at, a.directions, sizeof(double) * 3 * (size_t)count);
+        memcpy(job->t_min + at, a.t_min, sizeof(double) * (size_t)count);
+        memcpy(job->t_max + at, a.t_max, sizeof(double) * (size_t)count);
+    }
+}
+
+/* The nearest hits of every grid's camera rays of pixels [begin, end), projected
+ * (cg_shared_origin_nearest) where a perspective frame of a large scene suits it: an
+ * array per grid (*memory: to free), or NULL to trace them tile by tile. */
+static known_hits *camera_hits(const frame_job *job, int64_t end, int32_t threads,
+                               void **memory) {
+    int64_t n = end - job->begin, m = job->m;
+    *memory = NULL;
+    if (job->camera.orthographic || !cg_projects(m, n)) return NULL;
+    known_hits *known = malloc(sizeof(known_hits) * (size_t)job->grid_count);
+    double *rays = malloc(sizeof(double) * 5 * (size_t)n);
+    char *hits = malloc((sizeof(double) + sizeof(int64_t)) * (size_t)(n * job->grid_count));
+    const double *r = job->camera.frame;
+    double forward[3] = {-r[2], -r[5], -r[8]};
+    int projected = known && rays && hits;
+    for (int64_t grid = 0; projected && grid < job->grid_count; ++grid) {
+        render_camera camera = job->camera;
+        camera.x = job->xs + grid * camera.width;
+        camera.y = job->ys + grid * job->height;
+        grid_rays made = {&camera, job->begin, rays, rays + 3 * n, rays + 4 * n};
+        cg_parallel_for(n, BLOCK, threads, grid_ray_block, &made);
+        double *t = (double *)hits + grid * n;
+        int64_t *index = (int64_t *)(hits + sizeof(double) * (size_t)(n * job->grid_count)) + grid * n;
+        projected = cg_shared_origin_nearest(job->bvh, n, camera.frame + 9, made.directions,
+                                             made.t_min, made.t_max, forward, t, index,
+                                             threads) == CG_OK;
+        known[grid] = (known_hits){t, index, job->begin};
+    }
+    free(rays);
+    if (!projected) {
+        free(known);
+        free(hits);
+        return NULL;
+    }
+    *memory = hits;
+    return known;
 }
 
 int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int64_t width,
@@ -461,7 +535,12 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
     int64_t rows = (end - 1) / width - begin / width + 1;
     int64_t tiles = ((width + TILE_WIDTH - 1) / TILE_WIDTH) * ((rows + TILE_HEIGHT - 1) / TILE_HEIGHT);
     frame_run run = {&job, end};
+    void *known_memory;
+    known_hits *known = camera_hits(&job, end, threads, &known_memory);
+    job.known = known;
     cg_parallel_for(tiles, 1, threads, frame_tiles, &run);
+    free(known);
+    free(known_memory);
     if (made) free(offsets);
     return CG_OK;
 }

@@ -456,9 +456,11 @@ def test_the_operators_combined_image_is_the_engines_combined_pass(tmp_path):
     assert np.ptp(srgb) > 0.3  # lit, shaded and background pixels
 
 
-def sphere_scene_with_lights(orthographic: bool, transparent: bool):
+def sphere_scene_with_lights(orthographic: bool, transparent: bool, dust: bool = False):
     """Sphere Empties and a point cloud with a point colour attribute, all spheres (the
-    native frame's scenes), under a sun, a point light and a grey world."""
+    native frame's scenes), under a sun, a point light and a grey world; with ``dust``,
+    a cloud of 20,000 small points among them too (a scene whose camera rays the native
+    frame projects instead of tracing)."""
     camera = add_camera(size=(61, 43))
     if orthographic:
         camera.data.type = "ORTHO"
@@ -469,6 +471,10 @@ def sphere_scene_with_lights(orthographic: bool, transparent: bool):
     cloud = add_point_cloud("Cloud", [(1.2, -1.5, -0.8), (-0.2, -0.5, -1.2)], [0.5, 0.4], 4)
     paint = cloud.data.attributes.new("Paint", "FLOAT_COLOR", "POINT")
     paint.data.foreach_set("color", [0.9, 0.1, 0.1, 1.0, 0.1, 0.9, 0.1, 1.0])
+    if dust:
+        rng = np.random.default_rng(3)
+        centres = rng.uniform((-3.0, -2.0, -2.0), (3.0, 4.0, 2.0), (20_000, 3))
+        add_point_cloud("Dust", centres, rng.uniform(0.01, 0.03, 20_000), 5)
     sun = bpy.data.objects.new("Sun", bpy.data.lights.new("Sun", "SUN"))
     sun.rotation_euler = (0.6, 0.2, 0.8)
     lamp = bpy.data.objects.new("Lamp", bpy.data.lights.new("Lamp", "POINT"))
@@ -480,15 +486,17 @@ def sphere_scene_with_lights(orthographic: bool, transparent: bool):
 
 @pytest.mark.parametrize("samples", [1, 3])
 @pytest.mark.parametrize(
-    ("orthographic", "transparent"), [(False, False), (True, True)], ids=["persp", "ortho"]
+    ("orthographic", "transparent", "dust"),
+    [(False, False, False), (True, True, False), (False, False, True)],
+    ids=["persp", "ortho", "persp-dust"],
 )
 def test_the_native_frame_is_the_reference_frame_bit_for_bit(
-    tmp_path, monkeypatch, samples, orthographic, transparent
+    tmp_path, monkeypatch, samples, orthographic, transparent, dust
 ):
     """A scene of spheres renders in one native pass per step (``cg_render_frame``):
     every pass it writes, on every instruction set this CPU runs, has the bits of the
     reference way (the hits cast pass by pass, shaded and written by numpy)."""
-    sphere_scene_with_lights(orthographic, transparent)
+    sphere_scene_with_lights(orthographic, transparent, dust)
     enable_passes()
     bpy.context.scene.cg_geometry.render.samples = samples
     render = addon_module("scene.render")

@@ -163,6 +163,114 @@ def test_shared_origin_camera_rays_on_a_cloud():
     assert_same_bits(intersect_rays_spheres, o, d, centers, radii)
 
 
+def assert_projected_bits(origin, d, centers, radii, t_min=0.0, t_max=np.inf):
+    """The projection of rays from ``origin`` (``SphereBVH.nearest_projected``, 1 and 2
+    threads) and ``intersect_rays_spheres`` natively give numpy's bits; returns numpy's
+    hits."""
+    reference = assert_same_bits(intersect_rays_spheres, origin, d, centers, radii, t_min, t_max)
+    low, high = (np.ascontiguousarray(np.broadcast_to(v, len(d)), float) for v in (t_min, t_max))
+    bvh = native.SphereBVH(centers, radii, 1)
+    try:
+        for threads in (1, 2):
+            projected = bvh.nearest_projected(origin, np.ascontiguousarray(d), low, high, threads)
+            assert projected is not None, "the rays should suit the projection"
+            np.testing.assert_array_equal(bits(projected[0]), bits(reference.t))
+            np.testing.assert_array_equal(projected[1], reference.index)
+    finally:
+        bvh.close()
+    return reference
+
+
+def look_from(position, forward):
+    """A camera world matrix at ``position`` looking along ``forward`` (up: +Z)."""
+    forward = np.asarray(forward, float) / np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    matrix = np.eye(4)
+    matrix[:3, 0], matrix[:3, 1], matrix[:3, 2] = right, np.cross(right, forward), -forward
+    matrix[:3, 3] = position
+    return matrix
+
+
+def test_projected_camera_rays_are_bit_identical():
+    """Camera rays of large scenes are projected (shared_origin.c) instead of traced: the
+    same bits from outside a cloud, from inside it (spheres beside and behind the
+    camera, one holding it, spheres across the plane through it), with per-ray
+    intervals, a wide field of view and many rays of one direction."""
+    rng = np.random.default_rng(29)
+    centers = rng.uniform(-10, 10, (20_000, 3))
+    radii = rng.uniform(0.02, 0.15, 20_000)
+    outside = camera.CameraParameters(
+        matrix=look_from([7.0, -31.0, 4.0], [-0.2, 1.0, -0.13]),
+        resolution=(120, 90),
+        lens=30.0,
+        clip=(0.0, 1e9),
+    )
+    rays = camera.camera_rays(outside)
+    # and rays that graze spheres: lines at about r (1 - 1e-5) and r (1 + 1e-5) from C
+    k = rng.integers(0, 20_000, 3000)
+    towards = centers[k] - rays.origins
+    side = np.cross(towards, rng.normal(size=(3000, 3)))
+    side /= np.linalg.norm(side, axis=1)[:, None]
+    factor = 1.0 + rng.choice([-1e-5, 1e-5], 3000)
+    grazing = towards + side * (radii[k] * factor)[:, None]
+    d = np.vstack([rays.directions, grazing])
+    hits = assert_projected_bits(rays.origins, d, centers, radii)
+    assert 0.3 < hits.hit.mean() < 0.99 and 0.2 < hits.hit[-3000:].mean() < 0.95
+    # inside: a sphere around the camera, spheres across its image plane and behind it
+    origin = np.array([0.5, -0.25, 0.125])
+    forward = np.array([0.3, 1.0, 0.2])
+    side = np.cross(forward, [0.0, 0.0, 1.0])
+    beside = origin + np.outer(np.linspace(-5, 5, 40), side)  # across the image plane
+    extra = np.vstack([origin + np.array([0.1, 0.0, 0.0]), beside, origin - 3 * forward])
+    inner_centers = np.vstack([centers, extra])
+    inner_radii = np.concatenate([radii, [0.5], np.full(40, 0.3), [1.0]])
+    inside = camera.CameraParameters(
+        matrix=look_from(origin, forward), resolution=(100, 80), lens=12.0, clip=(0.0, 1e9)
+    )
+    d = camera.camera_rays(inside).directions
+    t_min = rng.uniform(0.0, 2.0, len(d)) * (rng.random(len(d)) < 0.5)
+    t_max = np.where(rng.random(len(d)) < 0.3, rng.uniform(0.2, 8.0, len(d)), np.inf)
+    hits = assert_projected_bits(origin, d, inner_centers, inner_radii, t_min, t_max)
+    assert np.any(hits.index == 20_000) and np.any(hits.index > 20_000)
+    # one direction for thousands of rays (more than a tile holds), beside a wide fan
+    axis = np.array([0.0, 1.0, 0.0])
+    fan = rng.normal(size=(3000, 3)) * [1.0, 0.0, 1.0]
+    fan = axis + fan / np.linalg.norm(fan, axis=1)[:, None] * rng.uniform(0, 15, (3000, 1))
+    d = np.vstack([np.tile(axis + np.array([0.001, 0.0, 0.002]), (6000, 1)), fan])
+    hits = assert_projected_bits(np.array([0.0, -12.0, 0.0]), d, centers, radii)
+    assert hits.hit[:6000].all() or not hits.hit[:6000].any()
+
+
+def test_projection_declines_rays_it_does_not_suit():
+    """Rays with a t_min below 0, rays more than 87 degrees apart and cameras inside many
+    spheres are not projected (nothing is written), and are traced: the same bits."""
+    rng = np.random.default_rng(31)
+    centers = rng.uniform(-10, 10, (20_000, 3))
+    radii = rng.uniform(0.02, 0.15, 20_000)
+    origin = np.array([0.0, -20.0, 0.0])
+    d = rng.normal(size=(4000, 3)) * 0.05 + [0.0, 1.0, 0.0]
+    zero, endless = np.zeros(len(d)), np.full(len(d), np.inf)
+    wide = d.copy()
+    wide[0] = [0.0, -0.2, 1.0]  # 101 degrees from the rest
+    crowded_centers = np.vstack([centers, origin + rng.normal(size=(100, 3)) * 0.01])
+    crowded_radii = np.concatenate([radii, np.full(100, 0.5)])  # each holds the origin
+    cases = [
+        (centers, radii, d, np.where(np.arange(len(d)) == 7, -1.0, 0.0)),
+        (centers, radii, wide, zero),
+        (crowded_centers, crowded_radii, d, zero),
+    ]
+    for case_centers, case_radii, directions, t_min in cases:
+        bvh = native.SphereBVH(case_centers, case_radii, 1)
+        try:
+            assert bvh.nearest_projected(origin, directions, t_min, endless) is None
+        finally:
+            bvh.close()
+        assert_same_bits(
+            intersect_rays_spheres, origin, directions, case_centers, case_radii, t_min, endless
+        )
+
+
 def test_ray_packets_and_sorted_batches_keep_every_hit():
     """Camera rays go down the BVH four at a time, and batches on large BVHs are traced in
     a sorted order: neither may change a bit, with per-ray intervals, directions with

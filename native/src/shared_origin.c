@@ -1,0 +1,480 @@
+/* SPDX-License-Identifier: GPL-3.0-or-later
+ * SPDX-FileCopyrightText: 2026 CG Geometry developers
+ *
+ * shared_origin.c: the nearest hits of many rays from one origin (camera rays) by
+ * projecting the spheres onto the rays' directions instead of tracing a tree.
+ *
+ * Every ray's direction d is mapped to plane coordinates X = (d . u) / (d . w),
+ * Y = (d . v) / (d . w) of an orthonormal frame (u, v, w), w near the rays' mean
+ * direction, and the rays are sorted into a grid of cells over the (X, Y) rectangle
+ * they span, about one ray a cell, in tiles of TILE x TILE cells (each tile's rays
+ * contiguous). Each sphere in front of the origin is then given the cells its
+ * projection can touch: if a ray's line (both ways) passes within R of the centre C,
+ * so does its projection onto the (u, w) plane within R of C's projection, which bounds
+ * X by the two tangents from the origin to that circle (a quadratic in X), and the
+ * same holds for Y with (v, w). R is the radius inflated beyond the cull of
+ * sphere_pair.h (cg_may_hit_bound, which passes every pair the exact kernel can
+ * report: R^2 = r^2 (1 + 1e-9) + 1e-9 |C - o|^2, ten times the cull's margin), so
+ * every ray the cull lets through falls in the sphere's cells, with rounding of the
+ * frame, the ray's X and the bounds far inside that margin. A tile then runs, for each
+ * sphere listed in it and each ray of the sphere's cells, the cull and the exact pair
+ * test of the BVH's packets (cg_pair_hit_t_offset, from the same shared-origin terms)
+ * and merges with cg_merge_hit: the nearest t, the lower index on a tie, whatever the
+ * order of the work. So the hits are the brute force's, bit for bit.
+ *
+ * A sphere that is not clearly in front of the origin and whose inflated cone of
+ * directions can still reach the rays' cone, or that holds the origin, is tested
+ * against every ray; when there are many such spheres, or the rays do not suit a
+ * plane (a direction more than about 87 degrees from w), or some t_min is negative or
+ * NaN (hits behind the origin would count), the caller traces the tree instead.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "bvh.h"
+#include "parallel.h"
+#include "sphere_pair.h"
+
+#define TILE 32 /* cells per tile side */
+#define MAX_GLOBAL 64 /* spheres tested against every ray, at most */
+#define MIN_COSINE 0.05 /* every ray within acos(0.05), about 87 degrees, of w */
+#define SPHERE_BLOCK 16384
+#define TILE_RAYS (4 * TILE * TILE) /* room for a tile's rays (more go in chunks) */
+
+typedef struct {
+    double u[3], v[3], w[3];
+} plane_frame;
+
+static double dot3(const double *a, const double *b) {
+    return (a[0] * b[0] + a[1] * b[1]) + a[2] * b[2];
+}
+
+/* A unit vector orthogonal to unit w: w x (the axis w is least along), normalised. */
+static void orthogonal(const double *w, double *u) {
+    int k = fabs(w[0]) <= fabs(w[1]) && fabs(w[0]) <= fabs(w[2]) ? 0 : fabs(w[1]) <= fabs(w[2]) ? 1 : 2;
+    double e[3] = {0.0, 0.0, 0.0};
+    e[k] = 1.0;
+    double c[3] = {w[1] * e[2] - w[2] * e[1], w[2] * e[0] - w[0] * e[2], w[0] * e[1] - w[1] * e[0]};
+    double length = sqrt(dot3(c, c));
+    for (int i = 0; i < 3; ++i) u[i] = c[i] / length;
+}
+
+/* One sphere's cells: [x0, x1] x [y0, y1]; x0 > x1 when no ray can meet it. */
+typedef struct {
+    int32_t x0, x1, y0, y1;
+} cell_box;
+
+#define GLOBAL_MARK INT32_MIN /* x0 of a sphere tested against every ray */
+
+typedef struct {
+    const cg_bvh *bvh;
+    const double *o;
+    plane_frame frame;
+    double x_low, y_low, x_scale, y_scale; /* cell = floor((X - low) * scale) */
+    double x_high, y_high;                 /* the rays' largest X and Y */
+    int64_t columns, rows;                 /* cells */
+    double min_cosine;                     /* of the rays' angle to w, less a margin */
+    cell_box *boxes;                       /* per sphere (BVH order) */
+    int64_t tiles_x, tiles;
+    int64_t *counts; /* per sphere block and tile: entries (then their first index) */
+    int64_t blocks;
+    int64_t *globals_in_block;
+} projection;
+
+/* The cell of plane coordinate value x (low, scale of its axis) among n, clamped. */
+static int32_t cell_of(double x, double low, double scale, int64_t n) {
+    double at = floor((x - low) * scale);
+    if (!(at >= 0.0)) return 0; /* below, or NaN (never for finite input) */
+    return at >= (double)(n - 1) ? (int32_t)(n - 1) : (int32_t)at;
+}
+
+/* The plane-coordinate range [low, high] of directions whose line passes within sqrt(r2)
+ * of the point (a, w) of a plane, w^2 > r2 (the tangents from the origin), widened by
+ * the margin for rounding. */
+static void tangent_range(double a, double w, double r2, double *low, double *high) {
+    double den = w * w - r2;
+    double root = sqrt(r2 * (a * a + den));
+    double x_low = (a * w - root) / den, x_high = (a * w + root) / den;
+    double margin = 1e-9 * ((1.0 + fabs(x_low)) + fabs(x_high));
+    *low = x_low - margin;
+    *high = x_high + margin;
+}
+
+/* Whether no direction whose line passes within radius = sqrt(r2) of the point (a, w)
+ * (w^2 > r2) has a plane coordinate in [first, last]: tangent_range's roots are within
+ * radius (|a| + w) / den of a w / den, a bound without roots or divisions (and a slack
+ * far beyond their rounding). */
+static int beyond(double a, double w, double r2, double radius, double first, double last) {
+    double den = w * w - r2, centre = a * w, spread = radius * (fabs(a) + w);
+    double slack = 1e-6 * ((fabs(centre) + spread) + den * fmax(fabs(first), fabs(last)));
+    return centre + spread + slack < first * den || centre - spread - slack > last * den;
+}
+
+/* The cells of sphere s (see the module). */
+static cell_box sphere_cells(const projection *p, int64_t s) {
+    const cg_sphere *sphere = &p->bvh->spheres[s];
+    cell_box none = {1, 0, 1, 0}, every = {GLOBAL_MARK, 0, 0, 0};
+    double f[3] = {sphere->center[0] - p->o[0], sphere->center[1] - p->o[1],
+                   sphere->center[2] - p->o[2]};
+    double d2 = dot3(f, f), r = sphere->radius;
+    double r2 = r * r * (1.0 + 1e-9) + 1e-9 * d2;
+    if (!isfinite(d2) || !isfinite(r2) || !(d2 > 1.0001 * r2)) return every;
+    double cu = dot3(f, p->frame.u), cv = dot3(f, p->frame.v), cw = dot3(f, p->frame.w);
+    if (cw > 0.0 && cw * cw - r2 >= 1e-3 * (cw * cw)) {
+        double radius = sqrt(r2);
+        if (p->y_scale > 0.0 && beyond(cv, cw, r2, radius, p->y_low, p->y_high)) return none;
+        if (p->x_scale > 0.0 && beyond(cu, cw, r2, radius, p->x_low, p->x_high)) return none;
+        double x_low, x_high, y_low, y_high;
+        tangent_range(cv, cw, r2, &y_low, &y_high);
+        if (p->y_scale > 0.0 && (y_high < p->y_low || y_low > p->y_high)) return none;
+        tangent_range(cu, cw, r2, &x_low, &x_high);
+        if (p->x_scale > 0.0 && (x_high < p->x_low || x_low > p->x_high)) return none;
+        cell_box box = {cell_of(x_low, p->x_low, p->x_scale, p->columns),
+                        cell_of(x_high, p->x_low, p->x_scale, p->columns),
+                        cell_of(y_low, p->y_low, p->y_scale, p->rows),
+                        cell_of(y_high, p->y_low, p->y_scale, p->rows)};
+        return box;
+    }
+    /* not clearly in front: can its inflated cone reach the rays' cone? The angle
+     * between f and w less the cone's half angle against the rays' largest angle. */
+    double length = sqrt(d2);
+    double cos_b = cw / length, sin_a = sqrt(r2 / d2);
+    double sin_b = sqrt(fmax(0.0, 1.0 - cos_b * cos_b)), cos_a = sqrt(fmax(0.0, 1.0 - sin_a * sin_a));
+    if (cos_b * cos_a + sin_b * sin_a < p->min_cosine - 1e-6) return none;
+    return every;
+}
+
+/* The tiles a box spans: [tx0, tx1] x [ty0, ty1]. */
+static void box_tiles(const cell_box *b, int64_t *tx0, int64_t *tx1, int64_t *ty0, int64_t *ty1) {
+    *tx0 = b->x0 / TILE;
+    *tx1 = b->x1 / TILE;
+    *ty0 = b->y0 / TILE;
+    *ty1 = b->y1 / TILE;
+}
+
+static void count_block(void *context, int64_t begin, int64_t end) {
+    projection *p = context;
+    int64_t block = begin / SPHERE_BLOCK, *counts = p->counts + block * p->tiles;
+    int64_t globals = 0;
+    for (int64_t s = begin; s < end; ++s) {
+        cell_box box = sphere_cells(p, s);
+        p->boxes[s] = box;
+        if (box.x0 == GLOBAL_MARK) {
+            ++globals;
+            continue;
+        }
+        if (box.x0 > box.x1 || box.y0 > box.y1) continue;
+        int64_t tx0, tx1, ty0, ty1;
+        box_tiles(&box, &tx0, &tx1, &ty0, &ty1);
+        for (int64_t ty = ty0; ty <= ty1; ++ty)
+            for (int64_t tx = tx0; tx <= tx1; ++tx) ++counts[ty * p->tiles_x + tx];
+    }
+    p->globals_in_block[block] = globals;
+}
+
+typedef struct {
+    const projection *p;
+    int32_t *entries; /* per tile, the spheres listed in it (BVH order) */
+    int32_t *globals;
+} fill_job;
+
+static void fill_block(void *context, int64_t begin, int64_t end) {
+    fill_job *job = context;
+    const projection *p = job->p;
+    int64_t block = begin / SPHERE_BLOCK, *next = p->counts + block * p->tiles;
+    int64_t global = p->globals_in_block[block];
+    for (int64_t s = begin; s < end; ++s) {
+        const cell_box *box = &p->boxes[s];
+        if (box->x0 == GLOBAL_MARK) {
+            job->globals[global++] = (int32_t)s;
+            continue;
+        }
+        if (box->x0 > box->x1 || box->y0 > box->y1) continue;
+        int64_t tx0, tx1, ty0, ty1;
+        box_tiles(box, &tx0, &tx1, &ty0, &ty1);
+        for (int64_t ty = ty0; ty <= ty1; ++ty)
+            for (int64_t tx = tx0; tx <= tx1; ++tx) job->entries[next[ty * p->tiles_x + tx]++] = (int32_t)s;
+    }
+}
+
+/* The rays, sorted by cell (tiles first, then rows and columns of the tile's cells). */
+typedef struct {
+    const projection *p;
+    const double *directions, *t_min, *t_max;
+    const int32_t *order;       /* rays by cell */
+    const int64_t *cell_start;  /* per cell in tile order, its first ray in order; +1 */
+    const int64_t *tile_first;  /* per tile, its first entry */
+    const int32_t *entries, *globals;
+    int64_t global_count;
+    double *t_out;
+    int64_t *index_out;
+} tile_job;
+
+/* The cell's index in tile order. */
+static int64_t cell_key(const projection *p, int64_t x, int64_t y) {
+    int64_t tile = (y / TILE) * p->tiles_x + x / TILE;
+    return tile * TILE * TILE + (y % TILE) * TILE + x % TILE;
+}
+
+typedef struct {
+    double d[3], a, t_min, t_max, inverse_length, best_t;
+    int64_t best_index;
+} tile_ray;
+
+/* Sphere s against rays[first, last) of the tile. */
+static void test_sphere(const cg_bvh *bvh, const double *o, int64_t s, tile_ray *rays,
+                        int64_t first, int64_t last, double near) {
+    const cg_sphere *sphere = &bvh->spheres[s];
+    double f[3];
+    double c = cg_offset_and_c(o, sphere->center, sphere->radius, f);
+    double bound = cg_cull_bound(f, sphere->radius);
+    if (!isfinite(bound)) bound = -INFINITY; /* culls nothing */
+    int64_t index = bvh->index[s];
+    for (int64_t i = first; i < last; ++i) {
+        tile_ray *ray = &rays[i];
+        double b = (f[0] * ray->d[0] + f[1] * ray->d[1]) + f[2] * ray->d[2];
+        if (b * b < ray->a * bound) continue;
+        if (ray->best_t < near * ray->inverse_length) continue; /* every hit is farther */
+        double t = cg_pair_hit_t_offset(f, c, ray->d, sphere->radius, ray->t_min, ray->t_max);
+        if (t < INFINITY) cg_merge_hit(t, index, &ray->best_t, &ray->best_index);
+    }
+}
+
+/* A lower bound of the distance from o to any point a ray can hit on sphere s, less a
+ * margin for the kernel's rounding (0 when the inflated sphere is near o). */
+static double near_distance(const cg_bvh *bvh, const double *o, int64_t s) {
+    const cg_sphere *sphere = &bvh->spheres[s];
+    double f[3] = {sphere->center[0] - o[0], sphere->center[1] - o[1], sphere->center[2] - o[2]};
+    double length = sqrt(dot3(f, f));
+    double near = (length - sphere->radius) - 1e-6 * (length + sphere->radius);
+    return near > 0.0 ? near : 0.0;
+}
+
+/* Tiles [begin, end) with `capacity` rays of room: a tile's rays go in chunks that fit,
+ * each chunk through every sphere listed in the tile. */
+static void tile_rays(const tile_job *job, int64_t begin, int64_t end, tile_ray *rays,
+                      int64_t capacity) {
+    const projection *p = job->p;
+    const cg_bvh *bvh = p->bvh;
+    for (int64_t tile = begin; tile < end; ++tile) {
+        const int64_t *starts = job->cell_start + tile * TILE * TILE;
+        int64_t first = starts[0], count = starts[TILE * TILE] - first;
+        int64_t tx = tile % p->tiles_x, ty = tile / p->tiles_x;
+        for (int64_t chunk = 0; chunk < count; chunk += capacity) {
+            int64_t size = count - chunk < capacity ? count - chunk : capacity;
+            for (int64_t i = 0; i < size; ++i) {
+                int64_t r = job->order[first + chunk + i];
+                tile_ray *ray = &rays[i];
+                memcpy(ray->d, job->directions + 3 * r, sizeof ray->d);
+                ray->a = (ray->d[0] * ray->d[0] + ray->d[1] * ray->d[1]) + ray->d[2] * ray->d[2];
+                ray->inverse_length = (1.0 - 1e-9) / sqrt(ray->a);
+                ray->t_min = job->t_min[r];
+                ray->t_max = job->t_max[r];
+                ray->best_t = INFINITY;
+                ray->best_index = -1;
+            }
+            int64_t low = first + chunk, high = low + size;
+            for (int64_t e = job->tile_first[tile]; e < job->tile_first[tile + 1]; ++e) {
+                int64_t s = job->entries[e];
+                const cell_box *box = &p->boxes[s];
+                int64_t x0 = box->x0 > tx * TILE ? box->x0 - tx * TILE : 0;
+                int64_t x1 = box->x1 < tx * TILE + TILE - 1 ? box->x1 - tx * TILE : TILE - 1;
+                int64_t y0 = box->y0 > ty * TILE ? box->y0 - ty * TILE : 0;
+                int64_t y1 = box->y1 < ty * TILE + TILE - 1 ? box->y1 - ty * TILE : TILE - 1;
+                double near = near_distance(bvh, p->o, s);
+                for (int64_t y = y0; y <= y1; ++y) {
+                    int64_t from = starts[y * TILE + x0], to = starts[y * TILE + x1 + 1];
+                    from = from > low ? from : low;
+                    to = to < high ? to : high;
+                    if (from < to) test_sphere(bvh, p->o, s, rays, from - low, to - low, near);
+                }
+            }
+            for (int64_t g = 0; g < job->global_count; ++g)
+                test_sphere(bvh, p->o, job->globals[g], rays, 0, size, 0.0);
+            for (int64_t i = 0; i < size; ++i) {
+                int64_t r = job->order[first + chunk + i];
+                job->t_out[r] = rays[i].best_t;
+                job->index_out[r] = rays[i].best_index;
+            }
+        }
+    }
+}
+
+static void tile_block(void *context, int64_t begin, int64_t end) {
+    tile_ray *rays = malloc(sizeof(tile_ray) * TILE_RAYS);
+    if (!rays) { /* no memory for a tile's rays: one at a time (the same hits) */
+        tile_ray one;
+        tile_rays(context, begin, end, &one, 1);
+        return;
+    }
+    tile_rays(context, begin, end, rays, TILE_RAYS);
+    free(rays);
+}
+
+/* The rays' frame and plane rectangle; 0 when they do not suit a plane. */
+static int ray_plane(int64_t n, const double *directions, const double *t_min,
+                     const double *frame_w, projection *p, double *xs, double *ys) {
+    double w[3] = {0.0, 0.0, 0.0};
+    if (frame_w) {
+        memcpy(w, frame_w, sizeof w);
+    } else {
+        for (int64_t i = 0; i < n; ++i) {
+            const double *d = directions + 3 * i;
+            double length = sqrt(dot3(d, d));
+            if (!(length > 0.0)) return 0;
+            for (int k = 0; k < 3; ++k) w[k] += d[k] / length;
+        }
+    }
+    double length = sqrt(dot3(w, w));
+    if (!(length > 0.0) || !isfinite(length)) return 0;
+    for (int k = 0; k < 3; ++k) p->frame.w[k] = w[k] / length;
+    orthogonal(p->frame.w, p->frame.u);
+    const double *a = p->frame.w, *b = p->frame.u;
+    double v[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    memcpy(p->frame.v, v, sizeof v);
+    double x_low = INFINITY, x_high = -INFINITY, y_low = INFINITY, y_high = -INFINITY;
+    double min_cosine = 1.0;
+    for (int64_t i = 0; i < n; ++i) {
+        const double *d = directions + 3 * i;
+        if (!(t_min[i] >= 0.0)) return 0;
+        double s = dot3(d, p->frame.w), dd = dot3(d, d);
+        if (!(s > 0.0 && s * s >= MIN_COSINE * MIN_COSINE * dd)) return 0;
+        double x = dot3(d, p->frame.u) / s, y = dot3(d, p->frame.v) / s;
+        xs[i] = x;
+        ys[i] = y;
+        x_low = fmin(x_low, x);
+        x_high = fmax(x_high, x);
+        y_low = fmin(y_low, y);
+        y_high = fmax(y_high, y);
+        double cosine = s / sqrt(dd);
+        min_cosine = fmin(min_cosine, cosine);
+    }
+    if (!isfinite(x_low) || !isfinite(x_high) || !isfinite(y_low) || !isfinite(y_high)) return 0;
+    double width = x_high - x_low, height = y_high - y_low;
+    /* about one ray a cell, the cells as square as the rectangle allows */
+    double cells = (double)n;
+    int64_t columns = 1, rows = 1;
+    if (width > 0.0 && height > 0.0) {
+        columns = (int64_t)ceil(sqrt(cells * width / height));
+        rows = (int64_t)ceil(cells / (double)columns);
+    } else if (width > 0.0) {
+        columns = n;
+    } else if (height > 0.0) {
+        rows = n;
+    }
+    if (columns > (1 << 20)) columns = 1 << 20;
+    if (rows > (1 << 20)) rows = 1 << 20;
+    p->x_low = x_low;
+    p->y_low = y_low;
+    p->x_high = x_high;
+    p->y_high = y_high;
+    p->x_scale = width > 0.0 ? (double)columns / width * (1.0 - 1e-12) : 0.0;
+    p->y_scale = height > 0.0 ? (double)rows / height * (1.0 - 1e-12) : 0.0;
+    p->columns = columns;
+    p->rows = rows;
+    p->min_cosine = min_cosine;
+    return 1;
+}
+
+int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
+                                 const double *directions, const double *t_min,
+                                 const double *t_max, const double *frame_w, double *t_out,
+                                 int64_t *index_out, int32_t threads) {
+    if (n < 1 || n > INT32_MAX) return CG_ERR_UNSUITED;
+    int64_t m = bvh->sphere_count;
+    projection p = {.bvh = bvh, .o = o};
+    double *xs = malloc(sizeof(double) * 2 * (size_t)n);
+    int32_t *order = malloc(sizeof(int32_t) * (size_t)n);
+    int64_t *keys = malloc(sizeof(int64_t) * (size_t)n);
+    int32_t status = CG_ERR_MEMORY;
+    int64_t *cell_start = NULL, *tile_first = NULL;
+    int32_t *entries = NULL, *globals = NULL;
+    if (!xs || !order || !keys) goto done;
+    if (!ray_plane(n, directions, t_min, frame_w, &p, xs, xs + n)) {
+        status = CG_ERR_UNSUITED;
+        goto done;
+    }
+    p.tiles_x = (p.columns + TILE - 1) / TILE;
+    int64_t tiles_y = (p.rows + TILE - 1) / TILE;
+    p.tiles = p.tiles_x * tiles_y;
+    int64_t cell_count = p.tiles * TILE * TILE;
+    cell_start = calloc((size_t)cell_count + 1, sizeof(int64_t));
+    if (!cell_start) goto done;
+    /* the rays sorted by cell: a counting sort */
+    for (int64_t i = 0; i < n; ++i) {
+        int64_t x = cell_of(xs[i], p.x_low, p.x_scale, p.columns);
+        int64_t y = cell_of(xs[n + i], p.y_low, p.y_scale, p.rows);
+        keys[i] = cell_key(&p, x, y);
+        ++cell_start[keys[i] + 1];
+    }
+    for (int64_t c = 0; c < cell_count; ++c) cell_start[c + 1] += cell_start[c];
+    {
+        int64_t *next = malloc(sizeof(int64_t) * (size_t)cell_count);
+        if (!next) goto done;
+        memcpy(next, cell_start, sizeof(int64_t) * (size_t)cell_count);
+        for (int64_t i = 0; i < n; ++i) order[next[keys[i]]++] = (int32_t)i;
+        free(next);
+    }
+    /* the spheres' cells, counted per block and tile, then listed */
+    p.blocks = (m + SPHERE_BLOCK - 1) / SPHERE_BLOCK;
+    p.boxes = malloc(sizeof(cell_box) * (size_t)m);
+    p.counts = calloc((size_t)(p.blocks * p.tiles), sizeof(int64_t));
+    p.globals_in_block = malloc(sizeof(int64_t) * (size_t)p.blocks);
+    tile_first = malloc(sizeof(int64_t) * (size_t)(p.tiles + 1));
+    if (!p.boxes || !p.counts || !p.globals_in_block || !tile_first) goto done;
+    cg_parallel_for(m, SPHERE_BLOCK, threads, count_block, &p);
+    int64_t global_count = 0;
+    for (int64_t b = 0; b < p.blocks; ++b) {
+        int64_t count = p.globals_in_block[b];
+        p.globals_in_block[b] = global_count;
+        global_count += count;
+    }
+    if (global_count > MAX_GLOBAL) {
+        status = CG_ERR_UNSUITED;
+        goto done;
+    }
+    int64_t total = 0;
+    for (int64_t t = 0; t < p.tiles; ++t) {
+        tile_first[t] = total;
+        for (int64_t b = 0; b < p.blocks; ++b) {
+            int64_t count = p.counts[b * p.tiles + t];
+            p.counts[b * p.tiles + t] = total;
+            total += count;
+        }
+    }
+    tile_first[p.tiles] = total;
+    entries = malloc(sizeof(int32_t) * (size_t)(total ? total : 1));
+    globals = malloc(sizeof(int32_t) * (size_t)(global_count ? global_count : 1));
+    if (!entries || !globals) goto done;
+    fill_job fill = {&p, entries, globals};
+    cg_parallel_for(m, SPHERE_BLOCK, threads, fill_block, &fill);
+    tile_job job = {&p,        directions, t_min,   t_max,        order, cell_start,
+                    tile_first, entries,   globals, global_count, t_out, index_out};
+    cg_parallel_for(p.tiles, 1, threads, tile_block, &job);
+    status = CG_OK;
+done:
+    free(xs);
+    free(order);
+    free(keys);
+    free(cell_start);
+    free(tile_first);
+    free(entries);
+    free(globals);
+    free(p.boxes);
+    free(p.counts);
+    free(p.globals_in_block);
+    return status;
+}
+
+int32_t cg_bvh_nearest_projected(const cg_bvh *bvh, int64_t n, const double *o,
+                                 const double *directions, const double *t_min,
+                                 const double *t_max, double *t_out, int64_t *index_out,
+                                 int32_t threads) {
+    if (!bvh) return CG_ERR_NULL;
+    if (n < 0 || n > INT64_MAX / 3) return CG_ERR_SIZE;
+    if (n == 0) return CG_OK;
+    if (!o || !directions || !t_min || !t_max || !t_out || !index_out) return CG_ERR_NULL;
+    return cg_shared_origin_nearest(bvh, n, o, directions, t_min, t_max, NULL, t_out,
+                                    index_out, threads);
+}
