@@ -8,7 +8,9 @@
  * Y = (d . v) / (d . w) of an orthonormal frame (u, v, w), w near the rays' mean
  * direction, and the rays are sorted into a grid of cells over the (X, Y) rectangle
  * they span, about one ray a cell, in tiles of TILE x TILE cells (each tile's rays
- * contiguous). Each sphere in front of the origin is then given the cells its
+ * contiguous). The 4-wide tree gives the spheres of the leaves whose boxes meet the
+ * rays' cone (four planes through the origin), and each of them in front of the
+ * origin is then given the cells its
  * projection can touch: if a ray's line (both ways) passes within R of the centre C,
  * so does its projection onto the (u, w) plane within R of C's projection, which bounds
  * X by the two tangents from the origin to that circle (a quadratic in X), and the
@@ -75,7 +77,9 @@ typedef struct {
     double x_high, y_high;                 /* the rays' largest X and Y */
     int64_t columns, rows;                 /* cells */
     double min_cosine;                     /* of the rays' angle to w, less a margin */
-    cell_box *boxes;                       /* per sphere (BVH order) */
+    const int32_t *spheres;                /* the spheres in the rays' frustum (BVH order) */
+    int64_t sphere_count;
+    cell_box *boxes;                       /* per sphere of `spheres` */
     int64_t tiles_x, tiles;
     int64_t *counts; /* per sphere block and tile: entries (then their first index) */
     int64_t blocks;
@@ -158,7 +162,7 @@ static void count_block(void *context, int64_t begin, int64_t end) {
     int64_t block = begin / SPHERE_BLOCK, *counts = p->counts + block * p->tiles;
     int64_t globals = 0;
     for (int64_t s = begin; s < end; ++s) {
-        cell_box box = sphere_cells(p, s);
+        cell_box box = sphere_cells(p, p->spheres[s]);
         p->boxes[s] = box;
         if (box.x0 == GLOBAL_MARK) {
             ++globals;
@@ -175,7 +179,7 @@ static void count_block(void *context, int64_t begin, int64_t end) {
 
 typedef struct {
     const projection *p;
-    int32_t *entries; /* per tile, the spheres listed in it (BVH order) */
+    int32_t *entries; /* per tile, the spheres listed in it (indices of p->spheres) */
     int32_t *globals;
 } fill_job;
 
@@ -187,7 +191,7 @@ static void fill_block(void *context, int64_t begin, int64_t end) {
     for (int64_t s = begin; s < end; ++s) {
         const cell_box *box = &p->boxes[s];
         if (box->x0 == GLOBAL_MARK) {
-            job->globals[global++] = (int32_t)s;
+            job->globals[global++] = p->spheres[s];
             continue;
         }
         if (box->x0 > box->x1 || box->y0 > box->y1) continue;
@@ -222,22 +226,34 @@ typedef struct {
     int64_t best_index;
 } tile_ray;
 
-/* Sphere s against rays[first, last) of the tile. */
-static void test_sphere(const cg_bvh *bvh, const double *o, int64_t s, tile_ray *rays,
-                        int64_t first, int64_t last, double near) {
+/* A sphere's terms for rays from o (as cg_bvh_offsets makes them), its index and a
+ * lower bound of the distance from o to any point a ray can hit on it. */
+typedef struct {
+    double f[3], c, bound, radius, near;
+    int64_t index;
+} sphere_terms;
+
+static void make_terms(const cg_bvh *bvh, const double *o, int64_t s, double near,
+                       sphere_terms *terms) {
     const cg_sphere *sphere = &bvh->spheres[s];
-    double f[3];
-    double c = cg_offset_and_c(o, sphere->center, sphere->radius, f);
-    double bound = cg_cull_bound(f, sphere->radius);
-    if (!isfinite(bound)) bound = -INFINITY; /* culls nothing */
-    int64_t index = bvh->index[s];
+    terms->c = cg_offset_and_c(o, sphere->center, sphere->radius, terms->f);
+    double bound = cg_cull_bound(terms->f, sphere->radius);
+    terms->bound = isfinite(bound) ? bound : -INFINITY; /* culls nothing */
+    terms->radius = sphere->radius;
+    terms->near = near;
+    terms->index = bvh->index[s];
+}
+
+/* A sphere against rays[first, last) of the tile. */
+static void test_sphere(const sphere_terms *terms, tile_ray *rays, int64_t first, int64_t last) {
     for (int64_t i = first; i < last; ++i) {
         tile_ray *ray = &rays[i];
-        double b = (f[0] * ray->d[0] + f[1] * ray->d[1]) + f[2] * ray->d[2];
-        if (b * b < ray->a * bound) continue;
-        if (ray->best_t < near * ray->inverse_length) continue; /* every hit is farther */
-        double t = cg_pair_hit_t_offset(f, c, ray->d, sphere->radius, ray->t_min, ray->t_max);
-        if (t < INFINITY) cg_merge_hit(t, index, &ray->best_t, &ray->best_index);
+        double b = (terms->f[0] * ray->d[0] + terms->f[1] * ray->d[1]) + terms->f[2] * ray->d[2];
+        if (b * b < ray->a * terms->bound) continue;
+        if (ray->best_t < terms->near * ray->inverse_length) continue; /* every hit is farther */
+        double t = cg_pair_hit_t_offset(terms->f, terms->c, ray->d, terms->radius, ray->t_min,
+                                        ray->t_max);
+        if (t < INFINITY) cg_merge_hit(t, terms->index, &ray->best_t, &ray->best_index);
     }
 }
 
@@ -276,22 +292,26 @@ static void tile_rays(const tile_job *job, int64_t begin, int64_t end, tile_ray 
             }
             int64_t low = first + chunk, high = low + size;
             for (int64_t e = job->tile_first[tile]; e < job->tile_first[tile + 1]; ++e) {
-                int64_t s = job->entries[e];
-                const cell_box *box = &p->boxes[s];
+                int64_t k = job->entries[e], s = p->spheres[k];
+                const cell_box *box = &p->boxes[k];
                 int64_t x0 = box->x0 > tx * TILE ? box->x0 - tx * TILE : 0;
                 int64_t x1 = box->x1 < tx * TILE + TILE - 1 ? box->x1 - tx * TILE : TILE - 1;
                 int64_t y0 = box->y0 > ty * TILE ? box->y0 - ty * TILE : 0;
                 int64_t y1 = box->y1 < ty * TILE + TILE - 1 ? box->y1 - ty * TILE : TILE - 1;
-                double near = near_distance(bvh, p->o, s);
+                sphere_terms terms;
+                make_terms(bvh, p->o, s, near_distance(bvh, p->o, s), &terms);
                 for (int64_t y = y0; y <= y1; ++y) {
                     int64_t from = starts[y * TILE + x0], to = starts[y * TILE + x1 + 1];
                     from = from > low ? from : low;
                     to = to < high ? to : high;
-                    if (from < to) test_sphere(bvh, p->o, s, rays, from - low, to - low, near);
+                    if (from < to) test_sphere(&terms, rays, from - low, to - low);
                 }
             }
-            for (int64_t g = 0; g < job->global_count; ++g)
-                test_sphere(bvh, p->o, job->globals[g], rays, 0, size, 0.0);
+            for (int64_t g = 0; g < job->global_count; ++g) {
+                sphere_terms terms;
+                make_terms(bvh, p->o, job->globals[g], 0.0, &terms);
+                test_sphere(&terms, rays, 0, size);
+            }
             for (int64_t i = 0; i < size; ++i) {
                 int64_t r = job->order[first + chunk + i];
                 job->t_out[r] = rays[i].best_t;
@@ -310,6 +330,71 @@ static void tile_block(void *context, int64_t begin, int64_t end) {
     }
     tile_rays(context, begin, end, rays, TILE_RAYS);
     free(rays);
+}
+
+/* The rays' cone as four half-spaces n . (p - o) >= 0 through o (X >= x_low, X <= x_high,
+ * the same in Y: together they also give d . w >= 0), widened by the margin of the
+ * rays' rounding. */
+typedef struct {
+    double n[4][3];
+} frustum;
+
+static void rays_frustum(const projection *p, frustum *out) {
+    const double *u = p->frame.u, *v = p->frame.v, *w = p->frame.w;
+    double x_margin = 1e-9 * ((1.0 + fabs(p->x_low)) + fabs(p->x_high));
+    double y_margin = 1e-9 * ((1.0 + fabs(p->y_low)) + fabs(p->y_high));
+    double x_low = p->x_low - x_margin, x_high = p->x_high + x_margin;
+    double y_low = p->y_low - y_margin, y_high = p->y_high + y_margin;
+    for (int k = 0; k < 3; ++k) {
+        out->n[0][k] = u[k] - x_low * w[k];
+        out->n[1][k] = x_high * w[k] - u[k];
+        out->n[2][k] = v[k] - y_low * w[k];
+        out->n[3][k] = y_high * w[k] - v[k];
+    }
+}
+
+/* Whether a child box of a node (slot c) lies wholly outside one half-space, with every
+ * sphere in it inflated as sphere_cells inflates it (by at most 3.2e-5 of its distance
+ * from o: the box grown by 4e-5 of its centre's distance plus its half diagonal). */
+static int box_outside(const cg_node *node, int c, const double *o, const frustum *f) {
+    double centre[3], half[3];
+    for (int k = 0; k < 3; ++k) {
+        double low = node->box[k][c], high = node->box[k + 3][c];
+        centre[k] = 0.5 * (low + high) - o[k];
+        half[k] = 0.5 * (high - low);
+    }
+    double reach = sqrt(dot3(centre, centre)) + sqrt(dot3(half, half));
+    double grow = 4e-5 * reach;
+    for (int k = 0; k < 3; ++k) half[k] += grow;
+    for (int plane = 0; plane < 4; ++plane) {
+        const double *n = f->n[plane];
+        double spread = (half[0] * fabs(n[0]) + half[1] * fabs(n[1])) + half[2] * fabs(n[2]);
+        if (dot3(centre, n) + spread < -1e-9 * reach) return 1;
+    }
+    return 0;
+}
+
+/* The spheres of every leaf whose box meets the frustum, in the tree's order (depth
+ * first); returns how many. */
+static int64_t frustum_spheres(const cg_bvh *bvh, const double *o, const frustum *f,
+                               int32_t *out) {
+    uint32_t stack[CG_STACK_MAX];
+    int64_t top = 0, count = 0;
+    stack[top++] = 0;
+    while (top > 0) {
+        const cg_node *node = &bvh->nodes[stack[--top]];
+        for (int c = CG_BVH_WIDTH - 1; c >= 0; --c) {
+            if (!(node->used >> c & 1) || box_outside(node, c, o, f)) continue;
+            uint32_t child = node->child[c];
+            if (!(child & CG_LEAF)) {
+                stack[top++] = child;
+                continue;
+            }
+            int64_t first = (child & ~CG_LEAF) >> 3, spheres = (child & 7) + 1;
+            for (int64_t s = first; s < first + spheres; ++s) out[count++] = (int32_t)s;
+        }
+    }
+    return count;
 }
 
 /* The rays' frame and plane rectangle; 0 when they do not suit a plane. */
@@ -389,7 +474,7 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
     int64_t *keys = malloc(sizeof(int64_t) * (size_t)n);
     int32_t status = CG_ERR_MEMORY;
     int64_t *cell_start = NULL, *tile_first = NULL;
-    int32_t *entries = NULL, *globals = NULL;
+    int32_t *entries = NULL, *globals = NULL, *spheres = NULL;
     if (!xs || !order || !keys) goto done;
     if (!ray_plane(n, directions, t_min, frame_w, &p, xs, xs + n)) {
         status = CG_ERR_UNSUITED;
@@ -416,11 +501,19 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
         for (int64_t i = 0; i < n; ++i) order[next[keys[i]]++] = (int32_t)i;
         free(next);
     }
-    /* the spheres' cells, counted per block and tile, then listed */
+    /* the spheres in the rays' frustum, their cells counted per block and tile, then
+     * listed */
+    spheres = malloc(sizeof(int32_t) * (size_t)m);
+    if (!spheres) goto done;
+    frustum cone;
+    rays_frustum(&p, &cone);
+    p.sphere_count = frustum_spheres(bvh, o, &cone, spheres);
+    p.spheres = spheres;
+    m = p.sphere_count;
     p.blocks = (m + SPHERE_BLOCK - 1) / SPHERE_BLOCK;
-    p.boxes = malloc(sizeof(cell_box) * (size_t)m);
-    p.counts = calloc((size_t)(p.blocks * p.tiles), sizeof(int64_t));
-    p.globals_in_block = malloc(sizeof(int64_t) * (size_t)p.blocks);
+    p.boxes = malloc(sizeof(cell_box) * (size_t)(m ? m : 1));
+    p.counts = calloc((size_t)(p.blocks * p.tiles) + 1, sizeof(int64_t));
+    p.globals_in_block = malloc(sizeof(int64_t) * (size_t)(p.blocks + 1));
     tile_first = malloc(sizeof(int64_t) * (size_t)(p.tiles + 1));
     if (!p.boxes || !p.counts || !p.globals_in_block || !tile_first) goto done;
     cg_parallel_for(m, SPHERE_BLOCK, threads, count_block, &p);
@@ -461,6 +554,7 @@ done:
     free(tile_first);
     free(entries);
     free(globals);
+    free(spheres);
     free(p.boxes);
     free(p.counts);
     free(p.globals_in_block);
