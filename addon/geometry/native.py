@@ -77,6 +77,7 @@ _SIGNATURES = {
     "cg_bvh_digest": (ctypes.c_uint64, [ctypes.c_void_p]),
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
     "cg_bvh_nearest_projected": (_i32, [ctypes.c_void_p, *_RAYS, _double_p, _int64_p, _i32]),
+    "cg_bvh_projects": (_i32, [ctypes.c_void_p, _i64]),
     "cg_bvh_nearest_hits": (
         _i32,
         [ctypes.c_void_p, *_RAYS, _double_p, _int64_p, _int64_p, _i64, *_HITS_OUT, _i32],
@@ -386,7 +387,8 @@ class SphereBVH:
     The structure copies the spheres; :attr:`bytes` is its size. Free it with
     :meth:`close` (or let it be collected). The renders keep the perspective camera
     terms (``cg_camera_terms_new``) of the last camera location they were given, so a
-    frame cast in steps, or frames from one viewpoint, make them once.
+    frame cast in steps, or frames from one viewpoint, make them once; an engine frame
+    whose camera rays are projected (``cg_bvh_projects``) needs none.
     """
 
     def __init__(self, centers, radii, threads=None):
@@ -441,6 +443,15 @@ class SphereBVH:
                 raise NativeError("native ray casting failed: out of memory")
             self._terms = (key, handle)
         return self._terms[1]
+
+    def _frame_terms(self, grid, count, threads):
+        """The camera terms a frame of ``count`` pixels of ``grid`` traces with: none
+        where its camera rays are projected (``cg_bvh_projects``), unless they are made
+        already."""
+        if grid.orthographic or not _library().cg_bvh_projects(self._handle, count):
+            return self._camera_terms(grid, threads)
+        location = np.ascontiguousarray(grid.location, dtype=np.float64).tobytes()
+        return self._terms[1] if self._terms is not None and self._terms[0] == location else None
 
     def __del__(self):
         self.close()
@@ -669,7 +680,7 @@ class SphereBVH:
                 tables_p,
                 out_p,
                 count,
-                self._camera_terms(grid, threads),
+                self._frame_terms(grid, end - begin, threads),
                 thread_count(threads),
             )
         )

@@ -178,6 +178,11 @@ CG_API int32_t cg_bvh_nearest_projected(const cg_bvh *bvh, int64_t n, const doub
                                         const double *t_max, double *t_out,
                                         int64_t *index_out, int32_t threads);
 
+/* 1 where cg_bvh_nearest and cg_render_frame (perspective) project n rays from one
+ * origin over this BVH rather than trace them (if the rays suit it), else 0: a
+ * perspective frame that projects needs no camera terms (cg_camera_terms_new). */
+CG_API int32_t cg_bvh_projects(const cg_bvh *bvh, int64_t n);
+
 /* cg_bvh_nearest, and in the same pass what a scene's hit holds: the point o + t d and
  * unit outward normal of each hit as cg_spheres_hit_geometry writes them (centers: the
  * m spheres the BVH was built from, in their order; NaN rows on a miss), and, when

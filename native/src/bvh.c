@@ -1323,6 +1323,10 @@ static int same_origins(int64_t n, const double *origins) {
     return 1;
 }
 
+int32_t cg_bvh_projects(const cg_bvh *bvh, int64_t n) {
+    return bvh && cg_projects(bvh->sphere_count, n);
+}
+
 static void details_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
     for (int64_t i = begin; i < end; ++i)

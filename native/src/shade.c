@@ -503,13 +503,14 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
     if (combined_out && (!albedo || !world)) return CG_ERR_NULL;
     if (table_count > 0 && (!tables || !tables_out)) return CG_ERR_NULL;
     if (end == begin) return CG_OK;
-    int made;
-    int32_t status;
-    cg_offset *offsets =
-        camera_offsets(bvh, m, camera, orthographic, terms, threads, &made, &status);
-    if (status != CG_OK) return status;
+    int made = 0;
+    int32_t status = CG_OK;
+    cg_offset *offsets = NULL;
+    if (terms) { /* given terms are checked first, whether the frame needs them or not */
+        offsets = camera_offsets(bvh, m, camera, orthographic, terms, threads, &made, &status);
+        if (status != CG_OK) return status;
+    }
     frame_job job = {.bvh = bvh,
-                     .offsets = offsets,
                      .centers = centers,
                      .m = m,
                      .camera = {width, xs, ys, camera, orthographic, clip_start, clip_end},
@@ -537,6 +538,11 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
     frame_run run = {&job, end};
     void *known_memory;
     known_hits *known = camera_hits(&job, end, threads, &known_memory);
+    if (!known && !terms) { /* traced: the camera terms are made here */
+        offsets = camera_offsets(bvh, m, camera, orthographic, NULL, threads, &made, &status);
+        if (status != CG_OK) return status;
+    }
+    job.offsets = offsets;
     job.known = known;
     cg_parallel_for(tiles, 1, threads, frame_tiles, &run);
     free(known);

@@ -271,6 +271,20 @@ def test_projection_declines_rays_it_does_not_suit():
         )
 
 
+def test_large_scenes_project_batches_of_rays_a_sixteenth_of_their_spheres():
+    """cg_bvh_projects: rays from one origin are projected over 16,384 spheres or more
+    when there are at least a sixteenth as many rays, else traced."""
+    rng = np.random.default_rng(37)
+    library = native.load()
+    for count, rays, projects in [(16_383, 10**6, 0), (16_384, 1024, 1), (16_384, 1023, 0)]:
+        bvh = native.SphereBVH(rng.uniform(-10, 10, (count, 3)), np.full(count, 0.1), 1)
+        try:
+            assert library.cg_bvh_projects(bvh._handle, rays) == projects, (count, rays)
+        finally:
+            bvh.close()
+    assert library.cg_bvh_projects(None, 10**6) == 0
+
+
 def test_ray_packets_and_sorted_batches_keep_every_hit():
     """Camera rays go down the BVH four at a time, and batches on large BVHs are traced in
     a sorted order: neither may change a bit, with per-ray intervals, directions with
