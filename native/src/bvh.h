@@ -93,6 +93,21 @@ typedef struct {
     double f[3], c, bound, radius;
 } cg_offset;
 
+/* The outputs of cg_bvh_nearest_hits beyond t and index (point_out NULL: none): centers
+ * of the spheres in their input order, the labels' tables (owner NULL: no labels). */
+typedef struct {
+    const double *centers;
+    const int64_t *owner, *element;
+    int64_t group;
+    double *point_out, *normal_out;
+    int64_t *group_out, *owner_out, *element_out;
+} cg_hit_details;
+
+/* What the nearest hit (t, index) of ray `ray` (o, d) holds besides t and index: its
+ * point and normal (cg_hit_geometry) and, with owner set, its labels. */
+void cg_write_details(const cg_hit_details *details, int64_t ray, const double *o,
+                      const double *d, double t, int64_t index);
+
 /* Profiling builds only (-DCG_PROFILE): inner nodes and sphere pairs visited, summed
  * over rays, by every traversal (read and reset by cg_profile_counts). */
 #ifdef CG_PROFILE
@@ -138,12 +153,13 @@ static inline int cg_projects(int64_t spheres, int64_t n) {
 }
 
 /* Nearest hits of n rays from the origin o by projecting the spheres onto the rays'
- * directions (shared_origin.c; cg_bvh_nearest_projected without its checks). frame_w:
- * the rays' main direction, or NULL for their mean. Returns CG_OK, or CG_ERR_UNSUITED
- * or CG_ERR_MEMORY with nothing written: then trace the tree. */
+ * directions (shared_origin.c; cg_bvh_nearest_projected without its checks). uniform:
+ * t_min[0], t_max[0] bound every ray (else t_min[i], t_max[i] ray i). frame_w: the rays'
+ * main direction, or NULL for their mean. Returns CG_OK, or CG_ERR_UNSUITED or
+ * CG_ERR_MEMORY with nothing written: then trace the tree. */
 int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
                                  const double *directions, const double *t_min,
-                                 const double *t_max, const double *frame_w, double *t_out,
-                                 int64_t *index_out, int32_t threads);
+                                 const double *t_max, int uniform, const double *frame_w,
+                                 double *t_out, int64_t *index_out, int32_t threads);
 
 #endif

@@ -27,6 +27,7 @@
 
 #include "bvh.h"
 #include "cg_geometry.h"
+#include "packets.h"
 #include "parallel.h"
 #include "sphere_pair.h"
 
@@ -61,16 +62,22 @@ typedef struct {
 typedef struct {
     double origins[3 * BLOCK], directions[3 * BLOCK], t_min[BLOCK], t_max[BLOCK];
     double point[3 * BLOCK];
+    double length[BLOCK]; /* a perspective ray's |(x, y, -1)| (camera.camera_depth's) */
 } block_arrays;
 
-/* camera_rays: the rays of pixels[count] (image order: rows from the bottom, left to
- * right). */
-static void camera_rays(const render_camera *camera, const int64_t *pixels, int64_t count,
+/* Pixels of a block: each one's index in image order (rows from the bottom, left to
+ * right) and its column and row. */
+typedef struct {
+    int64_t index[BLOCK];
+    int32_t column[BLOCK], row[BLOCK];
+} pixel_run;
+
+/* camera_rays: the rays of pixels[count]. */
+static void camera_rays(const render_camera *camera, const pixel_run *pixels, int64_t count,
                         block_arrays *a) {
     const double *r = camera->frame, *location = camera->frame + 9;
     for (int64_t i = 0; i < count; ++i) {
-        int64_t pixel = pixels[i];
-        double x = camera->x[pixel % camera->width], y = camera->y[pixel / camera->width];
+        double x = camera->x[pixels->column[i]], y = camera->y[pixels->row[i]];
         double *o = a->origins + 3 * i, *d = a->directions + 3 * i;
         if (camera->orthographic) {
             for (int k = 0; k < 3; ++k) {
@@ -82,6 +89,7 @@ static void camera_rays(const render_camera *camera, const int64_t *pixels, int6
             continue;
         }
         double length = sqrt((x * x + y * y) + 1.0);
+        a->length[i] = length;
         double local[3] = {x / length, y / length, -1.0 / length};
         for (int k = 0; k < 3; ++k) {
             o[k] = location[k];
@@ -114,6 +122,66 @@ static void add_light(const cg_bvh *bvh, const double *light, const double *p,
     for (int k = 0; k < 3; ++k) color[k] = color[k] + weight * light[4 + k];
 }
 
+/* A sun's light on the hits of a block (add_light's arithmetic for each): the shadow
+ * rays of the hits facing it go towards it in packets (packets.h), all sharing its
+ * direction; a hit whose point is not finite goes alone. */
+static void add_sun(const cg_bvh *bvh, const cg_packet_kernels *packets, const double *light,
+                    int64_t count, const int64_t *index, const double *points,
+                    const double *normals, double *colors) {
+    double origins[3 * CG_PACKET_RAYS], directions[3 * CG_PACKET_RAYS];
+    double t_min[CG_PACKET_RAYS], t_max[CG_PACKET_RAYS], weight[CG_PACKET_RAYS];
+    int64_t pixel[CG_PACKET_RAYS];
+    int rays = 0;
+    for (int64_t i = 0; i <= count; ++i) {
+        if (i < count) {
+            if (index[i] < 0) continue;
+            const double *p = points + 3 * i, *n = normals + 3 * i;
+            if (!(isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]))) {
+                add_light(bvh, light, p, n, colors + 3 * i);
+                continue;
+            }
+            double size = fmax(fmax(fabs(p[0]), fabs(p[1])), fabs(p[2]));
+            double cosine = (n[0] * light[1] + n[1] * light[2]) + n[2] * light[3];
+            if (!(cosine > 0.0)) continue;
+            for (int k = 0; k < 3; ++k) {
+                origins[3 * rays + k] = p[k];
+                directions[3 * rays + k] = light[1 + k];
+            }
+            t_min[rays] = 1e-9 * (1.0 + size); /* lighting.surface_t_min */
+            t_max[rays] = DBL_MAX; /* add_light's nextafter(inf, 0) */
+            weight[rays] = cosine * light[7];
+            pixel[rays++] = i;
+            if (rays < CG_PACKET_RAYS) continue;
+        }
+        if (!rays) continue;
+        unsigned occluded = packets->occluded(bvh, rays, origins, directions, 1, t_min, t_max);
+        for (int r = 0; r < rays; ++r) {
+            if (occluded >> r & 1) continue;
+            double *color = colors + 3 * pixel[r];
+            for (int k = 0; k < 3; ++k) color[k] = color[k] + weight[r] * light[4 + k];
+        }
+        rays = 0;
+    }
+}
+
+/* direct_light of the hits of a block (index >= 0) into colors[3 * count]: each light in
+ * turn, so every hit sums its lights in their order, as add_light does. */
+static void block_light(const cg_bvh *bvh, int64_t count, const int64_t *index,
+                        const double *points, const double *normals, int64_t light_count,
+                        const double *lights, double *colors) {
+    const cg_packet_kernels *packets = cg_packets_for(bvh);
+    for (int64_t i = 0; i < 3 * count; ++i) colors[i] = 0.0;
+    for (int64_t l = 0; l < light_count; ++l) {
+        const double *light = lights + 8 * l;
+        if (packets && light[0] == 0.0) {
+            add_sun(bvh, packets, light, count, index, points, normals, colors);
+            continue;
+        }
+        for (int64_t i = 0; i < count; ++i)
+            if (index[i] >= 0) add_light(bvh, light, points + 3 * i, normals + 3 * i, colors + 3 * i);
+    }
+}
+
 /* shade_pass as float32 RGBA, alpha = hit, RGB zero on misses: "SHADOW" (with lights)
  * clip(light / pi, 0, 1); "LAMBERT" (without) max(-n.d, 0) in every channel. */
 static void shade_pixel(double t, const double *n, const double *d, const double *light,
@@ -131,6 +199,28 @@ static void shade_pixel(double t, const double *n, const double *d, const double
     pixel[3] = hit ? 1.0f : 0.0f;
 }
 
+/* The nearest hits of a block's camera rays (in a): rays from one origin (offsets, the
+ * origin's terms, not NULL) in packets of CG_CAMERA_PACKET through the packet query
+ * where their directions' signs agree, else each alone (cg_bvh_nearest_run). */
+static void nearest_hits(const cg_bvh *bvh, const cg_offset *offsets, int64_t count,
+                         const block_arrays *a, double *t, int64_t *index) {
+    const cg_packet_kernels *packets = offsets ? cg_packets_for(bvh) : NULL;
+    for (int64_t i = 0; i < count; i += CG_CAMERA_PACKET) {
+        int rays = count - i < CG_CAMERA_PACKET ? (int)(count - i) : CG_CAMERA_PACKET;
+        const double *o = a->origins + 3 * i, *d = a->directions + 3 * i;
+        if (!packets || !packet_signs(rays, d)) {
+            cg_bvh_nearest_run(bvh, offsets, rays, o, d, a->t_min + i, a->t_max + i, t + i,
+                               index + i);
+            continue;
+        }
+        for (int r = 0; r < rays; ++r) {
+            t[i + r] = INFINITY;
+            index[i + r] = -1;
+        }
+        packets->nearest(bvh, offsets, rays, o, d, a->t_min + i, a->t_max + i, t + i, index + i);
+    }
+}
+
 /* Nearest hits found before the pixels are cast (camera_hits): per pixel from `begin`. */
 typedef struct {
     const double *t;
@@ -142,43 +232,49 @@ typedef struct {
  * normals and, with light non-NULL, their light from the lights; known: the hits, or
  * NULL to trace them. */
 static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double *centers,
-                       const render_camera *camera, const int64_t *pixels, int64_t count,
+                       const render_camera *camera, const pixel_run *pixels, int64_t count,
                        int64_t light_count, const double *lights, block_arrays *a, double *t,
                        int64_t *index, double *normal, double *light, const known_hits *known) {
     camera_rays(camera, pixels, count, a);
     if (known)
         for (int64_t i = 0; i < count; ++i) {
-            t[i] = known->t[pixels[i] - known->begin];
-            index[i] = known->index[pixels[i] - known->begin];
+            t[i] = known->t[pixels->index[i] - known->begin];
+            index[i] = known->index[pixels->index[i] - known->begin];
         }
     else
-        cg_bvh_nearest_run(bvh, offsets, count, a->origins, a->directions, a->t_min, a->t_max,
-                           t, index);
+        nearest_hits(bvh, offsets, count, a, t, index);
     for (int64_t i = 0; i < count; ++i)
         cg_hit_geometry(a->origins + 3 * i, a->directions + 3 * i, t[i], index[i], centers,
                         a->point + 3 * i, normal + 3 * i);
-    if (light)
-        for (int64_t i = 0; i < count; ++i) {
-            double *color = light + 3 * i;
-            color[0] = color[1] = color[2] = 0.0;
-            if (index[i] < 0) continue;
-            for (int64_t l = 0; l < light_count; ++l)
-                add_light(bvh, lights + 8 * l, a->point + 3 * i, normal + 3 * i, color);
-        }
+    if (light) block_light(bvh, count, index, a->point, normal, light_count, lights, light);
 }
 
 /* Pixels begin + [start, end) of the render, BLOCK at a time, every stage. */
+/* The pixels [first, first + count) of an image `width` wide, in image order. */
+static void pixel_sequence(int64_t first, int64_t count, int64_t width, pixel_run *pixels) {
+    int32_t column = (int32_t)(first % width), row = (int32_t)(first / width);
+    for (int64_t i = 0; i < count; ++i) {
+        pixels->index[i] = first + i;
+        pixels->column[i] = column;
+        pixels->row[i] = row;
+        if (++column == width) {
+            column = 0;
+            ++row;
+        }
+    }
+}
+
 static void render_block(void *context, int64_t start, int64_t end) {
     const render_job *job = context;
     block_arrays a;
-    int64_t pixels[BLOCK];
+    pixel_run pixels;
     for (int64_t at = start; at < end; at += BLOCK) {
         int64_t count = end - at < BLOCK ? end - at : BLOCK;
         double *t = job->t_out + at, *normal = job->normal_out + 3 * at;
         int64_t *index = job->index_out + at;
         double *light = job->light_out ? job->light_out + 3 * at : NULL;
-        for (int64_t i = 0; i < count; ++i) pixels[i] = job->begin + at + i;
-        cast_block(job->bvh, job->offsets, job->centers, &job->camera, pixels, count,
+        pixel_sequence(job->begin + at, count, job->camera.width, &pixels);
+        cast_block(job->bvh, job->offsets, job->centers, &job->camera, &pixels, count,
                    job->light_count, job->lights, &a, t, index, normal, light, NULL);
         if (job->point_out)
             for (int64_t i = 0; i < 3 * count; ++i) job->point_out[3 * at + i] = a.point[i];
@@ -302,21 +398,24 @@ typedef struct {
 /* A tile's pixels (image order) and their hits of one grid. */
 typedef struct {
     double t[BLOCK], normal[3 * BLOCK], light[3 * BLOCK], sum[4 * BLOCK];
-    int64_t index[BLOCK], pixel[BLOCK];
+    int64_t index[BLOCK];
+    pixel_run pixels;
 } frame_arrays;
 
 /* frames.frame_passes' data passes of the centre's hits of the tile's count pixels. */
 static void data_passes(const frame_job *job, const render_camera *camera, int64_t count,
-                        const frame_arrays *f) {
+                        const block_arrays *a, const frame_arrays *f) {
     const double *r = camera->frame, *location = camera->frame + 9;
     for (int64_t i = 0; i < count; ++i) {
-        int64_t pixel = f->pixel[i], out = pixel - job->begin;
+        int64_t out = f->pixels.index[i] - job->begin;
         int64_t index = f->index[i];
         int hit = index >= 0;
         const double *n = f->normal + 3 * i;
-        double x = camera->x[pixel % camera->width], y = camera->y[pixel / camera->width];
-        /* camera.camera_depth: t / |(x, y, -1)|, or t (orthographic) */
-        double depth = camera->orthographic ? f->t[i] : f->t[i] / sqrt((x * x + y * y) + 1.0);
+        double x = camera->x[f->pixels.column[i]], y = camera->y[f->pixels.row[i]];
+        /* camera.camera_depth: t / |(x, y, -1)| (the ray's length), or t (orthographic);
+         * only where the ray hit */
+        double depth = f->t[i];
+        if (hit && !camera->orthographic) depth = depth / a->length[i];
         if (job->depth) job->depth[out] = hit ? (float)depth : 1e10f;
         if (job->normal)
             for (int k = 0; k < 3; ++k) job->normal[3 * out + k] = hit ? (float)n[k] : 0.0f;
@@ -374,7 +473,7 @@ _Static_assert(TILE_WIDTH * TILE_HEIGHT <= BLOCK, "a tile fits in a block");
 
 /* The pixels of tile `tile` of the rows that [begin, end) spans (those within it), in
  * packet order; returns how many. */
-static int64_t tile_pixels(const frame_job *job, int64_t end, int64_t tile, int64_t *pixels) {
+static int64_t tile_pixels(const frame_job *job, int64_t end, int64_t tile, pixel_run *pixels) {
     int64_t width = job->camera.width, columns = (width + TILE_WIDTH - 1) / TILE_WIDTH;
     int64_t left = (tile % columns) * TILE_WIDTH;
     int64_t bottom = job->begin / width + (tile / columns) * TILE_HEIGHT;
@@ -384,8 +483,11 @@ static int64_t tile_pixels(const frame_job *job, int64_t end, int64_t tile, int6
             for (int y = py; y < py + PACKET_HEIGHT; ++y)
                 for (int x = px; x < px + PACKET_WIDTH; ++x) {
                     int64_t pixel = (bottom + y) * width + left + x;
-                    if (left + x < width && pixel >= job->begin && pixel < end)
-                        pixels[count++] = pixel;
+                    if (left + x < width && pixel >= job->begin && pixel < end) {
+                        pixels->index[count] = pixel;
+                        pixels->column[count] = (int32_t)(left + x);
+                        pixels->row[count++] = (int32_t)(bottom + y);
+                    }
                 }
     return count;
 }
@@ -405,7 +507,7 @@ static void frame_tiles(void *context, int64_t start, int64_t end) {
     int data = job->depth || job->normal || job->position || job->shadow || job->table_count;
     double samples = (double)job->grid_count;
     for (int64_t tile = start; tile < end; ++tile) {
-        int64_t count = tile_pixels(job, run->end, tile, f.pixel);
+        int64_t count = tile_pixels(job, run->end, tile, &f.pixels);
         for (int64_t i = 0; i < 4 * count; ++i) f.sum[i] = 0.0;
         for (int64_t grid = 0; grid < job->grid_count; ++grid) {
             if (!job->combined && !(grid == 0 && data)) break;
@@ -413,16 +515,17 @@ static void frame_tiles(void *context, int64_t start, int64_t end) {
             camera.x = job->xs + grid * camera.width;
             camera.y = job->ys + grid * job->height;
             const known_hits *known = job->known ? &job->known[grid] : NULL;
-            cast_block(job->bvh, job->offsets, job->centers, &camera, f.pixel, count,
+            cast_block(job->bvh, job->offsets, job->centers, &camera, &f.pixels, count,
                        job->light_count, job->lights, &a, f.t, f.index, f.normal, light, known);
-            if (grid == 0 && data) data_passes(job, &camera, count, &f);
+            if (grid == 0 && data) data_passes(job, &camera, count, &a, &f);
             if (job->combined) add_sample(job, count, &f);
         }
         if (job->combined)
             for (int64_t i = 0; i < count; ++i)
                 for (int k = 0; k < 4; ++k)
-                    job->combined[4 * (f.pixel[i] - job->begin) + k] =
-                        (float)(f.sum[4 * i + k] / samples);
+                    job->combined[4 * (f.pixels.index[i] - job->begin) + k] =
+                        (float)(job->grid_count == 1 ? f.sum[4 * i + k] /* x / 1 is x */
+                                                     : f.sum[4 * i + k] / samples);
     }
 }
 
@@ -436,11 +539,11 @@ typedef struct {
 static void grid_ray_block(void *context, int64_t start, int64_t end) {
     const grid_rays *job = context;
     block_arrays a;
-    int64_t pixels[BLOCK];
+    pixel_run pixels;
     for (int64_t at = start; at < end; at += BLOCK) {
         int64_t count = end - at < BLOCK ? end - at : BLOCK;
-        for (int64_t i = 0; i < count; ++i) pixels[i] = job->begin + at + i;
-        camera_rays(job->camera, pixels, count, &a);
+        pixel_sequence(job->begin + at, count, job->camera->width, &pixels);
+        camera_rays(job->camera, &pixels, count, &a);
         memcpy(job->directions + 3 * at, a.directions, sizeof(double) * 3 * (size_t)count);
         memcpy(job->t_min + at, a.t_min, sizeof(double) * (size_t)count);
         memcpy(job->t_max + at, a.t_max, sizeof(double) * (size_t)count);
@@ -470,7 +573,7 @@ static known_hits *camera_hits(const frame_job *job, int64_t end, int32_t thread
         double *t = (double *)hits + grid * n;
         int64_t *index = (int64_t *)(hits + sizeof(double) * (size_t)(n * job->grid_count)) + grid * n;
         projected = cg_shared_origin_nearest(job->bvh, n, camera.frame + 9, made.directions,
-                                             made.t_min, made.t_max, forward, t, index,
+                                             made.t_min, made.t_max, 0, forward, t, index,
                                              threads) == CG_OK;
         known[grid] = (known_hits){t, index, job->begin};
     }
@@ -572,10 +675,33 @@ typedef struct {
     double *out;
 } occlusion_job;
 
-/* lighting.ambient_occlusion of points [start, end): cosine-weighted directions (Malley's
- * method in Duff et al.'s basis), occlusion rays from t_min up to the distance. */
+/* The occlusion rays of a block gathered into packets (packets.h): each ray's origin,
+ * direction and t_min, and the point it counts for. */
+typedef struct {
+    const cg_packet_kernels *packets; /* NULL: each ray alone */
+    double origins[3 * CG_PACKET_RAYS], directions[3 * CG_PACKET_RAYS];
+    double t_min[CG_PACKET_RAYS], t_max[CG_PACKET_RAYS];
+    int64_t point[CG_PACKET_RAYS];
+    int rays;
+} occlusion_rays;
+
+/* Trace the gathered rays, adding each occluded one to its point's count. */
+static void flush_occlusion(const cg_bvh *bvh, occlusion_rays *g, int64_t *occluded) {
+    if (!g->rays) return;
+    unsigned hits =
+        g->packets->occluded(bvh, g->rays, g->origins, g->directions, 0, g->t_min, g->t_max);
+    for (int r = 0; r < g->rays; ++r) occluded[g->point[r]] += hits >> r & 1;
+    g->rays = 0;
+}
+
+/* lighting.ambient_occlusion of points [start, end) (at most BLOCK): cosine-weighted
+ * directions (Malley's method in Duff et al.'s basis), occlusion rays from t_min up to
+ * the distance, eight at a time through the packet query where the distance is finite
+ * (consecutive rays start at one point or its neighbours), else one by one. */
 static void occlusion_block(void *context, int64_t start, int64_t end) {
     const occlusion_job *job = context;
+    occlusion_rays g = {.packets = isfinite(job->distance) ? cg_packets_for(job->bvh) : NULL};
+    int64_t occluded[BLOCK] = {0};
     for (int64_t i = start; i < end; ++i) {
         const double *p = job->points + 3 * i, *n = job->normals + 3 * i;
         double size = fmax(fmax(fabs(p[0]), fabs(p[1])), fabs(p[2]));
@@ -584,7 +710,7 @@ static void occlusion_block(void *context, int64_t start, int64_t end) {
         double a = -1.0 / (sign + n[2]), b = (n[0] * n[1]) * a;
         double tangent[3] = {1.0 + ((sign * n[0]) * n[0]) * a, sign * b, (-sign) * n[0]};
         double bitangent[3] = {b, sign + (n[1] * n[1]) * a, -n[1]};
-        int64_t occluded = 0;
+        int alone = !g.packets || !isfinite(size);
         for (int64_t s = 0; s < job->samples; ++s) {
             uint64_t counter = ((uint64_t)job->keys[i] * (uint64_t)job->samples + (uint64_t)s) * 2u;
             double u0 = splitmix_uniform(counter, job->seed_offset);
@@ -594,10 +720,23 @@ static void occlusion_block(void *context, int64_t start, int64_t end) {
             double along = radius * cos(angle), across = radius * sin(angle), d[3];
             for (int k = 0; k < 3; ++k)
                 d[k] = (along * tangent[k] + across * bitangent[k]) + height * n[k];
-            occluded += cg_bvh_trace_any(job->bvh, p, d, t_min, job->distance);
+            if (alone || !(isfinite(d[0]) && isfinite(d[1]) && isfinite(d[2]))) {
+                occluded[i - start] += cg_bvh_trace_any(job->bvh, p, d, t_min, job->distance);
+                continue;
+            }
+            for (int k = 0; k < 3; ++k) {
+                g.origins[3 * g.rays + k] = p[k];
+                g.directions[3 * g.rays + k] = d[k];
+            }
+            g.t_min[g.rays] = t_min;
+            g.t_max[g.rays] = job->distance;
+            g.point[g.rays++] = i - start;
+            if (g.rays == CG_PACKET_RAYS) flush_occlusion(job->bvh, &g, occluded);
         }
-        job->out[i] = 1.0 - (double)occluded / (double)job->samples;
     }
+    flush_occlusion(job->bvh, &g, occluded);
+    for (int64_t i = start; i < end; ++i)
+        job->out[i] = 1.0 - (double)occluded[i - start] / (double)job->samples;
 }
 
 int32_t cg_bvh_ambient_occlusion(const cg_bvh *bvh, int64_t n, const double *points,

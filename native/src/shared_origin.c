@@ -206,6 +206,7 @@ static void fill_block(void *context, int64_t begin, int64_t end) {
 typedef struct {
     const projection *p;
     const double *directions, *t_min, *t_max;
+    int uniform;                /* t_min[0], t_max[0] bound every ray */
     const int32_t *order;       /* rays by cell */
     const int64_t *cell_start;  /* per cell in tile order, its first ray in order; +1 */
     const int64_t *tile_first;  /* per tile, its first entry */
@@ -285,8 +286,8 @@ static void tile_rays(const tile_job *job, int64_t begin, int64_t end, tile_ray 
                 memcpy(ray->d, job->directions + 3 * r, sizeof ray->d);
                 ray->a = (ray->d[0] * ray->d[0] + ray->d[1] * ray->d[1]) + ray->d[2] * ray->d[2];
                 ray->inverse_length = (1.0 - 1e-9) / sqrt(ray->a);
-                ray->t_min = job->t_min[r];
-                ray->t_max = job->t_max[r];
+                ray->t_min = job->t_min[job->uniform ? 0 : r];
+                ray->t_max = job->t_max[job->uniform ? 0 : r];
                 ray->best_t = INFINITY;
                 ray->best_index = -1;
             }
@@ -398,7 +399,7 @@ static int64_t frustum_spheres(const cg_bvh *bvh, const double *o, const frustum
 }
 
 /* The rays' frame and plane rectangle; 0 when they do not suit a plane. */
-static int ray_plane(int64_t n, const double *directions, const double *t_min,
+static int ray_plane(int64_t n, const double *directions, const double *t_min, int uniform,
                      const double *frame_w, projection *p, double *xs, double *ys) {
     double w[3] = {0.0, 0.0, 0.0};
     if (frame_w) {
@@ -422,7 +423,7 @@ static int ray_plane(int64_t n, const double *directions, const double *t_min,
     double min_cosine = 1.0;
     for (int64_t i = 0; i < n; ++i) {
         const double *d = directions + 3 * i;
-        if (!(t_min[i] >= 0.0)) return 0;
+        if (!(t_min[uniform ? 0 : i] >= 0.0)) return 0;
         double s = dot3(d, p->frame.w), dd = dot3(d, d);
         if (!(s > 0.0 && s * s >= MIN_COSINE * MIN_COSINE * dd)) return 0;
         double x = dot3(d, p->frame.u) / s, y = dot3(d, p->frame.v) / s;
@@ -464,8 +465,8 @@ static int ray_plane(int64_t n, const double *directions, const double *t_min,
 
 int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
                                  const double *directions, const double *t_min,
-                                 const double *t_max, const double *frame_w, double *t_out,
-                                 int64_t *index_out, int32_t threads) {
+                                 const double *t_max, int uniform, const double *frame_w,
+                                 double *t_out, int64_t *index_out, int32_t threads) {
     if (n < 1 || n > INT32_MAX) return CG_ERR_UNSUITED;
     int64_t m = bvh->sphere_count;
     projection p = {.bvh = bvh, .o = o};
@@ -476,7 +477,7 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
     int64_t *cell_start = NULL, *tile_first = NULL;
     int32_t *entries = NULL, *globals = NULL, *spheres = NULL;
     if (!xs || !order || !keys) goto done;
-    if (!ray_plane(n, directions, t_min, frame_w, &p, xs, xs + n)) {
+    if (!ray_plane(n, directions, t_min, uniform, frame_w, &p, xs, xs + n)) {
         status = CG_ERR_UNSUITED;
         goto done;
     }
@@ -542,8 +543,19 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
     if (!entries || !globals) goto done;
     fill_job fill = {&p, entries, globals};
     cg_parallel_for(m, SPHERE_BLOCK, threads, fill_block, &fill);
-    tile_job job = {&p,        directions, t_min,   t_max,        order, cell_start,
-                    tile_first, entries,   globals, global_count, t_out, index_out};
+    tile_job job = {.p = &p,
+                    .directions = directions,
+                    .t_min = t_min,
+                    .t_max = t_max,
+                    .uniform = uniform,
+                    .order = order,
+                    .cell_start = cell_start,
+                    .tile_first = tile_first,
+                    .entries = entries,
+                    .globals = globals,
+                    .global_count = global_count,
+                    .t_out = t_out,
+                    .index_out = index_out};
     cg_parallel_for(p.tiles, 1, threads, tile_block, &job);
     status = CG_OK;
 done:
@@ -569,6 +581,6 @@ int32_t cg_bvh_nearest_projected(const cg_bvh *bvh, int64_t n, const double *o,
     if (n < 0 || n > INT64_MAX / 3) return CG_ERR_SIZE;
     if (n == 0) return CG_OK;
     if (!o || !directions || !t_min || !t_max || !t_out || !index_out) return CG_ERR_NULL;
-    return cg_shared_origin_nearest(bvh, n, o, directions, t_min, t_max, NULL, t_out,
+    return cg_shared_origin_nearest(bvh, n, o, directions, t_min, t_max, 0, NULL, t_out,
                                     index_out, threads);
 }

@@ -24,6 +24,7 @@ from hypothesis import strategies as st
 
 from addon.geometry import (
     BackendUnavailableError,
+    RayScene,
     backend,
     backend_status,
     camera,
@@ -242,6 +243,26 @@ def test_projected_camera_rays_are_bit_identical():
     assert hits.hit[:6000].all() or not hits.hit[:6000].any()
 
 
+def test_projected_rays_of_a_scene_with_one_interval_for_every_ray():
+    """A RayScene query with a scalar interval (one pair of bounds for every ray) of
+    camera rays over a large scene is projected with that pair: numpy's bits."""
+    rng = np.random.default_rng(41)
+    centers = rng.uniform(-10, 10, (20_000, 3))
+    radii = rng.uniform(0.02, 0.15, 20_000)
+    origin = np.array([1.0, -25.0, 0.5])
+    d = rng.normal(size=(8000, 3)) * 0.2 + [0.0, 1.0, 0.0]
+    reference = cast(intersect_rays_spheres, origin, d, centers, radii, 12.0, 30.0, name="numpy")
+    assert 0.1 < reference.hit.mean() < 0.9
+    scene = RayScene.from_spheres(centers, radii)
+    try:
+        for threads in (1, 2):
+            hits = scene.intersect(np.broadcast_to(origin, d.shape), d, 12.0, 30.0, threads=threads)
+            np.testing.assert_array_equal(bits(hits.t), bits(reference.t))
+            np.testing.assert_array_equal(bits(hits.normal), bits(reference.normal))
+    finally:
+        scene.close()
+
+
 def test_projection_declines_rays_it_does_not_suit():
     """Rays with a t_min below 0, rays more than 87 degrees apart and cameras inside many
     spheres are not projected (nothing is written), and are traced: the same bits."""
@@ -350,6 +371,52 @@ def test_the_bvh_is_the_same_tree_whatever_the_build_threads():
                 bvh.close()
 
 
+def test_small_clusters_made_leaves_keep_every_hit():
+    """Clusters of 1 to 11 spheres far apart: a subtree of at most eight spheres becomes
+    one leaf of the 4-wide tree (which the baseline ISA, the camera packets, occlusion
+    and the point queries walk), a larger one stays a node. Rays aimed at the spheres,
+    random ones and camera rays from one origin give numpy's bits on every ISA; the
+    occlusion is numpy's hit within the interval."""
+    rng = np.random.default_rng(37)
+    sizes = rng.integers(1, 12, 250)
+    seeds = np.repeat(rng.uniform(-20, 20, (250, 3)), sizes, axis=0)
+    centers = seeds + rng.normal(size=(len(seeds), 3)) * 0.3
+    radii = rng.uniform(0.05, 0.4, len(seeds))
+    o, d = random_rays(rng, 6000, 22.0)
+    d[:3000] = centers[rng.integers(0, len(centers), 3000)] - o[:3000]
+    hits = assert_same_bits(intersect_rays_spheres, o, d, centers, radii)
+    assert hits.hit[:3000].mean() > 0.9 and 0 < hits.hit[3000:].sum() < 3000
+    origin = np.array([0.0, -60.0, 0.0])
+    aim = centers[rng.integers(0, len(centers), 4000)] - origin
+    hits = assert_same_bits(
+        intersect_rays_spheres, origin, aim + rng.normal(size=aim.shape) * 0.2, centers, radii
+    )
+    assert 0.3 < hits.hit.mean() < 1.0
+    t_max = rng.uniform(0.0, 30.0, 6000)
+    nearest = cast(intersect_rays_spheres, o, d, centers, radii, 0.0, t_max, name="numpy")
+    for isa in native.supported_isas():
+        occluded = on_isa(
+            isa, native.occluded_rays_spheres, o, d, centers, radii, np.zeros(6000), t_max, 1
+        )
+        np.testing.assert_array_equal(occluded, nearest.hit, err_msg=isa)
+    assert 100 < nearest.hit.sum() < 5900
+
+
+@pytest.mark.parametrize(
+    "count, low, high", [(1000, 0.1, 0.6), (100_000, 0.01, 0.06), (300_000, 0.007, 0.04)]
+)
+def test_the_structure_takes_at_most_64_bytes_a_sphere(count, low, high):
+    """The BVH of the benchmark's random spheres (issue 22's target: at most 64 bytes a
+    sphere: both trees, the spheres in BVH order, the index map); the 4-wide tree as
+    built, before its small children become leaves, takes 73, 70 and 76."""
+    rng = np.random.default_rng(count)
+    bvh = native.SphereBVH(rng.uniform(-10, 10, (count, 3)), rng.uniform(low, high, count))
+    try:
+        assert 32 * count < bvh.bytes <= 64 * count
+    finally:
+        bvh.close()
+
+
 def test_the_digest_tells_trees_apart():
     """A digest that cannot differ would prove nothing: one radius changed, or the
     spheres given in another order, give another digest; a closed BVH gives 0."""
@@ -402,15 +469,19 @@ def test_quadrics_are_bit_identical():
 def test_nearest_hits_write_points_normals_and_labels_in_the_traversal_pass(spheres):
     """``SphereBVH.nearest_hits`` (what a RayScene's first group casts) gives the bits of
     ``nearest``, then ``sphere_hit_geometry`` and the labels looked up in numpy, on every
-    instruction set, in the given ray order (1,000 spheres) and in the sorted order of
-    large trees (20,000), on 1 and 2 threads."""
+    instruction set (AVX2 and AVX-512 write them four rays at a time), in the given ray
+    order (1,000 spheres) and in the sorted order of large trees (20,000), on 1 and 2
+    threads."""
     rng = np.random.default_rng(41)
     centers = rng.uniform(-10, 10, (spheres, 3))
     radii = rng.uniform(0.1, 0.6, spheres) * (1000 / spheres) ** 0.5
     owner, element = rng.integers(-5, 10**12, spheres), rng.integers(0, 9, spheres)
-    o, d = random_rays(rng, 9000, 10.0)
-    t_min = np.where(rng.random(9000) < 0.2, rng.uniform(0, 5, 9000), 0.0)
-    t_max = np.where(rng.random(9000) < 0.3, rng.uniform(0, 8, 9000), np.inf)
+    count = 9003  # the last block's rays not a multiple of the four vector lanes
+    o, d = random_rays(rng, count, 10.0)
+    d[-3:] = centers[:3] - o[-3:]  # the last rays, beyond the lanes, hit
+    t_min = np.where(rng.random(count) < 0.2, rng.uniform(0, 5, count), 0.0)
+    t_max = np.where(rng.random(count) < 0.3, rng.uniform(0, 8, count), np.inf)
+    t_min[-3:], t_max[-3:] = 0.0, np.inf
     bvh = native.SphereBVH(centers, radii, 1)
     try:
         for isa in native.supported_isas():
@@ -421,7 +492,7 @@ def test_nearest_hits_write_points_normals_and_labels_in_the_traversal_pass(sphe
                 t, index, point, normal, np.where(hit, 7, -1),
                 np.where(hit, owner[index], -1), np.where(hit, element[index], -1),
             )  # fmt: skip
-            assert 1000 < hit.sum() < 8000
+            assert 1000 < hit.sum() < 8000 and hit[-3:].all()
             for threads in (1, 2):
                 got = on_isa(
                     isa, bvh.nearest_hits, o, d, t_min, t_max, centers, (owner, element, 7),
@@ -695,12 +766,18 @@ def test_c_entry_points_check_sizes_and_pointers():
     assert status == -1
     bvh = native.SphereBVH(one, np.ones(1), 1)
     try:
-        rays = [p(one), p(one), p(t), p(t)]
+        rays = [p(one), p(one), 1, p(t), p(t)]
         out = [p(t), index.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), p(point), p(point)]
         hits = library.cg_bvh_nearest_hits
         assert hits(bvh._handle, 1, *rays, null, None, None, 0, *out, None, None, None, 1) == -2
         labels = [index.ctypes.data_as(ctypes.POINTER(ctypes.c_int64))] * 2
         assert hits(bvh._handle, 1, *rays, p(one), *labels, 0, *out, None, None, None, 1) == -2
         assert hits(bvh._handle, -1, *rays, p(one), None, None, 0, *out, None, None, None, 1) == -1
+        two_pairs = [p(one), p(one), 2, p(t), p(t)]  # neither one pair nor one per ray
+        assert (
+            hits(bvh._handle, 1, *two_pairs, p(one), None, None, 0, *out, None, None, None, 1) == -1
+        )
+        hit = np.empty(1, dtype=np.uint8).ctypes.data_as(ctypes.POINTER(ctypes.c_uint8))
+        assert library.cg_bvh_occluded_bounds(bvh._handle, 1, *two_pairs, hit, 1) == -1
     finally:
         bvh.close()
