@@ -10,7 +10,9 @@ step size, and the full frame against an F12 render of the same view. Drawing it
 checked in the real window (``tests/gui``).
 """
 
+import sys
 import threading
+import types
 
 import bpy
 import numpy as np
@@ -95,8 +97,8 @@ def test_the_quarter_frame_comes_first_and_every_redraw_casts_one_step():
     for ((width, height), steps), samples in zip(cast.items(), (1, full_samples), strict=True):
         assert sum(steps) == width * height
         assert all(pixels * samples <= viewport.RAYS_PER_STEP for pixels in steps[:-1])
-        assert all(pixels >= viewport.MIN_STEP_PIXELS for pixels in steps[:-1])
-    assert cast[quarter][0] == min(viewport.FIRST_STEP_PIXELS, quarter[0] * quarter[1])
+        assert all(pixels >= viewport.MIN_STEP_RAYS // samples for pixels in steps[:-1])
+    assert cast[quarter][0] == min(viewport.FIRST_STEP_RAYS, quarter[0] * quarter[1])
     # the same view again: nothing to do; a changed scene starts over (a moved view
     # too: the view matrices are part of the key, but only a redraw moves them)
     frames.follow(region, space.region_3d, depsgraph)
@@ -114,7 +116,7 @@ def test_each_step_takes_the_time_the_last_step_says(monkeypatch):
     samples = bpy.context.scene.cg_geometry.render.samples = 2
     region, space = view()
     viewport = addon_module("scene.viewport")
-    for budget, expected in ((0.0, viewport.MIN_STEP_PIXELS), (1e9, viewport.RAYS_PER_STEP)):
+    for budget, expected in ((0.0, viewport.MIN_STEP_RAYS), (1e9, viewport.RAYS_PER_STEP)):
         monkeypatch.setattr(viewport, "STEP_SECONDS", budget)
         frames = viewport.ViewportRender()
         frames.follow(region, space.region_3d, bpy.context.evaluated_depsgraph_get())
@@ -127,13 +129,18 @@ def test_each_step_takes_the_time_the_last_step_says(monkeypatch):
             done = full.done
             frames.advance()
             steps.append(full.done - done)
-        if budget:
-            expected //= samples
-        assert steps[:-1] and set(steps[:-1]) == {expected}, steps
+        assert steps[:-1] and set(steps[:-1]) == {expected // samples}, steps
     monkeypatch.setattr(viewport, "STEP_SECONDS", 0.02)
-    assert viewport.step_pixels(None, 4) == viewport.FIRST_STEP_PIXELS
+    assert viewport.step_pixels(None, 4) == viewport.FIRST_STEP_RAYS // 4
     # 1 µs a ray, 20 ms: 20,000 rays, 5,000 pixels of 4 samples
     assert viewport.step_pixels(1e-6, 4) == 5000
+    # 2^-16 s (15 µs) a ray, as the reference way casts: 327 pixels of 4 samples
+    # (20 ms × 2^16 / 4 = 327.68), fewer than the least step of 1 sample's
+    assert viewport.step_pixels(2.0**-16, 4) == 327
+    # the bounds in rays, a pixel at the least
+    assert viewport.step_pixels(1.0, 4) == viewport.MIN_STEP_RAYS // 4
+    assert viewport.step_pixels(1.0, 4096) == 1
+    assert viewport.step_pixels(1e-12, 16) == viewport.RAYS_PER_STEP // 16
 
 
 class HeldBuild:
@@ -227,3 +234,75 @@ def test_the_viewport_frame_is_the_f12_render_of_the_same_view(tmp_path):
     # the same colours, but for silhouette pixels the two camera models round apart
     close = np.all(np.abs(frames.image - f12) <= 1e-3, axis=-1)
     assert close.mean() >= 0.9995
+
+
+def test_a_new_frame_never_writes_into_the_image_drawn():
+    """What the engine's kept texture relies on (``engine/viewport.py``): every frame's
+    image is memory of its own, and a finished image is never written again, whatever
+    the frames after it (a moved view, a changed scene)."""
+    spheres_scene()
+    region, space = view()
+    frames = addon_module("scene.viewport").ViewportRender()
+    depsgraph = bpy.context.evaluated_depsgraph_get()
+    images = []
+    for change in ("view", "scene", "view"):
+        frames.follow(region, space.region_3d, depsgraph)
+        while not frames.finished:
+            frames.advance()
+            if frames.image is not None and all(frames.image is not seen for seen, _ in images):
+                images.append((frames.image, frames.image.copy()))
+        if change == "scene":
+            bpy.context.scene.objects["Sphere 0"].location.x += 0.5
+            frames.scene_changed()
+        else:
+            frames.key = None  # what a moved view does
+    assert len(images) == 6  # a quarter and a full frame each time
+    for k, (image, pixels) in enumerate(images):
+        np.testing.assert_array_equal(image, pixels)
+        assert not any(np.shares_memory(image, other) for other, _ in images[k + 1 :])
+
+
+class StandInGPU:
+    """``gpu`` and ``gpu_extras.presets`` as ``engine/viewport.py`` uses them, recording
+    the textures made and drawn (the background ``bpy`` has no GPU)."""
+
+    def __init__(self):
+        self.made, self.drawn = [], []
+        self.types = types.SimpleNamespace(Buffer=self.buffer, GPUTexture=self.texture)
+        self.state = types.SimpleNamespace(blend_set=lambda mode: None)
+
+    @staticmethod
+    def buffer(kind, length, data):
+        assert kind == "FLOAT" and length == data.size
+        return np.array(data, copy=True)
+
+    def texture(self, size, format, data):
+        texture = types.SimpleNamespace(size=size, format=format, pixels=data)
+        self.made.append(texture)
+        return texture
+
+    def draw_texture_2d(self, texture, position, width, height):
+        self.drawn.append(texture)
+
+
+def test_redraws_of_the_same_frame_draw_the_texture_made_for_it(monkeypatch):
+    """A texture per frame image, not per redraw; a new image, a new texture."""
+    stand_in = StandInGPU()
+    monkeypatch.setitem(sys.modules, "gpu", stand_in)
+    monkeypatch.setitem(sys.modules, "gpu_extras.presets", stand_in)
+    draw_frame = addon_module("engine.viewport").draw_frame
+    engine = types.SimpleNamespace(
+        bind_display_space_shader=lambda scene: None, unbind_display_space_shader=lambda: None
+    )
+    context = types.SimpleNamespace(
+        region=types.SimpleNamespace(width=8, height=6), scene=bpy.context.scene
+    )
+    rng = np.random.default_rng(5)
+    first, second = (rng.random((6, 8, 4), dtype=np.float32) for _ in range(2))
+    for image in (first, first, first, second, second):
+        draw_frame(engine, context, image)
+    assert len(stand_in.made) == 2
+    assert stand_in.drawn == [stand_in.made[0]] * 3 + [stand_in.made[1]] * 2
+    for texture, image in zip(stand_in.made, (first, second), strict=True):
+        assert texture.size == (8, 6) and texture.format == "RGBA16F"
+        np.testing.assert_array_equal(texture.pixels, image.ravel())
