@@ -1294,6 +1294,22 @@ static void fill_bounds(const trace_job *job, double *low, double *high) {
     }
 }
 
+/* The details of the nearest hits of rays [begin, end), in the given order. */
+static void block_details(const trace_job *job, int64_t begin, int64_t end) {
+    const cg_bvh8_kernels *wide = cg_bvh8_for(job->bvh);
+    if (wide) /* four rays at a time in vector lanes, the same bits */
+        wide->details(&job->details, begin, end, job->origins, job->directions, job->t_out,
+                      job->index_out);
+    else
+        for (int64_t i = begin; i < end; ++i)
+            cg_write_details(&job->details, i, job->origins + 3 * i, job->directions + 3 * i,
+                             job->t_out[i], job->index_out[i]);
+}
+
+static void details_block(void *context, int64_t begin, int64_t end) {
+    block_details(context, begin, end);
+}
+
 static void nearest_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
     const cg_hit_details *details = job->details.point_out ? &job->details : NULL;
@@ -1309,14 +1325,7 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
                                job->uniform ? high : job->t_max + start, job->t_out + start,
                                job->index_out + start);
         }
-        const cg_bvh8_kernels *wide = cg_bvh8_for(job->bvh);
-        if (details && wide) /* four rays at a time in vector lanes, the same bits */
-            wide->details(details, begin, end, job->origins, job->directions, job->t_out,
-                          job->index_out);
-        else if (details)
-            for (int64_t i = begin; i < end; ++i)
-                cg_write_details(details, i, job->origins + 3 * i, job->directions + 3 * i,
-                                 job->t_out[i], job->index_out[i]);
+        if (details) block_details(job, begin, end);
         return;
     }
     double t[GATHERED_RAYS];
@@ -1423,6 +1432,10 @@ static int same_origins(int64_t n, const double *origins) {
     return 1;
 }
 
+int32_t cg_bvh_projects(const cg_bvh *bvh, int64_t n) {
+    return bvh && cg_projects(bvh->sphere_count, n);
+}
+
 /* cg_bvh_nearest, writing `details` too when its point_out is not NULL. */
 static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
                        const double *directions, int uniform, const double *t_min,
@@ -1432,6 +1445,14 @@ static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
     if (status != CG_OK || n == 0) return status;
     cg_offset *offsets = NULL;
     if (!shared_origin) shared_origin = same_origins(n, origins);
+    if (shared_origin && cg_projects(bvh->sphere_count, n) &&
+        cg_shared_origin_nearest(bvh, n, origins, directions, t_min, t_max, uniform, NULL,
+                                 t_out, index_out, threads) == CG_OK) {
+        trace_job job = {.bvh = bvh, .origins = origins, .directions = directions,
+                         .t_out = t_out, .index_out = index_out, .details = details};
+        if (details.point_out) cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, details_block, &job);
+        return CG_OK;
+    }
     if (shared_origin) {
         offsets = malloc(sizeof(cg_offset) * (size_t)bvh->sphere_count);
         if (!offsets) return CG_ERR_MEMORY;
