@@ -78,6 +78,8 @@ _SIGNATURES = {
     "cg_bvh_bytes": (_i64, [ctypes.c_void_p]),
     "cg_bvh_digest": (ctypes.c_uint64, [ctypes.c_void_p]),
     "cg_bvh_nearest": (_i32, [ctypes.c_void_p, *_RAYS, _i32, _double_p, _int64_p, _i32]),
+    "cg_bvh_nearest_projected": (_i32, [ctypes.c_void_p, *_RAYS, _double_p, _int64_p, _i32]),
+    "cg_bvh_projects": (_i32, [ctypes.c_void_p, _i64]),
     "cg_bvh_nearest_hits": (
         _i32,
         [ctypes.c_void_p, *_BOUNDED_RAYS, _double_p, _int64_p, _int64_p, _i64, *_HITS_OUT, _i32],
@@ -168,7 +170,9 @@ _ERRORS = {
     -2: "a required array is missing",
     -3: "out of memory",
     -4: "the CPU lacks the instruction set",
+    -5: "the rays do not suit the method",
 }
+UNSUITED = -5  # CG_ERR_UNSUITED
 # The instruction-set variants (``CG_ISA_*`` of cg_geometry.h, in that order), the CPU
 # features each needs (``CG_CPU_*`` bits), and the variable that forces one.
 ISAS = ("baseline", "avx2", "avx512")
@@ -415,7 +419,8 @@ class SphereBVH:
     The structure copies the spheres; :attr:`bytes` is its size. Free it with
     :meth:`close` (or let it be collected). The renders keep the perspective camera
     terms (``cg_camera_terms_new``) of the last camera location they were given, so a
-    frame cast in steps, or frames from one viewpoint, make them once.
+    frame cast in steps, or frames from one viewpoint, make them once; an engine frame
+    whose camera rays are projected (``cg_bvh_projects``) needs none.
     """
 
     def __init__(self, centers, radii, threads=None):
@@ -471,6 +476,15 @@ class SphereBVH:
             self._terms = (key, handle)
         return self._terms[1]
 
+    def _frame_terms(self, grid, count, threads):
+        """The camera terms a frame of ``count`` pixels of ``grid`` traces with: none
+        where its camera rays are projected (``cg_bvh_projects``), unless they are made
+        already."""
+        if grid.orthographic or not _library().cg_bvh_projects(self._handle, count):
+            return self._camera_terms(grid, threads)
+        location = np.ascontiguousarray(grid.location, dtype=np.float64).tobytes()
+        return self._terms[1] if self._terms is not None and self._terms[0] == location else None
+
     def __del__(self):
         self.close()
 
@@ -492,6 +506,30 @@ class SphereBVH:
                 thread_count(threads),
             )
         )
+        return t, index
+
+    def nearest_projected(self, origin, directions, t_min, t_max, threads=None):
+        """:meth:`nearest` of rays from the one ``origin`` ``(3,)`` by projecting the
+        spheres onto their directions (``cg_bvh_nearest_projected``, which
+        :meth:`nearest` picks by itself for large scenes); None where the rays do not
+        suit it (see ``cg_geometry.h``)."""
+        origin = np.ascontiguousarray(origin, dtype=np.float64).reshape(1, 3)
+        count = len(_array(directions, np.float64, (None, 3), "directions"))
+        _array(t_min, np.float64, (count,), "t_min")
+        _array(t_max, np.float64, (count,), "t_max")
+        rays = [_pointer(a, _double_p) for a in (origin, directions, t_min, t_max)]
+        t, index = np.empty(count), np.empty(count, dtype=np.int64)
+        status = _library().cg_bvh_nearest_projected(
+            self._handle,
+            count,
+            *rays,
+            _pointer(t, _double_p),
+            _pointer(index, _int64_p),
+            thread_count(threads),
+        )
+        if status == UNSUITED:
+            return None
+        _check(status)
         return t, index
 
     def nearest_hits(self, origins, directions, t_min, t_max, centers, labels=None, threads=None):
@@ -676,7 +714,7 @@ class SphereBVH:
                 tables_p,
                 out_p,
                 count,
-                self._camera_terms(grid, threads),
+                self._frame_terms(grid, end - begin, threads),
                 thread_count(threads),
             )
         )
