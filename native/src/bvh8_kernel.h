@@ -41,6 +41,8 @@
 
 #define KERNEL_INLINE inline __attribute__((always_inline))
 
+#include "pair_lanes.h"
+
 typedef struct {
     int near_plane[3], far_plane[3];
     __m256 near_origin[3], far_origin[3], inverse[3];
@@ -71,12 +73,8 @@ static KERNEL_INLINE void ray8_setup(const double *o, const double *d, ray8 *ray
     double largest = fmax(fmax(size[0], size[1]), size[2]);
     __m256d pad = _mm256_set1_pd((CG_BOX_PAD + CG_NODE8_PAD) * largest);
     __m256d inverse = _mm256_div_pd(_mm256_set1_pd(1.0), direction);
-    __m256d above = _mm256_add_pd(origin, pad), below = _mm256_sub_pd(origin, pad);
-    __m256d step = _mm256_set1_pd(1.1920928955078125e-07), tiny = _mm256_set1_pd(1e-38);
-    above = _mm256_add_pd(_mm256_add_pd(above, _mm256_mul_pd(_mm256_and_pd(above, magnitude), step)), tiny);
-    below = _mm256_sub_pd(_mm256_sub_pd(below, _mm256_mul_pd(_mm256_and_pd(below, magnitude), step)), tiny);
-    above = _mm256_max_pd(above, _mm256_set1_pd(-FLT_MAX));
-    below = _mm256_min_pd(below, _mm256_set1_pd(FLT_MAX));
+    __m256d above = at_or_above4(_mm256_add_pd(origin, pad));
+    __m256d below = at_or_below4(_mm256_sub_pd(origin, pad));
     __m128 inverse_f = _mm256_cvtpd_ps(inverse);
     __m128 above_f = _mm256_cvtpd_ps(above), below_f = _mm256_cvtpd_ps(below);
     __m128 negative = _mm_castsi128_ps(_mm_srai_epi32(_mm_castps_si128(inverse_f), 31));
@@ -186,47 +184,6 @@ typedef struct {
     __m256d o_lanes[3], d_lanes[3], a_lanes;
 } leaf_ray;
 
-/* Mask of the four spheres (x, y, z, r lanes) that cg_may_hit keeps: f = o - C, the
- * bound ((f.f) - r^2) - 1e-10 ((f.f) + r^2) and b = f.d in the scalar order, culled where
- * b^2 < a bound with a finite bound. */
-static KERNEL_INLINE unsigned may_hit4(__m256d x, __m256d y, __m256d z, __m256d r,
-                                       const __m256d *o, const __m256d *d, __m256d a) {
-    __m256d f0 = _mm256_sub_pd(o[0], x), f1 = _mm256_sub_pd(o[1], y), f2 = _mm256_sub_pd(o[2], z);
-    __m256d ff = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f0, f0), _mm256_mul_pd(f1, f1)),
-                               _mm256_mul_pd(f2, f2));
-    __m256d rr = _mm256_mul_pd(r, r);
-    __m256d bound = _mm256_sub_pd(_mm256_sub_pd(ff, rr),
-                                  _mm256_mul_pd(_mm256_set1_pd(1e-10), _mm256_add_pd(ff, rr)));
-    __m256d b = _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f0, d[0]), _mm256_mul_pd(f1, d[1])),
-                              _mm256_mul_pd(f2, d[2]));
-    __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
-    __m256d finite = _mm256_cmp_pd(_mm256_and_pd(bound, magnitude), _mm256_set1_pd(INFINITY),
-                                   _CMP_LT_OQ);
-    __m256d below = _mm256_cmp_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(a, bound), _CMP_LT_OQ);
-    return ~(unsigned)_mm256_movemask_pd(_mm256_and_pd(finite, below)) & 0xFu;
-}
-
-/* cg_two_sum and cg_two_square (sphere_pair.h) in four lanes: the same operations. */
-static KERNEL_INLINE __m256d two_sum4(__m256d a, __m256d b, __m256d *error) {
-    __m256d total = _mm256_add_pd(a, b);
-    __m256d b_virtual = _mm256_sub_pd(total, a);
-    *error = _mm256_add_pd(_mm256_sub_pd(a, _mm256_sub_pd(total, b_virtual)),
-                           _mm256_sub_pd(b, b_virtual));
-    return total;
-}
-
-static KERNEL_INLINE __m256d two_square4(__m256d a, __m256d *error) {
-    __m256d product = _mm256_mul_pd(a, a);
-    __m256d scaled = _mm256_mul_pd(_mm256_set1_pd(CG_SPLITTER), a);
-    __m256d high = _mm256_sub_pd(scaled, _mm256_sub_pd(scaled, a));
-    __m256d low = _mm256_sub_pd(a, high);
-    __m256d twice_high = _mm256_mul_pd(_mm256_set1_pd(2.0), high);
-    *error = _mm256_add_pd(_mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(high, high), product),
-                                         _mm256_mul_pd(twice_high, low)),
-                           _mm256_mul_pd(low, low));
-    return product;
-}
-
 /* `x` where `use` is set, else `y` (lane by lane). */
 static KERNEL_INLINE __m256d pick4(__m256d use, __m256d x, __m256d y) {
     return _mm256_blendv_pd(y, x, use);
@@ -237,48 +194,10 @@ static KERNEL_INLINE __m256d pick4(__m256d use, __m256d x, __m256d y) {
  * t in [t_min, t_max] per lane, or +inf. */
 static KERNEL_INLINE __m256d pair_hit_t4(const leaf_ray *ray, __m256d x, __m256d y, __m256d z,
                                          __m256d r) {
-    const __m256d sign = _mm256_set1_pd(-0.0), zero = _mm256_setzero_pd();
-    /* offset_and_c: f = o - C rounded, and c */
-    __m256d center[3] = {x, y, z}, f[3], squares[3], errors[3];
-    for (int axis = 0; axis < 3; ++axis) {
-        __m256d h_low, error;
-        __m256d h = two_sum4(ray->o_lanes[axis], _mm256_xor_pd(center[axis], sign), &h_low);
-        squares[axis] = two_square4(h, &error);
-        f[axis] = h;
-        __m256d twice_h = _mm256_mul_pd(_mm256_set1_pd(2.0), h);
-        errors[axis] = _mm256_add_pd(error, _mm256_mul_pd(_mm256_add_pd(twice_h, h_low), h_low));
-    }
-    __m256d r_error, error_0, error_1, error_2;
-    __m256d r_square = two_square4(r, &r_error);
-    __m256d total = two_sum4(squares[0], squares[1], &error_0);
-    total = two_sum4(total, squares[2], &error_1);
-    total = two_sum4(total, _mm256_xor_pd(r_square, sign), &error_2);
-    __m256d corrections = _mm256_add_pd(
-        _mm256_add_pd(_mm256_add_pd(error_0, error_1), _mm256_sub_pd(error_2, r_error)),
-        _mm256_add_pd(_mm256_add_pd(errors[0], errors[1]), errors[2]));
-    __m256d c = _mm256_add_pd(total, corrections);
-    /* pair_roots with the offset */
-    const __m256d *d = ray->d_lanes, a = ray->a_lanes;
-    __m256d b = _mm256_xor_pd(
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f[0], d[0]), _mm256_mul_pd(f[1], d[1])),
-                      _mm256_mul_pd(f[2], d[2])),
-        sign);
-    __m256d ratio = _mm256_div_pd(b, a);
-    __m256d px = _mm256_add_pd(f[0], _mm256_mul_pd(ratio, d[0]));
-    __m256d py = _mm256_add_pd(f[1], _mm256_mul_pd(ratio, d[1]));
-    __m256d pz = _mm256_add_pd(f[2], _mm256_mul_pd(ratio, d[2]));
-    __m256d delta = _mm256_sub_pd(
-        _mm256_mul_pd(r, r),
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py)),
-                      _mm256_mul_pd(pz, pz)));
-    __m256d product = _mm256_mul_pd(a, delta); /* np.maximum(., 0.0): NaN propagates */
-    __m256d kept = _mm256_or_pd(_mm256_cmp_pd(product, zero, _CMP_GE_OQ),
-                                _mm256_cmp_pd(product, product, _CMP_UNORD_Q));
-    __m256d root = _mm256_sqrt_pd(pick4(kept, product, zero));
-    __m256d q = _mm256_add_pd(b, _mm256_or_pd(_mm256_andnot_pd(sign, root),
-                                              _mm256_and_pd(sign, b)));
-    __m256d t_q = _mm256_div_pd(q, a);
-    __m256d t_c = pick4(_mm256_cmp_pd(q, zero, _CMP_NEQ_UQ), _mm256_div_pd(c, q), t_q);
+    const __m256d zero = _mm256_setzero_pd();
+    __m256d center[3] = {x, y, z}, f[3], t_q, t_c;
+    __m256d c = offset_and_c4(ray->o_lanes, center, r, f);
+    __m256d delta = roots4(f, c, ray->d_lanes, ray->a_lanes, r, &t_q, &t_c);
     /* cg_np_min2 / cg_np_max2: a NaN in t_q wins, then one in t_c */
     __m256d nan_q = _mm256_cmp_pd(t_q, t_q, _CMP_UNORD_Q);
     __m256d nan_c = _mm256_cmp_pd(t_c, t_c, _CMP_UNORD_Q);

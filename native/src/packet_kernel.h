@@ -44,6 +44,8 @@
 
 #define PACKET_INLINE inline __attribute__((always_inline))
 
+#include "pair_lanes.h"
+
 /* Deepest 8-wide path times seven waiting siblings (bvh8_kernel.h's bound). */
 #define PACKET_STACK_MAX (7 * (CG_BVH_WIDTH - 1) * CG_DEPTH_MAX + 16)
 
@@ -101,7 +103,6 @@ static PACKET_INLINE void packet_setup(packet8 *p, int count, const double *orig
         high[i] = t_max[r];
     }
     const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
-    const __m256d step = _mm256_set1_pd(1.1920928955078125e-07), tiny = _mm256_set1_pd(1e-38);
     __m128 above_f[3][2], below_f[3][2], inverse_f[3][2];
     for (int g = 0; g < 2; ++g) {
         __m256d origin[3], largest;
@@ -112,13 +113,8 @@ static PACKET_INLINE void packet_setup(packet8 *p, int count, const double *orig
         __m256d pad = _mm256_mul_pd(_mm256_set1_pd(CG_BOX_PAD + CG_NODE8_PAD), largest);
         for (int k = 0; k < 3; ++k) {
             __m256d direction = lanes4(d[k] + 4 * g);
-            __m256d above = _mm256_add_pd(origin[k], pad), below = _mm256_sub_pd(origin[k], pad);
-            above = _mm256_add_pd(
-                _mm256_add_pd(above, _mm256_mul_pd(_mm256_and_pd(above, magnitude), step)), tiny);
-            below = _mm256_sub_pd(
-                _mm256_sub_pd(below, _mm256_mul_pd(_mm256_and_pd(below, magnitude), step)), tiny);
-            above = _mm256_max_pd(above, _mm256_set1_pd(-FLT_MAX));
-            below = _mm256_min_pd(below, _mm256_set1_pd(FLT_MAX));
+            __m256d above = at_or_above4(_mm256_add_pd(origin[k], pad));
+            __m256d below = at_or_below4(_mm256_sub_pd(origin[k], pad));
             above_f[k][g] = _mm256_cvtpd_ps(above);
             below_f[k][g] = _mm256_cvtpd_ps(below);
             inverse_f[k][g] = _mm256_cvtpd_ps(_mm256_div_pd(_mm256_set1_pd(1.0), direction));
@@ -228,57 +224,6 @@ static PACKET_INLINE unsigned rays_meeting(const cg_node8 *node, int c, const pa
     return (unsigned)_mm256_movemask_ps(_mm256_cmp_ps(entry, exit, _CMP_LE_OQ));
 }
 
-/* sphere_pair.h's error-free transforms in four float64 lanes, the same operations. */
-static PACKET_INLINE __m256d two_sum4(__m256d a, __m256d b, __m256d *error) {
-    __m256d total = _mm256_add_pd(a, b);
-    __m256d b_virtual = _mm256_sub_pd(total, a);
-    *error = _mm256_add_pd(_mm256_sub_pd(a, _mm256_sub_pd(total, b_virtual)),
-                           _mm256_sub_pd(b, b_virtual));
-    return total;
-}
-
-static PACKET_INLINE __m256d two_square4(__m256d a, __m256d *error) {
-    __m256d product = _mm256_mul_pd(a, a);
-    __m256d scaled = _mm256_mul_pd(_mm256_set1_pd(CG_SPLITTER), a);
-    __m256d high = _mm256_sub_pd(scaled, _mm256_sub_pd(scaled, a));
-    __m256d low = _mm256_sub_pd(a, high);
-    __m256d two = _mm256_set1_pd(2.0);
-    *error = _mm256_add_pd(
-        _mm256_add_pd(_mm256_sub_pd(_mm256_mul_pd(high, high), product),
-                      _mm256_mul_pd(_mm256_mul_pd(two, high), low)),
-        _mm256_mul_pd(low, low));
-    return product;
-}
-
-/* cg_pair_roots_offset in four float64 lanes, operation for operation: the offsets f,
- * c, directions d, |d|^2 a and radius r as lanes; returns delta, and writes t_q = q / a
- * and t_c (c / q, or t_q where q is 0), the two roots before cg_np_min2/max2 order
- * them. */
-static PACKET_INLINE __m256d roots4(const __m256d *f, __m256d c, const __m256d *d, __m256d a,
-                                    __m256d r, __m256d *t_q_out, __m256d *t_c_out) {
-    __m256d zero = _mm256_setzero_pd(), sign = _mm256_set1_pd(-0.0);
-    __m256d b = _mm256_xor_pd(
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(f[0], d[0]), _mm256_mul_pd(f[1], d[1])),
-                      _mm256_mul_pd(f[2], d[2])),
-        sign);
-    __m256d ratio = _mm256_div_pd(b, a);
-    __m256d px = _mm256_add_pd(f[0], _mm256_mul_pd(ratio, d[0]));
-    __m256d py = _mm256_add_pd(f[1], _mm256_mul_pd(ratio, d[1]));
-    __m256d pz = _mm256_add_pd(f[2], _mm256_mul_pd(ratio, d[2]));
-    __m256d delta = _mm256_sub_pd(
-        _mm256_mul_pd(r, r),
-        _mm256_add_pd(_mm256_add_pd(_mm256_mul_pd(px, px), _mm256_mul_pd(py, py)),
-                      _mm256_mul_pd(pz, pz)));
-    __m256d scaled = _mm256_mul_pd(a, delta); /* cg_np_maximum(scaled, 0): NaN stays */
-    scaled = _mm256_blendv_pd(zero, scaled, _mm256_cmp_pd(scaled, zero, _CMP_NLT_UQ));
-    __m256d root = _mm256_sqrt_pd(scaled);
-    __m256d q = _mm256_add_pd(b, _mm256_or_pd(_mm256_andnot_pd(sign, root), _mm256_and_pd(sign, b)));
-    __m256d t_q = _mm256_div_pd(q, a);
-    *t_q_out = t_q;
-    *t_c_out = _mm256_blendv_pd(t_q, _mm256_div_pd(c, q), _mm256_cmp_pd(q, zero, _CMP_NEQ_UQ));
-    return delta;
-}
-
 /* Whether cg_pair_hit_t(o, d, C, r, t_min, t_max) < inf for four rays (lanes) and one
  * sphere: cg_offset_and_c and cg_pair_roots_offset operation for operation (IEEE
  * vector operations round as the scalar ones; sqrt and division are exact-rounded
@@ -287,27 +232,10 @@ static PACKET_INLINE __m256d roots4(const __m256d *f, __m256d c, const __m256d *
  * when either is within [t_min, t_max]. Returns the mask of the lanes that hit. */
 static PACKET_INLINE unsigned pair_hits4(const packet8 *p, int g, const cg_sphere *sphere) {
     __m256d o[3] = {p->ox[g], p->oy[g], p->oz[g]}, d[3] = {p->dx[g], p->dy[g], p->dz[g]};
-    __m256d f[3], squares[3], errors[3];
-    for (int axis = 0; axis < 3; ++axis) {
-        __m256d h_low, error;
-        __m256d h = two_sum4(o[axis], _mm256_set1_pd(-sphere->center[axis]), &h_low);
-        squares[axis] = two_square4(h, &error);
-        f[axis] = h;
-        errors[axis] = _mm256_add_pd(
-            error, _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(_mm256_set1_pd(2.0), h), h_low),
-                                 h_low));
-    }
-    __m256d r_error, error_0, error_1, error_2;
-    __m256d r_square = two_square4(_mm256_set1_pd(sphere->radius), &r_error);
-    __m256d total = two_sum4(squares[0], squares[1], &error_0);
-    total = two_sum4(total, squares[2], &error_1);
-    total = two_sum4(total, _mm256_xor_pd(r_square, _mm256_set1_pd(-0.0)), &error_2);
-    __m256d corrections = _mm256_add_pd(
-        _mm256_add_pd(_mm256_add_pd(error_0, error_1), _mm256_sub_pd(error_2, r_error)),
-        _mm256_add_pd(_mm256_add_pd(errors[0], errors[1]), errors[2]));
-    __m256d c = _mm256_add_pd(total, corrections);
-    __m256d t_q, t_c;
-    __m256d delta = roots4(f, c, d, p->a[g], _mm256_set1_pd(sphere->radius), &t_q, &t_c);
+    __m256d center[3], radius = _mm256_set1_pd(sphere->radius), f[3], t_q, t_c;
+    for (int axis = 0; axis < 3; ++axis) center[axis] = _mm256_set1_pd(sphere->center[axis]);
+    __m256d c = offset_and_c4(o, center, radius, f);
+    __m256d delta = roots4(f, c, d, p->a[g], radius, &t_q, &t_c);
     __m256d zero = _mm256_setzero_pd();
     __m256d numbers = _mm256_and_pd(_mm256_cmp_pd(t_q, t_q, _CMP_ORD_Q),
                                     _mm256_cmp_pd(t_c, t_c, _CMP_ORD_Q));
@@ -321,35 +249,21 @@ static PACKET_INLINE unsigned pair_hits4(const packet8 *p, int g, const cg_spher
 }
 
 /* The rays of `rays` that hit one of the leaf's spheres [first, first + count): the cull
- * of cg_may_hit for four rays at once (bvh8_kernel.h's may_hit4 with rays in the lanes
+ * of cg_may_hit for four rays at once (pair_lanes.h's may_hit4 with rays in the lanes
  * instead of spheres), then cg_pair_hit_t on the survivors. */
 static PACKET_INLINE unsigned leaf_rays(const cg_bvh *bvh, const packet8 *p, int64_t first,
                                         int64_t count, unsigned rays) {
-    const __m256d magnitude = _mm256_castsi256_pd(_mm256_set1_epi64x(0x7FFFFFFFFFFFFFFF));
     unsigned hit = 0;
     CG_PROFILE_ADD(cg_profile_pairs, count * __builtin_popcount(rays));
     for (int64_t s = first; s < first + count && rays; ++s) {
         const cg_sphere *sphere = &bvh->spheres[s];
         __m256d x = _mm256_set1_pd(sphere->center[0]), y = _mm256_set1_pd(sphere->center[1]);
         __m256d z = _mm256_set1_pd(sphere->center[2]), r = _mm256_set1_pd(sphere->radius);
-        __m256d rr = _mm256_mul_pd(r, r);
         for (int g = 0; g < 2; ++g) {
             unsigned lanes = rays >> (4 * g) & 0xFu;
             if (!lanes) continue;
-            __m256d f0 = _mm256_sub_pd(p->ox[g], x), f1 = _mm256_sub_pd(p->oy[g], y);
-            __m256d f2 = _mm256_sub_pd(p->oz[g], z);
-            __m256d ff = _mm256_add_pd(
-                _mm256_add_pd(_mm256_mul_pd(f0, f0), _mm256_mul_pd(f1, f1)), _mm256_mul_pd(f2, f2));
-            __m256d bound = _mm256_sub_pd(
-                _mm256_sub_pd(ff, rr), _mm256_mul_pd(_mm256_set1_pd(1e-10), _mm256_add_pd(ff, rr)));
-            __m256d b = _mm256_add_pd(
-                _mm256_add_pd(_mm256_mul_pd(f0, p->dx[g]), _mm256_mul_pd(f1, p->dy[g])),
-                _mm256_mul_pd(f2, p->dz[g]));
-            __m256d finite = _mm256_cmp_pd(_mm256_and_pd(bound, magnitude),
-                                           _mm256_set1_pd(INFINITY), _CMP_LT_OQ);
-            __m256d below = _mm256_cmp_pd(_mm256_mul_pd(b, b), _mm256_mul_pd(p->a[g], bound),
-                                          _CMP_LT_OQ);
-            unsigned keep = ~(unsigned)_mm256_movemask_pd(_mm256_and_pd(finite, below)) & lanes;
+            __m256d o[3] = {p->ox[g], p->oy[g], p->oz[g]}, d[3] = {p->dx[g], p->dy[g], p->dz[g]};
+            unsigned keep = may_hit4(x, y, z, r, o, d, p->a[g]) & lanes;
             if (!keep) continue;
             unsigned hits = (pair_hits4(p, g, sphere) & keep) << (4 * g);
             hit |= hits;
@@ -437,12 +351,8 @@ static PACKET_INLINE void camera_setup(camera_packet *p, int count, const double
     __m256d size = _mm256_and_pd(origin, magnitude);
     double largest = fmax(fmax(size[0], size[1]), size[2]);
     __m256d pad = _mm256_set1_pd((CG_BOX_PAD + CG_NODE8_PAD) * largest);
-    __m256d above = _mm256_add_pd(origin, pad), below = _mm256_sub_pd(origin, pad);
-    __m256d step = _mm256_set1_pd(1.1920928955078125e-07), tiny = _mm256_set1_pd(1e-38);
-    above = _mm256_add_pd(_mm256_add_pd(above, _mm256_mul_pd(_mm256_and_pd(above, magnitude), step)), tiny);
-    below = _mm256_sub_pd(_mm256_sub_pd(below, _mm256_mul_pd(_mm256_and_pd(below, magnitude), step)), tiny);
-    above = _mm256_max_pd(above, _mm256_set1_pd(-FLT_MAX));
-    below = _mm256_min_pd(below, _mm256_set1_pd(FLT_MAX));
+    __m256d above = at_or_above4(_mm256_add_pd(origin, pad));
+    __m256d below = at_or_below4(_mm256_sub_pd(origin, pad));
     float above_f[4], below_f[4];
     _mm_storeu_ps(above_f, _mm256_cvtpd_ps(above));
     _mm_storeu_ps(below_f, _mm256_cvtpd_ps(below));
@@ -479,10 +389,8 @@ static PACKET_INLINE void camera_setup(camera_packet *p, int count, const double
         _mm256_storeu_pd(p->limit + 4 * q, limit4);
         p->t_min4[q] = low4;
         p->t_max4[q] = high4;
-        __m256d down = _mm256_sub_pd(_mm256_sub_pd(low4, _mm256_mul_pd(_mm256_and_pd(low4, magnitude), step)), tiny);
-        __m256d up = _mm256_add_pd(_mm256_add_pd(limit4, _mm256_mul_pd(_mm256_and_pd(limit4, magnitude), step)), tiny);
-        _mm_storeu_ps(lows + 4 * q, _mm256_cvtpd_ps(_mm256_min_pd(down, _mm256_set1_pd(FLT_MAX))));
-        _mm_storeu_ps(limits + 4 * q, _mm256_cvtpd_ps(_mm256_max_pd(up, _mm256_set1_pd(-FLT_MAX))));
+        _mm_storeu_ps(lows + 4 * q, _mm256_cvtpd_ps(at_or_below4(low4)));
+        _mm_storeu_ps(limits + 4 * q, _mm256_cvtpd_ps(at_or_above4(limit4)));
     }
     __m256 low_min = _mm256_loadu_ps(lows);
     for (int g = 0; g < CAMERA_OCTETS; ++g) {
