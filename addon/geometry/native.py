@@ -86,6 +86,7 @@ _SIGNATURES = {
     ),
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
     "cg_bvh_occluded_bounds": (_i32, [ctypes.c_void_p, *_BOUNDED_RAYS, _uint8_p, _i32]),
+    "cg_bvh_occluded_parallel": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
     "cg_rows_scan": (_i32, [_i64, _double_p, _double_p, _double_p]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
     "cg_bvh_closest": (_i32, [ctypes.c_void_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
@@ -779,6 +780,25 @@ class SphereBVH:
                 thread_count(threads),
             )
         )
+        return out
+
+    def occluded_parallel(self, origins, direction, t_min, t_max, threads=None):
+        """:meth:`occluded` of rays that share the one ``direction`` ``(3,)`` (sun shadow
+        rays) by projecting the spheres along it (``cg_bvh_occluded_parallel``, which the
+        render engine's frames of large scenes use); None where the rays do not suit it
+        (see ``cg_geometry.h``)."""
+        count = len(_array(origins, np.float64, (None, 3), "origins"))
+        direction = np.ascontiguousarray(direction, dtype=np.float64).reshape(3)
+        _array(t_min, np.float64, (count,), "t_min")
+        _array(t_max, np.float64, (count,), "t_max")
+        rays = [_pointer(a, _double_p) for a in (origins, direction, t_min, t_max)]
+        out = np.empty(count, dtype=bool)
+        status = _library().cg_bvh_occluded_parallel(
+            self._handle, count, *rays, _pointer(out, _uint8_p), thread_count(threads)
+        )
+        if status == UNSUITED:
+            return None
+        _check(status)
         return out
 
 

@@ -211,6 +211,17 @@ CG_API int32_t cg_bvh_occluded_bounds(const cg_bvh *bvh, int64_t n, const double
                                       const double *t_min, const double *t_max,
                                       uint8_t *occluded_out, int32_t threads);
 
+/* cg_bvh_occluded of n rays that share the one direction d[3] (sun shadow rays), from
+ * origins[n*3], without the tree: the spheres are projected along d and each is tested
+ * against the rays whose origins its projection can cover (see
+ * native/src/shared_origin.c), the same bytes as cg_bvh_occluded. CG_ERR_UNSUITED, with
+ * nothing written, where the rays do not suit it: d zero or not finite, an origin not
+ * finite, more than 16 spheres not finite. */
+CG_API int32_t cg_bvh_occluded_parallel(const cg_bvh *bvh, int64_t n, const double *origins,
+                                        const double *d, const double *t_min,
+                                        const double *t_max, uint8_t *occluded_out,
+                                        int32_t threads);
+
 /* --- every hit along a ray ------------------------------------------------------------- */
 
 /* Every root of every sphere with t_min[i] <= t <= t_max[i], per ray sorted by t (ties:

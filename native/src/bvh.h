@@ -115,6 +115,16 @@ extern _Atomic int64_t cg_profile_nodes, cg_profile_pairs;
 #define CG_PROFILE_ADD(counter, amount) (counter += (amount))
 #else
 #define CG_PROFILE_ADD(counter, amount) ((void)0)
+/* Any hit of n rays of the one direction d[3] from origins[n*3] (t_min[i], t_max[i] ray
+ * i) without the tree: the spheres are projected along d onto a plane and each is
+ * tested against the rays whose origins it can shadow (shared_origin.c), occluded_out[i]
+ * as cg_bvh_occluded writes it. CG_OK, or CG_ERR_UNSUITED (d zero or not finite, an
+ * origin not finite, more than 16 spheres not finite) or CG_ERR_MEMORY with nothing
+ * written: then trace the tree. */
+int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
+                             const double *d, const double *t_min, const double *t_max,
+                             uint8_t *occluded_out, int32_t threads);
+
 #endif
 
 /* Nearest hit of one ray; best_t/best_index hold the current best on entry (inf/-1 for
@@ -161,5 +171,15 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
                                  const double *directions, const double *t_min,
                                  const double *t_max, int uniform, const double *frame_w,
                                  double *t_out, int64_t *index_out, int32_t threads);
+
+/* Any hit of n rays of the one direction d[3] from origins[n*3] (t_min[i], t_max[i] ray
+ * i) without the tree: the spheres are projected along d onto a plane and each is
+ * tested against the rays whose origins it can shadow (shared_origin.c), occluded_out[i]
+ * as cg_bvh_occluded writes it. CG_OK, or CG_ERR_UNSUITED (d zero or not finite, an
+ * origin not finite, more than 16 spheres not finite) or CG_ERR_MEMORY with nothing
+ * written: then trace the tree. */
+int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
+                             const double *d, const double *t_min, const double *t_max,
+                             uint8_t *occluded_out, int32_t threads);
 
 #endif

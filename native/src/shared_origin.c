@@ -62,6 +62,15 @@ static void orthogonal(const double *w, double *u) {
     for (int i = 0; i < 3; ++i) u[i] = c[i] / length;
 }
 
+/* The frame (u, v, w) of unit w. */
+static void make_frame(const double *w, plane_frame *frame) {
+    memcpy(frame->w, w, sizeof frame->w);
+    orthogonal(frame->w, frame->u);
+    const double *a = frame->w, *b = frame->u;
+    double v[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+    memcpy(frame->v, v, sizeof v);
+}
+
 /* One sphere's cells: [x0, x1] x [y0, y1]; x0 > x1 when no ray can meet it. */
 typedef struct {
     int32_t x0, x1, y0, y1;
@@ -84,6 +93,8 @@ typedef struct {
     int64_t *counts; /* per sphere block and tile: entries (then their first index) */
     int64_t blocks;
     int64_t *globals_in_block;
+    int parallel; /* parallel rays (cg_parallel_occluded): cells of the origins' X, Y */
+    double spread2; /* parallel: 1e-9 (the largest |C - o|)^2 */
 } projection;
 
 /* The cell of plane coordinate value x (low, scale of its axis) among n, clamped. */
@@ -115,8 +126,29 @@ static int beyond(double a, double w, double r2, double radius, double first, do
     return centre + spread + slack < first * den || centre - spread - slack > last * den;
 }
 
+/* The cells of sphere s for parallel rays: its centre's plane coordinates within R,
+ * the radius inflated as for rays from one origin with |C - o| at its largest (see the
+ * module); a sphere that is not finite is tested against every ray. */
+static cell_box parallel_cells(const projection *p, int64_t s) {
+    const cg_sphere *sphere = &p->bvh->spheres[s];
+    cell_box none = {1, 0, 1, 0}, every = {GLOBAL_MARK, 0, 0, 0};
+    double r = sphere->radius;
+    double x = dot3(sphere->center, p->frame.u), y = dot3(sphere->center, p->frame.v);
+    double radius = sqrt(r * r * (1.0 + 1e-9) + p->spread2);
+    if (!isfinite(x) || !isfinite(y) || !isfinite(radius)) return every;
+    if (x + radius < p->x_low || x - radius > p->x_high || y + radius < p->y_low ||
+        y - radius > p->y_high)
+        return none;
+    cell_box box = {cell_of(x - radius, p->x_low, p->x_scale, p->columns),
+                    cell_of(x + radius, p->x_low, p->x_scale, p->columns),
+                    cell_of(y - radius, p->y_low, p->y_scale, p->rows),
+                    cell_of(y + radius, p->y_low, p->y_scale, p->rows)};
+    return box;
+}
+
 /* The cells of sphere s (see the module). */
 static cell_box sphere_cells(const projection *p, int64_t s) {
+    if (p->parallel) return parallel_cells(p, s);
     const cg_sphere *sphere = &p->bvh->spheres[s];
     cell_box none = {1, 0, 1, 0}, every = {GLOBAL_MARK, 0, 0, 0};
     double f[3] = {sphere->center[0] - p->o[0], sphere->center[1] - p->o[1],
@@ -398,47 +430,11 @@ static int64_t frustum_spheres(const cg_bvh *bvh, const double *o, const frustum
     return count;
 }
 
-/* The rays' frame and plane rectangle; 0 when they do not suit a plane. */
-static int ray_plane(int64_t n, const double *directions, const double *t_min, int uniform,
-                     const double *frame_w, projection *p, double *xs, double *ys) {
-    double w[3] = {0.0, 0.0, 0.0};
-    if (frame_w) {
-        memcpy(w, frame_w, sizeof w);
-    } else {
-        for (int64_t i = 0; i < n; ++i) {
-            const double *d = directions + 3 * i;
-            double length = sqrt(dot3(d, d));
-            if (!(length > 0.0)) return 0;
-            for (int k = 0; k < 3; ++k) w[k] += d[k] / length;
-        }
-    }
-    double length = sqrt(dot3(w, w));
-    if (!(length > 0.0) || !isfinite(length)) return 0;
-    for (int k = 0; k < 3; ++k) p->frame.w[k] = w[k] / length;
-    orthogonal(p->frame.w, p->frame.u);
-    const double *a = p->frame.w, *b = p->frame.u;
-    double v[3] = {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-    memcpy(p->frame.v, v, sizeof v);
-    double x_low = INFINITY, x_high = -INFINITY, y_low = INFINITY, y_high = -INFINITY;
-    double min_cosine = 1.0;
-    for (int64_t i = 0; i < n; ++i) {
-        const double *d = directions + 3 * i;
-        if (!(t_min[uniform ? 0 : i] >= 0.0)) return 0;
-        double s = dot3(d, p->frame.w), dd = dot3(d, d);
-        if (!(s > 0.0 && s * s >= MIN_COSINE * MIN_COSINE * dd)) return 0;
-        double x = dot3(d, p->frame.u) / s, y = dot3(d, p->frame.v) / s;
-        xs[i] = x;
-        ys[i] = y;
-        x_low = fmin(x_low, x);
-        x_high = fmax(x_high, x);
-        y_low = fmin(y_low, y);
-        y_high = fmax(y_high, y);
-        double cosine = s / sqrt(dd);
-        min_cosine = fmin(min_cosine, cosine);
-    }
-    if (!isfinite(x_low) || !isfinite(x_high) || !isfinite(y_low) || !isfinite(y_high)) return 0;
+/* The grid of cells over the plane rectangle [x_low, x_high] x [y_low, y_high] of n
+ * rays: about one ray a cell, the cells as square as the rectangle allows. */
+static void plane_grid(projection *p, int64_t n, double x_low, double x_high, double y_low,
+                       double y_high) {
     double width = x_high - x_low, height = y_high - y_low;
-    /* about one ray a cell, the cells as square as the rectangle allows */
     double cells = (double)n;
     int64_t columns = 1, rows = 1;
     if (width > 0.0 && height > 0.0) {
@@ -459,6 +455,116 @@ static int ray_plane(int64_t n, const double *directions, const double *t_min, i
     p->y_scale = height > 0.0 ? (double)rows / height * (1.0 - 1e-12) : 0.0;
     p->columns = columns;
     p->rows = rows;
+}
+
+/* The tiles of p's grid and the n rays at plane coordinates (xs, ys) sorted by cell (a
+ * counting sort into order, keys: room for n); returns per cell in tile order its first
+ * ray in order, +1 (to free), or NULL without memory. */
+static int64_t *sort_rays(projection *p, int64_t n, const double *xs, const double *ys,
+                          int64_t *keys, int32_t *order) {
+    p->tiles_x = (p->columns + TILE - 1) / TILE;
+    int64_t tiles_y = (p->rows + TILE - 1) / TILE;
+    p->tiles = p->tiles_x * tiles_y;
+    int64_t cell_count = p->tiles * TILE * TILE;
+    int64_t *cell_start = calloc((size_t)cell_count + 1, sizeof(int64_t));
+    int64_t *next = malloc(sizeof(int64_t) * (size_t)cell_count);
+    if (!cell_start || !next) {
+        free(cell_start);
+        free(next);
+        return NULL;
+    }
+    for (int64_t i = 0; i < n; ++i) {
+        int64_t x = cell_of(xs[i], p->x_low, p->x_scale, p->columns);
+        int64_t y = cell_of(ys[i], p->y_low, p->y_scale, p->rows);
+        keys[i] = cell_key(p, x, y);
+        ++cell_start[keys[i] + 1];
+    }
+    for (int64_t c = 0; c < cell_count; ++c) cell_start[c + 1] += cell_start[c];
+    memcpy(next, cell_start, sizeof(int64_t) * (size_t)cell_count);
+    for (int64_t i = 0; i < n; ++i) order[next[keys[i]]++] = (int32_t)i;
+    free(next);
+    return cell_start;
+}
+
+/* The spheres p->spheres[p->sphere_count] listed in the tiles their cells span (count,
+ * then fill, SPHERE_BLOCK at a time on `threads`): *tile_first per tile its first entry,
+ * +1, *entries the spheres (indices of p->spheres), *globals those tested against every
+ * ray (*global_count of them); the caller frees all three and p's arrays. CG_OK,
+ * CG_ERR_MEMORY, or CG_ERR_UNSUITED with more than max_global globals. */
+static int32_t bin_spheres(projection *p, int64_t max_global, int32_t threads,
+                           int64_t **tile_first, int32_t **entries, int32_t **globals,
+                           int64_t *global_count) {
+    int64_t m = p->sphere_count;
+    p->blocks = (m + SPHERE_BLOCK - 1) / SPHERE_BLOCK;
+    p->boxes = malloc(sizeof(cell_box) * (size_t)(m ? m : 1));
+    p->counts = calloc((size_t)(p->blocks * p->tiles) + 1, sizeof(int64_t));
+    p->globals_in_block = malloc(sizeof(int64_t) * (size_t)(p->blocks + 1));
+    int64_t *first = *tile_first = malloc(sizeof(int64_t) * (size_t)(p->tiles + 1));
+    if (!p->boxes || !p->counts || !p->globals_in_block || !first) return CG_ERR_MEMORY;
+    cg_parallel_for(m, SPHERE_BLOCK, threads, count_block, p);
+    int64_t total_globals = 0;
+    for (int64_t b = 0; b < p->blocks; ++b) {
+        int64_t count = p->globals_in_block[b];
+        p->globals_in_block[b] = total_globals;
+        total_globals += count;
+    }
+    *global_count = total_globals;
+    if (total_globals > max_global) return CG_ERR_UNSUITED;
+    int64_t total = 0;
+    for (int64_t t = 0; t < p->tiles; ++t) {
+        first[t] = total;
+        for (int64_t b = 0; b < p->blocks; ++b) {
+            int64_t count = p->counts[b * p->tiles + t];
+            p->counts[b * p->tiles + t] = total;
+            total += count;
+        }
+    }
+    first[p->tiles] = total;
+    *entries = malloc(sizeof(int32_t) * (size_t)(total ? total : 1));
+    *globals = malloc(sizeof(int32_t) * (size_t)(total_globals ? total_globals : 1));
+    if (!*entries || !*globals) return CG_ERR_MEMORY;
+    fill_job fill = {p, *entries, *globals};
+    cg_parallel_for(m, SPHERE_BLOCK, threads, fill_block, &fill);
+    return CG_OK;
+}
+
+/* The rays' frame and plane rectangle; 0 when they do not suit a plane. */
+static int ray_plane(int64_t n, const double *directions, const double *t_min, int uniform,
+                     const double *frame_w, projection *p, double *xs, double *ys) {
+    double w[3] = {0.0, 0.0, 0.0};
+    if (frame_w) {
+        memcpy(w, frame_w, sizeof w);
+    } else {
+        for (int64_t i = 0; i < n; ++i) {
+            const double *d = directions + 3 * i;
+            double length = sqrt(dot3(d, d));
+            if (!(length > 0.0)) return 0;
+            for (int k = 0; k < 3; ++k) w[k] += d[k] / length;
+        }
+    }
+    double length = sqrt(dot3(w, w));
+    if (!(length > 0.0) || !isfinite(length)) return 0;
+    for (int k = 0; k < 3; ++k) w[k] = w[k] / length;
+    make_frame(w, &p->frame);
+    double x_low = INFINITY, x_high = -INFINITY, y_low = INFINITY, y_high = -INFINITY;
+    double min_cosine = 1.0;
+    for (int64_t i = 0; i < n; ++i) {
+        const double *d = directions + 3 * i;
+        if (!(t_min[uniform ? 0 : i] >= 0.0)) return 0;
+        double s = dot3(d, p->frame.w), dd = dot3(d, d);
+        if (!(s > 0.0 && s * s >= MIN_COSINE * MIN_COSINE * dd)) return 0;
+        double x = dot3(d, p->frame.u) / s, y = dot3(d, p->frame.v) / s;
+        xs[i] = x;
+        ys[i] = y;
+        x_low = fmin(x_low, x);
+        x_high = fmax(x_high, x);
+        y_low = fmin(y_low, y);
+        y_high = fmax(y_high, y);
+        double cosine = s / sqrt(dd);
+        min_cosine = fmin(min_cosine, cosine);
+    }
+    if (!isfinite(x_low) || !isfinite(x_high) || !isfinite(y_low) || !isfinite(y_high)) return 0;
+    plane_grid(p, n, x_low, x_high, y_low, y_high);
     p->min_cosine = min_cosine;
     return 1;
 }
@@ -481,27 +587,8 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
         status = CG_ERR_UNSUITED;
         goto done;
     }
-    p.tiles_x = (p.columns + TILE - 1) / TILE;
-    int64_t tiles_y = (p.rows + TILE - 1) / TILE;
-    p.tiles = p.tiles_x * tiles_y;
-    int64_t cell_count = p.tiles * TILE * TILE;
-    cell_start = calloc((size_t)cell_count + 1, sizeof(int64_t));
+    cell_start = sort_rays(&p, n, xs, xs + n, keys, order);
     if (!cell_start) goto done;
-    /* the rays sorted by cell: a counting sort */
-    for (int64_t i = 0; i < n; ++i) {
-        int64_t x = cell_of(xs[i], p.x_low, p.x_scale, p.columns);
-        int64_t y = cell_of(xs[n + i], p.y_low, p.y_scale, p.rows);
-        keys[i] = cell_key(&p, x, y);
-        ++cell_start[keys[i] + 1];
-    }
-    for (int64_t c = 0; c < cell_count; ++c) cell_start[c + 1] += cell_start[c];
-    {
-        int64_t *next = malloc(sizeof(int64_t) * (size_t)cell_count);
-        if (!next) goto done;
-        memcpy(next, cell_start, sizeof(int64_t) * (size_t)cell_count);
-        for (int64_t i = 0; i < n; ++i) order[next[keys[i]]++] = (int32_t)i;
-        free(next);
-    }
     /* the spheres in the rays' frustum, their cells counted per block and tile, then
      * listed */
     spheres = malloc(sizeof(int32_t) * (size_t)m);
@@ -510,39 +597,9 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
     rays_frustum(&p, &cone);
     p.sphere_count = frustum_spheres(bvh, o, &cone, spheres);
     p.spheres = spheres;
-    m = p.sphere_count;
-    p.blocks = (m + SPHERE_BLOCK - 1) / SPHERE_BLOCK;
-    p.boxes = malloc(sizeof(cell_box) * (size_t)(m ? m : 1));
-    p.counts = calloc((size_t)(p.blocks * p.tiles) + 1, sizeof(int64_t));
-    p.globals_in_block = malloc(sizeof(int64_t) * (size_t)(p.blocks + 1));
-    tile_first = malloc(sizeof(int64_t) * (size_t)(p.tiles + 1));
-    if (!p.boxes || !p.counts || !p.globals_in_block || !tile_first) goto done;
-    cg_parallel_for(m, SPHERE_BLOCK, threads, count_block, &p);
-    int64_t global_count = 0;
-    for (int64_t b = 0; b < p.blocks; ++b) {
-        int64_t count = p.globals_in_block[b];
-        p.globals_in_block[b] = global_count;
-        global_count += count;
-    }
-    if (global_count > MAX_GLOBAL) {
-        status = CG_ERR_UNSUITED;
-        goto done;
-    }
-    int64_t total = 0;
-    for (int64_t t = 0; t < p.tiles; ++t) {
-        tile_first[t] = total;
-        for (int64_t b = 0; b < p.blocks; ++b) {
-            int64_t count = p.counts[b * p.tiles + t];
-            p.counts[b * p.tiles + t] = total;
-            total += count;
-        }
-    }
-    tile_first[p.tiles] = total;
-    entries = malloc(sizeof(int32_t) * (size_t)(total ? total : 1));
-    globals = malloc(sizeof(int32_t) * (size_t)(global_count ? global_count : 1));
-    if (!entries || !globals) goto done;
-    fill_job fill = {&p, entries, globals};
-    cg_parallel_for(m, SPHERE_BLOCK, threads, fill_block, &fill);
+    int64_t global_count;
+    status = bin_spheres(&p, MAX_GLOBAL, threads, &tile_first, &entries, &globals, &global_count);
+    if (status != CG_OK) goto done;
     tile_job job = {.p = &p,
                     .directions = directions,
                     .t_min = t_min,
@@ -583,4 +640,188 @@ int32_t cg_bvh_nearest_projected(const cg_bvh *bvh, int64_t n, const double *o,
     if (!o || !directions || !t_min || !t_max || !t_out || !index_out) return CG_ERR_NULL;
     return cg_shared_origin_nearest(bvh, n, o, directions, t_min, t_max, 0, NULL, t_out,
                                     index_out, threads);
+}
+
+/* --- parallel rays: any hit of rays of one direction from many origins --------------- */
+
+#define MAX_PARALLEL_GLOBAL 16 /* spheres that are not finite, at most */
+
+/* A ray of a parallel tile: its origin, plane depth (o . w, -inf when t_min < 0) and
+ * interval; done once it hits. */
+typedef struct {
+    double o[3], depth, t_min, t_max;
+    int done;
+} parallel_ray;
+
+typedef struct {
+    const projection *p;
+    const double *origins, *d, *t_min, *t_max;
+    double a, behind_margin; /* |d|^2; the slack of a sphere behind a ray (see below) */
+    const int32_t *order;
+    const int64_t *cell_start, *tile_first;
+    const int32_t *entries, *globals;
+    int64_t global_count;
+    uint8_t *occluded_out;
+} parallel_job;
+
+/* Sphere s against rays[first, last) that are not done: a sphere wholly behind a ray
+ * (its centre's depth cw more than radius + margin below the ray's: every point of it
+ * is at t < 0, the kernel's roots' rounding included) is skipped, then the cull and
+ * cg_pair_hit_t. */
+static void parallel_sphere(const parallel_job *job, const cg_sphere *sphere, double cw,
+                            parallel_ray *rays, int64_t first, int64_t last) {
+    const double *d = job->d, *c = sphere->center;
+    double r = sphere->radius, behind = r * (1.0 + 1e-6) + job->behind_margin;
+    for (int64_t i = first; i < last; ++i) {
+        parallel_ray *ray = &rays[i];
+        if (ray->done || ray->depth - cw > behind) continue;
+        double f[3] = {ray->o[0] - c[0], ray->o[1] - c[1], ray->o[2] - c[2]};
+        if (!cg_may_hit(f, d, job->a, r)) continue;
+        ray->done = cg_pair_hit_t(ray->o, d, c, r, ray->t_min, ray->t_max) < INFINITY;
+    }
+}
+
+static void parallel_tiles(void *context, int64_t begin, int64_t end) {
+    const parallel_job *job = context;
+    const projection *p = job->p;
+    const cg_bvh *bvh = p->bvh;
+    parallel_ray *rays = malloc(sizeof(parallel_ray) * TILE_RAYS);
+    parallel_ray one;
+    int64_t capacity = rays ? TILE_RAYS : 1; /* no memory: one ray at a time */
+    if (!rays) rays = &one;
+    for (int64_t tile = begin; tile < end; ++tile) {
+        const int64_t *starts = job->cell_start + tile * TILE * TILE;
+        int64_t first = starts[0], count = starts[TILE * TILE] - first;
+        int64_t tx = tile % p->tiles_x, ty = tile / p->tiles_x;
+        for (int64_t chunk = 0; chunk < count; chunk += capacity) {
+            int64_t size = count - chunk < capacity ? count - chunk : capacity;
+            for (int64_t i = 0; i < size; ++i) {
+                int64_t r = job->order[first + chunk + i];
+                parallel_ray *ray = &rays[i];
+                memcpy(ray->o, job->origins + 3 * r, sizeof ray->o);
+                ray->t_min = job->t_min[r];
+                ray->t_max = job->t_max[r];
+                ray->depth = ray->t_min >= 0.0 ? dot3(ray->o, p->frame.w) : -INFINITY;
+                ray->done = 0;
+            }
+            int64_t low = first + chunk, high = low + size;
+            for (int64_t e = job->tile_first[tile]; e < job->tile_first[tile + 1]; ++e) {
+                int64_t k = job->entries[e];
+                const cg_sphere *sphere = &bvh->spheres[p->spheres[k]];
+                double cw = dot3(sphere->center, p->frame.w);
+                const cell_box *box = &p->boxes[k];
+                int64_t x0 = box->x0 > tx * TILE ? box->x0 - tx * TILE : 0;
+                int64_t x1 = box->x1 < tx * TILE + TILE - 1 ? box->x1 - tx * TILE : TILE - 1;
+                int64_t y0 = box->y0 > ty * TILE ? box->y0 - ty * TILE : 0;
+                int64_t y1 = box->y1 < ty * TILE + TILE - 1 ? box->y1 - ty * TILE : TILE - 1;
+                for (int64_t y = y0; y <= y1; ++y) {
+                    int64_t from = starts[y * TILE + x0], to = starts[y * TILE + x1 + 1];
+                    from = from > low ? from : low;
+                    to = to < high ? to : high;
+                    if (from < to) parallel_sphere(job, sphere, cw, rays, from - low, to - low);
+                }
+            }
+            for (int64_t g = 0; g < job->global_count; ++g) {
+                const cg_sphere *sphere = &bvh->spheres[job->globals[g]];
+                parallel_sphere(job, sphere, -INFINITY, rays, 0, size); /* never behind */
+            }
+            for (int64_t i = 0; i < size; ++i)
+                job->occluded_out[job->order[first + chunk + i]] = (uint8_t)rays[i].done;
+        }
+    }
+    if (rays != &one) free(rays);
+}
+
+int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
+                             const double *d, const double *t_min, const double *t_max,
+                             uint8_t *occluded_out, int32_t threads) {
+    if (n < 1 || n > INT32_MAX) return CG_ERR_UNSUITED;
+    double a = dot3(d, d), length = sqrt(a);
+    if (!(length > 0.0) || !isfinite(length)) return CG_ERR_UNSUITED;
+    projection p = {.bvh = bvh, .parallel = 1};
+    double w[3] = {d[0] / length, d[1] / length, d[2] / length};
+    make_frame(w, &p.frame);
+    int64_t m = bvh->sphere_count;
+    double *xs = malloc(sizeof(double) * 2 * (size_t)n);
+    int32_t *order = malloc(sizeof(int32_t) * (size_t)n);
+    int64_t *keys = malloc(sizeof(int64_t) * (size_t)n);
+    int32_t *spheres = malloc(sizeof(int32_t) * (size_t)(m ? m : 1));
+    int32_t status = CG_ERR_MEMORY;
+    int64_t *cell_start = NULL, *tile_first = NULL;
+    int32_t *entries = NULL, *globals = NULL;
+    if (!xs || !order || !keys || !spheres) goto done;
+    /* the origins' plane coordinates and rectangle, and the largest |o| and |C| */
+    double x_low = INFINITY, x_high = -INFINITY, y_low = INFINITY, y_high = -INFINITY;
+    double reach_o = 0.0, reach_c = 0.0;
+    for (int64_t i = 0; i < n; ++i) {
+        const double *o = origins + 3 * i;
+        double x = dot3(o, p.frame.u), y = dot3(o, p.frame.v);
+        xs[i] = x;
+        xs[n + i] = y;
+        x_low = fmin(x_low, x);
+        x_high = fmax(x_high, x);
+        y_low = fmin(y_low, y);
+        y_high = fmax(y_high, y);
+        reach_o = fmax(reach_o, dot3(o, o));
+        if (!isfinite(x) || !isfinite(y) || !isfinite(dot3(o, o))) {
+            status = CG_ERR_UNSUITED;
+            goto done;
+        }
+    }
+    for (int64_t s = 0; s < m; ++s) {
+        const double *c = bvh->spheres[s].center;
+        double cc = dot3(c, c);
+        if (isfinite(cc)) reach_c = fmax(reach_c, cc);
+        spheres[s] = (int32_t)s;
+    }
+    double reach = (sqrt(reach_o) + sqrt(reach_c)) * (1.0 + 1e-6);
+    p.spread2 = 1e-9 * (reach * reach);
+    plane_grid(&p, n, x_low, x_high, y_low, y_high);
+    cell_start = sort_rays(&p, n, xs, xs + n, keys, order);
+    if (!cell_start) goto done;
+    p.spheres = spheres;
+    p.sphere_count = m;
+    int64_t global_count;
+    status = bin_spheres(&p, MAX_PARALLEL_GLOBAL, threads, &tile_first, &entries, &globals,
+                         &global_count);
+    if (status != CG_OK) goto done;
+    parallel_job job = {.p = &p,
+                        .origins = origins,
+                        .d = d,
+                        .t_min = t_min,
+                        .t_max = t_max,
+                        .a = a,
+                        .behind_margin = 1e-6 * reach,
+                        .order = order,
+                        .cell_start = cell_start,
+                        .tile_first = tile_first,
+                        .entries = entries,
+                        .globals = globals,
+                        .global_count = global_count,
+                        .occluded_out = occluded_out};
+    cg_parallel_for(p.tiles, 1, threads, parallel_tiles, &job);
+    status = CG_OK;
+done:
+    free(xs);
+    free(order);
+    free(keys);
+    free(spheres);
+    free(cell_start);
+    free(tile_first);
+    free(entries);
+    free(globals);
+    free(p.boxes);
+    free(p.counts);
+    free(p.globals_in_block);
+    return status;
+}
+
+int32_t cg_bvh_occluded_parallel(const cg_bvh *bvh, int64_t n, const double *origins,
+                                 const double *d, const double *t_min, const double *t_max,
+                                 uint8_t *occluded_out, int32_t threads) {
+    if (!bvh) return CG_ERR_NULL;
+    if (n < 0 || n > INT64_MAX / 3) return CG_ERR_SIZE;
+    if (n == 0) return CG_OK;
+    if (!origins || !d || !t_min || !t_max || !occluded_out) return CG_ERR_NULL;
+    return cg_parallel_occluded(bvh, n, origins, d, t_min, t_max, occluded_out, threads);
 }

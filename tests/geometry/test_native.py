@@ -306,6 +306,131 @@ def test_large_scenes_project_batches_of_rays_a_sixteenth_of_their_spheres():
     assert library.cg_bvh_projects(None, 10**6) == 0
 
 
+def assert_parallel_bits(origins, direction, centers, radii, t_min, t_max):
+    """Rays of the one ``direction`` (sun shadow rays) projected along it
+    (``SphereBVH.occluded_parallel``, 1 and 2 threads) give numpy's any hit, and so does
+    the tree's any-hit query on every instruction set; returns numpy's answer."""
+    origins = np.ascontiguousarray(origins, float)
+    d = np.ascontiguousarray(np.broadcast_to(direction, origins.shape), float)
+    low, high = (np.ascontiguousarray(np.broadcast_to(v, len(d)), float) for v in (t_min, t_max))
+    reference = cast(intersect_rays_spheres, origins, d, centers, radii, low, high, name="numpy").hit
+    bvh = native.SphereBVH(centers, radii, 1)
+    try:
+        for isa in native.supported_isas():
+            traced = on_isa(isa, bvh.occluded, origins, d, low, high, threads=2)
+            np.testing.assert_array_equal(traced, reference, err_msg=isa)
+        for threads in (1, 2):
+            projected = bvh.occluded_parallel(origins, np.asarray(direction, float), low, high, threads)
+            assert projected is not None, "the rays should suit the projection"
+            rows = np.flatnonzero(projected != reference)
+            assert rows.size == 0, (threads, rows[:5], reference[rows[:5]])
+    finally:
+        bvh.close()
+    return reference
+
+
+def surface_points(rng, centers, radii, count, towards):
+    """``count`` points on the surfaces of random spheres, each on the half facing
+    ``towards`` (the shadow rays' origins), and surface_t_min's t_min for each."""
+    k = rng.integers(0, len(centers), count)
+    n = rng.normal(size=(count, 3))
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    n *= np.sign(n @ towards)[:, None]
+    points = centers[k] + n * radii[k][:, None]
+    return points, 1e-9 * (1.0 + np.abs(points).max(axis=1))
+
+
+def test_parallel_shadow_rays_are_bit_identical():
+    """Sun shadow rays (one direction, origins on the visible surfaces) projected along
+    the sun instead of traced: numpy's any hit from surface points in a cloud, suns along
+    the axes and oblique, origins outside the cloud, rays grazing spheres at
+    r (1 -+ 1e-5), origins on surfaces with t_min = 0, per-ray t_max limits and negative
+    t_min (hits behind the origin count)."""
+    rng = np.random.default_rng(43)
+    centers = rng.uniform(-10, 10, (20_000, 3))
+    radii = rng.uniform(0.02, 0.15, 20_000)
+    oblique = np.array([0.3, -0.5, 0.8]) / np.linalg.norm([0.3, -0.5, 0.8])
+    for sun in (oblique, [0.0, 0.0, 1.0], [-1.0, 0.0, 0.0], [0.0, 1e-3, -1.0]):
+        sun = np.asarray(sun, float)
+        points, t_min = surface_points(rng, centers, radii, 6000, sun)
+        hit = assert_parallel_bits(points, sun, centers, radii, t_min, np.inf)
+        assert 0.2 < hit.mean() < 0.95, (sun, hit.mean())
+    # from outside: a plane of origins below the cloud towards it and away from it
+    grid = rng.uniform(-12, 12, (5000, 2))
+    below = np.column_stack([grid, np.full(5000, -15.0)])
+    up = np.array([0.0, 0.0, 1.0])
+    assert 0.2 < assert_parallel_bits(below, up, centers, radii, 0.0, np.inf).mean() < 0.99
+    assert not assert_parallel_bits(below, -up, centers, radii, 0.0, np.inf).any()
+    # grazing: lines at r (1 - 1e-5) and r (1 + 1e-5) from a centre, from before it
+    k = rng.integers(0, 20_000, 4000)
+    side = np.cross(oblique, rng.normal(size=(4000, 3)))
+    side /= np.linalg.norm(side, axis=1)[:, None]
+    factor = 1.0 + rng.choice([-1e-5, 1e-5], 4000)
+    grazing = centers[k] + side * (radii[k] * factor)[:, None] - 0.5 * oblique
+    hit = assert_parallel_bits(grazing, oblique, centers, radii, 0.0, 0.5)
+    assert 0.3 < hit.mean() < 0.7  # about the lines inside, at t <= 0.5
+    # origins on the surfaces with t_min = 0 (their own sphere may count), t_max limits
+    # and negative t_min (behind the origin)
+    points, _ = surface_points(rng, centers, radii, 6000, oblique)
+    t_min = np.where(rng.random(6000) < 0.3, -rng.uniform(0.0, 5.0, 6000), 0.0)
+    t_max = np.where(rng.random(6000) < 0.5, rng.uniform(0.0, 3.0, 6000), np.inf)
+    assert_parallel_bits(points, -oblique, centers, radii, t_min, t_max)
+
+
+def test_parallel_rays_alone_grazing_a_sphere():
+    """One shadow ray at a time (its grid a single point, so a sphere's inflated disc is
+    all that lists it), each grazing a sphere at r (1 -+ 1e-9) and r (1 -+ 1e-13) from
+    its centre along an axis of the projection plane, suns along an axis and oblique:
+    numpy's any hit."""
+    rng = np.random.default_rng(53)
+    centers = rng.uniform(-10, 10, (3000, 3))
+    radii = rng.uniform(0.05, 2.0, 3000)
+    bvh = native.SphereBVH(centers, radii, 1)
+    try:
+        for sun in ([0.0, 0.0, 1.0], [0.6, -0.48, 0.64]):
+            sun = np.asarray(sun, float)
+            k = rng.integers(0, 3000, 240)
+            # along the projection plane's axes u, v (shared_origin.c's frame), where a
+            # disc's bounding box is tight
+            e = np.eye(3)[np.argmin(np.abs(sun))]
+            u = np.cross(sun, e) / np.linalg.norm(np.cross(sun, e))
+            axes = np.array([u, -u, np.cross(sun, u), -np.cross(sun, u)])
+            side = axes[rng.integers(0, 4, 240)]
+            factor = 1.0 + np.tile([-1e-9, 1e-9, -1e-13, 1e-13], 60)
+            origins = centers[k] + side * (radii[k] * factor)[:, None] - 3.0 * sun
+            d = np.ascontiguousarray(np.broadcast_to(sun, origins.shape))
+            zero, endless = np.zeros(240), np.full(240, np.inf)
+            reference = cast(
+                intersect_rays_spheres, origins, d, centers, radii, zero, endless, name="numpy"
+            ).hit
+            assert reference[factor < 1].all()
+            for i in range(240):
+                one = origins[i : i + 1].copy()
+                got = bvh.occluded_parallel(one, sun, zero[:1], endless[:1], 1)
+                assert got[0] == reference[i], (sun, i, factor[i])
+    finally:
+        bvh.close()
+
+
+def test_parallel_projection_declines_rays_it_does_not_suit():
+    """A zero or non-finite direction, an origin that is not finite or more than 16
+    spheres that are not finite: nothing written (None), the tree's query stands."""
+    rng = np.random.default_rng(47)
+    centers = rng.uniform(-10, 10, (2000, 3))
+    radii = np.full(2000, 0.1)
+    origins = rng.uniform(-10, 10, (500, 3))
+    zero, endless = np.zeros(500), np.full(500, np.inf)
+    bvh = native.SphereBVH(centers, radii, 1)
+    try:
+        for direction in ([0.0, 0.0, 0.0], [np.nan, 0.0, 1.0], [np.inf, 0.0, 0.0]):
+            assert bvh.occluded_parallel(origins, np.array(direction), zero, endless) is None
+        bad = origins.copy()
+        bad[7, 1] = np.nan
+        assert bvh.occluded_parallel(bad, np.array([0.0, 0.0, 1.0]), zero, endless) is None
+    finally:
+        bvh.close()
+
+
 def test_ray_packets_and_sorted_batches_keep_every_hit():
     """Camera rays go down the BVH four at a time, and batches on large BVHs are traced in
     a sorted order: neither may change a bit, with per-ray intervals, directions with
