@@ -100,6 +100,25 @@ static void camera_rays(const render_camera *camera, const pixel_run *pixels, in
     }
 }
 
+/* Nearest hits found before the pixels are cast (camera_hits): per pixel from `begin`;
+ * and, where shadow is not NULL, the sun shadow rays of those hits answered before too
+ * (sun_shadows): shadow[l * stride + pixel - begin] for light l, 0 free, 1 occluded,
+ * 2 not answered (traced as the block's own). */
+typedef struct {
+    const double *t;
+    const int64_t *index;
+    int64_t begin;
+    uint8_t *shadow;
+    int64_t stride;
+} known_hits;
+
+/* The known shadow state of pixel i of a block for light l: 2 (trace it) without one. */
+static int known_shadow(const known_hits *known, const pixel_run *pixels, int64_t l,
+                        int64_t i) {
+    if (!known || !known->shadow) return 2;
+    return known->shadow[l * known->stride + pixels->index[i] - known->begin];
+}
+
 /* direct_light, one light, one hit: color += (cos · E) · light color when the hit faces
  * the light and its shadow ray towards it is free. */
 static void add_light(const cg_bvh *bvh, const double *light, const double *p,
@@ -122,12 +141,14 @@ static void add_light(const cg_bvh *bvh, const double *light, const double *p,
     for (int k = 0; k < 3; ++k) color[k] = color[k] + weight * light[4 + k];
 }
 
-/* A sun's light on the hits of a block (add_light's arithmetic for each): the shadow
- * rays of the hits facing it go towards it in packets (packets.h), all sharing its
- * direction; a hit whose point is not finite goes alone. */
+/* A sun's light on the hits of a block (add_light's arithmetic for each): a hit whose
+ * shadow ray is known (known_shadow, light l) takes that answer; the other shadow rays
+ * of the hits facing it go towards it in packets (packets.h, all sharing its direction)
+ * where there are packets, else each alone, as does a hit whose point is not finite. */
 static void add_sun(const cg_bvh *bvh, const cg_packet_kernels *packets, const double *light,
-                    int64_t count, const int64_t *index, const double *points,
-                    const double *normals, double *colors) {
+                    int64_t l, int64_t count, const int64_t *index, const double *points,
+                    const double *normals, const known_hits *known, const pixel_run *pixel_of,
+                    double *colors) {
     double origins[3 * CG_PACKET_RAYS], directions[3 * CG_PACKET_RAYS];
     double t_min[CG_PACKET_RAYS], t_max[CG_PACKET_RAYS], weight[CG_PACKET_RAYS];
     int64_t pixel[CG_PACKET_RAYS];
@@ -143,6 +164,16 @@ static void add_sun(const cg_bvh *bvh, const cg_packet_kernels *packets, const d
             double size = fmax(fmax(fabs(p[0]), fabs(p[1])), fabs(p[2]));
             double cosine = (n[0] * light[1] + n[1] * light[2]) + n[2] * light[3];
             if (!(cosine > 0.0)) continue;
+            int state = known_shadow(known, pixel_of, l, i);
+            if (state < 2 || !packets) {
+                if (state == 2) {
+                    add_light(bvh, light, p, n, colors + 3 * i);
+                } else if (state == 0) {
+                    double *color = colors + 3 * i, w = cosine * light[7];
+                    for (int k = 0; k < 3; ++k) color[k] = color[k] + w * light[4 + k];
+                }
+                continue;
+            }
             for (int k = 0; k < 3; ++k) {
                 origins[3 * rays + k] = p[k];
                 directions[3 * rays + k] = light[1 + k];
@@ -165,16 +196,20 @@ static void add_sun(const cg_bvh *bvh, const cg_packet_kernels *packets, const d
 }
 
 /* direct_light of the hits of a block (index >= 0) into colors[3 * count]: each light in
- * turn, so every hit sums its lights in their order, as add_light does. */
+ * turn, so every hit sums its lights in their order, as add_light does; known (or NULL)
+ * and pixels: the shadow rays answered before (known_shadow). */
 static void block_light(const cg_bvh *bvh, int64_t count, const int64_t *index,
                         const double *points, const double *normals, int64_t light_count,
-                        const double *lights, double *colors) {
+                        const double *lights, const known_hits *known, const pixel_run *pixels,
+                        double *colors) {
     const cg_packet_kernels *packets = cg_packets_for(bvh);
+    int answered = known && known->shadow;
     for (int64_t i = 0; i < 3 * count; ++i) colors[i] = 0.0;
     for (int64_t l = 0; l < light_count; ++l) {
         const double *light = lights + 8 * l;
-        if (packets && light[0] == 0.0) {
-            add_sun(bvh, packets, light, count, index, points, normals, colors);
+        if ((packets || answered) && light[0] == 0.0) {
+            add_sun(bvh, packets, light, l, count, index, points, normals, known, pixels,
+                    colors);
             continue;
         }
         for (int64_t i = 0; i < count; ++i)
@@ -221,13 +256,6 @@ static void nearest_hits(const cg_bvh *bvh, const cg_offset *offsets, int64_t co
     }
 }
 
-/* Nearest hits found before the pixels are cast (camera_hits): per pixel from `begin`. */
-typedef struct {
-    const double *t;
-    const int64_t *index;
-    int64_t begin;
-} known_hits;
-
 /* The nearest hits of pixels[count] of `camera` (rays in a), their points (a->point) and
  * normals and, with light non-NULL, their light from the lights; known: the hits, or
  * NULL to trace them. */
@@ -246,7 +274,9 @@ static void cast_block(const cg_bvh *bvh, const cg_offset *offsets, const double
     for (int64_t i = 0; i < count; ++i)
         cg_hit_geometry(a->origins + 3 * i, a->directions + 3 * i, t[i], index[i], centers,
                         a->point + 3 * i, normal + 3 * i);
-    if (light) block_light(bvh, count, index, a->point, normal, light_count, lights, light);
+    if (light)
+        block_light(bvh, count, index, a->point, normal, light_count, lights, known, pixels,
+                    light);
 }
 
 /* Pixels begin + [start, end) of the render, BLOCK at a time, every stage. */
@@ -550,6 +580,89 @@ static void grid_ray_block(void *context, int64_t start, int64_t end) {
     }
 }
 
+/* The sun shadow rays of a grid's camera hits answered at once (cg_parallel_occluded,
+ * each sun's rays sharing its direction) where the scene is large: per pixel of [begin,
+ * end), the hit's point (cg_hit_geometry, as cast_block makes it) and whether it faces
+ * each sun (add_sun's tests), then each sun's rays projected along it. */
+typedef struct {
+    const frame_job *job;
+    const known_hits *known;
+    const double *directions;
+    double *points;
+    uint8_t *shadow; /* per light, per pixel: 3 a shadow ray to answer, else 2 */
+    int64_t n;
+} shadow_rays;
+
+static void shadow_ray_block(void *context, int64_t start, int64_t end) {
+    const shadow_rays *job = context;
+    const frame_job *frame = job->job;
+    const double *location = frame->camera.frame + 9;
+    for (int64_t i = start; i < end; ++i) {
+        int64_t index = job->known->index[i];
+        double *p = job->points + 3 * i, n[3];
+        cg_hit_geometry(location, job->directions + 3 * i, job->known->t[i], index,
+                        frame->centers, p, n);
+        int finite = isfinite(p[0]) && isfinite(p[1]) && isfinite(p[2]);
+        for (int64_t l = 0; l < frame->light_count; ++l) {
+            const double *light = frame->lights + 8 * l;
+            double cosine = (n[0] * light[1] + n[1] * light[2]) + n[2] * light[3];
+            job->shadow[l * job->n + i] =
+                light[0] == 0.0 && index >= 0 && finite && cosine > 0.0 ? 3 : 2;
+        }
+    }
+}
+
+/* Fills known->shadow (to free) for the grid of camera ray directions[3 * n], or leaves
+ * it NULL (then the tiles trace every shadow ray). */
+static void sun_shadows(const frame_job *job, known_hits *known, int64_t n,
+                        const double *directions, int32_t threads) {
+    int suns = 0;
+    for (int64_t l = 0; l < job->light_count; ++l) suns += job->lights[8 * l] == 0.0;
+    known->shadow = NULL;
+    if (!suns || !cg_projects(job->m, n)) return;
+    uint8_t *shadow = malloc((size_t)(n * job->light_count));
+    double *points = malloc(sizeof(double) * 3 * (size_t)n);
+    double *origins = malloc(sizeof(double) * 5 * (size_t)n);
+    uint8_t *occluded = malloc((size_t)n);
+    if (shadow && points && origins && occluded) {
+        shadow_rays rays = {job, known, directions, points, shadow, n};
+        cg_parallel_for(n, BLOCK, threads, shadow_ray_block, &rays);
+        for (int64_t l = 0; l < job->light_count; ++l) {
+            uint8_t *state = shadow + l * n;
+            const double *light = job->lights + 8 * l;
+            if (light[0] != 0.0) continue;
+            double *t_min = origins + 3 * n, *t_max = origins + 4 * n;
+            int64_t count = 0;
+            for (int64_t i = 0; i < n; ++i) {
+                if (state[i] != 3) continue;
+                const double *p = points + 3 * i;
+                double size = fmax(fmax(fabs(p[0]), fabs(p[1])), fabs(p[2]));
+                memcpy(origins + 3 * count, p, sizeof(double) * 3);
+                t_min[count] = 1e-9 * (1.0 + size); /* lighting.surface_t_min */
+                t_max[count++] = DBL_MAX;           /* add_light's nextafter(inf, 0) */
+            }
+            int answered = count > 0 && cg_parallel_occluded(job->bvh, count, origins, light + 1,
+                                                             t_min, t_max, occluded,
+                                                             threads) == CG_OK;
+            for (int64_t i = 0, r = 0; i < n; ++i)
+                if (state[i] == 3) state[i] = answered ? occluded[r++] : 2;
+        }
+        known->shadow = shadow;
+        known->stride = n;
+        shadow = NULL;
+    }
+    free(shadow);
+    free(points);
+    free(origins);
+    free(occluded);
+}
+
+/* Frees the camera hits of `grids` grids (camera_hits) and their shadows. */
+static void free_known(known_hits *known, int64_t grids) {
+    for (int64_t grid = 0; known && grid < grids; ++grid) free(known[grid].shadow);
+    free(known);
+}
+
 /* The nearest hits of every grid's camera rays of pixels [begin, end), projected
  * (cg_shared_origin_nearest) where a perspective frame of a large scene suits it: an
  * array per grid (*memory: to free), or NULL to trace them tile by tile. */
@@ -564,6 +677,7 @@ static known_hits *camera_hits(const frame_job *job, int64_t end, int32_t thread
     const double *r = job->camera.frame;
     double forward[3] = {-r[2], -r[5], -r[8]};
     int projected = known && rays && hits;
+    int64_t grids = 0; /* with their shadows made */
     for (int64_t grid = 0; projected && grid < job->grid_count; ++grid) {
         render_camera camera = job->camera;
         camera.x = job->xs + grid * camera.width;
@@ -575,11 +689,13 @@ static known_hits *camera_hits(const frame_job *job, int64_t end, int32_t thread
         projected = cg_shared_origin_nearest(job->bvh, n, camera.frame + 9, made.directions,
                                              made.t_min, made.t_max, 0, forward, t, index,
                                              threads) == CG_OK;
-        known[grid] = (known_hits){t, index, job->begin};
+        known[grid] = (known_hits){t, index, job->begin, NULL, 0};
+        if (projected) sun_shadows(job, &known[grid], n, made.directions, threads);
+        grids = grid + 1;
     }
     free(rays);
     if (!projected) {
-        free(known);
+        free_known(known, grids);
         free(hits);
         return NULL;
     }
@@ -648,7 +764,7 @@ int32_t cg_render_frame(const cg_bvh *bvh, int64_t m, const double *centers, int
     job.offsets = offsets;
     job.known = known;
     cg_parallel_for(tiles, 1, threads, frame_tiles, &run);
-    free(known);
+    free_known(known, grid_count);
     free(known_memory);
     if (made) free(offsets);
     return CG_OK;
