@@ -95,6 +95,7 @@ typedef struct {
     int64_t *globals_in_block;
     int parallel; /* parallel rays (cg_parallel_occluded): cells of the origins' X, Y */
     double spread2; /* parallel: 1e-9 (the largest |C - o|)^2 */
+    int64_t *table; /* parallel: rays in cells [0, x) x [0, y) at x + (columns + 1) y */
 } projection;
 
 /* The cell of plane coordinate value x (low, scale of its axis) among n, clamped. */
@@ -126,15 +127,24 @@ static int beyond(double a, double w, double r2, double radius, double first, do
     return centre + spread + slack < first * den || centre - spread - slack > last * den;
 }
 
+/* A sphere's disc for parallel rays: its centre's plane coordinates X, Y, its depth
+ * C . w and the square of its inflated radius R (see the module). */
+static void parallel_disc(const projection *p, const cg_sphere *sphere, double *disc) {
+    double r = sphere->radius;
+    disc[0] = dot3(sphere->center, p->frame.u);
+    disc[1] = dot3(sphere->center, p->frame.v);
+    disc[2] = dot3(sphere->center, p->frame.w);
+    disc[3] = r * r * (1.0 + 1e-9) + p->spread2;
+}
+
 /* The cells of sphere s for parallel rays: its centre's plane coordinates within R,
  * the radius inflated as for rays from one origin with |C - o| at its largest (see the
  * module); a sphere that is not finite is tested against every ray. */
 static cell_box parallel_cells(const projection *p, int64_t s) {
-    const cg_sphere *sphere = &p->bvh->spheres[s];
     cell_box none = {1, 0, 1, 0}, every = {GLOBAL_MARK, 0, 0, 0};
-    double r = sphere->radius;
-    double x = dot3(sphere->center, p->frame.u), y = dot3(sphere->center, p->frame.v);
-    double radius = sqrt(r * r * (1.0 + 1e-9) + p->spread2);
+    double disc[4];
+    parallel_disc(p, &p->bvh->spheres[s], disc);
+    double x = disc[0], y = disc[1], radius = sqrt(disc[3]);
     if (!isfinite(x) || !isfinite(y) || !isfinite(radius)) return every;
     if (x + radius < p->x_low || x - radius > p->x_high || y + radius < p->y_low ||
         y - radius > p->y_high)
@@ -143,7 +153,10 @@ static cell_box parallel_cells(const projection *p, int64_t s) {
                     cell_of(x + radius, p->x_low, p->x_scale, p->columns),
                     cell_of(y - radius, p->y_low, p->y_scale, p->rows),
                     cell_of(y + radius, p->y_low, p->y_scale, p->rows)};
-    return box;
+    const int64_t *t = p->table, row = p->columns + 1;
+    int64_t rays = (t[(box.y1 + 1) * row + box.x1 + 1] - t[box.y0 * row + box.x1 + 1]) -
+                   (t[(box.y1 + 1) * row + box.x0] - t[box.y0 * row + box.x0]);
+    return rays > 0 ? box : none; /* no ray in its cells: listed nowhere */
 }
 
 /* The cells of sphere s (see the module). */
@@ -370,9 +383,12 @@ static void tile_block(void *context, int64_t begin, int64_t end) {
  * rays' rounding. */
 typedef struct {
     double n[4][3];
+    double offset[4]; /* parallel rays: the half-spaces n . p >= offset (o = 0) */
+    double grow;      /* parallel rays: how far any sphere's disc reaches beyond its box */
 } frustum;
 
 static void rays_frustum(const projection *p, frustum *out) {
+    memset(out, 0, sizeof *out);
     const double *u = p->frame.u, *v = p->frame.v, *w = p->frame.w;
     double x_margin = 1e-9 * ((1.0 + fabs(p->x_low)) + fabs(p->x_high));
     double y_margin = 1e-9 * ((1.0 + fabs(p->y_low)) + fabs(p->y_high));
@@ -388,7 +404,8 @@ static void rays_frustum(const projection *p, frustum *out) {
 
 /* Whether a child box of a node (slot c) lies wholly outside one half-space, with every
  * sphere in it inflated as sphere_cells inflates it (by at most 3.2e-5 of its distance
- * from o: the box grown by 4e-5 of its centre's distance plus its half diagonal). */
+ * from o: the box grown by 4e-5 of its centre's distance plus its half diagonal); for
+ * parallel rays (f->grow > 0) the box grown by f->grow, plus 1e-9 of that reach. */
 static int box_outside(const cg_node *node, int c, const double *o, const frustum *f) {
     double centre[3], half[3];
     for (int k = 0; k < 3; ++k) {
@@ -397,12 +414,12 @@ static int box_outside(const cg_node *node, int c, const double *o, const frustu
         half[k] = 0.5 * (high - low);
     }
     double reach = sqrt(dot3(centre, centre)) + sqrt(dot3(half, half));
-    double grow = 4e-5 * reach;
+    double grow = f->grow > 0.0 ? f->grow + 1e-9 * reach : 4e-5 * reach;
     for (int k = 0; k < 3; ++k) half[k] += grow;
     for (int plane = 0; plane < 4; ++plane) {
         const double *n = f->n[plane];
         double spread = (half[0] * fabs(n[0]) + half[1] * fabs(n[1])) + half[2] * fabs(n[2]);
-        if (dot3(centre, n) + spread < -1e-9 * reach) return 1;
+        if (dot3(centre, n) + spread < f->offset[plane] - 1e-9 * reach) return 1;
     }
     return 0;
 }
@@ -613,7 +630,7 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
                     .global_count = global_count,
                     .t_out = t_out,
                     .index_out = index_out};
-    cg_parallel_for(p.tiles, 1, threads, tile_block, &job);
+    cg_parallel_for(p.tiles, 8, threads, tile_block, &job);
     status = CG_OK;
 done:
     free(xs);
@@ -649,7 +666,7 @@ int32_t cg_bvh_nearest_projected(const cg_bvh *bvh, int64_t n, const double *o,
 /* A ray of a parallel tile: its origin, plane depth (o . w, -inf when t_min < 0) and
  * interval; done once it hits. */
 typedef struct {
-    double o[3], depth, t_min, t_max;
+    double o[3], x, y, depth, t_min, t_max;
     int done;
 } parallel_ray;
 
@@ -668,13 +685,16 @@ typedef struct {
  * (its centre's depth cw more than radius + margin below the ray's: every point of it
  * is at t < 0, the kernel's roots' rounding included) is skipped, then the cull and
  * cg_pair_hit_t. */
-static void parallel_sphere(const parallel_job *job, const cg_sphere *sphere, double cw,
-                            parallel_ray *rays, int64_t first, int64_t last) {
+static void parallel_sphere(const parallel_job *job, const cg_sphere *sphere,
+                            const double *disc, parallel_ray *rays, int64_t first, int64_t last) {
     const double *d = job->d, *c = sphere->center;
     double r = sphere->radius, behind = r * (1.0 + 1e-6) + job->behind_margin;
+    double x = disc[0], y = disc[1], cw = disc[2], r2 = disc[3];
     for (int64_t i = first; i < last; ++i) {
         parallel_ray *ray = &rays[i];
         if (ray->done || ray->depth - cw > behind) continue;
+        double dx = ray->x - x, dy = ray->y - y;
+        if (dx * dx + dy * dy > r2) continue;
         double f[3] = {ray->o[0] - c[0], ray->o[1] - c[1], ray->o[2] - c[2]};
         if (!cg_may_hit(f, d, job->a, r)) continue;
         ray->done = cg_pair_hit_t(ray->o, d, c, r, ray->t_min, ray->t_max) < INFINITY;
@@ -699,6 +719,8 @@ static void parallel_tiles(void *context, int64_t begin, int64_t end) {
                 int64_t r = job->order[first + chunk + i];
                 parallel_ray *ray = &rays[i];
                 memcpy(ray->o, job->origins + 3 * r, sizeof ray->o);
+                ray->x = dot3(ray->o, p->frame.u);
+                ray->y = dot3(ray->o, p->frame.v);
                 ray->t_min = job->t_min[r];
                 ray->t_max = job->t_max[r];
                 ray->depth = ray->t_min >= 0.0 ? dot3(ray->o, p->frame.w) : -INFINITY;
@@ -708,7 +730,8 @@ static void parallel_tiles(void *context, int64_t begin, int64_t end) {
             for (int64_t e = job->tile_first[tile]; e < job->tile_first[tile + 1]; ++e) {
                 int64_t k = job->entries[e];
                 const cg_sphere *sphere = &bvh->spheres[p->spheres[k]];
-                double cw = dot3(sphere->center, p->frame.w);
+                double disc[4];
+                parallel_disc(p, sphere, disc);
                 const cell_box *box = &p->boxes[k];
                 int64_t x0 = box->x0 > tx * TILE ? box->x0 - tx * TILE : 0;
                 int64_t x1 = box->x1 < tx * TILE + TILE - 1 ? box->x1 - tx * TILE : TILE - 1;
@@ -718,12 +741,13 @@ static void parallel_tiles(void *context, int64_t begin, int64_t end) {
                     int64_t from = starts[y * TILE + x0], to = starts[y * TILE + x1 + 1];
                     from = from > low ? from : low;
                     to = to < high ? to : high;
-                    if (from < to) parallel_sphere(job, sphere, cw, rays, from - low, to - low);
+                    if (from < to) parallel_sphere(job, sphere, disc, rays, from - low, to - low);
                 }
             }
             for (int64_t g = 0; g < job->global_count; ++g) {
                 const cg_sphere *sphere = &bvh->spheres[job->globals[g]];
-                parallel_sphere(job, sphere, -INFINITY, rays, 0, size); /* never behind */
+                double every[4] = {0.0, 0.0, -INFINITY, INFINITY}; /* never behind or beside */
+                parallel_sphere(job, sphere, every, rays, 0, size);
             }
             for (int64_t i = 0; i < size; ++i)
                 job->occluded_out[job->order[first + chunk + i]] = (uint8_t)rays[i].done;
@@ -735,7 +759,7 @@ static void parallel_tiles(void *context, int64_t begin, int64_t end) {
 int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins,
                              const double *d, const double *t_min, const double *t_max,
                              uint8_t *occluded_out, int32_t threads) {
-    if (n < 1 || n > INT32_MAX) return CG_ERR_UNSUITED;
+    if (n < 1 || n > INT32_MAX || bvh->sphere_count < 1) return CG_ERR_UNSUITED;
     double a = dot3(d, d), length = sqrt(a);
     if (!(length > 0.0) || !isfinite(length)) return CG_ERR_UNSUITED;
     projection p = {.bvh = bvh, .parallel = 1};
@@ -768,19 +792,51 @@ int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins
             goto done;
         }
     }
-    for (int64_t s = 0; s < m; ++s) {
-        const double *c = bvh->spheres[s].center;
-        double cc = dot3(c, c);
-        if (isfinite(cc)) reach_c = fmax(reach_c, cc);
-        spheres[s] = (int32_t)s;
-    }
+    /* |C| <= the largest corner of the root's boxes (which hold every sphere) */
+    const cg_node *root = &bvh->nodes[0];
+    double corner[3] = {0.0, 0.0, 0.0};
+    for (int c = 0; c < CG_BVH_WIDTH; ++c)
+        if (root->used >> c & 1)
+            for (int k = 0; k < 3; ++k)
+                corner[k] = fmax(corner[k], fmax(fabs(root->box[k][c]), fabs(root->box[k + 3][c])));
+    reach_c = dot3(corner, corner);
     double reach = (sqrt(reach_o) + sqrt(reach_c)) * (1.0 + 1e-6);
+    if (!isfinite(reach)) {
+        status = CG_ERR_UNSUITED;
+        goto done;
+    }
     p.spread2 = 1e-9 * (reach * reach);
     plane_grid(&p, n, x_low, x_high, y_low, y_high);
     cell_start = sort_rays(&p, n, xs, xs + n, keys, order);
     if (!cell_start) goto done;
+    /* the rays' summed-area table over the cells */
+    int64_t row = p.columns + 1;
+    p.table = calloc((size_t)(row * (p.rows + 1)), sizeof(int64_t));
+    if (!p.table) goto done;
+    for (int64_t y = 0; y < p.rows; ++y)
+        for (int64_t x = 0, line = 0; x < p.columns; ++x) {
+            int64_t key = cell_key(&p, x, y);
+            line += cell_start[key + 1] - cell_start[key];
+            p.table[(y + 1) * row + x + 1] = p.table[y * row + x + 1] + line;
+        }
+    /* the spheres of the leaves whose boxes, grown by the discs' inflation, meet the
+     * origins' rectangle extruded along d: X >= x_low, X <= x_high, the same in Y */
+    frustum prism = {.grow = sqrt(p.spread2) * (1.0 + 1e-6)};
+    for (int k = 0; k < 3; ++k) {
+        prism.n[0][k] = p.frame.u[k];
+        prism.n[1][k] = -p.frame.u[k];
+        prism.n[2][k] = p.frame.v[k];
+        prism.n[3][k] = -p.frame.v[k];
+    }
+    double x_margin = 1e-9 * (fabs(x_low) + fabs(x_high));
+    double y_margin = 1e-9 * (fabs(y_low) + fabs(y_high));
+    prism.offset[0] = x_low - x_margin;
+    prism.offset[1] = -x_high - x_margin;
+    prism.offset[2] = y_low - y_margin;
+    prism.offset[3] = -y_high - y_margin;
+    double zero[3] = {0.0, 0.0, 0.0};
+    p.sphere_count = frustum_spheres(bvh, zero, &prism, spheres);
     p.spheres = spheres;
-    p.sphere_count = m;
     int64_t global_count;
     status = bin_spheres(&p, MAX_PARALLEL_GLOBAL, threads, &tile_first, &entries, &globals,
                          &global_count);
@@ -799,7 +855,7 @@ int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins
                         .globals = globals,
                         .global_count = global_count,
                         .occluded_out = occluded_out};
-    cg_parallel_for(p.tiles, 1, threads, parallel_tiles, &job);
+    cg_parallel_for(p.tiles, 8, threads, parallel_tiles, &job);
     status = CG_OK;
 done:
     free(xs);
@@ -813,6 +869,7 @@ done:
     free(p.boxes);
     free(p.counts);
     free(p.globals_in_block);
+    free(p.table);
     return status;
 }
 
