@@ -29,6 +29,24 @@
  * against every ray; when there are many such spheres, or the rays do not suit a
  * plane (a direction more than about 87 degrees from w), or some t_min is negative or
  * NaN (hits behind the origin would count), the caller traces the tree instead.
+ *
+ * Parallel rays (cg_parallel_occluded: a sun's shadow rays, one direction d from many
+ * origins, any hit) are the same idea along d: with w = d / |d|, a ray's plane
+ * coordinates are X = o . u, Y = o . v of its origin, and its line passes within R of a
+ * centre C only if (C . u, C . v) is within R of (X, Y). R inflates the radius as above
+ * with |C - o| at its largest (|o| + |C| over every origin and the root's boxes):
+ * R^2 = r^2 (1 + 1e-9) + 1e-9 (|o| + |C|)^2, against the cull's 1e-10 and the
+ * rounding of the plane coordinates (a few ulps of |o| and |C|). The spheres come from
+ * the leaves whose boxes, grown by that inflation, meet the origins' rectangle extruded
+ * along d; each is listed in the cells of its disc's bounding box, unless a summed-area
+ * table of the rays over the cells says none of them holds a ray. A tile tests each
+ * listed sphere against the rays of its cells that are not yet occluded: a sphere
+ * wholly behind the ray's origin along d (beyond its radius and a margin far above the
+ * roots' rounding; only where t_min >= 0), or whose disc misses the ray's (X, Y), is
+ * skipped, then the cull and cg_pair_hit_t, and a ray is done at its first hit. The
+ * answer is a boolean, so the order of the work does not matter, and every pair the
+ * exact kernel can report is tested: the bytes of cg_bvh_occluded. A negative t_min
+ * needs nothing special (the lines are taken both ways).
  */
 #include <math.h>
 #include <stdlib.h>

@@ -313,14 +313,18 @@ def assert_parallel_bits(origins, direction, centers, radii, t_min, t_max):
     origins = np.ascontiguousarray(origins, float)
     d = np.ascontiguousarray(np.broadcast_to(direction, origins.shape), float)
     low, high = (np.ascontiguousarray(np.broadcast_to(v, len(d)), float) for v in (t_min, t_max))
-    reference = cast(intersect_rays_spheres, origins, d, centers, radii, low, high, name="numpy").hit
+    reference = cast(
+        intersect_rays_spheres, origins, d, centers, radii, low, high, name="numpy"
+    ).hit
     bvh = native.SphereBVH(centers, radii, 1)
     try:
         for isa in native.supported_isas():
             traced = on_isa(isa, bvh.occluded, origins, d, low, high, threads=2)
             np.testing.assert_array_equal(traced, reference, err_msg=isa)
         for threads in (1, 2):
-            projected = bvh.occluded_parallel(origins, np.asarray(direction, float), low, high, threads)
+            projected = bvh.occluded_parallel(
+                origins, np.asarray(direction, float), low, high, threads
+            )
             assert projected is not None, "the rays should suit the projection"
             rows = np.flatnonzero(projected != reference)
             assert rows.size == 0, (threads, rows[:5], reference[rows[:5]])
