@@ -1312,7 +1312,6 @@ static void details_block(void *context, int64_t begin, int64_t end) {
 
 static void nearest_block(void *context, int64_t begin, int64_t end) {
     const trace_job *job = context;
-    const cg_hit_details *details = job->details.point_out ? &job->details : NULL;
     double o[3 * GATHERED_RAYS], d[3 * GATHERED_RAYS], low[GATHERED_RAYS], high[GATHERED_RAYS];
     if (job->uniform) fill_bounds(job, low, high);
     if (!job->order) { /* in the given order, GATHERED_RAYS at a time for uniform bounds */
@@ -1325,7 +1324,7 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
                                job->uniform ? high : job->t_max + start, job->t_out + start,
                                job->index_out + start);
         }
-        if (details) block_details(job, begin, end);
+        if (job->details.point_out) block_details(job, begin, end);
         return;
     }
     double t[GATHERED_RAYS];
@@ -1346,7 +1345,6 @@ static void nearest_block(void *context, int64_t begin, int64_t end) {
         for (int64_t i = 0; i < count; ++i) {
             job->t_out[rays[i]] = t[i];
             job->index_out[rays[i]] = index[i];
-            if (details) cg_write_details(details, rays[i], o + 3 * i, d + 3 * i, t[i], index[i]);
         }
     }
 }
@@ -1464,6 +1462,11 @@ static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
     trace_job job = {bvh,     origins,   directions, t_min, t_max, offsets, order,
                      uniform, t_out, index_out, NULL,  details};
     cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, nearest_block, &job);
+    /* Traced in cg_ray_order's order, the details follow in the rays' own order: one
+     * streaming pass, where writing them as each ray finishes scatters seven stores per
+     * ray over the output arrays. */
+    if (order && details.point_out)
+        cg_parallel_for(n, CG_RAYS_PER_BLOCK, threads, details_block, &job);
     free(order);
     free(offsets);
     return CG_OK;
