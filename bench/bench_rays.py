@@ -289,16 +289,24 @@ def native_kernel(origins, directions, centers, radii, repeats: int, threads=1, 
 def ray_scene(origins, directions, centers, radii, repeats: int, query: str, isa: str, threads):
     """``RayScene.intersect`` (t, index, points, normals, owners) or ``RayScene.occluded``
     on ``isa``, the scene built beforehand (its build timed alone, as Embree's
-    ``rtcCommitScene``); occluded rows give ``t`` 0 where occluded, inf elsewhere."""
+    ``rtcCommitScene``); occluded rows give ``t`` 0 where occluded, inf elsewhere.
+
+    ``intersect`` writes into the previous repeat's result (``out=``), as Embree's rows
+    reuse their hit arrays: the first repeat allocates them."""
     previous = native.set_isa(isa)
     try:
         build, scene = best_time(
             lambda: RayScene.from_spheres(centers, radii, threads=threads), repeats, threads
         )
-        call = getattr(scene, query)
-        seconds, result = best_time(
-            lambda: call(origins, directions, threads=threads), repeats, threads
-        )
+        held = {}
+
+        def call():
+            if query == "occluded":
+                return scene.occluded(origins, directions, threads=threads)
+            held["out"] = scene.intersect(origins, directions, threads=threads, out=held.get("out"))
+            return held["out"]
+
+        seconds, result = best_time(call, repeats, threads)
         scene.close()
     finally:
         native.set_isa(previous)

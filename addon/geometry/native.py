@@ -400,6 +400,23 @@ def _rays(origins, directions, t_min, t_max):
     return count, _bounded_rays(origins, directions, t_min, t_max)[2]
 
 
+def _hit_arrays(count: int, labels: bool, out=None) -> tuple:
+    """The seven output arrays of :meth:`SphereBVH.nearest_hits`: ``out``'s, checked
+    (writable, C-contiguous, of the dtypes and shapes below), or new ones; the last three
+    None without ``labels``."""
+    kinds = [(np.float64, (count,)), (np.int64, (count,))] + [(np.float64, (count, 3))] * 2
+    kinds += [(np.int64, (count,))] * 3 if labels else [None] * 3
+    names = ("t", "index", "point", "normal", "group", "owner", "element")
+    if out is None:
+        return tuple(None if kind is None else np.empty(kind[1], kind[0]) for kind in kinds)
+    for name, kind, array in zip(names, kinds, out, strict=True):
+        if kind is not None:
+            _array(array, kind[0], kind[1], name)
+            if not array.flags.writeable:
+                raise TypeError(f"{name} must be writable")
+    return tuple(None if kind is None else array for kind, array in zip(kinds, out, strict=True))
+
+
 def _spheres(centers, radii):
     count = len(_array(centers, np.float64, (None, 3), "centers"))
     _array(radii, np.float64, (count,), "radii")
@@ -532,7 +549,9 @@ class SphereBVH:
         _check(status)
         return t, index
 
-    def nearest_hits(self, origins, directions, t_min, t_max, centers, labels=None, threads=None):
+    def nearest_hits(
+        self, origins, directions, t_min, t_max, centers, labels=None, threads=None, out=None
+    ):
         """:meth:`nearest` and, in the same pass, each hit's point and unit outward normal
         as :func:`sphere_hit_geometry` gives them (``centers``: the spheres this BVH was
         built from) and, with ``labels = (owner, element, group)`` (two ``(M,)`` int64
@@ -540,18 +559,17 @@ class SphereBVH:
         ``element[index]``, -1 each on a miss.
 
         Returns ``(t, index, point, normal, group, owner, element)``, the last three None
-        without ``labels``."""
+        without ``labels``: new arrays, or the arrays of ``out`` (the same seven, checked
+        writable) written in place."""
         count, pairs, rays = _bounded_rays(origins, directions, t_min, t_max)
         _array(centers, np.float64, (self.count, 3), "centers")
-        t, index = np.empty(count), np.empty(count, dtype=np.int64)
-        point, normal = np.empty((count, 3)), np.empty((count, 3))
         owner = element = None
-        position, found = 0, (None, None, None)
+        position = 0
         if labels is not None:
             owner, element, position = labels
             _array(owner, np.int64, (self.count,), "owner")
             _array(element, np.int64, (self.count,), "element")
-            found = tuple(np.empty(count, dtype=np.int64) for _ in range(3))
+        t, index, point, normal, *found = _hit_arrays(count, labels is not None, out)
         _check(
             _library().cg_bvh_nearest_hits(
                 self._handle,

@@ -313,7 +313,9 @@ class RayScene:
 
     # --- queries ----------------------------------------------------------------------
 
-    def intersect(self, origins, directions, t_min=0.0, t_max=np.inf, threads=None) -> SceneHits:
+    def intersect(
+        self, origins, directions, t_min=0.0, t_max=np.inf, threads=None, out=None
+    ) -> SceneHits:
         """The nearest hit of each ray with ``t_min <= t <= t_max``.
 
         Parameters
@@ -325,22 +327,31 @@ class RayScene:
             The accepted interval, both ends inclusive.
         threads : int, optional
             Threads of the native backend (default: every core); numpy runs on one.
+        out : SceneHits, optional
+            Where to write the hits: the result of an earlier call with as many rays (or
+            any :class:`.surfaces.SceneHits` whose seven arrays are writable, C-contiguous,
+            of this call's dtypes and shapes and share no memory with each other or the
+            rays). Its arrays are filled in place and it is returned, so a loop of
+            batches reuses one set of buffers, as Embree's callers reuse their ray and hit
+            structures; the bits are those of a call without it. Not for a single ray.
 
         Returns
         -------
         SceneHits
             ``t``, ``index`` (within the group), ``point``, unit outward ``normal``,
             ``group``, ``owner``, ``element``; as :func:`.surfaces.cast_scene` gives them
-            (a single ray drops the leading axis).
+            (a single ray drops the leading axis). ``out`` itself when given.
 
         Raises
         ------
         SceneClosedError
             After :meth:`close`.
         TypeError
-            Arrays that are not real numbers.
+            Arrays that are not real numbers; ``out`` not a ``SceneHits``.
         ValueError
-            Shapes that do not broadcast; ``threads`` not a positive integer.
+            Shapes that do not broadcast; ``threads`` not a positive integer; ``out``
+            with a single ray, or an array of ``out`` of the wrong dtype or shape, not
+            C-contiguous, read-only or sharing memory (``out`` is then left as it was).
         DegenerateGeometryError
             A zero-length direction.
         NonFiniteInputError
@@ -349,8 +360,10 @@ class RayScene:
         origins, directions, t_min, t_max, threads, single = self._rays(
             origins, directions, t_min, t_max, threads
         )
+        if out is not None:
+            _check_out(out, single, (origins, directions, t_min, t_max))
         with self._open():
-            hits = self._intersect(origins, directions, t_min, t_max, threads)
+            hits = self._intersect(origins, directions, t_min, t_max, threads, out=out)
         return hits.single() if single else hits
 
     def occluded(self, origins, directions, t_min=0.0, t_max=np.inf, threads=None):
@@ -429,10 +442,12 @@ class RayScene:
 
     # --- the queries on validated arrays (the one-shot functions call these) ----------
 
-    def _intersect(self, origins, directions, t_min, t_max, threads, labels=True) -> SceneHits:
+    def _intersect(
+        self, origins, directions, t_min, t_max, threads, labels=True, out=None
+    ) -> SceneHits:
         """:meth:`intersect` of ``(N, 3)`` rays and ``(N,)`` bounds validated already;
         ``labels=False`` leaves ``group``, ``owner`` and ``element`` None (a one-shot
-        function of one group has no use for them).
+        function of one group has no use for them); ``out`` (checked) receives the hits.
 
         Each group after the first only searches up to the nearest hit found so far; on
         equal ``t`` the earlier group wins."""
@@ -443,7 +458,7 @@ class RayScene:
                 continue
             if best is None:  # the first group's hits are the best so far, as they are
                 best = _first_hits(built, position, origins, directions, t_min, t_max, threads,
-                                   labels)  # fmt: skip
+                                   labels, out)  # fmt: skip
                 continue
             limit = np.minimum(t_max, best.t)
             hits = _group_nearest(built, origins, directions, t_min, limit, threads)
@@ -456,8 +471,12 @@ class RayScene:
                 best.owner[closer] = group.owner[chosen]
                 best.element[closer] = group.element[chosen]
         if best is None:
-            return SceneHits.miss(len(origins))
-        return best
+            best = SceneHits.miss(len(origins))
+        if out is None or best is out:
+            return best
+        for name, value in vars(best).items():
+            getattr(out, name)[...] = value
+        return out
 
     def _occluded(self, origins, directions, t_min, t_max, threads) -> np.ndarray:
         """:meth:`occluded` of validated arrays: each group sees only the rays no earlier
@@ -524,6 +543,31 @@ class RayScene:
         return RaggedSceneHits(offsets, t, group, index, owner, element, entering, point, normal)
 
 
+def _check_out(out, single: bool, rays) -> None:
+    """Refuse an ``out`` that :meth:`RayScene.intersect` cannot fill in place: not a
+    :class:`.surfaces.SceneHits`, a single ray, an array of the wrong dtype or shape, not
+    C-contiguous, read-only, or sharing memory with another of its arrays or ``rays``."""
+    if not isinstance(out, SceneHits):
+        raise TypeError(f"out must be a SceneHits (an earlier result), not {type(out).__name__}")
+    if single:
+        raise ValueError("out is for batches of rays, not a single ray")
+    count = len(rays[0])
+    arrays = vars(out)
+    for name, value in arrays.items():
+        dtype = np.float64 if name in ("t", "point", "normal") else np.int64
+        shape = (count, 3) if name in ("point", "normal") else (count,)
+        if not (isinstance(value, np.ndarray) and value.dtype == dtype and value.shape == shape):
+            raise ValueError(f"out.{name} must be a {np.dtype(dtype)} array of shape {shape}")
+        if not (value.flags.c_contiguous and value.flags.writeable):
+            raise ValueError(f"out.{name} must be C-contiguous and writable")
+    others = list(arrays.items())
+    for at, (name, value) in enumerate(others):
+        shared = [other for other, array in others[at + 1 :] if np.may_share_memory(value, array)]
+        if shared or any(np.may_share_memory(value, ray) for ray in rays):
+            other = f"out.{shared[0]}" if shared else "the rays"
+            raise ValueError(f"out.{name} shares memory with {other}")
+
+
 def _interval(t_min, t_max, count: int):
     """:func:`.rays.prepare_interval` of a query (the same checks and errors), except that
     two scalars stay one value each, broadcast to the ``count`` rays as read-only views:
@@ -547,21 +591,24 @@ def _position_or_miss(index, position: int) -> np.ndarray:
 
 
 def _first_hits(
-    built: BuiltGroup, position: int, origins, directions, t_min, t_max, threads, labels: bool
-) -> SceneHits:
+    built: BuiltGroup, position: int, origins, directions, t_min, t_max, threads, labels: bool,
+    out=None,
+) -> SceneHits:  # fmt: skip
     """The nearest hits on a scene's first group ``built`` (at ``position``) with their
     labels (``group``, ``owner``, ``element``; None each without ``labels``): on a native
-    BVH, hits, points, normals and labels in the traversal's one pass."""
+    BVH, hits, points, normals and labels in the traversal's one pass, written into
+    ``out``'s arrays when given (``out`` is then returned)."""
     group = built.group
     if built.bvh is not None and backend() == "native":
         found = None
         if labels:
             found = (np.ascontiguousarray(group.owner), np.ascontiguousarray(group.element))
             found += (position,)
+        arrays = None if out is None else tuple(vars(out).values())
         t, index, point, normal, *found = built.bvh.nearest_hits(
-            origins, directions, t_min, t_max, group.centers, found, threads
+            origins, directions, t_min, t_max, group.centers, found, threads, arrays
         )
-        return SceneHits(t, index, point, normal, *found)
+        return out if out is not None else SceneHits(t, index, point, normal, *found)
     hits = _group_nearest(built, origins, directions, t_min, t_max, threads)
     found = {}
     if labels:

@@ -30,6 +30,7 @@ from addon.geometry import (
     QuadricGroup,
     RayScene,
     SceneClosedError,
+    SceneHits,
     SceneSurfaces,
     SphereGroup,
     cast_scene,
@@ -45,6 +46,7 @@ from addon.geometry.queries import (
     scene_all_hits,
     scene_occluded,
 )
+from addon.geometry.rays import RayHits
 
 pytestmark = pytest.mark.usefixtures("each_backend")
 
@@ -147,6 +149,79 @@ def test_a_scalar_interval_gives_the_bits_of_one_bound_per_ray(spheres, each_bac
         )
     with pytest.raises(NonFiniteInputError, match="t_max is NaN"):
         scene.occluded(origins, directions, 0.0, np.nan)
+
+
+def blank_hits(count: int) -> SceneHits:
+    """A SceneHits of ``count`` rays filled with values no query gives (1.5, 7)."""
+    return SceneHits(
+        np.full(count, 1.5), np.full(count, 7), np.full((count, 3), 1.5),
+        np.full((count, 3), 1.5), *(np.full(count, 7) for _ in range(3)),
+    )  # fmt: skip
+
+
+@pytest.mark.parametrize("spheres", [0, 3, 1000, 20_000, -1])
+def test_intersect_into_out_gives_the_bits_of_new_arrays(spheres, each_backend):
+    """``out=`` (a blank SceneHits, then the previous result) is filled in place, keeps
+    its arrays and holds the bits of a call without it: on few spheres (3, no BVH), on a
+    BVH in the rays' order (1,000) and in the sorted order of large trees (20,000), on the
+    mixed scene (0: later groups update the first group's hits) and an empty one (-1)."""
+    if spheres > 0:
+        centers, radii = sphere_cloud(spheres, spheres)
+        surfaces = SceneSurfaces(
+            spheres=SphereGroup(centers, radii * (1000 / max(spheres, 1000)) ** 0.5)
+        )
+    else:
+        surfaces = mixed_surfaces() if spheres == 0 else SceneSurfaces()
+    scene = RayScene(surfaces)
+    out = blank_hits(3000)
+    buffers = [id(value) for value in vars(out).values()]
+    for seed, bounds in ((6, (0.0, np.inf)), (7, (np.linspace(0, 1, 3000), 9.0))):
+        origins, directions = rays(seed, 3000)
+        for threads in (1, 2):
+            expected = scene.intersect(origins, directions, *bounds, threads=threads)
+            got = scene.intersect(origins, directions, *bounds, threads=threads, out=out)
+            assert got is out and [id(value) for value in vars(got).values()] == buffers
+            assert_same_bits(got, expected, HIT_FIELDS)
+    assert bool(0 < out.hit.sum() < 3000) is (spheres >= 0)
+
+
+def test_a_bad_out_raises_a_clear_error_and_is_left_as_it_was(each_backend):
+    scene = RayScene.from_spheres(*sphere_cloud(20, 1000))
+    origins, directions = rays(21, 50)
+    good = blank_hits(50)
+
+    def changed(field, value):
+        return SceneHits(**{**vars(good), field: value})
+
+    read_only = np.full(50, 7)
+    read_only.flags.writeable = False
+    bad = [
+        ((1.0, 2.0), TypeError, "out must be a SceneHits"),
+        (RayHits(good.t, good.index, good.point, good.normal), TypeError, "SceneHits"),
+        (blank_hits(49), ValueError, r"out.t must be a float64 array of shape \(50,\)"),
+        (changed("t", good.t.astype(np.float32)), ValueError, "out.t must be a float64"),
+        (changed("owner", None), ValueError, "out.owner must be a int64"),
+        (changed("group", good.group.astype(np.int32)), ValueError, "out.group"),
+        (changed("point", np.asfortranarray(good.point)), ValueError, "out.point must be C-con"),
+        (changed("element", read_only), ValueError, "out.element must be C-contiguous and wr"),
+        (changed("element", good.owner), ValueError, "out.owner shares memory with out.eleme"),
+        (changed("normal", good.point), ValueError, "out.point shares memory with out.normal"),
+        (changed("point", origins), ValueError, "out.point shares memory with the rays"),
+    ]
+    before = [value.tobytes() for value in vars(good).values()]
+    for out, error, match in bad:
+        with pytest.raises(error, match=match):
+            scene.intersect(origins, directions, out=out)
+    assert [value.tobytes() for value in vars(good).values()] == before
+    with pytest.raises(ValueError, match="not a single ray"):
+        scene.intersect([0, 0, 0], [0, 0, 1], out=blank_hits(1))
+    with pytest.raises(NonFiniteInputError):  # bad rays: out is not touched either
+        scene.intersect(np.full((50, 3), np.nan), directions, out=good)
+    assert [value.tobytes() for value in vars(good).values()] == before
+    # the rays themselves stay as they were when out is good
+    copy = origins.copy()
+    scene.intersect(origins, directions, out=good)
+    assert origins.tobytes() == copy.tobytes()
 
 
 def test_intersect_is_the_nearest_of_each_kind_s_own_function(each_backend):
