@@ -581,9 +581,10 @@ static void grid_ray_block(void *context, int64_t start, int64_t end) {
 }
 
 /* The sun shadow rays of a grid's camera hits answered at once (cg_parallel_occluded,
- * each sun's rays sharing its direction) where the scene is large: per pixel of [begin,
- * end), the hit's point (cg_hit_geometry, as cast_block makes it) and whether it faces
- * each sun (add_sun's tests), then each sun's rays projected along it. */
+ * each sun's rays sharing its direction) where the camera rays are projected (a large
+ * scene, pixels enough: cg_projects): per pixel of [begin, end), the hit's point
+ * (cg_hit_geometry, as cast_block makes it) and whether it faces each sun (add_sun's
+ * tests), then each sun's rays projected along it. */
 typedef struct {
     const frame_job *job;
     const known_hits *known;

@@ -459,8 +459,8 @@ def test_the_operators_combined_image_is_the_engines_combined_pass(tmp_path):
 def sphere_scene_with_lights(orthographic: bool, transparent: bool, dust: bool = False):
     """Sphere Empties and a point cloud with a point colour attribute, all spheres (the
     native frame's scenes), under a sun, a point light and a grey world; with ``dust``,
-    a cloud of 20,000 small points among them too (a scene whose camera rays the native
-    frame projects instead of tracing)."""
+    a cloud of 20,000 small points among them too (a scene whose camera rays, and the
+    sun's shadow rays of their hits, the native frame projects instead of tracing)."""
     camera = add_camera(size=(61, 43))
     if orthographic:
         camera.data.type = "ORTHO"
