@@ -20,7 +20,8 @@ Implementations, in the same run, at one thread and at all cores (``os.cpu_count
   end: validation, the BVH build inside the call, points and normals;
 - ``RayScene``: the public scene (``RayScene.from_spheres``) built once (its build
   timed alone on the query's threads, beside Embree's ``rtcCommitScene``), then ``intersect`` (t, index,
-  points, normals, owners) and, on incoherent rays, ``occluded``, on each instruction
+  points, normals, owners; written with ``out=`` into the previous repeat's result, as
+  Embree's rows reuse their hit arrays) and, on incoherent rays, ``occluded``, on each instruction
   set this CPU runs (``avx2``, the default, and ``baseline``, SSE2), 1 and N threads;
 - the native kernel alone (``native.SphereBVH.nearest``, the structure built
   beforehand), as Embree's ``rtcIntersect1`` is timed, per instruction set; its build
