@@ -1457,7 +1457,7 @@ static int32_t nearest(const cg_bvh *bvh, int64_t n, const double *origins,
         cg_bvh_offsets(bvh, origins, offsets, threads);
     }
     int32_t *order = bvh->sphere_count >= CG_ORDER_MIN_SPHERES
-                         ? cg_ray_order(n, origins, directions, shared_origin)
+                         ? cg_ray_order(n, origins, directions, shared_origin, threads)
                          : NULL;
     trace_job job = {bvh,     origins,   directions, t_min, t_max, offsets, order,
                      uniform, t_out, index_out, NULL,  details};
@@ -1506,7 +1506,7 @@ int32_t cg_bvh_occluded_bounds(const cg_bvh *bvh, int64_t n, const double *origi
     if (status != CG_OK || n == 0) return status;
     if (bounds != n && bounds != 1) return CG_ERR_SIZE;
     int32_t *order = bvh->sphere_count >= CG_ORDER_MIN_SPHERES
-                         ? cg_ray_order(n, origins, directions, 0)
+                         ? cg_ray_order(n, origins, directions, 0, threads)
                          : NULL;
     trace_job job = {bvh, origins, directions, t_min, t_max, NULL, order, bounds == 1 && n > 1,
                      NULL, NULL, occluded_out, {0}};

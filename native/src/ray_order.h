@@ -18,8 +18,9 @@
 /* A permutation of [0, n) (malloc'ed; the caller frees it), rays sorted by a Morton code
  * of the origin (2 bits per axis, in the batch's bounding box) and of the direction on the cube
  * [-1, 1]^3 (5 bits per axis; 7 when shared_origin, as every origin is the same). NULL when n is
- * below CG_ORDER_MIN_RAYS or memory is short: then the given order is used. */
+ * below CG_ORDER_MIN_RAYS or memory is short: then the given order is used. Made on
+ * `threads` threads (0: every core); the order is the same for any count. */
 int32_t *cg_ray_order(int64_t n, const double *origins, const double *directions,
-                      int shared_origin);
+                      int shared_origin, int32_t threads);
 
 #endif

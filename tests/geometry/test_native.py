@@ -643,6 +643,40 @@ def test_nearest_hits_write_points_normals_and_labels_in_the_traversal_pass(sphe
         bvh.close()
 
 
+def test_large_batches_sorted_on_any_thread_count_give_the_bits_of_small_ones():
+    """A batch of 140,001 rays on a large tree is sorted (``cg_ray_order``) in blocks on
+    every thread, then traced in blocks over the threads: on 1, 2, 3 and 7 threads (more
+    than the sort's blocks) nearest hits, their points, normals and labels, and
+    occlusion are bit for bit those of batches of 4,000 rays, which are traced in the
+    order given, and the same on every instruction set."""
+    rng = np.random.default_rng(47)
+    centers = rng.uniform(-10, 10, (20_000, 3))
+    radii = rng.uniform(0.02, 0.12, 20_000)
+    owner, element = rng.integers(0, 10**9, 20_000), rng.integers(0, 9, 20_000)
+    count = 140_001
+    o, d = random_rays(rng, count, 10.0)
+    t_min, t_max = np.zeros(count), np.where(rng.random(count) < 0.5, 6.0, np.inf)
+    labels = (owner, element, 3)
+    bvh = native.SphereBVH(centers, radii, 2)
+    try:
+        parts = [
+            bvh.nearest_hits(o[s], d[s], t_min[s], t_max[s], centers, labels, 1)
+            + (bvh.occluded(o[s], d[s], t_min[s], t_max[s], 1),)
+            for s in (slice(at, at + 4000) for at in range(0, count, 4000))
+        ]
+        expected = [np.concatenate(arrays) for arrays in zip(*parts, strict=True)]
+        assert 0.1 < (expected[1] >= 0).mean() < 0.9
+        for isa in native.supported_isas():
+            for threads in (1, 2, 3, 7):
+                got = on_isa(
+                    isa, bvh.nearest_hits, o, d, t_min, t_max, centers, labels, threads
+                ) + (on_isa(isa, bvh.occluded, o, d, t_min, t_max, threads=threads),)
+                for at, (want, value) in enumerate(zip(expected, got, strict=True)):
+                    assert bits(value).tobytes() == bits(want).tobytes(), (at, isa, threads)
+    finally:
+        bvh.close()
+
+
 def test_the_row_scan_gives_numpy_s_largest_magnitude_and_shortest_row():
     """``native.rows_scan``, the one pass of ray validation, against numpy's
     ``max(max, -min)`` and ``einsum``: row by row (so the order of the three squares is
