@@ -563,6 +563,45 @@ static int32_t bin_spheres(projection *p, int64_t max_global, int32_t threads,
     return CG_OK;
 }
 
+/* The working arrays of one projection, allocated and freed together: the rays' plane
+ * coordinates (X in xs[0, n), Y in xs[n, 2n)), their cell order and keys, room for the
+ * m spheres of the frustum, and what sort_rays and bin_spheres make. */
+typedef struct {
+    double *xs;
+    int32_t *order;
+    int64_t *keys;
+    int32_t *spheres;
+    int64_t *cell_start, *tile_first;
+    int32_t *entries, *globals;
+} projection_arrays;
+
+/* The arrays sized for n rays and m spheres: 1, or 0 without memory (free them still). */
+static int arrays_alloc(projection_arrays *a, int64_t n, int64_t m) {
+    *a = (projection_arrays){
+        .xs = malloc(sizeof(double) * 2 * (size_t)n),
+        .order = malloc(sizeof(int32_t) * (size_t)n),
+        .keys = malloc(sizeof(int64_t) * (size_t)n),
+        .spheres = malloc(sizeof(int32_t) * (size_t)(m ? m : 1)),
+    };
+    return a->xs && a->order && a->keys && a->spheres;
+}
+
+/* Frees a's arrays and those bin_spheres (and the parallel rays' table) gave p. */
+static void arrays_free(projection_arrays *a, projection *p) {
+    free(a->xs);
+    free(a->order);
+    free(a->keys);
+    free(a->spheres);
+    free(a->cell_start);
+    free(a->tile_first);
+    free(a->entries);
+    free(a->globals);
+    free(p->boxes);
+    free(p->counts);
+    free(p->globals_in_block);
+    free(p->table);
+}
+
 /* The rays' frame and plane rectangle; 0 when they do not suit a plane. */
 static int ray_plane(int64_t n, const double *directions, const double *t_min, int uniform,
                      const double *frame_w, projection *p, double *xs, double *ys) {
@@ -609,59 +648,43 @@ int32_t cg_shared_origin_nearest(const cg_bvh *bvh, int64_t n, const double *o,
                                  const double *t_max, int uniform, const double *frame_w,
                                  double *t_out, int64_t *index_out, int32_t threads) {
     if (n < 1 || n > INT32_MAX) return CG_ERR_UNSUITED;
-    int64_t m = bvh->sphere_count;
     projection p = {.bvh = bvh, .o = o};
-    double *xs = malloc(sizeof(double) * 2 * (size_t)n);
-    int32_t *order = malloc(sizeof(int32_t) * (size_t)n);
-    int64_t *keys = malloc(sizeof(int64_t) * (size_t)n);
+    projection_arrays work;
     int32_t status = CG_ERR_MEMORY;
-    int64_t *cell_start = NULL, *tile_first = NULL;
-    int32_t *entries = NULL, *globals = NULL, *spheres = NULL;
-    if (!xs || !order || !keys) goto done;
-    if (!ray_plane(n, directions, t_min, uniform, frame_w, &p, xs, xs + n)) {
+    if (!arrays_alloc(&work, n, bvh->sphere_count)) goto done;
+    if (!ray_plane(n, directions, t_min, uniform, frame_w, &p, work.xs, work.xs + n)) {
         status = CG_ERR_UNSUITED;
         goto done;
     }
-    cell_start = sort_rays(&p, n, xs, xs + n, keys, order);
-    if (!cell_start) goto done;
+    work.cell_start = sort_rays(&p, n, work.xs, work.xs + n, work.keys, work.order);
+    if (!work.cell_start) goto done;
     /* the spheres in the rays' frustum, their cells counted per block and tile, then
      * listed */
-    spheres = malloc(sizeof(int32_t) * (size_t)m);
-    if (!spheres) goto done;
     frustum cone;
     rays_frustum(&p, &cone);
-    p.sphere_count = frustum_spheres(bvh, o, &cone, spheres);
-    p.spheres = spheres;
+    p.sphere_count = frustum_spheres(bvh, o, &cone, work.spheres);
+    p.spheres = work.spheres;
     int64_t global_count;
-    status = bin_spheres(&p, MAX_GLOBAL, threads, &tile_first, &entries, &globals, &global_count);
+    status = bin_spheres(&p, MAX_GLOBAL, threads, &work.tile_first, &work.entries, &work.globals,
+                         &global_count);
     if (status != CG_OK) goto done;
     tile_job job = {.p = &p,
                     .directions = directions,
                     .t_min = t_min,
                     .t_max = t_max,
                     .uniform = uniform,
-                    .order = order,
-                    .cell_start = cell_start,
-                    .tile_first = tile_first,
-                    .entries = entries,
-                    .globals = globals,
+                    .order = work.order,
+                    .cell_start = work.cell_start,
+                    .tile_first = work.tile_first,
+                    .entries = work.entries,
+                    .globals = work.globals,
                     .global_count = global_count,
                     .t_out = t_out,
                     .index_out = index_out};
     cg_parallel_for(p.tiles, 8, threads, tile_block, &job);
     status = CG_OK;
 done:
-    free(xs);
-    free(order);
-    free(keys);
-    free(cell_start);
-    free(tile_first);
-    free(entries);
-    free(globals);
-    free(spheres);
-    free(p.boxes);
-    free(p.counts);
-    free(p.globals_in_block);
+    arrays_free(&work, &p);
     return status;
 }
 
@@ -783,23 +806,17 @@ int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins
     projection p = {.bvh = bvh, .parallel = 1};
     double w[3] = {d[0] / length, d[1] / length, d[2] / length};
     make_frame(w, &p.frame);
-    int64_t m = bvh->sphere_count;
-    double *xs = malloc(sizeof(double) * 2 * (size_t)n);
-    int32_t *order = malloc(sizeof(int32_t) * (size_t)n);
-    int64_t *keys = malloc(sizeof(int64_t) * (size_t)n);
-    int32_t *spheres = malloc(sizeof(int32_t) * (size_t)(m ? m : 1));
+    projection_arrays work;
     int32_t status = CG_ERR_MEMORY;
-    int64_t *cell_start = NULL, *tile_first = NULL;
-    int32_t *entries = NULL, *globals = NULL;
-    if (!xs || !order || !keys || !spheres) goto done;
+    if (!arrays_alloc(&work, n, bvh->sphere_count)) goto done;
     /* the origins' plane coordinates and rectangle, and the largest |o| and |C| */
     double x_low = INFINITY, x_high = -INFINITY, y_low = INFINITY, y_high = -INFINITY;
     double reach_o = 0.0, reach_c = 0.0;
     for (int64_t i = 0; i < n; ++i) {
         const double *o = origins + 3 * i;
         double x = dot3(o, p.frame.u), y = dot3(o, p.frame.v);
-        xs[i] = x;
-        xs[n + i] = y;
+        work.xs[i] = x;
+        work.xs[n + i] = y;
         x_low = fmin(x_low, x);
         x_high = fmax(x_high, x);
         y_low = fmin(y_low, y);
@@ -825,8 +842,8 @@ int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins
     }
     p.spread2 = 1e-9 * (reach * reach);
     plane_grid(&p, n, x_low, x_high, y_low, y_high);
-    cell_start = sort_rays(&p, n, xs, xs + n, keys, order);
-    if (!cell_start) goto done;
+    work.cell_start = sort_rays(&p, n, work.xs, work.xs + n, work.keys, work.order);
+    if (!work.cell_start) goto done;
     /* the rays' summed-area table over the cells */
     int64_t row = p.columns + 1;
     p.table = calloc((size_t)(row * (p.rows + 1)), sizeof(int64_t));
@@ -834,7 +851,7 @@ int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins
     for (int64_t y = 0; y < p.rows; ++y)
         for (int64_t x = 0, line = 0; x < p.columns; ++x) {
             int64_t key = cell_key(&p, x, y);
-            line += cell_start[key + 1] - cell_start[key];
+            line += work.cell_start[key + 1] - work.cell_start[key];
             p.table[(y + 1) * row + x + 1] = p.table[y * row + x + 1] + line;
         }
     /* the spheres of the leaves whose boxes, grown by the discs' inflation, meet the
@@ -853,11 +870,11 @@ int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins
     prism.offset[2] = y_low - y_margin;
     prism.offset[3] = -y_high - y_margin;
     double zero[3] = {0.0, 0.0, 0.0};
-    p.sphere_count = frustum_spheres(bvh, zero, &prism, spheres);
-    p.spheres = spheres;
+    p.sphere_count = frustum_spheres(bvh, zero, &prism, work.spheres);
+    p.spheres = work.spheres;
     int64_t global_count;
-    status = bin_spheres(&p, MAX_PARALLEL_GLOBAL, threads, &tile_first, &entries, &globals,
-                         &global_count);
+    status = bin_spheres(&p, MAX_PARALLEL_GLOBAL, threads, &work.tile_first, &work.entries,
+                         &work.globals, &global_count);
     if (status != CG_OK) goto done;
     parallel_job job = {.p = &p,
                         .origins = origins,
@@ -866,28 +883,17 @@ int32_t cg_parallel_occluded(const cg_bvh *bvh, int64_t n, const double *origins
                         .t_max = t_max,
                         .a = a,
                         .behind_margin = 1e-6 * reach,
-                        .order = order,
-                        .cell_start = cell_start,
-                        .tile_first = tile_first,
-                        .entries = entries,
-                        .globals = globals,
+                        .order = work.order,
+                        .cell_start = work.cell_start,
+                        .tile_first = work.tile_first,
+                        .entries = work.entries,
+                        .globals = work.globals,
                         .global_count = global_count,
                         .occluded_out = occluded_out};
     cg_parallel_for(p.tiles, 8, threads, parallel_tiles, &job);
     status = CG_OK;
 done:
-    free(xs);
-    free(order);
-    free(keys);
-    free(spheres);
-    free(cell_start);
-    free(tile_first);
-    free(entries);
-    free(globals);
-    free(p.boxes);
-    free(p.counts);
-    free(p.globals_in_block);
-    free(p.table);
+    arrays_free(&work, &p);
     return status;
 }
 
