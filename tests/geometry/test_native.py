@@ -660,17 +660,20 @@ def test_large_batches_sorted_on_any_thread_count_give_the_bits_of_small_ones():
     bvh = native.SphereBVH(centers, radii, 2)
     try:
         parts = [
-            bvh.nearest_hits(o[s], d[s], t_min[s], t_max[s], centers, labels, 1)
-            + (bvh.occluded(o[s], d[s], t_min[s], t_max[s], 1),)
+            (
+                *bvh.nearest_hits(o[s], d[s], t_min[s], t_max[s], centers, labels, 1),
+                bvh.occluded(o[s], d[s], t_min[s], t_max[s], 1),
+            )
             for s in (slice(at, at + 4000) for at in range(0, count, 4000))
         ]
         expected = [np.concatenate(arrays) for arrays in zip(*parts, strict=True)]
         assert 0.1 < (expected[1] >= 0).mean() < 0.9
         for isa in native.supported_isas():
             for threads in (1, 2, 3, 7):
-                got = on_isa(
-                    isa, bvh.nearest_hits, o, d, t_min, t_max, centers, labels, threads
-                ) + (on_isa(isa, bvh.occluded, o, d, t_min, t_max, threads=threads),)
+                got = (
+                    *on_isa(isa, bvh.nearest_hits, o, d, t_min, t_max, centers, labels, threads),
+                    on_isa(isa, bvh.occluded, o, d, t_min, t_max, threads=threads),
+                )
                 for at, (want, value) in enumerate(zip(expected, got, strict=True)):
                     assert bits(value).tobytes() == bits(want).tobytes(), (at, isa, threads)
     finally:
