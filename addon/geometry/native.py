@@ -87,7 +87,7 @@ _SIGNATURES = {
     "cg_bvh_occluded": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
     "cg_bvh_occluded_bounds": (_i32, [ctypes.c_void_p, *_BOUNDED_RAYS, _uint8_p, _i32]),
     "cg_bvh_occluded_parallel": (_i32, [ctypes.c_void_p, *_RAYS, _uint8_p, _i32]),
-    "cg_rows_scan": (_i32, [_i64, _double_p, _double_p, _double_p]),
+    "cg_rows_scan": (_i32, [_i64, _double_p, _double_p, _double_p, _i32]),
     "cg_quadrics_nearest": (_i32, [*_RAYS, _i64, _double_p, _double_p, _int64_p, _i32]),
     "cg_bvh_closest": (_i32, [ctypes.c_void_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
     "cg_ellipsoids_closest": (_i32, [_i64, _double_p, _i64, _double_p, *_CLOSEST_OUT, _i32]),
@@ -970,17 +970,22 @@ def all_hits_rays_spheres(
     return offsets, t, index, entering.view(bool)
 
 
-def rows_scan(rows) -> tuple[float, float] | None:
+def rows_scan(rows, threads=1) -> tuple[float, float] | None:
     """``(largest magnitude, smallest squared row length)`` of ``rows (N, 3)`` in one pass
-    (NaN, NaN when a value is NaN), as :func:`.rays.prepare_rays` checks them; None when
-    the library is not loaded or ``rows`` is not a C-contiguous float64 array."""
+    (NaN, NaN when a value is NaN), as :func:`.rays.prepare_rays` checks them, large
+    arrays on ``threads`` threads (a positive int; the same answer); None when the library
+    is not loaded or ``rows`` is not a C-contiguous float64 array."""
     library = load()
     if library is None or not (rows.dtype == np.float64 and rows.flags.c_contiguous):
         return None
     largest, shortest = ctypes.c_double(), ctypes.c_double()
     _check(
         library.cg_rows_scan(
-            len(rows), _pointer(rows, _double_p), ctypes.byref(largest), ctypes.byref(shortest)
+            len(rows),
+            _pointer(rows, _double_p),
+            ctypes.byref(largest),
+            ctypes.byref(shortest),
+            threads,
         )
     )
     return largest.value, shortest.value

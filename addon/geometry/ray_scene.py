@@ -307,9 +307,10 @@ class RayScene:
 
     def _rays(self, origins, directions, t_min, t_max, threads):
         """The validated query: ``(origins, directions, t_min, t_max, threads, single)``."""
-        origins, directions, single = prepare_rays(origins, directions)
+        threads = native.thread_count(threads)
+        origins, directions, single = prepare_rays(origins, directions, threads)
         t_min, t_max = _interval(t_min, t_max, len(origins))
-        return origins, directions, t_min, t_max, native.thread_count(threads), single
+        return origins, directions, t_min, t_max, threads, single
 
     # --- queries ----------------------------------------------------------------------
 

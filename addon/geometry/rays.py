@@ -130,13 +130,16 @@ def nearest_in_blocks(ray_count: int, element_count: int, pair_t, pairs_per_bloc
     return best_t, best_index
 
 
-def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
+def prepare_rays(origins, directions, threads: int = 1) -> tuple[np.ndarray, np.ndarray, bool]:
     """Normalise ray input: ``(origins, directions, single)``.
 
     Parameters
     ----------
     origins, directions : array_like, shape (3,) or (N, 3)
         Broadcast against each other (one origin with many directions and the reverse).
+    threads : int
+        Threads of the native backend's scan of large arrays (checked already); the
+        checks decide the same on any count.
 
     Returns
     -------
@@ -164,7 +167,7 @@ def prepare_rays(origins, directions) -> tuple[np.ndarray, np.ndarray, bool]:
     # on the native backend that one pass also gives the shortest squared row
     named = ((origins, "ray origin"), (directions, "ray direction"))
     native_backend = backend() == "native"
-    scans = [native.rows_scan(array) if native_backend else None for array, _ in named]
+    scans = [native.rows_scan(array, threads) if native_backend else None for array, _ in named]
     largest = [
         largest_magnitude(array) if scan is None else scan[0]
         for (array, _), scan in zip(named, scans, strict=True)

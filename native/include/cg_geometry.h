@@ -115,9 +115,10 @@ CG_API int32_t cg_spheres_occluded_brute(int64_t n, const double *origins,
 /* The checks of n rows (x, y, z) of ray input in one pass: *largest_out the largest
  * magnitude (NaN when a value is NaN, 0 for none), *shortest_out the smallest squared
  * row length (x x + z z) + y y, numpy's einsum order (NaN when a value is NaN, inf for
- * none). */
+ * none). Large arrays are scanned on `threads` threads (0: every core), the same answer
+ * for any count. */
 CG_API int32_t cg_rows_scan(int64_t n, const double *rows, double *largest_out,
-                            double *shortest_out);
+                            double *shortest_out, int32_t threads);
 
 /* Points o + t d and unit outward normals of chosen hits (t, index as the nearest-hit
  * functions leave them); NaN rows where index < 0. index values must be < m. */

@@ -684,7 +684,8 @@ def test_the_row_scan_gives_numpy_s_largest_magnitude_and_shortest_row():
     """``native.rows_scan``, the one pass of ray validation, against numpy's
     ``max(max, -min)`` and ``einsum``: row by row (so the order of the three squares is
     numpy's on every row), over arrays with a tail of 1-3 rows, with squares that
-    underflow, NaN, infinities, one row and none; None for what it cannot read."""
+    underflow, NaN, infinities, one row and none, and arrays scanned in blocks over
+    several threads; None for what it cannot read."""
     from addon.geometry.tolerances import largest_magnitude
 
     def reference(rows):
@@ -714,6 +715,17 @@ def test_the_row_scan_gives_numpy_s_largest_magnitude_and_shortest_row():
             assert np.isnan(got[0]) if np.isnan(value) else got[0] == np.inf
     assert native.rows_scan(np.asfortranarray(rows)) is None
     assert native.rows_scan(np.ones((4, 3), dtype=np.float32)) is None
+    # arrays of several blocks, scanned on 1, 2, 3 and 7 threads (more than the blocks)
+    large = rng.normal(size=(200_001, 3))
+    large[123_457] = (1e-200, 0.0, 3e-201)  # the shortest row, in the second block
+    large[199_999, 2] = -7e60  # the largest magnitude, in the last block
+    assert same(native.rows_scan(large), reference(large))
+    for threads in (2, 3, 7):
+        assert same(native.rows_scan(large, threads), reference(large)), threads
+        for value in (np.nan, np.inf):
+            bad = large.copy()
+            bad[150_000, 1] = value
+            assert same(native.rows_scan(bad, threads), reference(bad)), (value, threads)
 
 
 # --- any hit --------------------------------------------------------------------------
@@ -910,9 +922,9 @@ def test_c_entry_points_check_sizes_and_pointers():
     assert library.cg_bvh_build_threads(1, null, null, 2) is None
     assert library.cg_quadrics_nearest(2, null, null, null, null, -5, null, null, None, 1) == -1
     value = ctypes.c_double()
-    assert library.cg_rows_scan(-1, null, ctypes.byref(value), ctypes.byref(value)) == -1
-    assert library.cg_rows_scan(1, null, ctypes.byref(value), ctypes.byref(value)) == -2
-    assert library.cg_rows_scan(0, null, ctypes.byref(value), None) == -2
+    assert library.cg_rows_scan(-1, null, ctypes.byref(value), ctypes.byref(value), 2) == -1
+    assert library.cg_rows_scan(1, null, ctypes.byref(value), ctypes.byref(value), 2) == -2
+    assert library.cg_rows_scan(0, null, ctypes.byref(value), None, 1) == -2
     one = np.zeros((1, 3))
     t, index = np.array([1.0]), np.array([7], dtype=np.int64)  # index beyond the spheres
     point = np.empty((1, 3))
