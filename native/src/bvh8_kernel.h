@@ -270,129 +270,187 @@ static KERNEL_INLINE int leaf8(const leaf_ray *ray, int64_t first, int64_t count
     return 0;
 }
 
-/* The traversal behind every query: nearest hit (the limit shrinks to the best t found),
- * any hit (stops at the first), or every leaf the ray's interval meets (visit). */
+/* One ray's traversal in progress: its ray in both forms, its limit (the best t found,
+ * for a nearest hit, as a float rounded up and as a stack key), its stack and the node
+ * it visits next. A run keeps several in flight (RAYS_IN_FLIGHT). */
+typedef struct {
+    ray8 ray;
+    leaf_ray leaf;
+    __m256 t_low, limit_lanes;
+    double limit;
+    int32_t limit_key;
+    uint32_t node;
+    int64_t top;
+    int32_t stack_key[STACK8_MAX];
+    uint32_t stack_node[STACK8_MAX];
+} walk8;
+
+/* How a tree is walked, the same for each of its rays. */
+typedef struct {
+    const cg_bvh *bvh;
+    unsigned leaves_now;
+    int one_child_jumps;
+    __m256 leaves_lanes;
+    cg_leaf_fn visit;
+    void *context;
+} tree8;
+
+static KERNEL_INLINE tree8 tree8_setup(const cg_bvh *bvh, cg_leaf_fn visit, void *context,
+                                       int mode) {
+    tree8 tree = {bvh, bvh->sphere_count < LEAVES_AT_ONCE_MAX ? 0xFFu : 0u,
+                  /* a node with one hit child goes straight to it, except for occlusion
+                   * on trees that stay in cache, where the branch costs more than the
+                   * push and pop (4 % on 1,000 spheres; 7 % slower on 100,000) */
+                  mode != MODE_ANY || bvh->sphere_count >= CG_ORDER_MIN_SPHERES,
+                  _mm256_setzero_ps(), visit, context};
+    tree.leaves_lanes = _mm256_castsi256_ps(_mm256_set1_epi32(tree.leaves_now ? -1 : 0));
+    return tree;
+}
+
+/* The limit lowered to the best t found, where a leaf found a nearer hit. */
+static KERNEL_INLINE void lower_limit(walk8 *walk) {
+    if (*walk->leaf.best_t < walk->limit) {
+        walk->limit = *walk->leaf.best_t;
+        float limit_up = round_up(walk->limit);
+        walk->limit_lanes = _mm256_set1_ps(limit_up);
+        walk->limit_key = sortable_one(limit_up) | 7;
+    }
+}
+
+static KERNEL_INLINE void walk8_start(walk8 *walk, const cg_bvh *bvh, const double *o,
+                                      const double *d, double t_min, double t_max,
+                                      const cg_offset *offsets, double *best_t,
+                                      int64_t *best_index, int mode) {
+    ray8_setup(o, d, &walk->ray);
+    double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+    walk->leaf = (leaf_ray){bvh, o, d, a, t_min, t_max, offsets, best_t, best_index,
+                            {_mm256_set1_pd(o[0]), _mm256_set1_pd(o[1]), _mm256_set1_pd(o[2])},
+                            {_mm256_set1_pd(d[0]), _mm256_set1_pd(d[1]), _mm256_set1_pd(d[2])},
+                            _mm256_set1_pd(a)};
+    walk->t_low = _mm256_set1_ps(float_at_or_below(t_min));
+    walk->limit = mode == MODE_NEAREST && *best_t < t_max ? *best_t : t_max;
+    float limit_up = float_at_or_above(walk->limit);
+    walk->limit_lanes = _mm256_set1_ps(limit_up);
+    /* a waiting child is dropped when its key, less its slot bits, exceeds the limit's */
+    walk->limit_key = sortable_one(limit_up) | 7;
+    walk->top = 0;
+    walk->node = 0;
+}
+
+/* What walk8_step returns while the ray has more to visit. */
+#define WALKING (-1)
+
+/* One step of the traversal behind every query: nearest hit (the limit shrinks to the
+ * best t found), any hit (stops at the first), or every leaf the ray's interval meets
+ * (visit). The step visits the walk's node (a leaf, or an inner node with its hit
+ * leaves) and goes on to a child or pops the stack: WALKING while the ray goes on, else
+ * the query's result (1 for an any hit, a visit's stop value, or 0). */
+static KERNEL_INLINE int walk8_step(const tree8 *tree, walk8 *walk, int mode) {
+    const cg_bvh *bvh = tree->bvh;
+    uint32_t node = walk->node;
+    if (node & CG_LEAF) {
+        int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
+        if (mode == MODE_VISIT) {
+            int stop = tree->visit(tree->context, first, count);
+            if (stop) return stop;
+        } else if (leaf8(&walk->leaf, first, count, mode)) {
+            return 1;
+        } else if (mode == MODE_NEAREST) {
+            lower_limit(walk);
+        }
+    } else {
+        const cg_node8 *inner = &bvh->nodes8[node];
+        CG_PROFILE_ADD(cg_profile_nodes, 1);
+        __m256 entry, meets;
+        unsigned mask = slab8(inner, &walk->ray, walk->t_low, walk->limit_lanes, &entry, &meets);
+        /* on trees up to LEAVES_AT_ONCE_MAX, the hit leaves are tested at once (their
+         * slots have the sign bit set), nearest or not: that spares the stack and the
+         * leaf-or-node branch for them; the inner children go on as below. On larger
+         * trees the leaves wait on the stack, prefetched, like the rest */
+        unsigned leaves = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
+                              _mm256_load_si256((const __m256i *)inner->child))) &
+                          mask & tree->leaves_now;
+        if (leaves) {
+            mask &= ~leaves;
+            for (; leaves; leaves &= leaves - 1) {
+                uint32_t child = inner->child[__builtin_ctz(leaves)];
+                int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
+                if (mode == MODE_VISIT) {
+                    int stop = tree->visit(tree->context, first, count);
+                    if (stop) return stop;
+                } else if (leaf8(&walk->leaf, first, count, mode)) {
+                    return 1;
+                }
+            }
+            if (mode == MODE_NEAREST) lower_limit(walk);
+        }
+        if (mask) {
+            if (tree->one_child_jumps && !(mask & (mask - 1))) { /* no order, no stack */
+                walk->node = inner->child[__builtin_ctz(mask)];
+                return WALKING;
+            }
+            /* else: the nearest goes next (for a nearest hit; else the first), the
+             * others onto the stack in slot order, with their keys, in one store each;
+             * no branch on how many */
+            const __m256i slot_bits = _mm256_set1_epi32(7);
+            __m256i children = _mm256_load_si256((const __m256i *)inner->child);
+            int count = __builtin_popcount(mask), next = __builtin_ctz(mask);
+            __m256i keys = _mm256_setzero_si256();
+            if (mode == MODE_NEAREST) {
+                keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)),
+                                       _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+                /* misses and the leaves tested above (their slots have the sign bit)
+                 * get the largest key */
+                __m256 tested = _mm256_and_ps(_mm256_castsi256_ps(children), tree->leaves_lanes);
+                __m256 not_inner = _mm256_or_ps(
+                    _mm256_xor_ps(meets, _mm256_castsi256_ps(_mm256_set1_epi32(-1))), tested);
+                keys = _mm256_castps_si256(
+                    _mm256_blendv_ps(_mm256_castsi256_ps(keys),
+                                     _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)), not_inner));
+                next = nearest_slot(keys);
+            }
+            uint32_t others = set_slots[mask & ~(1u << next)];
+            __m256i order = _mm256_and_si256(
+                _mm256_srlv_epi32(_mm256_set1_epi32((int)others),
+                                  _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21)),
+                slot_bits);
+            int64_t top = walk->top;
+            if (mode == MODE_NEAREST)
+                _mm256_storeu_si256((__m256i *)(walk->stack_key + top),
+                                    _mm256_permutevar8x32_epi32(keys, order));
+            _mm256_storeu_si256((__m256i *)(walk->stack_node + top),
+                                _mm256_permutevar8x32_epi32(children, order));
+            /* the waiting children load while the next one is visited (on the largest
+             * trees only: see LEAVES_AT_ONCE_MAX) */
+            if (!tree->leaves_now)
+                for (int64_t j = top; j < top + count - 1; ++j)
+                    prefetch8(bvh, walk->stack_node[j]);
+            walk->top = top + count - 1;
+            walk->node = inner->child[next];
+            return WALKING;
+        }
+    }
+    /* the nearest waiting child that can still hold a hit within the limit */
+    /* (only a nearest-hit query moves its limit: the others keep every child) */
+    int64_t top = walk->top;
+    while (mode == MODE_NEAREST && top > 0 && walk->stack_key[top - 1] > walk->limit_key) --top;
+    if (top == 0) return 0;
+    walk->node = walk->stack_node[--top];
+    walk->top = top;
+    return WALKING;
+}
+
+/* One ray's whole traversal. */
 static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const double *d,
                                    double t_min, double t_max, const cg_offset *offsets,
                                    double *best_t, int64_t *best_index, cg_leaf_fn visit,
                                    void *context, int mode) {
-    ray8 ray;
-    ray8_setup(o, d, &ray);
-    double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
-    leaf_ray leaf = {bvh, o, d, a, t_min, t_max, offsets, best_t, best_index,
-                     {_mm256_set1_pd(o[0]), _mm256_set1_pd(o[1]), _mm256_set1_pd(o[2])},
-                     {_mm256_set1_pd(d[0]), _mm256_set1_pd(d[1]), _mm256_set1_pd(d[2])},
-                     _mm256_set1_pd(a)};
-    __m256 t_low = _mm256_set1_ps(float_at_or_below(t_min));
-    double limit = mode == MODE_NEAREST && *best_t < t_max ? *best_t : t_max;
-    float limit_up = float_at_or_above(limit);
-    __m256 limit_lanes = _mm256_set1_ps(limit_up);
-    /* a waiting child is dropped when its key, less its slot bits, exceeds the limit's */
-    int32_t limit_key = sortable_one(limit_up) | 7;
-    const __m256i slots = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
-    const __m256i slot_bits = _mm256_set1_epi32(7);
-    const __m256i slot_shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
-    int32_t stack_key[STACK8_MAX];
-    uint32_t stack_node[STACK8_MAX];
-    int64_t top = 0;
-    uint32_t node = 0;
-    unsigned leaves_now = bvh->sphere_count < LEAVES_AT_ONCE_MAX ? 0xFFu : 0u;
-    /* a node with one hit child goes straight to it, except for occlusion on trees that
-     * stay in cache, where the branch costs more than the push and pop (4 % on 1,000
-     * spheres; 7 % slower on 100,000) */
-    int one_child_jumps = mode != MODE_ANY || bvh->sphere_count >= CG_ORDER_MIN_SPHERES;
-    const __m256 leaves_lanes = _mm256_castsi256_ps(_mm256_set1_epi32(leaves_now ? -1 : 0));
-    for (;;) {
-        if (node & CG_LEAF) {
-            int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
-            if (mode == MODE_VISIT) {
-                int stop = visit(context, first, count);
-                if (stop) return stop;
-            } else if (leaf8(&leaf, first, count, mode)) {
-                return 1;
-            } else if (mode == MODE_NEAREST && *best_t < limit) {
-                limit = *best_t;
-                limit_up = round_up(limit);
-                limit_lanes = _mm256_set1_ps(limit_up);
-                limit_key = sortable_one(limit_up) | 7;
-            }
-        } else {
-            const cg_node8 *inner = &bvh->nodes8[node];
-            CG_PROFILE_ADD(cg_profile_nodes, 1);
-            __m256 entry, meets;
-            unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
-            /* on trees up to LEAVES_AT_ONCE_MAX, the hit leaves are tested at once (their
-             * slots have the sign bit set), nearest or not: that spares the stack and
-             * the leaf-or-node branch for them; the inner children go on as below. On
-             * larger trees the leaves wait on the stack, prefetched, like the rest */
-            unsigned leaves = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
-                                  _mm256_load_si256((const __m256i *)inner->child))) &
-                              mask & leaves_now;
-            if (leaves) {
-                mask &= ~leaves;
-                for (; leaves; leaves &= leaves - 1) {
-                    uint32_t child = inner->child[__builtin_ctz(leaves)];
-                    int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
-                    if (mode == MODE_VISIT) {
-                        int stop = visit(context, first, count);
-                        if (stop) return stop;
-                    } else if (leaf8(&leaf, first, count, mode)) {
-                        return 1;
-                    }
-                }
-                if (mode == MODE_NEAREST && *best_t < limit) {
-                    limit = *best_t;
-                    limit_up = round_up(limit);
-                    limit_lanes = _mm256_set1_ps(limit_up);
-                    limit_key = sortable_one(limit_up) | 7;
-                }
-            }
-            if (mask) {
-                if (one_child_jumps && !(mask & (mask - 1))) { /* no order, no stack */
-                    node = inner->child[__builtin_ctz(mask)];
-                    continue;
-                }
-                /* else: the nearest goes next (for a nearest hit; else the first),
-                 * the others onto the stack in slot order, with their keys, in one store
-                 * each; no branch on how many */
-                __m256i children = _mm256_load_si256((const __m256i *)inner->child);
-                int count = __builtin_popcount(mask), next = __builtin_ctz(mask);
-                __m256i keys = _mm256_setzero_si256();
-                if (mode == MODE_NEAREST) {
-                    keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)), slots);
-                    /* misses and the leaves tested above (their slots have the sign
-                     * bit) get the largest key */
-                    __m256 tested = _mm256_and_ps(_mm256_castsi256_ps(children), leaves_lanes);
-                    __m256 not_inner = _mm256_or_ps(
-                        _mm256_xor_ps(meets, _mm256_castsi256_ps(_mm256_set1_epi32(-1))), tested);
-                    keys = _mm256_castps_si256(_mm256_blendv_ps(
-                        _mm256_castsi256_ps(keys),
-                        _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)), not_inner));
-                    next = nearest_slot(keys);
-                }
-                uint32_t others = set_slots[mask & ~(1u << next)];
-                __m256i order = _mm256_and_si256(
-                    _mm256_srlv_epi32(_mm256_set1_epi32((int)others), slot_shifts), slot_bits);
-                if (mode == MODE_NEAREST)
-                    _mm256_storeu_si256((__m256i *)(stack_key + top),
-                                        _mm256_permutevar8x32_epi32(keys, order));
-                _mm256_storeu_si256((__m256i *)(stack_node + top),
-                                    _mm256_permutevar8x32_epi32(children, order));
-                /* the waiting children load while the next one is visited (on the
-                 * largest trees only: see LEAVES_AT_ONCE_MAX) */
-                if (!leaves_now)
-                    for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
-                top += count - 1;
-                node = inner->child[next];
-                continue;
-            }
-        }
-        /* the nearest waiting child that can still hold a hit within the limit */
-        /* (only a nearest-hit query moves its limit: the others keep every child) */
-        while (mode == MODE_NEAREST && top > 0 && stack_key[top - 1] > limit_key) --top;
-        if (top == 0) return 0;
-        node = stack_node[--top];
-    }
+    tree8 tree = tree8_setup(bvh, visit, context, mode);
+    walk8 walk;
+    walk8_start(&walk, bvh, o, d, t_min, t_max, offsets, best_t, best_index, mode);
+    int result;
+    while ((result = walk8_step(&tree, &walk, mode)) == WALKING) continue;
+    return result;
 }
 
 static void trace_nearest8(const cg_bvh *bvh, const double *o, const double *d, double t_min,
@@ -413,28 +471,84 @@ static void visit8(const cg_bvh *bvh, const double *o, const double *d, double t
     traverse8(bvh, o, d, t_min, t_max, NULL, NULL, NULL, visit, context, MODE_VISIT);
 }
 
+#ifndef RAYS_IN_FLIGHT
+#define RAYS_IN_FLIGHT 4
+#endif
+
+/* Starts the walk of ray `at` of a run (order[at] where order is given): a nearest hit
+ * starts from none in t_out and index_out; an any hit keeps no best. Returns the ray. */
+static KERNEL_INLINE int64_t start_ray(walk8 *walk, const cg_bvh *bvh, int64_t at,
+                                       const int32_t *order, const double *origins,
+                                       const double *directions, const double *t_min,
+                                       const double *t_max, double *t_out, int64_t *index_out,
+                                       int mode) {
+    int64_t i = order ? order[at] : at;
+    double *best_t = NULL;
+    int64_t *best_index = NULL;
+    if (mode == MODE_NEAREST) {
+        best_t = &t_out[i];
+        best_index = &index_out[i];
+        *best_t = INFINITY;
+        *best_index = -1;
+    }
+    walk8_start(walk, bvh, origins + 3 * i, directions + 3 * i, t_min[i], t_max[i], NULL,
+                best_t, best_index, mode);
+    return i;
+}
+
+/* The rays [begin, end) of a run (through order[] unless it is NULL), RAYS_IN_FLIGHT
+ * at a time, one step of each in turn, so the core overlaps their dependency chains
+ * (node load, slab test, branch, next load, and a leaf's float64 arithmetic); a ray
+ * that finishes gives its slot to the run's next ray. Each ray runs exactly its own
+ * operations, so the results are those of one ray at a time: nearest hits into t_out
+ * and index_out, or any hits into occluded_out. */
+static KERNEL_INLINE void run8(const cg_bvh *bvh, int64_t begin, int64_t end,
+                               const int32_t *order, const double *origins,
+                               const double *directions, const double *t_min,
+                               const double *t_max, double *t_out, int64_t *index_out,
+                               uint8_t *occluded_out, int mode) {
+    tree8 tree = tree8_setup(bvh, NULL, NULL, mode);
+    walk8 storage[RAYS_IN_FLIGHT], *walks[RAYS_IN_FLIGHT];
+    int64_t ray_of[RAYS_IN_FLIGHT];
+    int live = 0;
+    int64_t at = begin;
+    for (; live < RAYS_IN_FLIGHT && at < end; ++live, ++at) {
+        walks[live] = &storage[live];
+        ray_of[live] = start_ray(walks[live], bvh, at, order, origins, directions, t_min,
+                                 t_max, t_out, index_out, mode);
+    }
+    while (live) {
+        for (int slot = 0; slot < live; ++slot) {
+            int result = walk8_step(&tree, walks[slot], mode);
+            if (result == WALKING) continue;
+            if (mode == MODE_ANY) occluded_out[ray_of[slot]] = (uint8_t)result;
+            if (at < end) {
+                ray_of[slot] = start_ray(walks[slot], bvh, at++, order, origins, directions,
+                                         t_min, t_max, t_out, index_out, mode);
+                continue;
+            }
+            /* no ray left to start: the last walk in flight takes the slot */
+            walk8 *done = walks[slot];
+            walks[slot] = walks[--live];
+            ray_of[slot] = ray_of[live];
+            walks[live] = done;
+            --slot;
+        }
+    }
+}
+
 static void nearest_run8(const cg_bvh *bvh, int64_t count, const double *origins,
                          const double *directions, const double *t_min, const double *t_max,
                          double *t_out, int64_t *index_out) {
-    for (int64_t i = 0; i < count; ++i) {
-        t_out[i] = INFINITY;
-        index_out[i] = -1;
-        traverse8(bvh, origins + 3 * i, directions + 3 * i, t_min[i], t_max[i], NULL, &t_out[i],
-                  &index_out[i], NULL, NULL, MODE_NEAREST);
-    }
+    run8(bvh, 0, count, NULL, origins, directions, t_min, t_max, t_out, index_out, NULL,
+         MODE_NEAREST);
 }
 
 static void occluded_run8(const cg_bvh *bvh, int64_t begin, int64_t end, const int32_t *order,
                           const double *origins, const double *directions, const double *t_min,
                           const double *t_max, uint8_t *occluded_out) {
-    for (int64_t at = begin; at < end; ++at) {
-        int64_t i = order ? order[at] : at;
-        double best_t = INFINITY;
-        int64_t best_index = -1;
-        occluded_out[i] = (uint8_t)traverse8(bvh, origins + 3 * i, directions + 3 * i, t_min[i],
-                                             t_max[i], NULL, &best_t, &best_index, NULL, NULL,
-                                             MODE_ANY);
-    }
+    run8(bvh, begin, end, order, origins, directions, t_min, t_max, NULL, NULL, occluded_out,
+         MODE_ANY);
 }
 
 /* Rows 4k..4k+3 of an (n, 3) array (12 doubles from `rows`) as x, y, z lanes, and back. */
