@@ -340,12 +340,40 @@ static KERNEL_INLINE void walk8_start(walk8 *walk, const cg_bvh *bvh, const doub
 /* What walk8_step returns while the ray has more to visit. */
 #define WALKING (-1)
 
-/* One step of the traversal behind every query: nearest hit (the limit shrinks to the
- * best t found), any hit (stops at the first), or every leaf the ray's interval meets
- * (visit). The step visits the walk's node (a leaf, or an inner node with its hit
- * leaves) and goes on to a child or pops the stack: WALKING while the ray goes on, else
- * the query's result (1 for an any hit, a visit's stop value, or 0). */
-static KERNEL_INLINE int walk8_step(const tree8 *tree, walk8 *walk, int mode) {
+/* A walk's node tested: the slab test's entries, lanes met and their mask (an inner
+ * node), and the hit leaves among them. */
+typedef struct {
+    __m256 entry, meets;
+    unsigned mask, leaves;
+} node_test;
+
+/* The first half of a step, without a data-dependent branch: the slab test of the
+ * walk's node if it is an inner node. A run tests the nodes of all its walks before it
+ * takes any branch on a result, so a mispredicted branch of one ray does not throw
+ * away the other rays' node loads and slab tests. */
+static KERNEL_INLINE void walk8_test(const tree8 *tree, const walk8 *walk, node_test *test) {
+    uint32_t node = walk->node;
+    if (node & CG_LEAF) return;
+    const cg_node8 *inner = &tree->bvh->nodes8[node];
+    CG_PROFILE_ADD(cg_profile_nodes, 1);
+    test->mask = slab8(inner, &walk->ray, walk->t_low, walk->limit_lanes, &test->entry,
+                       &test->meets);
+    /* on trees up to LEAVES_AT_ONCE_MAX, the hit leaves are tested at once (their slots
+     * have the sign bit set), nearest or not: that spares the stack and the leaf-or-node
+     * branch for them; the inner children go on as below. On larger trees the leaves
+     * wait on the stack, prefetched, like the rest */
+    test->leaves = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
+                       _mm256_load_si256((const __m256i *)inner->child))) &
+                   test->mask & tree->leaves_now;
+}
+
+/* The second half of a step of the traversal behind every query: nearest hit (the
+ * limit shrinks to the best t found), any hit (stops at the first), or every leaf the
+ * ray's interval meets (visit). It visits the walk's leaf, or the hit leaves of its
+ * tested inner node, and goes on to a child or pops the stack: WALKING while the ray
+ * goes on, else the query's result (1 for an any hit, a visit's stop value, or 0). */
+static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_test *test,
+                                   int mode) {
     const cg_bvh *bvh = tree->bvh;
     uint32_t node = walk->node;
     if (node & CG_LEAF) {
@@ -360,16 +388,8 @@ static KERNEL_INLINE int walk8_step(const tree8 *tree, walk8 *walk, int mode) {
         }
     } else {
         const cg_node8 *inner = &bvh->nodes8[node];
-        CG_PROFILE_ADD(cg_profile_nodes, 1);
-        __m256 entry, meets;
-        unsigned mask = slab8(inner, &walk->ray, walk->t_low, walk->limit_lanes, &entry, &meets);
-        /* on trees up to LEAVES_AT_ONCE_MAX, the hit leaves are tested at once (their
-         * slots have the sign bit set), nearest or not: that spares the stack and the
-         * leaf-or-node branch for them; the inner children go on as below. On larger
-         * trees the leaves wait on the stack, prefetched, like the rest */
-        unsigned leaves = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
-                              _mm256_load_si256((const __m256i *)inner->child))) &
-                          mask & tree->leaves_now;
+        __m256 entry = test->entry, meets = test->meets;
+        unsigned mask = test->mask, leaves = test->leaves;
         if (leaves) {
             mask &= ~leaves;
             for (; leaves; leaves &= leaves - 1) {
@@ -440,6 +460,13 @@ static KERNEL_INLINE int walk8_step(const tree8 *tree, walk8 *walk, int mode) {
     return WALKING;
 }
 
+/* One step of a walk: its node tested, then acted on. */
+static KERNEL_INLINE int walk8_step(const tree8 *tree, walk8 *walk, int mode) {
+    node_test test;
+    walk8_test(tree, walk, &test);
+    return walk8_act(tree, walk, &test, mode);
+}
+
 /* One ray's whole traversal. */
 static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const double *d,
                                    double t_min, double t_max, const cg_offset *offsets,
@@ -472,7 +499,7 @@ static void visit8(const cg_bvh *bvh, const double *o, const double *d, double t
 }
 
 #ifndef RAYS_IN_FLIGHT
-#define RAYS_IN_FLIGHT 4
+#define RAYS_IN_FLIGHT 3
 #endif
 
 /* Starts the walk of ray `at` of a run (order[at] where order is given): a nearest hit
@@ -518,8 +545,10 @@ static KERNEL_INLINE void run8(const cg_bvh *bvh, int64_t begin, int64_t end,
                                  t_max, t_out, index_out, mode);
     }
     while (live) {
+        node_test tests[RAYS_IN_FLIGHT];
+        for (int slot = 0; slot < live; ++slot) walk8_test(&tree, walks[slot], &tests[slot]);
         for (int slot = 0; slot < live; ++slot) {
-            int result = walk8_step(&tree, walks[slot], mode);
+            int result = walk8_act(&tree, walks[slot], &tests[slot], mode);
             if (result == WALKING) continue;
             if (mode == MODE_ANY) occluded_out[ray_of[slot]] = (uint8_t)result;
             if (at < end) {
@@ -531,6 +560,7 @@ static KERNEL_INLINE void run8(const cg_bvh *bvh, int64_t begin, int64_t end,
             walk8 *done = walks[slot];
             walks[slot] = walks[--live];
             ray_of[slot] = ray_of[live];
+            tests[slot] = tests[live];
             walks[live] = done;
             --slot;
         }
