@@ -340,42 +340,76 @@ static KERNEL_INLINE void walk8_start(walk8 *walk, const cg_bvh *bvh, const doub
 /* What walk8_step returns while the ray has more to visit. */
 #define WALKING (-1)
 
-/* A walk's node tested: the slab test's entries, lanes met and their mask (an inner
- * node), and the hit leaves among them. */
+/* A walk's inner node tested: its hit leaves (on trees up to LEAVES_AT_ONCE_MAX), and
+ * its other hit children as they go onto the stack, nearest last, with their keys. */
 typedef struct {
-    __m256 entry, meets;
-    unsigned mask, leaves;
+    unsigned leaves;
+    int count;
+    __m256i children, keys;
 } node_test;
 
 /* The first half of a step, without a data-dependent branch: the slab test of the
- * walk's node if it is an inner node. A run tests the nodes of all its walks before it
- * takes any branch on a result, so a mispredicted branch of one ray does not throw
- * away the other rays' node loads and slab tests. */
-static KERNEL_INLINE void walk8_test(const tree8 *tree, const walk8 *walk, node_test *test) {
+ * walk's node if it is an inner node, and the order of its hit children. A run tests
+ * the nodes of all its walks before it takes any branch on a result, so a mispredicted
+ * branch of one ray does not throw away the other rays' node loads and slab tests. */
+static KERNEL_INLINE void walk8_test(const tree8 *tree, const walk8 *walk, node_test *test,
+                                     int mode) {
     uint32_t node = walk->node;
     if (node & CG_LEAF) return;
     const cg_node8 *inner = &tree->bvh->nodes8[node];
     CG_PROFILE_ADD(cg_profile_nodes, 1);
-    test->mask = slab8(inner, &walk->ray, walk->t_low, walk->limit_lanes, &test->entry,
-                       &test->meets);
+    __m256 entry, meets;
+    unsigned mask = slab8(inner, &walk->ray, walk->t_low, walk->limit_lanes, &entry, &meets);
+    __m256i children = _mm256_load_si256((const __m256i *)inner->child);
     /* on trees up to LEAVES_AT_ONCE_MAX, the hit leaves are tested at once (their slots
      * have the sign bit set), nearest or not: that spares the stack and the leaf-or-node
-     * branch for them; the inner children go on as below. On larger trees the leaves
-     * wait on the stack, prefetched, like the rest */
-    test->leaves = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
-                       _mm256_load_si256((const __m256i *)inner->child))) &
-                   test->mask & tree->leaves_now;
+     * branch for them. On larger trees the leaves wait on the stack, prefetched, like the
+     * rest */
+    test->leaves =
+        (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(children)) & mask & tree->leaves_now;
+    mask &= ~test->leaves;
+    /* the other hit children go onto the stack in slot order in one store, the nearest
+     * (for a nearest hit; else the last) last, so the pop takes it next: no branch on
+     * how many */
+    const __m256i slot_bits = _mm256_set1_epi32(7);
+    int count = __builtin_popcount(mask);
+    uint32_t order_bits = set_slots[mask];
+    __m256i keys = _mm256_setzero_si256();
+    if (mode == MODE_NEAREST) {
+        keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)),
+                               _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+        /* misses and the leaves tested at once (their slots have the sign bit) get the
+         * largest key */
+        __m256 tested = _mm256_and_ps(_mm256_castsi256_ps(children), tree->leaves_lanes);
+        __m256 not_inner = _mm256_or_ps(
+            _mm256_xor_ps(meets, _mm256_castsi256_ps(_mm256_set1_epi32(-1))), tested);
+        keys = _mm256_castps_si256(_mm256_blendv_ps(
+            _mm256_castsi256_ps(keys), _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)),
+            not_inner));
+        uint32_t next = (uint32_t)nearest_slot(keys);
+        /* (no hit child: next is 7, and nothing is pushed) */
+        order_bits = set_slots[mask & ~(1u << next)] | (next << 3 * count >> 3);
+    }
+    __m256i order = _mm256_and_si256(
+        _mm256_srlv_epi32(_mm256_set1_epi32((int)order_bits),
+                          _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21)),
+        slot_bits);
+    test->count = count;
+    test->children = _mm256_permutevar8x32_epi32(children, order);
+    test->keys = _mm256_permutevar8x32_epi32(keys, order);
 }
 
 /* The second half of a step of the traversal behind every query: nearest hit (the
  * limit shrinks to the best t found), any hit (stops at the first), or every leaf the
  * ray's interval meets (visit). It visits the walk's leaf, or the hit leaves of its
- * tested inner node, and goes on to a child or pops the stack: WALKING while the ray
- * goes on, else the query's result (1 for an any hit, a visit's stop value, or 0). */
+ * tested inner node and pushes its other hit children, then pops the next node:
+ * WALKING while the ray goes on, else the query's result (1 for an any hit, a visit's
+ * stop value, or 0). */
 static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_test *test,
                                    int mode) {
     const cg_bvh *bvh = tree->bvh;
     uint32_t node = walk->node;
+    int64_t top = walk->top;
     if (node & CG_LEAF) {
         int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
         if (mode == MODE_VISIT) {
@@ -388,10 +422,8 @@ static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_te
         }
     } else {
         const cg_node8 *inner = &bvh->nodes8[node];
-        __m256 entry = test->entry, meets = test->meets;
-        unsigned mask = test->mask, leaves = test->leaves;
+        unsigned leaves = test->leaves;
         if (leaves) {
-            mask &= ~leaves;
             for (; leaves; leaves &= leaves - 1) {
                 uint32_t child = inner->child[__builtin_ctz(leaves)];
                 int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
@@ -404,66 +436,29 @@ static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_te
             }
             if (mode == MODE_NEAREST) lower_limit(walk);
         }
-        if (mask) {
-            if (tree->one_child_jumps && !(mask & (mask - 1))) { /* no order, no stack */
-                walk->node = inner->child[__builtin_ctz(mask)];
-                return WALKING;
-            }
-            /* else: the nearest goes next (for a nearest hit; else the first), the
-             * others onto the stack in slot order, with their keys, in one store each;
-             * no branch on how many */
-            const __m256i slot_bits = _mm256_set1_epi32(7);
-            __m256i children = _mm256_load_si256((const __m256i *)inner->child);
-            int count = __builtin_popcount(mask), next = __builtin_ctz(mask);
-            __m256i keys = _mm256_setzero_si256();
-            if (mode == MODE_NEAREST) {
-                keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)),
-                                       _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-                /* misses and the leaves tested above (their slots have the sign bit)
-                 * get the largest key */
-                __m256 tested = _mm256_and_ps(_mm256_castsi256_ps(children), tree->leaves_lanes);
-                __m256 not_inner = _mm256_or_ps(
-                    _mm256_xor_ps(meets, _mm256_castsi256_ps(_mm256_set1_epi32(-1))), tested);
-                keys = _mm256_castps_si256(
-                    _mm256_blendv_ps(_mm256_castsi256_ps(keys),
-                                     _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)), not_inner));
-                next = nearest_slot(keys);
-            }
-            uint32_t others = set_slots[mask & ~(1u << next)];
-            __m256i order = _mm256_and_si256(
-                _mm256_srlv_epi32(_mm256_set1_epi32((int)others),
-                                  _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21)),
-                slot_bits);
-            int64_t top = walk->top;
-            if (mode == MODE_NEAREST)
-                _mm256_storeu_si256((__m256i *)(walk->stack_key + top),
-                                    _mm256_permutevar8x32_epi32(keys, order));
-            _mm256_storeu_si256((__m256i *)(walk->stack_node + top),
-                                _mm256_permutevar8x32_epi32(children, order));
-            /* the waiting children load while the next one is visited (on the largest
-             * trees only: see LEAVES_AT_ONCE_MAX) */
-            if (!tree->leaves_now)
-                for (int64_t j = top; j < top + count - 1; ++j)
-                    prefetch8(bvh, walk->stack_node[j]);
-            walk->top = top + count - 1;
-            walk->node = inner->child[next];
-            return WALKING;
-        }
+        if (mode == MODE_NEAREST)
+            _mm256_storeu_si256((__m256i *)(walk->stack_key + top), test->keys);
+        _mm256_storeu_si256((__m256i *)(walk->stack_node + top), test->children);
+        /* the waiting children load while the next one is visited (on the largest trees
+         * only: see LEAVES_AT_ONCE_MAX) */
+        if (!tree->leaves_now)
+            for (int64_t j = top; j < top + test->count - 1; ++j)
+                prefetch8(bvh, walk->stack_node[j]);
+        top += test->count;
     }
     /* the nearest waiting child that can still hold a hit within the limit */
     /* (only a nearest-hit query moves its limit: the others keep every child) */
-    int64_t top = walk->top;
     while (mode == MODE_NEAREST && top > 0 && walk->stack_key[top - 1] > walk->limit_key) --top;
-    if (top == 0) return 0;
-    walk->node = walk->stack_node[--top];
     walk->top = top;
+    if (top == 0) return 0;
+    walk->node = walk->stack_node[--walk->top];
     return WALKING;
 }
 
 /* One step of a walk: its node tested, then acted on. */
 static KERNEL_INLINE int walk8_step(const tree8 *tree, walk8 *walk, int mode) {
     node_test test;
-    walk8_test(tree, walk, &test);
+    walk8_test(tree, walk, &test, mode);
     return walk8_act(tree, walk, &test, mode);
 }
 
@@ -546,7 +541,7 @@ static KERNEL_INLINE void run8(const cg_bvh *bvh, int64_t begin, int64_t end,
     }
     while (live) {
         node_test tests[RAYS_IN_FLIGHT];
-        for (int slot = 0; slot < live; ++slot) walk8_test(&tree, walks[slot], &tests[slot]);
+        for (int slot = 0; slot < live; ++slot) walk8_test(&tree, walks[slot], &tests[slot], mode);
         for (int slot = 0; slot < live; ++slot) {
             int result = walk8_act(&tree, walks[slot], &tests[slot], mode);
             if (result == WALKING) continue;
