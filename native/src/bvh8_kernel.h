@@ -289,19 +289,13 @@ typedef struct {
 typedef struct {
     const cg_bvh *bvh;
     unsigned leaves_now;
-    int one_child_jumps;
     __m256 leaves_lanes;
     cg_leaf_fn visit;
     void *context;
 } tree8;
 
-static KERNEL_INLINE tree8 tree8_setup(const cg_bvh *bvh, cg_leaf_fn visit, void *context,
-                                       int mode) {
+static KERNEL_INLINE tree8 tree8_setup(const cg_bvh *bvh, cg_leaf_fn visit, void *context) {
     tree8 tree = {bvh, bvh->sphere_count < LEAVES_AT_ONCE_MAX ? 0xFFu : 0u,
-                  /* a node with one hit child goes straight to it, except for occlusion
-                   * on trees that stay in cache, where the branch costs more than the
-                   * push and pop (4 % on 1,000 spheres; 7 % slower on 100,000) */
-                  mode != MODE_ANY || bvh->sphere_count >= CG_ORDER_MIN_SPHERES,
                   _mm256_setzero_ps(), visit, context};
     tree.leaves_lanes = _mm256_castsi256_ps(_mm256_set1_epi32(tree.leaves_now ? -1 : 0));
     return tree;
@@ -467,7 +461,7 @@ static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const dou
                                    double t_min, double t_max, const cg_offset *offsets,
                                    double *best_t, int64_t *best_index, cg_leaf_fn visit,
                                    void *context, int mode) {
-    tree8 tree = tree8_setup(bvh, visit, context, mode);
+    tree8 tree = tree8_setup(bvh, visit, context);
     walk8 walk;
     walk8_start(&walk, bvh, o, d, t_min, t_max, offsets, best_t, best_index, mode);
     int result;
@@ -529,7 +523,7 @@ static KERNEL_INLINE void run8(const cg_bvh *bvh, int64_t begin, int64_t end,
                                const double *directions, const double *t_min,
                                const double *t_max, double *t_out, int64_t *index_out,
                                uint8_t *occluded_out, int mode) {
-    tree8 tree = tree8_setup(bvh, NULL, NULL, mode);
+    tree8 tree = tree8_setup(bvh, NULL, NULL);
     walk8 storage[RAYS_IN_FLIGHT], *walks[RAYS_IN_FLIGHT];
     int64_t ray_of[RAYS_IN_FLIGHT];
     int live = 0;
