@@ -13,13 +13,23 @@
  * Fuetterling, Lojewski, Pfreundt and Ebert ("Accelerated Single Ray Tracing for Wide
  * Vector Units", HPG 2017): each child's entry t becomes a sortable 32-bit key with its
  * slot in the low 3 bits, the least key (three min steps over the lanes) names the
- * child visited next, and the other hit children go onto the stack with their keys in
- * one permute and one store each, their order from a table of the 256 masks. A full
- * bitonic sort of the eight keys, pushing them far to near, measured 3-4 % slower than
- * this nearest-first order (the keys still drop every waiting child beyond the nearest
- * hit). Occlusion and every-hit queries keep no keys: any order serves them. On trees
- * of up to half a million spheres, hit children that are leaves are tested in the
- * node's own step, so only inner children are stacked. Leaves cull four spheres at
+ * child visited next, and every hit child goes onto the stack with its key in one
+ * permute and one store, the nearest last, their order from a table of the 256 masks;
+ * the pop then takes the nearest, so no branch asks how many children were hit (that
+ * branch, and one that went straight to a single hit child, were the most mispredicted
+ * ones). A full bitonic sort of the eight keys, pushing them far to near, measured 3-4 %
+ * slower than this nearest-first order (the keys still drop every waiting child beyond
+ * the nearest hit). Occlusion and every-hit queries keep no keys: any order serves them.
+ * On trees of up to half a million spheres, hit children that are leaves are tested in
+ * the node's own step, so only inner children are stacked.
+ *
+ * A run of rays (nearest_run8, occluded_run8) keeps RAYS_IN_FLIGHT of them walking at
+ * once on one thread: each step first tests the nodes of all the walks (node load, slab
+ * test, order of the children: no data-dependent branch), then acts on each (its leaves,
+ * the push and the pop), so the core overlaps the rays' dependency chains, and a
+ * mispredicted branch of one ray does not throw away the others' node tests. A ray
+ * that finishes hands its slot to the run's next ray. Each ray runs exactly its own
+ * operations: the results are those of one ray at a time. Leaves cull four spheres at
  * once in float64 lanes with the scalar cull's operations in the scalar order (so the
  * same spheres survive), then, where one survives, run the exact pair arithmetic of
  * sphere_pair.h in the same four lanes, each lane every operation of the scalar
@@ -338,7 +348,7 @@ static KERNEL_INLINE void walk8_start(walk8 *walk, const cg_bvh *bvh, const doub
  * its other hit children as they go onto the stack, nearest last, with their keys. */
 typedef struct {
     unsigned leaves;
-    int count;
+    int count, next;
     __m256i children, keys;
 } node_test;
 
@@ -368,6 +378,7 @@ static KERNEL_INLINE void walk8_test(const tree8 *tree, const walk8 *walk, node_
     const __m256i slot_bits = _mm256_set1_epi32(7);
     int count = __builtin_popcount(mask);
     uint32_t order_bits = set_slots[mask];
+    int next = 31 - __builtin_clz(mask | 1u); /* the last pushed (no hit child: none) */
     __m256i keys = _mm256_setzero_si256();
     if (mode == MODE_NEAREST) {
         keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)),
@@ -380,15 +391,16 @@ static KERNEL_INLINE void walk8_test(const tree8 *tree, const walk8 *walk, node_
         keys = _mm256_castps_si256(_mm256_blendv_ps(
             _mm256_castsi256_ps(keys), _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)),
             not_inner));
-        uint32_t next = (uint32_t)nearest_slot(keys);
+        next = nearest_slot(keys);
         /* (no hit child: next is 7, and nothing is pushed) */
-        order_bits = set_slots[mask & ~(1u << next)] | (next << 3 * count >> 3);
+        order_bits = set_slots[mask & ~(1u << next)] | ((uint32_t)next << 3 * count >> 3);
     }
     __m256i order = _mm256_and_si256(
         _mm256_srlv_epi32(_mm256_set1_epi32((int)order_bits),
                           _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21)),
         slot_bits);
     test->count = count;
+    test->next = next;
     test->children = _mm256_permutevar8x32_epi32(children, order);
     test->keys = _mm256_permutevar8x32_epi32(keys, order);
 }
@@ -398,9 +410,11 @@ static KERNEL_INLINE void walk8_test(const tree8 *tree, const walk8 *walk, node_
  * ray's interval meets (visit). It visits the walk's leaf, or the hit leaves of its
  * tested inner node and pushes its other hit children, then pops the next node:
  * WALKING while the ray goes on, else the query's result (1 for an any hit, a visit's
- * stop value, or 0). */
+ * stop value, or 0). A ray walking `alone` goes straight to the next child where there
+ * is one instead of pushing and popping it: without other rays' work to overlap, the
+ * pop's wait for the push costs more than that branch. */
 static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_test *test,
-                                   int mode) {
+                                   int mode, int alone) {
     const cg_bvh *bvh = tree->bvh;
     uint32_t node = walk->node;
     int64_t top = walk->top;
@@ -438,6 +452,11 @@ static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_te
         if (!tree->leaves_now)
             for (int64_t j = top; j < top + test->count - 1; ++j)
                 prefetch8(bvh, walk->stack_node[j]);
+        if (alone && test->count) {
+            walk->top = top + test->count - 1;
+            walk->node = inner->child[test->next];
+            return WALKING;
+        }
         top += test->count;
     }
     /* the nearest waiting child that can still hold a hit within the limit */
@@ -449,11 +468,11 @@ static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_te
     return WALKING;
 }
 
-/* One step of a walk: its node tested, then acted on. */
+/* One step of a ray walking alone: its node tested, then acted on. */
 static KERNEL_INLINE int walk8_step(const tree8 *tree, walk8 *walk, int mode) {
     node_test test;
     walk8_test(tree, walk, &test, mode);
-    return walk8_act(tree, walk, &test, mode);
+    return walk8_act(tree, walk, &test, mode, 1);
 }
 
 /* One ray's whole traversal. */
@@ -487,9 +506,9 @@ static void visit8(const cg_bvh *bvh, const double *o, const double *d, double t
     traverse8(bvh, o, d, t_min, t_max, NULL, NULL, NULL, visit, context, MODE_VISIT);
 }
 
-#ifndef RAYS_IN_FLIGHT
+/* Rays a run walks at once: 3 measured 10-20 % faster than 1 (nearest and occlusion on
+ * 1,000 spheres) and about as fast as 4; 2 in between. */
 #define RAYS_IN_FLIGHT 3
-#endif
 
 /* Starts the walk of ray `at` of a run (order[at] where order is given): a nearest hit
  * starts from none in t_out and index_out; an any hit keeps no best. Returns the ray. */
@@ -537,7 +556,7 @@ static KERNEL_INLINE void run8(const cg_bvh *bvh, int64_t begin, int64_t end,
         node_test tests[RAYS_IN_FLIGHT];
         for (int slot = 0; slot < live; ++slot) walk8_test(&tree, walks[slot], &tests[slot], mode);
         for (int slot = 0; slot < live; ++slot) {
-            int result = walk8_act(&tree, walks[slot], &tests[slot], mode);
+            int result = walk8_act(&tree, walks[slot], &tests[slot], mode, RAYS_IN_FLIGHT == 1);
             if (result == WALKING) continue;
             if (mode == MODE_ANY) occluded_out[ray_of[slot]] = (uint8_t)result;
             if (at < end) {

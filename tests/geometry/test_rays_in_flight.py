@@ -94,7 +94,7 @@ def test_the_rays_have_every_depth(scene):
     """Not a trivial batch: the rays beside the scene and the empty or zero-length
     intervals miss, the rays from a centre or aimed at one across the scene with an
     open interval all hit, and some hits are on the duplicated spheres."""
-    centers, _, _, (_, _, t_min, t_max), reference = scene
+    *_, (_, _, t_min, _), reference = scene
     kind, interval = np.arange(len(t_min)) % 4, np.arange(len(t_min)) // 4 % 5
     assert not reference.hit[kind == 0].any()
     assert not reference.hit[(interval == 2) | (interval == 3)].any()
