@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * SPDX-FileCopyrightText: 2026 CG Geometry developers
  *
- * bvh8_kernel.h: single-ray traversal of the 8-wide tree (cg_node8) with 256-bit
+ * bvh8_kernel.h: single-ray traversals of the 8-wide tree (cg_node8) with 256-bit
  * vectors, written once and compiled per x86-64 variant: bvh8_avx2.c and bvh8_avx512.c
  * include it inside a `#pragma clang attribute` that gives every function here their
  * target, with BVH8_VARIANT naming the kernels' table (cg_bvh8_avx2, cg_bvh8_avx512).
@@ -13,29 +13,32 @@
  * Fuetterling, Lojewski, Pfreundt and Ebert ("Accelerated Single Ray Tracing for Wide
  * Vector Units", HPG 2017): each child's entry t becomes a sortable 32-bit key with its
  * slot in the low 3 bits, the least key (three min steps over the lanes) names the
- * child visited next, and every hit child goes onto the stack with its key in one
- * permute and one store, the nearest last, their order from a table of the 256 masks;
- * the pop then takes the nearest, so no branch asks how many children were hit (that
- * branch, and one that went straight to a single hit child, were the most mispredicted
- * ones). A full bitonic sort of the eight keys, pushing them far to near, measured 3-4 %
- * slower than this nearest-first order (the keys still drop every waiting child beyond
- * the nearest hit). Occlusion and every-hit queries keep no keys: any order serves them.
- * On trees of up to half a million spheres, hit children that are leaves are tested in
- * the node's own step, so only inner children are stacked.
- *
- * A run of rays (nearest_run8, occluded_run8) keeps RAYS_IN_FLIGHT of them walking at
- * once on one thread: each step first tests the nodes of all the walks (node load, slab
- * test, order of the children: no data-dependent branch), then acts on each (its leaves,
- * the push and the pop), so the core overlaps the rays' dependency chains, and a
- * mispredicted branch of one ray does not throw away the others' node tests. A ray
- * that finishes hands its slot to the run's next ray. Each ray runs exactly its own
- * operations: the results are those of one ray at a time. Leaves cull four spheres at
+ * child visited next, and the other hit children go onto the stack with their keys in
+ * one permute and one store each, their order from a table of the 256 masks. A full
+ * bitonic sort of the eight keys, pushing them far to near, measured 3-4 % slower than
+ * this nearest-first order (the keys still drop every waiting child beyond the nearest
+ * hit). Occlusion and every-hit queries keep no keys: any order serves them. On trees
+ * of up to half a million spheres, hit children that are leaves are tested in the
+ * node's own step, so only inner children are stacked. Leaves cull four spheres at
  * once in float64 lanes with the scalar cull's operations in the scalar order (so the
  * same spheres survive), then, where one survives, run the exact pair arithmetic of
  * sphere_pair.h in the same four lanes, each lane every operation of the scalar
  * sequence and its branches as selections (no call, no loop over the survivors; 1-2 %
  * faster than the scalar arithmetic per survivor): the results are those of the 4-wide
  * traversal and of numpy, bit for bit.
+ *
+ * A run of rays (nearest_run8, occluded_run8) keeps RAYS_IN_FLIGHT of them walking at
+ * once on one thread (walk8): each round first tests the nodes of all the walks (node
+ * load, slab test, order of the children: no data-dependent branch), then acts on each
+ * (its leaves, the push, the pop), so the core overlaps the rays' dependency chains and
+ * a mispredicted branch of one ray does not throw away the others' node tests; a ray
+ * that finishes hands its slot to the run's next ray. There every hit child goes onto
+ * the stack, the nearest last, and the pop takes it: no branch on how many children
+ * were hit (with the jump to a single hit child, the most mispredicted branches of the
+ * one-ray loop). A ray walking alone (traverse8: single rays, shared-origin terms,
+ * visits) keeps that loop, which goes straight to the nearest child: without other
+ * rays' work the pop's wait for the push costs more (30 % on single rays). Each ray
+ * runs exactly its own operations: the results are those of one ray at a time.
  *
  * Exactness of the slab test as in bvh.c, with the widening moved out of the loop: the
  * boxes are the 4-wide tree's (padded, rounded outward) padded again by CG_NODE8_PAD
@@ -280,6 +283,50 @@ static KERNEL_INLINE int leaf8(const leaf_ray *ray, int64_t first, int64_t count
     return 0;
 }
 
+/* The leaf `child` (a tree's child word: first sphere and count) tested for a nearest or
+ * any hit (1 when an any-hit query has its hit), or visited (the visit's stop value);
+ * else 0. */
+static KERNEL_INLINE int hit_leaf(const leaf_ray *leaf, uint32_t child, cg_leaf_fn visit,
+                                  void *context, int mode) {
+    int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
+    if (mode == MODE_VISIT) return visit(context, first, count);
+    return leaf8(leaf, first, count, mode);
+}
+
+/* hit_leaf for the leaves of `inner` in the mask `leaves`, in slot order, until one
+ * stops the query. */
+static KERNEL_INLINE int hit_leaves(const leaf_ray *leaf, const cg_node8 *inner,
+                                    unsigned leaves, cg_leaf_fn visit, void *context,
+                                    int mode) {
+    for (; leaves; leaves &= leaves - 1) {
+        int stop = hit_leaf(leaf, inner->child[__builtin_ctz(leaves)], visit, context, mode);
+        if (stop) return stop;
+    }
+    return 0;
+}
+
+/* The keys of a node's children for the nearest-hit order: each child's entry t as a
+ * sortable key with its slot in the low 3 bits; misses and the leaves tested at once
+ * (their slots have the sign bit; `leaves_lanes` is all set where leaves are tested at
+ * once) get the largest key. */
+static KERNEL_INLINE __m256i child_keys(__m256 entry, __m256 meets, __m256i children,
+                                        __m256 leaves_lanes) {
+    __m256i keys = _mm256_or_si256(_mm256_andnot_si256(_mm256_set1_epi32(7), sortable(entry)),
+                                   _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+    __m256 tested = _mm256_and_ps(_mm256_castsi256_ps(children), leaves_lanes);
+    __m256 not_inner =
+        _mm256_or_ps(_mm256_xor_ps(meets, _mm256_castsi256_ps(_mm256_set1_epi32(-1))), tested);
+    return _mm256_castps_si256(_mm256_blendv_ps(
+        _mm256_castsi256_ps(keys), _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)), not_inner));
+}
+
+/* A permutation of eight lanes from slots packed 3 bits each (set_slots). */
+static KERNEL_INLINE __m256i slot_order(uint32_t packed) {
+    return _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32((int)packed),
+                                              _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21)),
+                            _mm256_set1_epi32(7));
+}
+
 /* One ray's traversal in progress: its ray in both forms, its limit (the best t found,
  * for a nearest hit, as a float rounded up and as a stack key), its stack and the node
  * it visits next. A run keeps several in flight (RAYS_IN_FLIGHT). */
@@ -341,14 +388,14 @@ static KERNEL_INLINE void walk8_start(walk8 *walk, const cg_bvh *bvh, const doub
     walk->node = 0;
 }
 
-/* What walk8_step returns while the ray has more to visit. */
+/* What walk8_act returns while the ray has more to visit. */
 #define WALKING (-1)
 
 /* A walk's inner node tested: its hit leaves (on trees up to LEAVES_AT_ONCE_MAX), and
  * its other hit children as they go onto the stack, nearest last, with their keys. */
 typedef struct {
     unsigned leaves;
-    int count, next;
+    int count;
     __m256i children, keys;
 } node_test;
 
@@ -375,32 +422,17 @@ static KERNEL_INLINE void walk8_test(const tree8 *tree, const walk8 *walk, node_
     /* the other hit children go onto the stack in slot order in one store, the nearest
      * (for a nearest hit; else the last) last, so the pop takes it next: no branch on
      * how many */
-    const __m256i slot_bits = _mm256_set1_epi32(7);
     int count = __builtin_popcount(mask);
     uint32_t order_bits = set_slots[mask];
-    int next = 31 - __builtin_clz(mask | 1u); /* the last pushed (no hit child: none) */
     __m256i keys = _mm256_setzero_si256();
     if (mode == MODE_NEAREST) {
-        keys = _mm256_or_si256(_mm256_andnot_si256(slot_bits, sortable(entry)),
-                               _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
-        /* misses and the leaves tested at once (their slots have the sign bit) get the
-         * largest key */
-        __m256 tested = _mm256_and_ps(_mm256_castsi256_ps(children), tree->leaves_lanes);
-        __m256 not_inner = _mm256_or_ps(
-            _mm256_xor_ps(meets, _mm256_castsi256_ps(_mm256_set1_epi32(-1))), tested);
-        keys = _mm256_castps_si256(_mm256_blendv_ps(
-            _mm256_castsi256_ps(keys), _mm256_castsi256_ps(_mm256_set1_epi32(INT32_MAX)),
-            not_inner));
-        next = nearest_slot(keys);
+        keys = child_keys(entry, meets, children, tree->leaves_lanes);
+        uint32_t next = (uint32_t)nearest_slot(keys);
         /* (no hit child: next is 7, and nothing is pushed) */
-        order_bits = set_slots[mask & ~(1u << next)] | ((uint32_t)next << 3 * count >> 3);
+        order_bits = set_slots[mask & ~(1u << next)] | (next << 3 * count >> 3);
     }
-    __m256i order = _mm256_and_si256(
-        _mm256_srlv_epi32(_mm256_set1_epi32((int)order_bits),
-                          _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21)),
-        slot_bits);
+    __m256i order = slot_order(order_bits);
     test->count = count;
-    test->next = next;
     test->children = _mm256_permutevar8x32_epi32(children, order);
     test->keys = _mm256_permutevar8x32_epi32(keys, order);
 }
@@ -410,38 +442,22 @@ static KERNEL_INLINE void walk8_test(const tree8 *tree, const walk8 *walk, node_
  * ray's interval meets (visit). It visits the walk's leaf, or the hit leaves of its
  * tested inner node and pushes its other hit children, then pops the next node:
  * WALKING while the ray goes on, else the query's result (1 for an any hit, a visit's
- * stop value, or 0). A ray walking `alone` goes straight to the next child where there
- * is one instead of pushing and popping it: without other rays' work to overlap, the
- * pop's wait for the push costs more than that branch. */
+ * stop value, or 0). */
 static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_test *test,
-                                   int mode, int alone) {
+                                   int mode) {
     const cg_bvh *bvh = tree->bvh;
     uint32_t node = walk->node;
     int64_t top = walk->top;
     if (node & CG_LEAF) {
-        int64_t first = (node & ~CG_LEAF) >> 3, count = (node & 7) + 1;
-        if (mode == MODE_VISIT) {
-            int stop = tree->visit(tree->context, first, count);
-            if (stop) return stop;
-        } else if (leaf8(&walk->leaf, first, count, mode)) {
-            return 1;
-        } else if (mode == MODE_NEAREST) {
-            lower_limit(walk);
-        }
+        int stop = hit_leaf(&walk->leaf, node, tree->visit, tree->context, mode);
+        if (stop) return stop;
+        if (mode == MODE_NEAREST) lower_limit(walk);
     } else {
         const cg_node8 *inner = &bvh->nodes8[node];
         unsigned leaves = test->leaves;
         if (leaves) {
-            for (; leaves; leaves &= leaves - 1) {
-                uint32_t child = inner->child[__builtin_ctz(leaves)];
-                int64_t first = (child & ~CG_LEAF) >> 3, count = (child & 7) + 1;
-                if (mode == MODE_VISIT) {
-                    int stop = tree->visit(tree->context, first, count);
-                    if (stop) return stop;
-                } else if (leaf8(&walk->leaf, first, count, mode)) {
-                    return 1;
-                }
-            }
+            int stop = hit_leaves(&walk->leaf, inner, leaves, tree->visit, tree->context, mode);
+            if (stop) return stop;
             if (mode == MODE_NEAREST) lower_limit(walk);
         }
         if (mode == MODE_NEAREST)
@@ -452,11 +468,6 @@ static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_te
         if (!tree->leaves_now)
             for (int64_t j = top; j < top + test->count - 1; ++j)
                 prefetch8(bvh, walk->stack_node[j]);
-        if (alone && test->count) {
-            walk->top = top + test->count - 1;
-            walk->node = inner->child[test->next];
-            return WALKING;
-        }
         top += test->count;
     }
     /* the nearest waiting child that can still hold a hit within the limit */
@@ -468,24 +479,104 @@ static KERNEL_INLINE int walk8_act(const tree8 *tree, walk8 *walk, const node_te
     return WALKING;
 }
 
-/* One step of a ray walking alone: its node tested, then acted on. */
-static KERNEL_INLINE int walk8_step(const tree8 *tree, walk8 *walk, int mode) {
-    node_test test;
-    walk8_test(tree, walk, &test, mode);
-    return walk8_act(tree, walk, &test, mode, 1);
-}
-
-/* One ray's whole traversal. */
+/* The traversal behind every query: nearest hit (the limit shrinks to the best t found),
+ * any hit (stops at the first), or every leaf the ray's interval meets (visit). */
 static KERNEL_INLINE int traverse8(const cg_bvh *bvh, const double *o, const double *d,
                                    double t_min, double t_max, const cg_offset *offsets,
                                    double *best_t, int64_t *best_index, cg_leaf_fn visit,
                                    void *context, int mode) {
-    tree8 tree = tree8_setup(bvh, visit, context);
-    walk8 walk;
-    walk8_start(&walk, bvh, o, d, t_min, t_max, offsets, best_t, best_index, mode);
-    int result;
-    while ((result = walk8_step(&tree, &walk, mode)) == WALKING) continue;
-    return result;
+    ray8 ray;
+    ray8_setup(o, d, &ray);
+    double a = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+    leaf_ray leaf = {bvh, o, d, a, t_min, t_max, offsets, best_t, best_index,
+                     {_mm256_set1_pd(o[0]), _mm256_set1_pd(o[1]), _mm256_set1_pd(o[2])},
+                     {_mm256_set1_pd(d[0]), _mm256_set1_pd(d[1]), _mm256_set1_pd(d[2])},
+                     _mm256_set1_pd(a)};
+    __m256 t_low = _mm256_set1_ps(float_at_or_below(t_min));
+    double limit = mode == MODE_NEAREST && *best_t < t_max ? *best_t : t_max;
+    float limit_up = float_at_or_above(limit);
+    __m256 limit_lanes = _mm256_set1_ps(limit_up);
+    /* a waiting child is dropped when its key, less its slot bits, exceeds the limit's */
+    int32_t limit_key = sortable_one(limit_up) | 7;
+    int32_t stack_key[STACK8_MAX];
+    uint32_t stack_node[STACK8_MAX];
+    int64_t top = 0;
+    uint32_t node = 0;
+    unsigned leaves_now = bvh->sphere_count < LEAVES_AT_ONCE_MAX ? 0xFFu : 0u;
+    /* a node with one hit child goes straight to it, except for occlusion on trees that
+     * stay in cache, where the branch costs more than the push and pop (4 % on 1,000
+     * spheres; 7 % slower on 100,000) */
+    int one_child_jumps = mode != MODE_ANY || bvh->sphere_count >= CG_ORDER_MIN_SPHERES;
+    const __m256 leaves_lanes = _mm256_castsi256_ps(_mm256_set1_epi32(leaves_now ? -1 : 0));
+    for (;;) {
+        if (node & CG_LEAF) {
+            int stop = hit_leaf(&leaf, node, visit, context, mode);
+            if (stop) return stop;
+            if (mode == MODE_NEAREST && *best_t < limit) {
+                limit = *best_t;
+                limit_up = round_up(limit);
+                limit_lanes = _mm256_set1_ps(limit_up);
+                limit_key = sortable_one(limit_up) | 7;
+            }
+        } else {
+            const cg_node8 *inner = &bvh->nodes8[node];
+            CG_PROFILE_ADD(cg_profile_nodes, 1);
+            __m256 entry, meets;
+            unsigned mask = slab8(inner, &ray, t_low, limit_lanes, &entry, &meets);
+            /* on trees up to LEAVES_AT_ONCE_MAX, the hit leaves are tested at once (their
+             * slots have the sign bit set), nearest or not: that spares the stack and
+             * the leaf-or-node branch for them; the inner children go on as below. On
+             * larger trees the leaves wait on the stack, prefetched, like the rest */
+            unsigned leaves = (unsigned)_mm256_movemask_ps(_mm256_castsi256_ps(
+                                  _mm256_load_si256((const __m256i *)inner->child))) &
+                              mask & leaves_now;
+            if (leaves) {
+                mask &= ~leaves;
+                int stop = hit_leaves(&leaf, inner, leaves, visit, context, mode);
+                if (stop) return stop;
+                if (mode == MODE_NEAREST && *best_t < limit) {
+                    limit = *best_t;
+                    limit_up = round_up(limit);
+                    limit_lanes = _mm256_set1_ps(limit_up);
+                    limit_key = sortable_one(limit_up) | 7;
+                }
+            }
+            if (mask) {
+                if (one_child_jumps && !(mask & (mask - 1))) { /* no order, no stack */
+                    node = inner->child[__builtin_ctz(mask)];
+                    continue;
+                }
+                /* else: the nearest goes next (for a nearest hit; else the first),
+                 * the others onto the stack in slot order, with their keys, in one store
+                 * each; no branch on how many */
+                __m256i children = _mm256_load_si256((const __m256i *)inner->child);
+                int count = __builtin_popcount(mask), next = __builtin_ctz(mask);
+                __m256i keys = _mm256_setzero_si256();
+                if (mode == MODE_NEAREST) {
+                    keys = child_keys(entry, meets, children, leaves_lanes);
+                    next = nearest_slot(keys);
+                }
+                __m256i order = slot_order(set_slots[mask & ~(1u << next)]);
+                if (mode == MODE_NEAREST)
+                    _mm256_storeu_si256((__m256i *)(stack_key + top),
+                                        _mm256_permutevar8x32_epi32(keys, order));
+                _mm256_storeu_si256((__m256i *)(stack_node + top),
+                                    _mm256_permutevar8x32_epi32(children, order));
+                /* the waiting children load while the next one is visited (on the
+                 * largest trees only: see LEAVES_AT_ONCE_MAX) */
+                if (!leaves_now)
+                    for (int64_t j = top; j < top + count - 1; ++j) prefetch8(bvh, stack_node[j]);
+                top += count - 1;
+                node = inner->child[next];
+                continue;
+            }
+        }
+        /* the nearest waiting child that can still hold a hit within the limit */
+        /* (only a nearest-hit query moves its limit: the others keep every child) */
+        while (mode == MODE_NEAREST && top > 0 && stack_key[top - 1] > limit_key) --top;
+        if (top == 0) return 0;
+        node = stack_node[--top];
+    }
 }
 
 static void trace_nearest8(const cg_bvh *bvh, const double *o, const double *d, double t_min,
@@ -506,8 +597,9 @@ static void visit8(const cg_bvh *bvh, const double *o, const double *d, double t
     traverse8(bvh, o, d, t_min, t_max, NULL, NULL, NULL, visit, context, MODE_VISIT);
 }
 
-/* Rays a run walks at once: 3 measured 10-20 % faster than 1 (nearest and occlusion on
- * 1,000 spheres) and about as fast as 4; 2 in between. */
+/* Rays a run walks at once: 3 measured about 30 % faster than 1 (which pays for the
+ * push and pop of the nearest child) on 1,000 spheres, nearest and occlusion, and
+ * about as fast as 4; 2 in between. */
 #define RAYS_IN_FLIGHT 3
 
 /* Starts the walk of ray `at` of a run (order[at] where order is given): a nearest hit
@@ -556,7 +648,7 @@ static KERNEL_INLINE void run8(const cg_bvh *bvh, int64_t begin, int64_t end,
         node_test tests[RAYS_IN_FLIGHT];
         for (int slot = 0; slot < live; ++slot) walk8_test(&tree, walks[slot], &tests[slot], mode);
         for (int slot = 0; slot < live; ++slot) {
-            int result = walk8_act(&tree, walks[slot], &tests[slot], mode, RAYS_IN_FLIGHT == 1);
+            int result = walk8_act(&tree, walks[slot], &tests[slot], mode);
             if (result == WALKING) continue;
             if (mode == MODE_ANY) occluded_out[ray_of[slot]] = (uint8_t)result;
             if (at < end) {
