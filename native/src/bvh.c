@@ -1,8 +1,9 @@
 /* SPDX-License-Identifier: GPL-3.0-or-later
  * SPDX-FileCopyrightText: 2026 CG Geometry developers
  *
- * bvh.c: a 4-wide BVH over spheres, built top-down with binned SAH (each node takes the
- * two-level split of its range into up to four clusters), traversed front to back.
+ * bvh.c: a 4-wide BVH over spheres, built top-down with SAH splits (binned, or an exact
+ * sweep for small ranges; each node takes the two-level split of its range into up to
+ * four clusters), traversed front to back.
  *
  * Exactness: a node is entered when the ray's slab interval with a child box meets
  * [t_min, min(t_max, best t)]; leaves run the exact pair arithmetic of sphere_pair.h on
@@ -28,10 +29,9 @@
 
 #define CG_INLINE inline __attribute__((always_inline))
 #define CG_BINS 16
-/* Ranges of at most this many spheres become leaves. */
-#ifndef CG_LEAF_TARGET
-#define CG_LEAF_TARGET 4
-#endif
+/* Ranges of at most this many spheres are split by a sweep over every boundary of their
+ * centres in order, not by bins. */
+#define CG_SWEEP_MAX 16
 /* Below this depth of the build, SAH splits; deeper, object medians halve every range
  * at each level, so no tree is deeper than CG_SAH_DEPTH + 29 < CG_DEPTH_MAX. */
 #define CG_SAH_DEPTH 48
@@ -81,6 +81,11 @@ typedef struct {
     int64_t node_count, node_capacity;
     int32_t depth, threads;
     int failed;
+    /* a tree of at most CG_TASK_SPHERES spheres (one task) is built finer: its ranges
+     * split down to leaves of at most 2 spheres, each split on the best of the three
+     * axes; larger trees (their build time counts) split down to 4, along the widest
+     * axis of the centres */
+    int fine;
     /* the top tree's subtrees (NULL inside a subtree, and for small builds) */
     subtree *subtrees;
     int64_t subtree_count, subtree_capacity;
@@ -291,8 +296,115 @@ static int64_t partition_range(const builder *b, int64_t begin, int64_t end, int
     return begin + lefts;
 }
 
-/* Split [begin, end) (its bounds in *whole) in two by binned SAH over sphere centres;
- * returns the first index of the right part, and the parts' bounds. */
+/* The SAH cost of a split: each part's box surface times its prims. */
+static double split_cost(double left_area, int64_t left, double right_area, int64_t right) {
+    return left_area * (double)left + right_area * (double)right;
+}
+
+/* The best boundary of bins (-1: none) and its cost in *cost_out. */
+static int best_bin(const bins *binned, double *cost_out) {
+    double right_area[CG_BINS];
+    int64_t right_count[CG_BINS];
+    box3 acc;
+    box_empty(&acc);
+    int64_t count = 0;
+    for (int i = CG_BINS - 1; i > 0; --i) {
+        box_add(&acc, &binned->bin[i].box);
+        count += binned->count[i];
+        right_area[i] = box_area(&acc);
+        right_count[i] = count;
+    }
+    box_empty(&acc);
+    count = 0;
+    *cost_out = INFINITY;
+    int best = -1;
+    for (int i = 0; i < CG_BINS - 1; ++i) {
+        box_add(&acc, &binned->bin[i].box);
+        count += binned->count[i];
+        if (count == 0 || right_count[i + 1] == 0) continue;
+        double cost = split_cost(box_area(&acc), count, right_area[i + 1], right_count[i + 1]);
+        if (cost < *cost_out) {
+            *cost_out = cost;
+            best = i;
+        }
+    }
+    return best;
+}
+
+static void prim_box(const prim *p, box3 *box) {
+    for (int k = 0; k < 3; ++k) {
+        box->lo[k] = p->center[k] - p->reach;
+        box->hi[k] = p->center[k] + p->reach;
+    }
+}
+
+/* The prims p[0..n) in order of their centres along axis (insertion sort: n is small). */
+static void sort_prims(prim *p, int64_t n, int axis) {
+    for (int64_t i = 1; i < n; ++i) {
+        prim x = p[i];
+        int64_t j = i;
+        for (; j > 0 && p[j - 1].center[axis] > x.center[axis]; --j) p[j] = p[j - 1];
+        p[j] = x;
+    }
+}
+
+/* The best boundary of the sorted prims p[0..n) (2 <= n <= CG_SWEEP_MAX): the size of
+ * the left part, its cost in *cost_out. */
+static int64_t sweep_best(const prim *p, int64_t n, double *cost_out) {
+    double right_area[CG_SWEEP_MAX];
+    box3 acc, one;
+    box_empty(&acc);
+    for (int64_t i = n - 1; i > 0; --i) {
+        prim_box(&p[i], &one);
+        box_add(&acc, &one);
+        right_area[i] = box_area(&acc);
+    }
+    box_empty(&acc);
+    *cost_out = INFINITY;
+    int64_t best = 1;
+    for (int64_t i = 1; i < n; ++i) {
+        prim_box(&p[i - 1], &one);
+        box_add(&acc, &one);
+        double cost = split_cost(box_area(&acc), i, right_area[i], n - i);
+        if (cost < *cost_out) {
+            *cost_out = cost;
+            best = i;
+        }
+    }
+    return best;
+}
+
+/* A small range split at the best boundary of its centres sorted along `axis` (or along
+ * the best of every axis): the exact SAH split, for less work than binning. Returns the
+ * first index of the right part. */
+static int64_t sweep_split(const builder *b, int64_t begin, int64_t end, int axis) {
+    prim *p = &b->prims[begin];
+    int64_t n = end - begin;
+    sort_prims(p, n, axis);
+    double best_cost;
+    int64_t best = sweep_best(p, n, &best_cost);
+    if (b->fine) {
+        int best_axis = axis, sorted = axis;
+        for (int other = 0; other < 3; ++other) {
+            if (other == axis) continue;
+            sort_prims(p, n, other);
+            sorted = other;
+            double cost;
+            int64_t at = sweep_best(p, n, &cost);
+            if (cost < best_cost) {
+                best_cost = cost;
+                best = at;
+                best_axis = other;
+            }
+        }
+        if (sorted != best_axis) sort_prims(p, n, best_axis);
+    }
+    return begin + best;
+}
+
+/* Split [begin, end) (its bounds in *whole) in two by SAH over sphere centres (binned,
+ * or swept for small ranges); returns the first index of the right part, and the parts'
+ * bounds. */
 static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth,
                            const bounds *whole, bounds *left, bounds *right) {
     const double *cmin = whole->centers.lo, *cmax = whole->centers.hi;
@@ -303,37 +415,34 @@ static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth
     int64_t mid = -1;
     if (!(extent > 0.0) || !isfinite(extent)) mid = begin + (end - begin) / 2;
     else if (depth >= CG_SAH_DEPTH) mid = median_split(b, begin, end, axis);
+    else if (end - begin <= CG_SWEEP_MAX) mid = sweep_split(b, begin, end, axis);
     if (mid >= 0) {
         range_bounds(b, begin, mid, left);
         range_bounds(b, mid, end, right);
         return mid;
     }
-    double scale = CG_BINS / extent * (1.0 - 1e-9);
+    double scale = CG_BINS / extent * (1.0 - 1e-9), best_cost;
     bins binned;
     bins *blocks = bin_range(b, begin, end, axis, cmin[axis], scale, &binned);
-    double right_area[CG_BINS];
-    int64_t right_count[CG_BINS];
-    box3 acc;
-    box_empty(&acc);
-    int64_t count = 0;
-    for (int i = CG_BINS - 1; i > 0; --i) {
-        box_add(&acc, &binned.bin[i].box);
-        count += binned.count[i];
-        right_area[i] = box_area(&acc);
-        right_count[i] = count;
-    }
-    box_empty(&acc);
-    count = 0;
-    double best_cost = INFINITY;
-    int best = -1;
-    for (int i = 0; i < CG_BINS - 1; ++i) {
-        box_add(&acc, &binned.bin[i].box);
-        count += binned.count[i];
-        if (count == 0 || right_count[i + 1] == 0) continue;
-        double cost = box_area(&acc) * (double)count + right_area[i + 1] * (double)right_count[i + 1];
-        if (cost < best_cost) {
+    int best = best_bin(&binned, &best_cost);
+    for (int other = 0; other < 3 && b->fine; ++other) { /* the other axes' bins */
+        double other_extent = cmax[other] - cmin[other], cost;
+        if (other == axis || !(other_extent > 0.0) || !isfinite(other_extent)) continue;
+        double other_scale = CG_BINS / other_extent * (1.0 - 1e-9);
+        bins candidate;
+        bins *candidate_blocks =
+            bin_range(b, begin, end, other, cmin[other], other_scale, &candidate);
+        int at = best_bin(&candidate, &cost);
+        if (at >= 0 && cost < best_cost) {
+            free(blocks);
+            blocks = candidate_blocks;
+            binned = candidate;
+            best = at;
             best_cost = cost;
-            best = i;
+            axis = other;
+            scale = other_scale;
+        } else {
+            free(candidate_blocks);
         }
     }
     if (best < 0) {
@@ -397,6 +506,7 @@ static void set_child_box(cg_node *node, int slot, const box3 *box) {
 static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
                           const bounds *whole) {
     if (depth + 1 > b->depth) b->depth = depth + 1;
+    int64_t leaf_target = b->fine ? 2 : 4; /* ranges of at most this many become leaves */
     int64_t starts[CG_BVH_WIDTH + 1] = {begin, end};
     bounds parts[CG_BVH_WIDTH] = {*whole};
     /* rank[i]: when the boundary starts[i] was made (0 first), for the 8-wide collapse */
@@ -406,7 +516,7 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
         int widest = -1;
         for (int i = 0; i < clusters; ++i) {
             int64_t size = starts[i + 1] - starts[i];
-            if (size > CG_LEAF_TARGET && (widest < 0 || size > starts[widest + 1] - starts[widest]))
+            if (size > leaf_target && (widest < 0 || size > starts[widest + 1] - starts[widest]))
                 widest = i;
         }
         if (widest < 0) break;
@@ -435,7 +545,7 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
     for (int slot = 0; slot < clusters; ++slot) {
         int64_t first = starts[slot], last = starts[slot + 1];
         uint32_t child = 0; /* a subtree's slot is set when the subtrees are joined */
-        if (last - first <= CG_LEAF_MAX && (last - first <= CG_LEAF_TARGET || clusters == 1)) {
+        if (last - first <= CG_LEAF_MAX && (last - first <= leaf_target || clusters == 1)) {
             child = CG_LEAF | (uint32_t)(first << 3) | (uint32_t)(last - first - 1);
         } else if (b->subtrees && last - first <= CG_TASK_SPHERES) {
             if (add_subtree(b, first, last, depth + 1, &parts[slot], index, slot) < 0) return -1;
@@ -452,7 +562,7 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
 }
 
 typedef struct {
-    prim *prims, *scratch;
+    const builder *top; /* the top tree's builder: arrays and choices */
     subtree *subtrees;
     const int64_t *order; /* the subtrees, largest first */
 } subtree_work;
@@ -461,7 +571,8 @@ static void build_subtrees(void *context, int64_t begin, int64_t end) {
     subtree_work *work = context;
     for (int64_t k = begin; k < end; ++k) {
         subtree *s = &work->subtrees[work->order[k]];
-        builder b = {work->prims, work->scratch, NULL, 0, 0, 0, 1, 0, NULL, 0, 0};
+        builder b = {.prims = work->top->prims, .scratch = work->top->scratch, .threads = 1,
+                     .fine = work->top->fine};
         s->failed = build_node(&b, s->begin, s->end, s->depth, &s->extent) < 0 || b.failed;
         s->nodes = b.nodes;
         s->node_count = b.node_count;
@@ -489,7 +600,7 @@ static int join_subtrees(builder *b) {
             order[j] = order[j - 1];
             order[j - 1] = swap;
         }
-    subtree_work work = {b->prims, b->scratch, b->subtrees, order};
+    subtree_work work = {b, b->subtrees, order};
     cg_parallel_for(n, 1, b->threads, build_subtrees, &work);
     free(order);
     int failed = 0;
@@ -624,8 +735,10 @@ cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *rad
     if (threads <= 0) threads = cg_processors();
     cg_bvh *bvh = calloc(1, sizeof(cg_bvh));
     int64_t blocks = (m + CG_BIN_BLOCK - 1) / CG_BIN_BLOCK;
-    builder b = {malloc(sizeof(prim) * (size_t)m), malloc(sizeof(prim) * (size_t)m), NULL,
-                 0, 0, 0, threads, 0, NULL, 0, 0};
+    builder b = {.prims = malloc(sizeof(prim) * (size_t)m),
+                 .scratch = malloc(sizeof(prim) * (size_t)m),
+                 .threads = threads,
+                 .fine = m <= CG_TASK_SPHERES};
     prim_work prims = {b.prims, centers, radii, malloc(sizeof(bounds) * (size_t)blocks)};
     if (!bvh || !b.prims || !b.scratch || !prims.blocks) goto fail;
     cg_parallel_for(m, CG_BIN_BLOCK, threads, make_prims, &prims);

@@ -465,7 +465,9 @@ def build_scenes():
     """Sphere sets for the threaded build: 200,000 spheres (beyond the size where
     subtrees are built on their own and large ranges are binned on every thread), a
     clustered cloud whose centres repeat (ranges that cannot be split by centre, object
-    medians), and 1,000 spheres (built in one piece)."""
+    medians), 1,000 spheres (built in one piece, every axis tried for each split) and
+    1,000 spheres on a grid, whose small ranges are split by sorting centres that share
+    coordinates."""
     rng = np.random.default_rng(23)
     yield rng.uniform(-10, 10, (200_000, 3)), rng.uniform(0.01, 0.05, 200_000)
     seeds = rng.normal(size=(300, 3)) * 4
@@ -473,6 +475,8 @@ def build_scenes():
     centers[::3] += rng.normal(size=(40_000, 3)) * 1e-3
     yield centers, rng.uniform(0.02, 0.3, 120_000)
     yield rng.uniform(-10, 10, (1000, 3)), rng.uniform(0.1, 0.6, 1000)
+    grid = np.stack(np.meshgrid(*[np.arange(-9.0, 10.0, 2.0)] * 3), axis=-1).reshape(-1, 3)
+    yield grid[rng.permutation(1000)], rng.uniform(0.2, 0.9, 1000)
 
 
 def test_the_bvh_is_the_same_tree_whatever_the_build_threads():
