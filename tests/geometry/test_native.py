@@ -647,11 +647,49 @@ def test_nearest_hits_write_points_normals_and_labels_in_the_traversal_pass(sphe
         bvh.close()
 
 
+def test_large_batches_sorted_on_any_thread_count_give_the_bits_of_small_ones():
+    """A batch of 140,001 rays on a large tree is sorted (``cg_ray_order``) in blocks on
+    every thread, then traced in blocks over the threads: on 1, 2, 3 and 7 threads (more
+    than the sort's blocks) nearest hits, their points, normals and labels, and
+    occlusion are bit for bit those of batches of 4,000 rays, which are traced in the
+    order given, and the same on every instruction set."""
+    rng = np.random.default_rng(47)
+    centers = rng.uniform(-10, 10, (20_000, 3))
+    radii = rng.uniform(0.02, 0.12, 20_000)
+    owner, element = rng.integers(0, 10**9, 20_000), rng.integers(0, 9, 20_000)
+    count = 140_001
+    o, d = random_rays(rng, count, 10.0)
+    t_min, t_max = np.zeros(count), np.where(rng.random(count) < 0.5, 6.0, np.inf)
+    labels = (owner, element, 3)
+    bvh = native.SphereBVH(centers, radii, 2)
+    try:
+        parts = [
+            (
+                *bvh.nearest_hits(o[s], d[s], t_min[s], t_max[s], centers, labels, 1),
+                bvh.occluded(o[s], d[s], t_min[s], t_max[s], 1),
+            )
+            for s in (slice(at, at + 4000) for at in range(0, count, 4000))
+        ]
+        expected = [np.concatenate(arrays) for arrays in zip(*parts, strict=True)]
+        assert 0.1 < (expected[1] >= 0).mean() < 0.9
+        for isa in native.supported_isas():
+            for threads in (1, 2, 3, 7):
+                got = (
+                    *on_isa(isa, bvh.nearest_hits, o, d, t_min, t_max, centers, labels, threads),
+                    on_isa(isa, bvh.occluded, o, d, t_min, t_max, threads=threads),
+                )
+                for at, (want, value) in enumerate(zip(expected, got, strict=True)):
+                    assert bits(value).tobytes() == bits(want).tobytes(), (at, isa, threads)
+    finally:
+        bvh.close()
+
+
 def test_the_row_scan_gives_numpy_s_largest_magnitude_and_shortest_row():
     """``native.rows_scan``, the one pass of ray validation, against numpy's
     ``max(max, -min)`` and ``einsum``: row by row (so the order of the three squares is
     numpy's on every row), over arrays with a tail of 1-3 rows, with squares that
-    underflow, NaN, infinities, one row and none; None for what it cannot read."""
+    underflow, NaN, infinities, one row and none, and arrays scanned in blocks over
+    several threads; None for what it cannot read."""
     from addon.geometry.tolerances import largest_magnitude
 
     def reference(rows):
@@ -681,6 +719,17 @@ def test_the_row_scan_gives_numpy_s_largest_magnitude_and_shortest_row():
             assert np.isnan(got[0]) if np.isnan(value) else got[0] == np.inf
     assert native.rows_scan(np.asfortranarray(rows)) is None
     assert native.rows_scan(np.ones((4, 3), dtype=np.float32)) is None
+    # arrays of several blocks, scanned on 1, 2, 3 and 7 threads (more than the blocks)
+    large = rng.normal(size=(200_001, 3))
+    large[123_457] = (1e-200, 0.0, 3e-201)  # the shortest row, in the second block
+    large[199_999, 2] = -7e60  # the largest magnitude, in the last block
+    assert same(native.rows_scan(large), reference(large))
+    for threads in (2, 3, 7):
+        assert same(native.rows_scan(large, threads), reference(large)), threads
+        for value in (np.nan, np.inf):
+            bad = large.copy()
+            bad[150_000, 1] = value
+            assert same(native.rows_scan(bad, threads), reference(bad)), (value, threads)
 
 
 # --- any hit --------------------------------------------------------------------------
@@ -877,9 +926,9 @@ def test_c_entry_points_check_sizes_and_pointers():
     assert library.cg_bvh_build_threads(1, null, null, 2) is None
     assert library.cg_quadrics_nearest(2, null, null, null, null, -5, null, null, None, 1) == -1
     value = ctypes.c_double()
-    assert library.cg_rows_scan(-1, null, ctypes.byref(value), ctypes.byref(value)) == -1
-    assert library.cg_rows_scan(1, null, ctypes.byref(value), ctypes.byref(value)) == -2
-    assert library.cg_rows_scan(0, null, ctypes.byref(value), None) == -2
+    assert library.cg_rows_scan(-1, null, ctypes.byref(value), ctypes.byref(value), 2) == -1
+    assert library.cg_rows_scan(1, null, ctypes.byref(value), ctypes.byref(value), 2) == -2
+    assert library.cg_rows_scan(0, null, ctypes.byref(value), None, 1) == -2
     one = np.zeros((1, 3))
     t, index = np.array([1.0]), np.array([7], dtype=np.int64)  # index beyond the spheres
     point = np.empty((1, 3))
