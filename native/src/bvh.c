@@ -82,9 +82,10 @@ typedef struct {
     int32_t depth, threads;
     int failed;
     /* a tree of at most CG_TASK_SPHERES spheres (one task) is built finer: its ranges
-     * split down to leaves of at most 2 spheres, each split on the best of the three
-     * axes; larger trees (their build time counts) split down to 4, along the widest
-     * axis of the centres */
+     * split down to single spheres (leaves of 1; the 8-wide collapse and the 4-wide
+     * merge make leaves of the small parts), each split on the best of the three axes;
+     * larger trees (their build time counts) split down to 4, along the widest axis of
+     * the centres */
     int fine;
     /* the top tree's subtrees (NULL inside a subtree, and for small builds) */
     subtree *subtrees;
@@ -506,7 +507,7 @@ static void set_child_box(cg_node *node, int slot, const box3 *box) {
 static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
                           const bounds *whole) {
     if (depth + 1 > b->depth) b->depth = depth + 1;
-    int64_t leaf_target = b->fine ? 2 : 4; /* ranges of at most this many become leaves */
+    int64_t leaf_target = b->fine ? 1 : 4; /* ranges of at most this many become leaves */
     int64_t starts[CG_BVH_WIDTH + 1] = {begin, end};
     bounds parts[CG_BVH_WIDTH] = {*whole};
     /* rank[i]: when the boundary starts[i] was made (0 first), for the 8-wide collapse */
