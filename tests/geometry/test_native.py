@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
+from isa_helpers import on_isa
 
 from addon.geometry import (
     BackendUnavailableError,
@@ -52,14 +53,6 @@ def cast(function, *arguments, name, **keywords):
         return function(*arguments, **keywords)
     finally:
         set_backend(previous)
-
-
-def on_isa(isa, function, *arguments, **keywords):
-    previous = native.set_isa(isa)
-    try:
-        return function(*arguments, **keywords)
-    finally:
-        native.set_isa(previous)
 
 
 def assert_same_bits(function, *arguments, **keywords):

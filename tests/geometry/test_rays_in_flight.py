@@ -16,6 +16,7 @@ sorted order (20,000), and over 2^19 spheres, where leaves wait on the stack.
 
 import numpy as np
 import pytest
+from isa_helpers import on_isa
 
 from addon.geometry import RayScene, intersect_rays_spheres, native, set_backend
 
@@ -25,14 +26,6 @@ DUPLICATES = 200  # the last spheres repeat the first: ties go to the lowest ind
 
 def bits(array):
     return np.asarray(array).view(np.int64)
-
-
-def on_isa(isa, function, *arguments, **keywords):
-    previous = native.set_isa(isa)
-    try:
-        return function(*arguments, **keywords)
-    finally:
-        native.set_isa(previous)
 
 
 def numpy_hits(o, d, centers, radii, t_min, t_max):
