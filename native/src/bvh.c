@@ -45,6 +45,13 @@
  * and each subtree is the one the recursion would make, joined in a fixed order. */
 #define CG_TASK_SPHERES (1 << 16)
 #define CG_BIN_BLOCK (1 << 14)
+/* Trees of at most CG_TASK_SPHERES spheres split every range down to single spheres
+ * (the 8-wide collapse and the 4-wide merge make leaves of the small parts) on the best
+ * of the three axes, binned or swept; trees of at most CG_FINE_SPHERES do the same but
+ * try the other axes only in the sweep (on 100,000 spheres 95 % of the finest tree's
+ * fewer sphere tests, for half its extra build time); larger trees (a million builds
+ * in about 0.4 s of the 0.5 s allowed) split down to 4, along the widest axis. */
+#define CG_FINE_SPHERES (1 << 17)
 
 typedef struct {
     double lo[3], hi[3];
@@ -72,25 +79,29 @@ typedef struct {
     cg_node *nodes;
     int64_t node_count;
     int32_t max_depth;
-    int failed;
+    int failed, buffer; /* buffer: where its prims are (0 prims, 1 scratch) */
 } subtree;
 
 typedef struct {
-    prim *prims, *scratch; /* scratch: as many prims, for partitions */
+    /* prims: where the leaves' prims end up; scratch: as many more. A partition writes a
+     * range from one to the other (no copy back), so a range's prims are in one or the
+     * other (its buffer); a leaf's are copied to prims if they are in scratch. */
+    prim *prims, *scratch;
     cg_node *nodes;
     int64_t node_count, node_capacity;
     int32_t depth, threads;
     int failed;
-    /* a tree of at most CG_TASK_SPHERES spheres (one task) is built finer: its ranges
-     * split down to single spheres (leaves of 1; the 8-wide collapse and the 4-wide
-     * merge make leaves of the small parts), each split on the best of the three axes;
-     * larger trees (their build time counts) split down to 4, along the widest axis of
-     * the centres */
-    int fine;
+    /* how finely the tree is split (see CG_FINE_SPHERES): ranges of at most leaf_target
+     * spheres become leaves; the sweep and the bins try every axis or the widest only */
+    int leaf_target, swept_axes, binned_axes;
     /* the top tree's subtrees (NULL inside a subtree, and for small builds) */
     subtree *subtrees;
     int64_t subtree_count, subtree_capacity;
 } builder;
+
+static CG_INLINE prim *buffer_of(const builder *b, int buffer) {
+    return buffer ? b->scratch : b->prims;
+}
 
 static CG_INLINE double min2(double a, double b) { return b < a ? b : a; }
 static CG_INLINE double max2(double a, double b) { return b > a ? b : a; }
@@ -107,12 +118,6 @@ static CG_INLINE void box_add(box3 *box, const box3 *other) {
         box->lo[k] = min2(box->lo[k], other->lo[k]);
         box->hi[k] = max2(box->hi[k], other->hi[k]);
     }
-}
-
-static double box_area(const box3 *box) {
-    double x = box->hi[0] - box->lo[0], y = box->hi[1] - box->lo[1], z = box->hi[2] - box->lo[2];
-    if (!(x >= 0.0)) return 0.0; /* empty */
-    return x * y + y * z + z * x;
 }
 
 static void bounds_empty(bounds *b) {
@@ -136,9 +141,9 @@ static CG_INLINE void bounds_add(bounds *b, const bounds *other) {
 }
 
 /* The bounds of the prims [begin, end). */
-static void range_bounds(const builder *b, int64_t begin, int64_t end, bounds *out) {
+static void range_bounds(const prim *prims, int64_t begin, int64_t end, bounds *out) {
     bounds_empty(out);
-    for (int64_t i = begin; i < end; ++i) bounds_add_prim(out, &b->prims[i]);
+    for (int64_t i = begin; i < end; ++i) bounds_add_prim(out, &prims[i]);
 }
 
 static void swap_prims(prim *a, prim *b) {
@@ -148,18 +153,18 @@ static void swap_prims(prim *a, prim *b) {
 }
 
 /* Object median along the widest centroid axis (deep ranges only; rare). */
-static int64_t median_split(builder *b, int64_t begin, int64_t end, int axis) {
+static int64_t median_split(prim *prims, int64_t begin, int64_t end, int axis) {
     int64_t mid = begin + (end - begin) / 2;
     /* selection by repeated partition around a pivot (Hoare's quickselect) */
     int64_t lo = begin, hi = end - 1;
     while (lo < hi) {
-        double pivot = b->prims[lo + (hi - lo) / 2].center[axis];
+        double pivot = prims[lo + (hi - lo) / 2].center[axis];
         int64_t i = lo, j = hi;
         while (i <= j) {
-            while (b->prims[i].center[axis] < pivot) ++i;
-            while (b->prims[j].center[axis] > pivot) --j;
+            while (prims[i].center[axis] < pivot) ++i;
+            while (prims[j].center[axis] > pivot) --j;
             if (i <= j) {
-                swap_prims(&b->prims[i], &b->prims[j]);
+                swap_prims(&prims[i], &prims[j]);
                 ++i;
                 --j;
             }
@@ -171,18 +176,30 @@ static int64_t median_split(builder *b, int64_t begin, int64_t end, int axis) {
     return mid;
 }
 
-/* The bins of a split: per bin the bounds and the count of the prims whose centre falls
- * in it along `axis` (bin = (centre - low) * scale, clamped to the last). */
+/* The bins of a split, on each axis binned: per bin the count of the prims whose centre
+ * falls in it along that axis (bin = (centre - low) * scale, clamped to the last) and
+ * what they span, packed as 12 maxima (CG_PACKED: the box's -lo and hi, the centres'
+ * -lo and hi), so that adding a prim is 12 maxima in a row (SIMD). */
+#define CG_PACKED 12
 typedef struct {
-    bounds bin[CG_BINS];
+    double span[CG_BINS][CG_PACKED];
     int64_t count[CG_BINS];
+} axis_bins;
+
+typedef struct {
+    axis_bins axis[3];
 } bins;
+
+/* The axes binned (bit k: axis k), their lows and scales. */
+typedef struct {
+    unsigned mask;
+    double low[3], scale[3];
+} binning_axes;
 
 typedef struct {
     const prim *prims;
     int64_t begin;
-    int axis;
-    double low, scale;
+    const binning_axes *axes;
     bins *blocks; /* one set per block of CG_BIN_BLOCK prims */
 } binning;
 
@@ -191,58 +208,98 @@ static CG_INLINE int bin_of(const prim *p, int axis, double low, double scale) {
     return bin < CG_BINS ? bin : CG_BINS - 1;
 }
 
-static void bins_empty(bins *out) {
-    for (int i = 0; i < CG_BINS; ++i) {
-        bounds_empty(&out->bin[i]);
-        out->count[i] = 0;
+static void bins_empty(bins *out, const binning_axes *axes) {
+    for (int a = 0; a < 3; ++a)
+        for (int i = 0; i < CG_BINS && (axes->mask >> a & 1); ++i) {
+            for (int k = 0; k < CG_PACKED; ++k) out->axis[a].span[i][k] = -INFINITY;
+            out->axis[a].count[i] = 0;
+        }
+}
+
+static CG_INLINE void span_add(double *span, const double *other) {
+    for (int k = 0; k < CG_PACKED; ++k) span[k] = max2(span[k], other[k]);
+}
+
+/* bin_prims for the axes `mask` (a constant where it is inlined: one loop per mask) */
+static CG_INLINE void bin_prims_on(const prim *prims, int64_t begin, int64_t end,
+                                   const binning_axes *axes, unsigned mask, bins *out) {
+    for (int64_t i = begin; i < end; ++i) {
+        const prim *p = &prims[i];
+        double packed[CG_PACKED];
+        for (int k = 0; k < 3; ++k) {
+            packed[k] = p->reach - p->center[k]; /* -(centre - reach), exactly */
+            packed[k + 3] = p->center[k] + p->reach;
+            packed[k + 6] = -p->center[k];
+            packed[k + 9] = p->center[k];
+        }
+        for (int a = 0; a < 3; ++a) {
+            if (!(mask >> a & 1)) continue;
+            int bin = bin_of(p, a, axes->low[a], axes->scale[a]);
+            out->axis[a].count[bin] += 1;
+            span_add(out->axis[a].span[bin], packed);
+        }
     }
 }
 
-static void bin_prims(const prim *prims, int64_t begin, int64_t end, int axis, double low,
-                      double scale, bins *out) {
-    bins_empty(out);
-    for (int64_t i = begin; i < end; ++i) {
-        int bin = bin_of(&prims[i], axis, low, scale);
-        out->count[bin] += 1;
-        bounds_add_prim(&out->bin[bin], &prims[i]);
+static void bin_prims(const prim *prims, int64_t begin, int64_t end, const binning_axes *axes,
+                      bins *out) {
+    bins_empty(out, axes);
+    switch (axes->mask) {
+    case 1: bin_prims_on(prims, begin, end, axes, 1, out); break;
+    case 2: bin_prims_on(prims, begin, end, axes, 2, out); break;
+    case 4: bin_prims_on(prims, begin, end, axes, 4, out); break;
+    case 7: bin_prims_on(prims, begin, end, axes, 7, out); break;
+    default: bin_prims_on(prims, begin, end, axes, axes->mask, out); break;
     }
 }
 
 static void bin_block(void *context, int64_t begin, int64_t end) {
     binning *work = context;
-    bin_prims(work->prims, work->begin + begin, work->begin + end, work->axis, work->low,
-              work->scale, &work->blocks[begin / CG_BIN_BLOCK]);
+    bin_prims(work->prims, work->begin + begin, work->begin + end, work->axes,
+              &work->blocks[begin / CG_BIN_BLOCK]);
 }
 
-/* The bins of [begin, end): on every thread for large ranges (the same bins, merged in
- * block order; the blocks' bins are returned, for the partition, to be freed), else in
- * one pass (NULL returned). */
-static bins *bin_range(const builder *b, int64_t begin, int64_t end, int axis, double low,
-                       double scale, bins *out) {
+/* The bins of [begin, end) on `axes`: on every thread for large ranges (the same bins,
+ * merged in block order; the blocks' bins are returned, for the partition, to be
+ * freed), else in one pass (NULL returned). */
+static bins *bin_range(const builder *b, const prim *prims, int64_t begin, int64_t end,
+                       const binning_axes *axes, bins *out) {
     int64_t count = end - begin, blocks = (count + CG_BIN_BLOCK - 1) / CG_BIN_BLOCK;
-    binning work = {b->prims, begin, axis, low, scale, NULL};
+    binning work = {prims, begin, axes, NULL};
     if (b->threads != 1 && count > CG_TASK_SPHERES)
         work.blocks = malloc(sizeof(bins) * (size_t)blocks);
     if (!work.blocks) { /* one thread (or no memory for the blocks: the same bins) */
-        bin_prims(b->prims, begin, end, axis, low, scale, out);
+        bin_prims(prims, begin, end, axes, out);
         return NULL;
     }
     cg_parallel_for(count, CG_BIN_BLOCK, b->threads, bin_block, &work);
     *out = work.blocks[0];
     for (int64_t k = 1; k < blocks; ++k)
-        for (int i = 0; i < CG_BINS; ++i) {
-            out->count[i] += work.blocks[k].count[i];
-            bounds_add(&out->bin[i], &work.blocks[k].bin[i]);
-        }
+        for (int a = 0; a < 3; ++a)
+            for (int i = 0; i < CG_BINS && (axes->mask >> a & 1); ++i) {
+                out->axis[a].count[i] += work.blocks[k].axis[a].count[i];
+                span_add(out->axis[a].span[i], work.blocks[k].axis[a].span[i]);
+            }
     return work.blocks;
 }
 
+/* The bounds of a packed span. */
+static void span_bounds(const double *span, bounds *out) {
+    for (int k = 0; k < 3; ++k) {
+        out->box.lo[k] = -span[k];
+        out->box.hi[k] = span[k + 3];
+        out->centers.lo[k] = -span[k + 6];
+        out->centers.hi[k] = span[k + 9];
+    }
+}
+
 /* The partition of a split: prims whose bin is at most `best` go left, in order from
- * the range's start, the others from its end backward, through the scratch array
- * without a branch per prim, then back. Large ranges go in blocks on every thread: a
+ * the range's start, the others from its end backward, into the other buffer without a
+ * branch per prim. Large ranges go in blocks on every thread: a
  * block knows from its bins where its prims go, so the order is the one-pass order. */
 typedef struct {
-    prim *prims, *out; /* the range's first prim and its place in the scratch array */
+    const prim *prims; /* the range's first prim */
+    prim *out;         /* its place in the other buffer */
     int64_t count;
     int axis, best;
     double low, scale;
@@ -269,30 +326,23 @@ static void partition_block(void *context, int64_t begin, int64_t end) {
     partition_prims(work, begin, end, work->lefts_before[begin / CG_BIN_BLOCK]);
 }
 
-static void copy_back_block(void *context, int64_t begin, int64_t end) {
-    const partition *work = context;
-    memcpy(&work->prims[begin], &work->out[begin], sizeof(prim) * (size_t)(end - begin));
-}
-
-/* Partition [begin, end) around bin `best` (blocks: bin_range's, or NULL); returns the
- * first index of the right part. */
-static int64_t partition_range(const builder *b, int64_t begin, int64_t end, int axis,
-                               double low, double scale, int best, const bins *blocks) {
+/* Partition [begin, end) of buffer `from` into the other around bin `best` (blocks:
+ * bin_range's, or NULL); returns the first index of the right part. */
+static int64_t partition_range(const builder *b, int from, int64_t begin, int64_t end,
+                               int axis, double low, double scale, int best,
+                               const bins *blocks) {
     int64_t count = end - begin, block_count = (count + CG_BIN_BLOCK - 1) / CG_BIN_BLOCK;
-    partition work = {&b->prims[begin], &b->scratch[begin], count, axis, best, low, scale, NULL};
+    partition work = {&buffer_of(b, from)[begin], &buffer_of(b, !from)[begin], count, axis,
+                      best, low, scale, NULL};
     if (blocks) work.lefts_before = malloc(sizeof(int64_t) * (size_t)block_count);
-    if (!work.lefts_before) { /* one pass (or no memory for the counts: the same order) */
-        int64_t lefts = partition_prims(&work, 0, count, 0);
-        memcpy(work.prims, work.out, sizeof(prim) * (size_t)count);
-        return begin + lefts;
-    }
+    if (!work.lefts_before) /* one pass (or no memory for the counts: the same order) */
+        return begin + partition_prims(&work, 0, count, 0);
     int64_t lefts = 0;
     for (int64_t k = 0; k < block_count; ++k) {
         work.lefts_before[k] = lefts;
-        for (int i = 0; i <= best; ++i) lefts += blocks[k].count[i];
+        for (int i = 0; i <= best; ++i) lefts += blocks[k].axis[axis].count[i];
     }
     cg_parallel_for(count, CG_BIN_BLOCK, b->threads, partition_block, &work);
-    cg_parallel_for(count, CG_BIN_BLOCK, b->threads, copy_back_block, &work);
     free(work.lefts_before);
     return begin + lefts;
 }
@@ -302,28 +352,34 @@ static double split_cost(double left_area, int64_t left, double right_area, int6
     return left_area * (double)left + right_area * (double)right;
 }
 
-/* The best boundary of bins (-1: none) and its cost in *cost_out. */
-static int best_bin(const bins *binned, double *cost_out) {
-    double right_area[CG_BINS];
+/* Half the surface of a packed span's box (0 if empty). */
+static double span_area(const double *span) {
+    double x = span[3] + span[0], y = span[4] + span[1], z = span[5] + span[2];
+    if (!(x >= 0.0)) return 0.0; /* empty */
+    return x * y + y * z + z * x;
+}
+
+/* The best boundary of one axis's bins (-1: none) and its cost in *cost_out. */
+static int best_bin(const axis_bins *binned, double *cost_out) {
+    double right_area[CG_BINS], acc[CG_PACKED];
     int64_t right_count[CG_BINS];
-    box3 acc;
-    box_empty(&acc);
+    for (int k = 0; k < CG_PACKED; ++k) acc[k] = -INFINITY;
     int64_t count = 0;
     for (int i = CG_BINS - 1; i > 0; --i) {
-        box_add(&acc, &binned->bin[i].box);
+        span_add(acc, binned->span[i]);
         count += binned->count[i];
-        right_area[i] = box_area(&acc);
+        right_area[i] = span_area(acc);
         right_count[i] = count;
     }
-    box_empty(&acc);
+    for (int k = 0; k < CG_PACKED; ++k) acc[k] = -INFINITY;
     count = 0;
     *cost_out = INFINITY;
     int best = -1;
     for (int i = 0; i < CG_BINS - 1; ++i) {
-        box_add(&acc, &binned->bin[i].box);
+        span_add(acc, binned->span[i]);
         count += binned->count[i];
         if (count == 0 || right_count[i + 1] == 0) continue;
-        double cost = split_cost(box_area(&acc), count, right_area[i + 1], right_count[i + 1]);
+        double cost = split_cost(span_area(acc), count, right_area[i + 1], right_count[i + 1]);
         if (cost < *cost_out) {
             *cost_out = cost;
             best = i;
@@ -332,41 +388,33 @@ static int best_bin(const bins *binned, double *cost_out) {
     return best;
 }
 
-static void prim_box(const prim *p, box3 *box) {
-    for (int k = 0; k < 3; ++k) {
-        box->lo[k] = p->center[k] - p->reach;
-        box->hi[k] = p->center[k] + p->reach;
+/* The order of the prims p[0..n) by their centres along axis, into order[0..n): an
+ * insertion sort of indices (n is small), stable. */
+static void sort_order(const prim *p, int n, int axis, uint8_t *order) {
+    for (int i = 0; i < n; ++i) {
+        uint8_t x = (uint8_t)i;
+        double key = p[i].center[axis];
+        int j = i;
+        for (; j > 0 && p[order[j - 1]].center[axis] > key; --j) order[j] = order[j - 1];
+        order[j] = x;
     }
 }
 
-/* The prims p[0..n) in order of their centres along axis (insertion sort: n is small). */
-static void sort_prims(prim *p, int64_t n, int axis) {
-    for (int64_t i = 1; i < n; ++i) {
-        prim x = p[i];
-        int64_t j = i;
-        for (; j > 0 && p[j - 1].center[axis] > x.center[axis]; --j) p[j] = p[j - 1];
-        p[j] = x;
+/* The best boundary of the prims p[0..n) (2 <= n <= CG_SWEEP_MAX, their boxes packed as
+ * spans) taken in `order`: the size of the left part, its cost in *cost_out. */
+static int sweep_best(double (*spans)[6], const uint8_t *order, int n, double *cost_out) {
+    double right_area[CG_SWEEP_MAX], acc[6];
+    for (int k = 0; k < 6; ++k) acc[k] = -INFINITY;
+    for (int i = n - 1; i > 0; --i) {
+        for (int k = 0; k < 6; ++k) acc[k] = max2(acc[k], spans[order[i]][k]);
+        right_area[i] = span_area(acc);
     }
-}
-
-/* The best boundary of the sorted prims p[0..n) (2 <= n <= CG_SWEEP_MAX): the size of
- * the left part, its cost in *cost_out. */
-static int64_t sweep_best(const prim *p, int64_t n, double *cost_out) {
-    double right_area[CG_SWEEP_MAX];
-    box3 acc, one;
-    box_empty(&acc);
-    for (int64_t i = n - 1; i > 0; --i) {
-        prim_box(&p[i], &one);
-        box_add(&acc, &one);
-        right_area[i] = box_area(&acc);
-    }
-    box_empty(&acc);
+    for (int k = 0; k < 6; ++k) acc[k] = -INFINITY;
     *cost_out = INFINITY;
-    int64_t best = 1;
-    for (int64_t i = 1; i < n; ++i) {
-        prim_box(&p[i - 1], &one);
-        box_add(&acc, &one);
-        double cost = split_cost(box_area(&acc), i, right_area[i], n - i);
+    int best = 1;
+    for (int i = 1; i < n; ++i) {
+        for (int k = 0; k < 6; ++k) acc[k] = max2(acc[k], spans[order[i - 1]][k]);
+        double cost = split_cost(span_area(acc), i, right_area[i], n - i);
         if (cost < *cost_out) {
             *cost_out = cost;
             best = i;
@@ -376,38 +424,47 @@ static int64_t sweep_best(const prim *p, int64_t n, double *cost_out) {
 }
 
 /* A small range split at the best boundary of its centres sorted along `axis` (or along
- * the best of every axis): the exact SAH split, for less work than binning. Returns the
- * first index of the right part. */
-static int64_t sweep_split(const builder *b, int64_t begin, int64_t end, int axis) {
-    prim *p = &b->prims[begin];
-    int64_t n = end - begin;
-    sort_prims(p, n, axis);
-    double best_cost;
-    int64_t best = sweep_best(p, n, &best_cost);
-    if (b->fine) {
-        int best_axis = axis, sorted = axis;
-        for (int other = 0; other < 3; ++other) {
-            if (other == axis) continue;
-            sort_prims(p, n, other);
-            sorted = other;
-            double cost;
-            int64_t at = sweep_best(p, n, &cost);
-            if (cost < best_cost) {
-                best_cost = cost;
-                best = at;
-                best_axis = other;
-            }
+ * the best of every axis): the exact SAH split, for less work than binning. The order
+ * is found on indices, the prims moved once. Returns the first index of the right part. */
+static int64_t sweep_split(const builder *b, prim *prims, int64_t begin, int64_t end,
+                           int axis) {
+    prim *p = &prims[begin];
+    int n = (int)(end - begin);
+    if (n == 2) return begin + 1; /* in either order: the same two parts */
+    double spans[CG_SWEEP_MAX][6]; /* the boxes' -lo and hi, as the bins pack them */
+    for (int i = 0; i < n; ++i)
+        for (int k = 0; k < 3; ++k) {
+            spans[i][k] = p[i].reach - p[i].center[k];
+            spans[i][k + 3] = p[i].center[k] + p[i].reach;
         }
-        if (sorted != best_axis) sort_prims(p, n, best_axis);
+    uint8_t order[CG_SWEEP_MAX], best_order[CG_SWEEP_MAX];
+    sort_order(p, n, axis, best_order);
+    double best_cost;
+    int best = sweep_best(spans, best_order, n, &best_cost);
+    for (int other = 0; other < 3 && b->swept_axes; ++other) {
+        if (other == axis) continue;
+        sort_order(p, n, other, order);
+        double cost;
+        int at = sweep_best(spans, order, n, &cost);
+        if (cost < best_cost) {
+            best_cost = cost;
+            best = at;
+            memcpy(best_order, order, sizeof order);
+        }
     }
+    prim sorted[CG_SWEEP_MAX];
+    for (int i = 0; i < n; ++i) sorted[i] = p[best_order[i]];
+    memcpy(p, sorted, sizeof(prim) * (size_t)n);
     return begin + best;
 }
 
-/* Split [begin, end) (its bounds in *whole) in two by SAH over sphere centres (binned,
- * or swept for small ranges); returns the first index of the right part, and the parts'
- * bounds. */
-static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth,
+/* Split [begin, end) of buffer *buffer (its bounds in *whole) in two by SAH over sphere
+ * centres (binned, or swept for small ranges); returns the first index of the right
+ * part, the parts' bounds, and in *buffer the parts' buffer (a partition moves them to
+ * the other one). */
+static int64_t split_range(builder *b, int *buffer, int64_t begin, int64_t end, int32_t depth,
                            const bounds *whole, bounds *left, bounds *right) {
+    prim *prims = buffer_of(b, *buffer);
     const double *cmin = whole->centers.lo, *cmax = whole->centers.hi;
     int axis = 0;
     for (int k = 1; k < 3; ++k)
@@ -415,49 +472,54 @@ static int64_t split_range(builder *b, int64_t begin, int64_t end, int32_t depth
     double extent = cmax[axis] - cmin[axis];
     int64_t mid = -1;
     if (!(extent > 0.0) || !isfinite(extent)) mid = begin + (end - begin) / 2;
-    else if (depth >= CG_SAH_DEPTH) mid = median_split(b, begin, end, axis);
-    else if (end - begin <= CG_SWEEP_MAX) mid = sweep_split(b, begin, end, axis);
+    else if (depth >= CG_SAH_DEPTH) mid = median_split(prims, begin, end, axis);
+    else if (end - begin <= CG_SWEEP_MAX) mid = sweep_split(b, prims, begin, end, axis);
     if (mid >= 0) {
-        range_bounds(b, begin, mid, left);
-        range_bounds(b, mid, end, right);
+        range_bounds(prims, begin, mid, left);
+        range_bounds(prims, mid, end, right);
         return mid;
     }
-    double scale = CG_BINS / extent * (1.0 - 1e-9), best_cost;
+    /* the widest axis, or every axis with an extent (fine trees), in one pass */
+    binning_axes axes = {0, {0}, {0}};
+    for (int k = 0; k < 3; ++k) {
+        double axis_extent = cmax[k] - cmin[k];
+        if (k != axis && (!b->binned_axes || !(axis_extent > 0.0) || !isfinite(axis_extent)))
+            continue;
+        axes.mask |= 1u << k;
+        axes.low[k] = cmin[k];
+        axes.scale[k] = CG_BINS / axis_extent * (1.0 - 1e-9);
+    }
     bins binned;
-    bins *blocks = bin_range(b, begin, end, axis, cmin[axis], scale, &binned);
-    int best = best_bin(&binned, &best_cost);
-    for (int other = 0; other < 3 && b->fine; ++other) { /* the other axes' bins */
-        double other_extent = cmax[other] - cmin[other], cost;
-        if (other == axis || !(other_extent > 0.0) || !isfinite(other_extent)) continue;
-        double other_scale = CG_BINS / other_extent * (1.0 - 1e-9);
-        bins candidate;
-        bins *candidate_blocks =
-            bin_range(b, begin, end, other, cmin[other], other_scale, &candidate);
-        int at = best_bin(&candidate, &cost);
+    bins *blocks = bin_range(b, prims, begin, end, &axes, &binned);
+    double best_cost;
+    int best = best_bin(&binned.axis[axis], &best_cost);
+    for (int other = 0; other < 3; ++other) { /* the other axes' bins */
+        double cost;
+        if (other == axis || !(axes.mask >> other & 1)) continue;
+        int at = best_bin(&binned.axis[other], &cost);
         if (at >= 0 && cost < best_cost) {
-            free(blocks);
-            blocks = candidate_blocks;
-            binned = candidate;
             best = at;
             best_cost = cost;
             axis = other;
-            scale = other_scale;
-        } else {
-            free(candidate_blocks);
         }
     }
     if (best < 0) {
         free(blocks);
-        mid = median_split(b, begin, end, axis);
-        range_bounds(b, begin, mid, left);
-        range_bounds(b, mid, end, right);
+        mid = median_split(prims, begin, end, axis);
+        range_bounds(prims, begin, mid, left);
+        range_bounds(prims, mid, end, right);
         return mid;
     }
-    int64_t i = partition_range(b, begin, end, axis, cmin[axis], scale, best, blocks);
+    int64_t i = partition_range(b, *buffer, begin, end, axis, axes.low[axis], axes.scale[axis],
+                                best, blocks);
+    *buffer = !*buffer;
     free(blocks);
-    bounds_empty(left);
-    bounds_empty(right);
-    for (int k = 0; k < CG_BINS; ++k) bounds_add(k <= best ? left : right, &binned.bin[k]);
+    double left_span[CG_PACKED], right_span[CG_PACKED];
+    for (int k = 0; k < CG_PACKED; ++k) left_span[k] = right_span[k] = -INFINITY;
+    for (int k = 0; k < CG_BINS; ++k)
+        span_add(k <= best ? left_span : right_span, binned.axis[axis].span[k]);
+    span_bounds(left_span, left);
+    span_bounds(right_span, right);
     return i;
 }
 
@@ -477,7 +539,7 @@ static int64_t new_node(builder *b) {
 }
 
 /* Record the prims [begin, end) as a subtree that node `parent`'s `slot` points to. */
-static int add_subtree(builder *b, int64_t begin, int64_t end, int32_t depth,
+static int add_subtree(builder *b, int buffer, int64_t begin, int64_t end, int32_t depth,
                        const bounds *extent, int64_t parent, int slot) {
     if (b->subtree_count == b->subtree_capacity) {
         int64_t capacity = b->subtree_capacity ? 2 * b->subtree_capacity : 64;
@@ -491,6 +553,7 @@ static int add_subtree(builder *b, int64_t begin, int64_t end, int32_t depth,
     s->begin = begin;
     s->end = end;
     s->depth = depth;
+    s->buffer = buffer;
     s->extent = *extent;
     s->parent = parent;
     s->slot = slot;
@@ -504,14 +567,16 @@ static void set_child_box(cg_node *node, int slot, const box3 *box) {
     }
 }
 
-static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
+/* The node of the prims [begin, end) of buffer `buffer`, and its children. */
+static int64_t build_node(builder *b, int buffer, int64_t begin, int64_t end, int32_t depth,
                           const bounds *whole) {
     if (depth + 1 > b->depth) b->depth = depth + 1;
-    int64_t leaf_target = b->fine ? 1 : 4; /* ranges of at most this many become leaves */
+    int64_t leaf_target = b->leaf_target;
     int64_t starts[CG_BVH_WIDTH + 1] = {begin, end};
     bounds parts[CG_BVH_WIDTH] = {*whole};
     /* rank[i]: when the boundary starts[i] was made (0 first), for the 8-wide collapse */
     uint8_t rank[CG_BVH_WIDTH + 1] = {0};
+    int buffers[CG_BVH_WIDTH] = {buffer};
     int clusters = 1;
     while (clusters < CG_BVH_WIDTH) {
         int widest = -1;
@@ -522,15 +587,18 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
         }
         if (widest < 0) break;
         bounds left, right;
-        int64_t mid = split_range(b, starts[widest], starts[widest + 1], depth, &parts[widest],
-                                  &left, &right);
+        int part_buffer = buffers[widest];
+        int64_t mid = split_range(b, &part_buffer, starts[widest], starts[widest + 1], depth,
+                                  &parts[widest], &left, &right);
         memmove(&starts[widest + 2], &starts[widest + 1], sizeof(int64_t) * (size_t)(clusters - widest));
         memmove(&rank[widest + 2], &rank[widest + 1], (size_t)(clusters - widest));
         memmove(&parts[widest + 2], &parts[widest + 1], sizeof(bounds) * (size_t)(clusters - widest - 1));
+        memmove(&buffers[widest + 2], &buffers[widest + 1], sizeof(int) * (size_t)(clusters - widest - 1));
         starts[widest + 1] = mid;
         rank[widest + 1] = (uint8_t)(clusters - 1);
         parts[widest] = left;
         parts[widest + 1] = right;
+        buffers[widest] = buffers[widest + 1] = part_buffer;
         ++clusters;
     }
     int64_t index = new_node(b);
@@ -548,10 +616,13 @@ static int64_t build_node(builder *b, int64_t begin, int64_t end, int32_t depth,
         uint32_t child = 0; /* a subtree's slot is set when the subtrees are joined */
         if (last - first <= CG_LEAF_MAX && (last - first <= leaf_target || clusters == 1)) {
             child = CG_LEAF | (uint32_t)(first << 3) | (uint32_t)(last - first - 1);
+            if (buffers[slot])
+                memcpy(&b->prims[first], &b->scratch[first], sizeof(prim) * (size_t)(last - first));
         } else if (b->subtrees && last - first <= CG_TASK_SPHERES) {
-            if (add_subtree(b, first, last, depth + 1, &parts[slot], index, slot) < 0) return -1;
+            if (add_subtree(b, buffers[slot], first, last, depth + 1, &parts[slot], index, slot) < 0)
+                return -1;
         } else {
-            int64_t inner = build_node(b, first, last, depth + 1, &parts[slot]);
+            int64_t inner = build_node(b, buffers[slot], first, last, depth + 1, &parts[slot]);
             if (inner < 0) return -1;
             child = (uint32_t)inner;
         }
@@ -573,8 +644,10 @@ static void build_subtrees(void *context, int64_t begin, int64_t end) {
     for (int64_t k = begin; k < end; ++k) {
         subtree *s = &work->subtrees[work->order[k]];
         builder b = {.prims = work->top->prims, .scratch = work->top->scratch, .threads = 1,
-                     .fine = work->top->fine};
-        s->failed = build_node(&b, s->begin, s->end, s->depth, &s->extent) < 0 || b.failed;
+                     .leaf_target = work->top->leaf_target,
+                     .swept_axes = work->top->swept_axes,
+                     .binned_axes = work->top->binned_axes};
+        s->failed = build_node(&b, s->buffer, s->begin, s->end, s->depth, &s->extent) < 0 || b.failed;
         s->nodes = b.nodes;
         s->node_count = b.node_count;
         s->max_depth = b.depth;
@@ -739,7 +812,9 @@ cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *rad
     builder b = {.prims = malloc(sizeof(prim) * (size_t)m),
                  .scratch = malloc(sizeof(prim) * (size_t)m),
                  .threads = threads,
-                 .fine = m <= CG_TASK_SPHERES};
+                 .leaf_target = m <= CG_FINE_SPHERES ? 1 : 4,
+                 .swept_axes = m <= CG_FINE_SPHERES,
+                 .binned_axes = m <= CG_TASK_SPHERES};
     prim_work prims = {b.prims, centers, radii, malloc(sizeof(bounds) * (size_t)blocks)};
     if (!bvh || !b.prims || !b.scratch || !prims.blocks) goto fail;
     cg_parallel_for(m, CG_BIN_BLOCK, threads, make_prims, &prims);
@@ -749,7 +824,7 @@ cg_bvh *cg_bvh_build_threads(int64_t m, const double *centers, const double *rad
         b.subtree_capacity = 64;
         if (!(b.subtrees = malloc(sizeof(subtree) * (size_t)b.subtree_capacity))) goto fail;
     }
-    if (build_node(&b, 0, m, 0, &whole) < 0 || b.failed) goto fail;
+    if (build_node(&b, 0, 0, m, 0, &whole) < 0 || b.failed) goto fail;
     if (b.subtrees && join_subtrees(&b) < 0) goto fail;
     if (b.depth > CG_DEPTH_MAX) goto fail;
     bvh->spheres = calloc((size_t)m + CG_SPHERE_SLACK, sizeof(cg_sphere));

@@ -457,8 +457,8 @@ def test_ray_packets_and_sorted_batches_keep_every_hit():
 def build_scenes():
     """Sphere sets for the threaded build: 200,000 spheres (beyond the size where
     subtrees are built on their own and large ranges are binned on every thread), a
-    clustered cloud whose centres repeat (ranges that cannot be split by centre, object
-    medians), 1,000 spheres (built in one piece, every axis tried for each split) and
+    clustered cloud of 120,000 whose centres repeat (ranges that cannot be split by
+    centre, object medians; split down to single spheres, every axis swept), 1,000 spheres (built in one piece, every axis tried for each split) and
     1,000 spheres on a grid, whose small ranges are split by sorting centres that share
     coordinates."""
     rng = np.random.default_rng(23)
